@@ -1,0 +1,287 @@
+//! The [`Interval`] type: constructors, set operations and numeric queries.
+
+use std::fmt;
+
+/// A closed interval `[inf, sup]` of extended reals with `f64` bounds, or the empty set.
+///
+/// Invariant: either `inf <= sup` (neither NaN, `inf < +∞`, `sup > −∞`), or the interval is
+/// empty and stored as `[+∞, −∞]`. `Copy`, 16 bytes.
+#[derive(Clone, Copy, PartialEq)]
+pub struct Interval {
+    pub(crate) lo: f64,
+    pub(crate) hi: f64,
+}
+
+impl Interval {
+    /// The empty set.
+    pub const EMPTY: Interval = Interval {
+        lo: f64::INFINITY,
+        hi: f64::NEG_INFINITY,
+    };
+    /// The whole real line `[−∞, +∞]`.
+    pub const ENTIRE: Interval = Interval {
+        lo: f64::NEG_INFINITY,
+        hi: f64::INFINITY,
+    };
+    /// `[0, 0]`.
+    pub const ZERO: Interval = Interval { lo: 0.0, hi: 0.0 };
+    /// `[0, +∞]`.
+    pub const POSITIVE: Interval = Interval {
+        lo: 0.0,
+        hi: f64::INFINITY,
+    };
+    /// An enclosure of π: `[3.141592653589793, 3.1415926535897936]`.
+    pub const PI: Interval = Interval {
+        lo: std::f64::consts::PI,
+        hi: 3.141_592_653_589_793_6,
+    };
+    /// An enclosure of π/2.
+    pub const HALF_PI: Interval = Interval {
+        lo: std::f64::consts::FRAC_PI_2,
+        hi: 1.570_796_326_794_896_8,
+    };
+
+    /// `[lo, hi]`. Returns [`Interval::EMPTY`] if `lo > hi`, if either bound is NaN, or if the
+    /// interval would contain no real (`[+∞, +∞]`, `[−∞, −∞]`).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(1.0, 2.0).wid(), 1.0);
+    /// assert!(Interval::new(2.0, 1.0).is_empty());
+    /// assert!(Interval::new(f64::NAN, 1.0).is_empty());
+    /// ```
+    #[inline]
+    pub fn new(lo: f64, hi: f64) -> Self {
+        if lo <= hi && lo != f64::INFINITY && hi != f64::NEG_INFINITY {
+            Interval { lo, hi }
+        } else {
+            Self::EMPTY
+        }
+    }
+
+    /// `[x, x]` (empty if `x` is NaN or infinite).
+    #[inline]
+    pub fn point(x: f64) -> Self {
+        Self::new(x, x)
+    }
+
+    /// `[x − r, x + r]`, rounded outward (`r ≥ 0`).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let i = Interval::centered(0.1, 0.05);
+    /// assert!(i.contains(0.05) && i.contains(0.15));
+    /// ```
+    pub fn centered(x: f64, r: f64) -> Self {
+        Self::new(crate::down(x - r), crate::up(x + r))
+    }
+
+    /// Builds an interval from bounds that are already known to satisfy the invariant or to be
+    /// "crossed" (then empty). Internal fast path after outward rounding.
+    #[inline(always)]
+    pub(crate) fn raw(lo: f64, hi: f64) -> Self {
+        if lo <= hi {
+            Interval { lo, hi }
+        } else {
+            Self::EMPTY
+        }
+    }
+
+    /// Lower bound (`+∞` for the empty set).
+    #[inline(always)]
+    pub fn inf(self) -> f64 {
+        self.lo
+    }
+
+    /// Upper bound (`−∞` for the empty set).
+    #[inline(always)]
+    pub fn sup(self) -> f64 {
+        self.hi
+    }
+
+    /// True for the empty set.
+    #[inline(always)]
+    pub fn is_empty(self) -> bool {
+        self.lo > self.hi
+    }
+
+    /// True if both bounds are finite (false for the empty set).
+    #[inline]
+    pub fn is_bounded(self) -> bool {
+        !self.is_empty() && self.lo.is_finite() && self.hi.is_finite()
+    }
+
+    /// Width `sup − inf`, rounded up; 0 for the empty set (IEEE 1788 says NaN: setloc prefers a
+    /// number that orders sensibly in bisection heuristics).
+    #[inline]
+    pub fn wid(self) -> f64 {
+        if self.is_empty() {
+            0.0
+        } else {
+            crate::up(self.hi - self.lo)
+        }
+    }
+
+    /// Radius: half the width, rounded up so that `[mid − rad, mid + rad]` encloses `self`.
+    #[inline]
+    pub fn rad(self) -> f64 {
+        if self.is_empty() {
+            return 0.0;
+        }
+        let m = self.mid();
+        crate::up((m - self.lo).max(self.hi - m))
+    }
+
+    /// A midpoint inside the interval (NaN for the empty set). Finite for unbounded intervals:
+    /// `0` for the entire line, `±f64::MAX` for half lines.
+    #[inline]
+    pub fn mid(self) -> f64 {
+        if self.is_empty() {
+            return f64::NAN;
+        }
+        match (self.lo == f64::NEG_INFINITY, self.hi == f64::INFINITY) {
+            (true, true) => 0.0,
+            (true, false) => f64::MIN,
+            (false, true) => f64::MAX,
+            // Halving first avoids overflow; the result is inside [lo, hi] by monotonicity.
+            (false, false) => (0.5 * self.lo + 0.5 * self.hi).clamp(self.lo, self.hi),
+        }
+    }
+
+    /// Magnitude `max |x|` (NaN for the empty set).
+    #[inline]
+    pub fn mag(self) -> f64 {
+        if self.is_empty() {
+            f64::NAN
+        } else {
+            self.lo.abs().max(self.hi.abs())
+        }
+    }
+
+    /// Mignitude `min |x|` (NaN for the empty set).
+    #[inline]
+    pub fn mig(self) -> f64 {
+        if self.is_empty() {
+            f64::NAN
+        } else if self.lo > 0.0 {
+            self.lo
+        } else if self.hi < 0.0 {
+            -self.hi
+        } else {
+            0.0
+        }
+    }
+
+    /// True if `x ∈ self`.
+    #[inline(always)]
+    pub fn contains(self, x: f64) -> bool {
+        self.lo <= x && x <= self.hi
+    }
+
+    /// True if `self ⊆ other` (the empty set is a subset of everything).
+    #[inline]
+    pub fn is_subset(self, other: Interval) -> bool {
+        self.is_empty() || (other.lo <= self.lo && self.hi <= other.hi)
+    }
+
+    /// True if `other ⊆ self`.
+    #[inline]
+    pub fn is_superset(self, other: Interval) -> bool {
+        other.is_subset(self)
+    }
+
+    /// True if `self` lies in the interior of `other` (IEEE 1788 `interior`).
+    #[inline]
+    pub fn is_interior(self, other: Interval) -> bool {
+        self.is_empty()
+            || ((other.lo < self.lo || other.lo == f64::NEG_INFINITY)
+                && (self.hi < other.hi || other.hi == f64::INFINITY))
+    }
+
+    /// True if the two intervals share no point.
+    #[inline]
+    pub fn is_disjoint(self, other: Interval) -> bool {
+        self.is_empty() || other.is_empty() || self.hi < other.lo || other.hi < self.lo
+    }
+
+    /// Intersection `self ∩ other` (exact).
+    #[inline(always)]
+    pub fn intersection(self, other: Interval) -> Interval {
+        Interval::raw(self.lo.max(other.lo), self.hi.min(other.hi))
+    }
+
+    /// Convex hull `□(self ∪ other)` (exact).
+    #[inline(always)]
+    pub fn convex_hull(self, other: Interval) -> Interval {
+        // min/max ignore the crossed bounds of an empty operand.
+        Interval {
+            lo: self.lo.min(other.lo),
+            hi: self.hi.max(other.hi),
+        }
+    }
+
+    /// Splits at `inf + ratio·wid` (ratio in (0,1)); both halves share the cut point, so their
+    /// union is exactly `self`. An unbounded interval is cut at its [`Interval::mid`].
+    pub fn bisect(self, ratio: f64) -> (Interval, Interval) {
+        debug_assert!(ratio > 0.0 && ratio < 1.0);
+        if self.is_empty() {
+            return (Self::EMPTY, Self::EMPTY);
+        }
+        let c = if self.is_bounded() {
+            (self.lo + ratio * (self.hi - self.lo)).clamp(self.lo, self.hi)
+        } else {
+            self.mid()
+        };
+        (
+            Interval { lo: self.lo, hi: c },
+            Interval { lo: c, hi: self.hi },
+        )
+    }
+}
+
+impl Default for Interval {
+    /// The entire line, the neutral element of intersection.
+    fn default() -> Self {
+        Self::ENTIRE
+    }
+}
+
+impl fmt::Debug for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        fmt::Display::fmt(self, f)
+    }
+}
+
+impl fmt::Display for Interval {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_empty() {
+            write!(f, "[empty]")
+        } else if let Some(p) = f.precision() {
+            write!(f, "[{:.*}, {:.*}]", p, self.lo, p, self.hi)
+        } else {
+            write!(f, "[{:?}, {:?}]", self.lo, self.hi)
+        }
+    }
+}
+
+impl std::ops::BitAnd for Interval {
+    type Output = Interval;
+    /// Intersection.
+    fn bitand(self, rhs: Interval) -> Interval {
+        self.intersection(rhs)
+    }
+}
+
+impl std::ops::BitOr for Interval {
+    type Output = Interval;
+    /// Convex hull.
+    fn bitor(self, rhs: Interval) -> Interval {
+        self.convex_hull(rhs)
+    }
+}
+
+impl From<f64> for Interval {
+    fn from(x: f64) -> Self {
+        Interval::point(x)
+    }
+}
