@@ -1,58 +1,85 @@
 //! Basic arithmetic: `+ − × ÷`, `sqr`, `sqrt`, `powi`, `abs`, `min`, `max`.
 //!
-//! Every bound is computed in round-to-nearest and then stepped one ulp outward (see the crate
-//! doc); the rules for infinities follow IEEE 1788 (`0 × ∞ = 0` inside interval products).
+//! Every bound is computed with the exact directed roundings of [`crate::round`] (`add_down`,
+//! `mul_up`, …), so `+ − × ÷ sqr sqrt` return the **tightest** `f64` enclosure (the result of
+//! IEEE 1788's set-based flavor with exact directed rounding). The rules for infinities follow
+//! IEEE 1788: inside interval products `0 × ∞ = 0`, and division returns the hull of
+//! `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
 
-use crate::{Interval, down, up};
+use crate::Interval;
+use crate::round::{
+    add_down, add_up, div_down, div_up, mul_down, mul_up, sqrt_down, sqrt_up, sub_down, sub_up,
+};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
-/// Product of two bounds with the interval convention `0 × ±∞ = 0`.
-#[inline(always)]
-fn bmul(a: f64, b: f64) -> f64 {
-    if a == 0.0 || b == 0.0 { 0.0 } else { a * b }
+const NEG_INF: f64 = f64::NEG_INFINITY;
+const POS_INF: f64 = f64::INFINITY;
+
+/// Sign class of a non-empty interval: `[0, 0]` counts as non-negative.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// `lo ≥ 0`
+    Pos,
+    /// `hi ≤ 0`, `lo < 0`
+    Neg,
+    /// `lo < 0 < hi`
+    Mixed,
 }
 
-/// `down` that keeps an exact zero (a product or quotient with a zero factor is exact).
 #[inline(always)]
-fn down0(x: f64) -> f64 {
-    if x == 0.0 { 0.0 } else { down(x) }
-}
-
-/// `up` that keeps an exact zero.
-#[inline(always)]
-fn up0(x: f64) -> f64 {
-    if x == 0.0 { 0.0 } else { up(x) }
+fn class(x: Interval) -> Class {
+    if x.lo >= 0.0 {
+        Class::Pos
+    } else if x.hi <= 0.0 {
+        Class::Neg
+    } else {
+        Class::Mixed
+    }
 }
 
 // The named methods mirror IEEE 1788 (`add`, `mul`, …) and are what the operators call.
 #[allow(clippy::should_implement_trait)]
 impl Interval {
-    /// `x + y`, valid (≤ 1 ulp from tightest per bound). Empty if either operand is.
+    /// `x + y`, **tightest**. Empty if either operand is.
+    ///
+    /// Domain: all of `ℝ̄ × ℝ̄`; `[−∞, a] + [b, +∞]` is the entire line.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let s = Interval::new(0.1, 0.2) + Interval::new(0.2, 0.3);
     /// assert!(s.contains(0.1 + 0.2) && s.inf() <= 0.3 && s.sup() >= 0.5);
+    /// assert_eq!(Interval::new(1.0, 2.0) + Interval::new(3.0, 4.0), Interval::new(4.0, 6.0));
     /// ```
     #[inline(always)]
     pub fn add(self, y: Interval) -> Interval {
         if self.is_empty() || y.is_empty() {
             return Interval::EMPTY;
         }
-        // lo + lo is never NaN: lower bounds are < +∞.
-        Interval::raw(down(self.lo + y.lo), up(self.hi + y.hi))
+        // lo + lo is never NaN: lower bounds are < +∞ (and upper bounds > −∞).
+        Interval::raw(add_down(self.lo, y.lo), add_up(self.hi, y.hi))
     }
 
-    /// `x − y`, valid. Empty if either operand is.
+    /// `x − y`, **tightest**. Empty if either operand is.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let d = Interval::new(1.0, 2.0) - Interval::new(0.5, 1.0);
+    /// assert_eq!(d, Interval::new(0.0, 1.5));
+    /// ```
     #[inline(always)]
     pub fn sub(self, y: Interval) -> Interval {
         if self.is_empty() || y.is_empty() {
             return Interval::EMPTY;
         }
-        Interval::raw(down(self.lo - y.hi), up(self.hi - y.lo))
+        Interval::raw(sub_down(self.lo, y.hi), sub_up(self.hi, y.lo))
     }
 
-    /// `−x`, exact.
+    /// `−x`, exact. Empty stays empty.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(-Interval::new(1.0, 2.0), Interval::new(-2.0, -1.0));
+    /// ```
     #[inline(always)]
     pub fn neg(self) -> Interval {
         Interval {
@@ -61,12 +88,14 @@ impl Interval {
         }
     }
 
-    /// `x × y`, valid. Empty if either operand is.
+    /// `x × y`, **tightest**, with `0 × ∞ = 0` (so `[0, 0] × [−∞, +∞] = [0, 0]`). Empty if
+    /// either operand is.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let p = Interval::new(-1.0, 2.0) * Interval::new(3.0, 4.0);
-    /// assert!(p.contains(-4.0) && p.contains(8.0));
+    /// assert_eq!(p, Interval::new(-4.0, 8.0));
+    /// assert_eq!(Interval::ZERO * Interval::ENTIRE, Interval::ZERO);
     /// ```
     #[inline]
     pub fn mul(self, y: Interval) -> Interval {
@@ -74,85 +103,107 @@ impl Interval {
             return Interval::EMPTY;
         }
         let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
-        let p1 = bmul(a, c);
-        let p2 = bmul(a, d);
-        let p3 = bmul(b, c);
-        let p4 = bmul(b, d);
-        let lo = p1.min(p2).min(p3.min(p4));
-        let hi = p1.max(p2).max(p3.max(p4));
-        Interval::raw(down0(lo), up0(hi))
+        let (lo, hi) = match (class(self), class(y)) {
+            (Class::Pos, Class::Pos) => (mul_down(a, c), mul_up(b, d)),
+            (Class::Pos, Class::Neg) => (mul_down(b, c), mul_up(a, d)),
+            (Class::Pos, Class::Mixed) => (mul_down(b, c), mul_up(b, d)),
+            (Class::Neg, Class::Pos) => (mul_down(a, d), mul_up(b, c)),
+            (Class::Neg, Class::Neg) => (mul_down(b, d), mul_up(a, c)),
+            (Class::Neg, Class::Mixed) => (mul_down(a, d), mul_up(a, c)),
+            (Class::Mixed, Class::Pos) => (mul_down(a, d), mul_up(b, d)),
+            (Class::Mixed, Class::Neg) => (mul_down(b, c), mul_up(a, c)),
+            (Class::Mixed, Class::Mixed) => (
+                mul_down(a, d).min(mul_down(b, c)),
+                mul_up(a, c).max(mul_up(b, d)),
+            ),
+        };
+        Interval::raw(lo, hi)
     }
 
-    /// `x ÷ y`, valid: the hull of `{a / b : a ∈ x, b ∈ y, b ≠ 0}`. Empty if `y = [0, 0]`;
-    /// entire if both contain zero; a half line when `y` touches zero at one end.
+    /// `x ÷ y`, **tightest**: the hull of `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
+    ///
+    /// Empty if either operand is empty or `y = [0, 0]`; `[0, 0] ÷ y = [0, 0]` otherwise; a
+    /// half line when `y` touches zero at one end; the entire line when `y` contains zero in its
+    /// interior (or both contain zero) and `x ≠ [0, 0]`.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let q = Interval::new(1.0, 2.0) / Interval::new(0.0, 4.0);
-    /// assert_eq!(q.sup(), f64::INFINITY);
-    /// assert!(q.contains(0.25));
+    /// assert_eq!(q, Interval::new(0.25, f64::INFINITY));
+    /// assert_eq!(Interval::new(-1.0, 2.0) / Interval::new(-1.0, 1.0), Interval::ENTIRE);
+    /// assert_eq!(Interval::ZERO / Interval::new(-1.0, 1.0), Interval::ZERO);
+    /// assert!((Interval::new(1.0, 2.0) / Interval::ZERO).is_empty());
     /// ```
     pub fn div(self, y: Interval) -> Interval {
-        if self.is_empty() || y.is_empty() {
+        if self.is_empty() || y.is_empty() || (y.lo == 0.0 && y.hi == 0.0) {
             return Interval::EMPTY;
         }
         let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
+        if a == 0.0 && b == 0.0 {
+            return Interval::ZERO;
+        }
         let (lo, hi) = if c > 0.0 {
-            if a >= 0.0 {
-                (a / d, b / c)
-            } else if b <= 0.0 {
-                (a / c, b / d)
-            } else {
-                (a / c, b / c)
+            match class(self) {
+                Class::Pos => (div_down(a, d), div_up(b, c)),
+                Class::Neg => (div_down(a, c), div_up(b, d)),
+                Class::Mixed => (div_down(a, c), div_up(b, c)),
             }
         } else if d < 0.0 {
-            if a >= 0.0 {
-                (b / d, a / c)
-            } else if b <= 0.0 {
-                (b / c, a / d)
+            match class(self) {
+                Class::Pos => (div_down(b, d), div_up(a, c)),
+                Class::Neg => (div_down(b, c), div_up(a, d)),
+                Class::Mixed => (div_down(b, d), div_up(a, d)),
+            }
+        } else if c == 0.0 {
+            // y = [0, d], d > 0.
+            if b < 0.0 {
+                (NEG_INF, div_up(b, d))
+            } else if b == 0.0 {
+                (NEG_INF, 0.0)
+            } else if a > 0.0 {
+                (div_down(a, d), POS_INF)
+            } else if a == 0.0 {
+                (0.0, POS_INF)
             } else {
-                (b / d, a / d)
+                return Interval::ENTIRE;
+            }
+        } else if d == 0.0 {
+            // y = [c, 0], c < 0.
+            if b < 0.0 {
+                (div_down(b, c), POS_INF)
+            } else if b == 0.0 {
+                (0.0, POS_INF)
+            } else if a > 0.0 {
+                (NEG_INF, div_up(a, c))
+            } else if a == 0.0 {
+                (NEG_INF, 0.0)
+            } else {
+                return Interval::ENTIRE;
             }
         } else {
-            // 0 ∈ y.
-            if c == 0.0 && d == 0.0 {
-                return Interval::EMPTY;
-            }
-            if a <= 0.0 && b >= 0.0 {
-                return Interval::ENTIRE;
-            }
-            if c == 0.0 {
-                // y = [0, d], d > 0
-                if b < 0.0 {
-                    (f64::NEG_INFINITY, b / d)
-                } else {
-                    (a / d, f64::INFINITY)
-                }
-            } else if d == 0.0 {
-                // y = [c, 0], c < 0
-                if b < 0.0 {
-                    (b / c, f64::INFINITY)
-                } else {
-                    (f64::NEG_INFINITY, a / c)
-                }
-            } else {
-                return Interval::ENTIRE;
-            }
+            // c < 0 < d and x ≠ [0, 0].
+            return Interval::ENTIRE;
         };
-        Interval::raw(down0(lo), up0(hi))
+        Interval::raw(lo, hi)
     }
 
-    /// `1 / x`, valid.
+    /// `1 / x`, tightest (same rules as [`Interval::div`]).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(2.0, 4.0).recip(), Interval::new(0.25, 0.5));
+    /// assert_eq!(Interval::new(0.0, 2.0).recip(), Interval::new(0.5, f64::INFINITY));
+    /// ```
     #[inline]
     pub fn recip(self) -> Interval {
         Interval::point(1.0).div(self)
     }
 
-    /// `x²` (tighter than `x × x`: the result is never negative), valid.
+    /// `x²` (tighter than `x × x`: the result is never negative), **tightest**.
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert_eq!(Interval::new(-1.0, 2.0).sqr().inf(), 0.0);
+    /// assert_eq!(Interval::new(-1.0, 2.0).sqr(), Interval::new(0.0, 4.0));
     /// ```
     #[inline]
     pub fn sqr(self) -> Interval {
@@ -161,20 +212,22 @@ impl Interval {
         }
         let (l, h) = (self.lo, self.hi);
         if l >= 0.0 {
-            Interval::raw(down0(l * l).max(0.0), up0(h * h))
+            Interval::raw(mul_down(l, l).max(0.0), mul_up(h, h))
         } else if h <= 0.0 {
-            Interval::raw(down0(h * h).max(0.0), up0(l * l))
+            Interval::raw(mul_down(h, h).max(0.0), mul_up(l, l))
         } else {
-            Interval::raw(0.0, up((l * l).max(h * h)))
+            let m = (-l).max(h);
+            Interval::raw(0.0, mul_up(m, m))
         }
     }
 
-    /// `√x` over `x ∩ [0, +∞]`, valid. Empty if `x < 0`.
+    /// `√x` over `x ∩ [0, +∞]`, **tightest**. Empty if `x < 0` (no real square root).
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let r = Interval::new(-1.0, 4.0).sqrt();
-    /// assert!(r.inf() == 0.0 && r.contains(2.0));
+    /// assert_eq!(r, Interval::new(0.0, 2.0));
+    /// assert!(Interval::new(-2.0, -1.0).sqrt().is_empty());
     /// ```
     #[inline]
     pub fn sqrt(self) -> Interval {
@@ -182,43 +235,59 @@ impl Interval {
         if x.is_empty() {
             return Interval::EMPTY;
         }
-        Interval::raw(down0(x.lo.sqrt()).max(0.0), up0(x.hi.sqrt()))
+        Interval::raw(sqrt_down(x.lo).max(0.0), sqrt_up(x.hi))
     }
 
-    /// `xⁿ` for an integer `n` (by interval squaring, so every step is outward rounded), valid.
-    /// `x⁰ = [1, 1]` for non-empty `x`; negative `n` is `1 / x^|n|`.
+    /// `xⁿ` for an integer `n` (IEEE 1788 `pown`), valid: each bound is a product of `≤ 2·log₂|n|`
+    /// directed-rounded multiplications, so it is within that many ulps of the tightest (exact
+    /// for `n ∈ {0, ±1}`, tightest for `n = 2`). `x⁰ = [1, 1]` for non-empty `x`; negative `n`
+    /// is `1 / x^|n|` (so `[0, 0]⁻¹` is empty). Empty input gives empty.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let c = Interval::new(-2.0, 1.0).powi(3);
-    /// assert!(c.contains(-8.0) && c.contains(1.0));
+    /// assert_eq!(c, Interval::new(-8.0, 1.0));
     /// assert_eq!(Interval::new(-2.0, 1.0).powi(2).inf(), 0.0);
+    /// assert_eq!(Interval::new(-1.0, 1.0).powi(-2), Interval::new(1.0, f64::INFINITY));
     /// ```
     pub fn powi(self, n: i32) -> Interval {
         if self.is_empty() {
             return Interval::EMPTY;
         }
-        if n == 0 {
-            return Interval::point(1.0);
+        match n {
+            0 => return Interval::point(1.0),
+            1 => return self,
+            2 => return self.sqr(),
+            -1 => return self.recip(),
+            _ => {}
         }
-        if n < 0 {
-            return self.powi(n.unsigned_abs() as i32).recip();
-        }
-        let n = n as u32;
-        if n.is_multiple_of(2) {
-            pow_nonneg(self.abs(), n)
-        } else if self.lo >= 0.0 {
-            pow_nonneg(self, n)
-        } else if self.hi <= 0.0 {
-            pow_nonneg(self.neg(), n).neg()
+        let m = n.unsigned_abs();
+        let p = if m.is_multiple_of(2) {
+            let a = self.abs();
+            Interval::raw(pow_down(a.lo, m), pow_up(a.hi, m))
         } else {
-            let neg = pow_nonneg(Interval::raw(0.0, -self.lo), n);
-            let pos = pow_nonneg(Interval::raw(0.0, self.hi), n);
-            Interval::raw(-neg.hi, pos.hi)
-        }
+            // Odd power: increasing, with (−t)ⁿ = −tⁿ.
+            let lo = if self.lo >= 0.0 {
+                pow_down(self.lo, m)
+            } else {
+                -pow_up(-self.lo, m)
+            };
+            let hi = if self.hi >= 0.0 {
+                pow_up(self.hi, m)
+            } else {
+                -pow_down(-self.hi, m)
+            };
+            Interval::raw(lo, hi)
+        };
+        if n < 0 { p.recip() } else { p }
     }
 
-    /// `|x|`, exact.
+    /// `|x|`, exact. Empty stays empty.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(-3.0, 2.0).abs(), Interval::new(0.0, 3.0));
+    /// ```
     #[inline]
     pub fn abs(self) -> Interval {
         if self.is_empty() {
@@ -232,7 +301,13 @@ impl Interval {
         }
     }
 
-    /// Pointwise minimum `{min(a, b)}`, exact.
+    /// Pointwise minimum `{min(a, b)}`, exact. Empty if either operand is.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let m = Interval::new(0.0, 3.0).min(Interval::new(1.0, 2.0));
+    /// assert_eq!(m, Interval::new(0.0, 2.0));
+    /// ```
     #[inline]
     pub fn min(self, y: Interval) -> Interval {
         if self.is_empty() || y.is_empty() {
@@ -241,7 +316,13 @@ impl Interval {
         Interval::raw(self.lo.min(y.lo), self.hi.min(y.hi))
     }
 
-    /// Pointwise maximum `{max(a, b)}`, exact.
+    /// Pointwise maximum `{max(a, b)}`, exact. Empty if either operand is.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let m = Interval::new(0.0, 3.0).max(Interval::new(1.0, 2.0));
+    /// assert_eq!(m, Interval::new(1.0, 3.0));
+    /// ```
     #[inline]
     pub fn max(self, y: Interval) -> Interval {
         if self.is_empty() || y.is_empty() {
@@ -251,20 +332,37 @@ impl Interval {
     }
 }
 
-/// `xⁿ` for `x ⊆ [0, +∞]`, `n ≥ 1`, by binary exponentiation on outward-rounded products.
-fn pow_nonneg(x: Interval, mut n: u32) -> Interval {
-    let mut base = x;
-    let mut acc = Interval::point(1.0);
+/// `tⁿ` rounded down, for `t ≥ 0` (or `+∞`), `n ≥ 1`: binary exponentiation where every product
+/// of non-negative lower bounds is rounded down (monotonicity keeps the bound valid).
+pub(crate) fn pow_down(t: f64, mut n: u32) -> f64 {
+    let mut base = t;
+    let mut acc = 1.0;
     while n > 0 {
         if n & 1 == 1 {
-            acc = acc.mul(base);
+            acc = mul_down(acc, base).max(0.0);
         }
         n >>= 1;
         if n > 0 {
-            base = base.sqr();
+            base = mul_down(base, base).max(0.0);
         }
     }
-    acc.intersection(Interval::POSITIVE)
+    acc
+}
+
+/// `tⁿ` rounded up, for `t ≥ 0` (or `+∞`), `n ≥ 1`.
+pub(crate) fn pow_up(t: f64, mut n: u32) -> f64 {
+    let mut base = t;
+    let mut acc = 1.0;
+    while n > 0 {
+        if n & 1 == 1 {
+            acc = mul_up(acc, base);
+        }
+        n >>= 1;
+        if n > 0 {
+            base = mul_up(base, base);
+        }
+    }
+    acc
 }
 
 macro_rules! binop {

@@ -73,7 +73,7 @@ impl Interval {
     /// assert!(i.contains(0.05) && i.contains(0.15));
     /// ```
     pub fn centered(x: f64, r: f64) -> Self {
-        Self::new(crate::down(x - r), crate::up(x + r))
+        Self::new(crate::round::sub_down(x, r), crate::round::add_up(x, r))
     }
 
     /// Builds an interval from bounds that are already known to satisfy the invariant or to be
@@ -118,7 +118,7 @@ impl Interval {
         if self.is_empty() {
             0.0
         } else {
-            crate::up(self.hi - self.lo)
+            crate::round::sub_up(self.hi, self.lo)
         }
     }
 
@@ -129,7 +129,7 @@ impl Interval {
             return 0.0;
         }
         let m = self.mid();
-        crate::up((m - self.lo).max(self.hi - m))
+        crate::round::sub_up(m, self.lo).max(crate::round::sub_up(self.hi, m))
     }
 
     /// A midpoint inside the interval (NaN for the empty set). Finite for unbounded intervals:
@@ -143,8 +143,18 @@ impl Interval {
             (true, true) => 0.0,
             (true, false) => f64::MIN,
             (false, true) => f64::MAX,
-            // Halving first avoids overflow; the result is inside [lo, hi] by monotonicity.
-            (false, false) => (0.5 * self.lo + 0.5 * self.hi).clamp(self.lo, self.hi),
+            (false, false) => {
+                let s = self.lo + self.hi;
+                // (lo + hi)·½ is the correctly rounded midpoint when the sum does not overflow
+                // (an inexact sum is far from the subnormal range, so halving is exact);
+                // otherwise halving first avoids the overflow. Monotone, hence inside.
+                let m = if s.is_finite() {
+                    0.5 * s
+                } else {
+                    0.5 * self.lo + 0.5 * self.hi
+                };
+                m.clamp(self.lo, self.hi)
+            }
         }
     }
 
@@ -227,8 +237,9 @@ impl Interval {
         if self.is_empty() {
             return (Self::EMPTY, Self::EMPTY);
         }
-        let c = if self.is_bounded() {
-            (self.lo + ratio * (self.hi - self.lo)).clamp(self.lo, self.hi)
+        let w = self.hi - self.lo;
+        let c = if self.is_bounded() && w.is_finite() {
+            (self.lo + ratio * w).clamp(self.lo, self.hi)
         } else {
             self.mid()
         };

@@ -42,7 +42,7 @@ mod elementary;
 mod ibox;
 mod interval;
 mod reverse;
-mod round;
+pub mod round;
 
 pub use ibox::IntervalBox;
 pub use interval::Interval;

@@ -121,8 +121,25 @@ pub fn abs_rev(z: Interval, x: Interval) -> Interval {
     (x & zp) | (x & -zp)
 }
 
-/// Reverse of `z = xⁿ` (integer `n`).
+/// Reverse of `z = xⁿ` (integer `n`, IEEE 1788 `pownRev`): the hull of
+/// `{t ∈ x : tⁿ ∈ z}` (for `n < 0`, `t = 0` is excluded as `0ⁿ` is undefined).
+///
+/// The `n`-th roots are computed with libm's `pow` (plus one Newton step) and then **verified**
+/// with directed-rounded powers and stepped outward until `r_lo ⁿ ≤ z.inf`, `r_hi ⁿ ≥ z.sup`, so
+/// the result never loses a feasible point and is within a few ulps of the tightest.
+///
+/// ```
+/// # use setloc_interval::{Interval, powi_rev};
+/// let x = powi_rev(Interval::new(8.0, 27.0), Interval::ENTIRE, 3);
+/// assert!(x.contains(2.0) && x.contains(3.0) && x.inf() > 1.999 && x.sup() < 3.001);
+/// let e = powi_rev(Interval::new(4.0, 9.0), Interval::new(-10.0, 0.0), 2);
+/// assert!(e.contains(-3.0) && e.contains(-2.0) && e.sup() < -1.99);
+/// assert!(powi_rev(Interval::new(-2.0, -1.0), Interval::ENTIRE, 4).is_empty());
+/// ```
 pub fn powi_rev(z: Interval, x: Interval, n: i32) -> Interval {
+    if z.is_empty() || x.is_empty() {
+        return Interval::EMPTY;
+    }
     match n {
         0 => {
             if z.contains(1.0) {
@@ -133,42 +150,326 @@ pub fn powi_rev(z: Interval, x: Interval, n: i32) -> Interval {
         }
         1 => x & z,
         2 => sqr_rev(z, x),
+        _ if n > 0 => pow_rev_pos(z, x, n.unsigned_abs()),
         _ => {
-            // Feasibility check only (valid): keep x if some xⁿ may lie in z.
-            if (x.powi(n) & z).is_empty() {
-                Interval::EMPTY
+            // tⁿ = 1 / t^m with m = |n| ≥ 1 and t ≠ 0: t^m ∈ 1 / (z ∩ [−∞, 0]) ∪ 1 / (z ∩ [0, ∞]).
+            let m = n.unsigned_abs();
+            let zn = (z & Interval::new(f64::NEG_INFINITY, 0.0)).recip();
+            let zp = (z & Interval::POSITIVE).recip();
+            let a = if zn.is_empty() {
+                zn
             } else {
-                x
-            }
+                pow_rev_pos(zn, x, m)
+            };
+            let b = if zp.is_empty() {
+                zp
+            } else {
+                pow_rev_pos(zp, x, m)
+            };
+            a | b
         }
     }
 }
 
-/// Reverse of `z = sin x` (valid; tightened by [`crate`]'s trigonometric pieces).
+/// `tᵐ` rounded towards −∞ (`down = true`) or +∞, for `t ≥ 0`.
+fn pow_dir(t: f64, m: u32, down: bool) -> f64 {
+    if down {
+        crate::arith::pow_down(t, m)
+    } else {
+        crate::arith::pow_up(t, m)
+    }
+}
+
+/// Largest-ish `r ≥ 0` with `rᵐ ≤ v` (a lower bound of `v^(1/m)`), `v ≥ 0`.
+fn root_down(v: f64, m: u32) -> f64 {
+    if v == 0.0 || v == f64::INFINITY {
+        return v;
+    }
+    let mut r = root_guess(v, m);
+    for _ in 0..64 {
+        if pow_dir(r, m, false) <= v {
+            return r;
+        }
+        r = crate::down(r).max(0.0);
+    }
+    0.0
+}
+
+/// Smallest-ish `r` with `rᵐ ≥ v` (an upper bound of `v^(1/m)`), `v ≥ 0`.
+fn root_up(v: f64, m: u32) -> f64 {
+    if v == 0.0 || v == f64::INFINITY {
+        return v;
+    }
+    let mut r = root_guess(v, m);
+    for _ in 0..64 {
+        if pow_dir(r, m, true) >= v {
+            return r;
+        }
+        r = crate::up(r);
+    }
+    f64::INFINITY
+}
+
+/// `v^(1/m)` to about an ulp: libm `pow` (whose error is amplified by the rounding of `1/m`),
+/// refined by one Newton step.
+fn root_guess(v: f64, m: u32) -> f64 {
+    let r0 = if m == 3 {
+        libm::cbrt(v)
+    } else {
+        libm::pow(v, 1.0 / m as f64)
+    };
+    if !(r0.is_finite() && r0 > 0.0) {
+        return r0.max(0.0);
+    }
+    let mf = m as f64;
+    let p = libm::pow(r0, mf - 1.0);
+    let r1 = r0 - (p * r0 - v) / (mf * p);
+    if r1.is_finite() && r1 > 0.0 { r1 } else { r0 }
+}
+
+/// Reverse of `tᵐ ∈ z` for `m ≥ 1` (`m` odd: monotone; even: ±roots).
+fn pow_rev_pos(z: Interval, x: Interval, m: u32) -> Interval {
+    if z.is_empty() || x.is_empty() {
+        return Interval::EMPTY;
+    }
+    if m == 1 {
+        return x & z;
+    }
+    if m.is_multiple_of(2) {
+        let zp = z & Interval::POSITIVE;
+        if zp.is_empty() {
+            return Interval::EMPTY;
+        }
+        let r = Interval::raw(root_down(zp.inf(), m), root_up(zp.sup(), m));
+        return (x & r) | (x & -r);
+    }
+    // Odd: t ↦ tᵐ is increasing, with (−t)ᵐ = −tᵐ.
+    let (zl, zh) = (z.inf(), z.sup());
+    let lo = if zl >= 0.0 {
+        root_down(zl, m)
+    } else {
+        -root_up(-zl, m)
+    };
+    let hi = if zh >= 0.0 {
+        root_up(zh, m)
+    } else {
+        -root_down(-zh, m)
+    };
+    x & Interval::raw(lo, hi)
+}
+
+/// Enclosure of `asin(v)` for `v ∈ [−1, 1]`.
+fn asin_encl(v: f64) -> Interval {
+    use crate::elementary::{PAD_ULPS, pad_down, pad_up};
+    let hp = Interval::HALF_PI.sup();
+    if v == 0.0 {
+        return Interval::ZERO;
+    }
+    let a = libm::asin(v);
+    Interval::raw(pad_down(a, PAD_ULPS).max(-hp), pad_up(a, PAD_ULPS).min(hp))
+}
+
+/// Enclosure of `acos(v)` for `v ∈ [−1, 1]`.
+fn acos_encl(v: f64) -> Interval {
+    use crate::elementary::{PAD_ULPS, pad_down, pad_up};
+    if v == 1.0 {
+        return Interval::ZERO;
+    }
+    let a = libm::acos(v);
+    Interval::raw(
+        pad_down(a, PAD_ULPS).max(0.0),
+        pad_up(a, PAD_ULPS).min(Interval::PI.sup()),
+    )
+}
+
+/// Beyond this magnitude the trigonometric reverse operations only contract on the side(s)
+/// whose bound is smaller; the enclosure `j·π` of the period offsets stays valid at any size
+/// but loosens linearly with `j`.
+const TRIG_REV_LIMIT: f64 = 1.0e12;
+
+/// Hull of `x ∩ ⋃ⱼ P(j)`, where the preimage pieces `P(j) ⊆ [jπ + off − ½π·s, …]` are ordered
+/// (every piece `j` lies in the half period `[jπ + off, (j+1)π + off]` up to rounding, and is
+/// non-empty) and `piece(j)` returns an outer enclosure of `P(j)`.
+///
+/// Soundness: a feasible `t ∈ x` lies in some `P(j_t)`. The search from below stops at the
+/// first `j*` whose outer piece meets `x`, so `j* ≤ j_t`; the lower bound returned is
+/// `min(lo(j*), lo(j*+1))`, and every piece `j ≥ j*+2` starts above `lo(j*)` (a full half
+/// period further), so it is `≤ t`. Symmetrically for the upper bound.
+fn periodic_rev(x: Interval, off: f64, piece: impl Fn(f64) -> Interval) -> Interval {
+    use std::f64::consts::PI;
+    let mut lo = x.inf();
+    let mut hi = x.sup();
+    if lo.is_finite() && lo.abs() <= TRIG_REV_LIMIT {
+        // Index of the half period containing lo, minus a safety margin of 2.
+        let mut j = ((lo - off) / PI).floor() - 2.0;
+        let mut found = false;
+        for _ in 0..8 {
+            let p = piece(j);
+            if p.inf() > hi && piece(j + 1.0).inf() > hi {
+                return Interval::EMPTY;
+            }
+            if !(p & x).is_empty() {
+                lo = lo.max(p.inf().min(piece(j + 1.0).inf()));
+                found = true;
+                break;
+            }
+            j += 1.0;
+        }
+        if !found {
+            // Cannot happen (each half period has a piece); stay valid.
+            lo = x.inf();
+        }
+    }
+    if hi.is_finite() && hi.abs() <= TRIG_REV_LIMIT {
+        let mut j = ((hi - off) / PI).floor() + 2.0;
+        let mut found = false;
+        for _ in 0..8 {
+            let p = piece(j);
+            if p.sup() < lo && piece(j - 1.0).sup() < lo {
+                return Interval::EMPTY;
+            }
+            if !(p & x).is_empty() {
+                hi = hi.min(p.sup().max(piece(j - 1.0).sup()));
+                found = true;
+                break;
+            }
+            j -= 1.0;
+        }
+        if !found {
+            hi = x.sup();
+        }
+    }
+    Interval::new(lo, hi)
+}
+
+/// Reverse of `z = sin x` (IEEE 1788 `sinRev`): the hull of `{t ∈ x : sin t ∈ z}`, within a
+/// few ulps of the tightest for `|x| ≤ 10¹²`; a bound beyond that (or infinite) is kept as is.
+/// Empty if `z ∩ [−1, 1]` is empty or no point of `x` maps into `z`.
+///
+/// The preimage is `⋃ⱼ jπ + (−1)ʲ·asin(z ∩ [−1, 1])`; `asin` comes from libm, padded, and `jπ`
+/// from the enclosure [`Interval::PI`], so each piece is outer-enclosed.
+///
+/// ```
+/// # use setloc_interval::{Interval, sin_rev};
+/// // yaw ∈ [-π, π] with sin(yaw) ∈ [0.5, 0.6]: two branches, hull ≈ [asin 0.5, π − asin 0.5]
+/// let x = sin_rev(Interval::new(0.5, 0.6), Interval::new(-3.2, 3.2));
+/// assert!(x.contains(0.5f64.asin()) && x.contains(std::f64::consts::PI - 0.5f64.asin()));
+/// assert!(x.inf() > 0.52 && x.sup() < 2.62);
+/// // a narrow yaw box
+/// let y = sin_rev(Interval::new(0.5, 0.6), Interval::new(0.0, 1.0));
+/// assert!(y.inf() > 0.5235 && y.sup() < 0.6436);
+/// assert!(sin_rev(Interval::new(2.0, 3.0), Interval::ENTIRE).is_empty());
+/// ```
 pub fn sin_rev(z: Interval, x: Interval) -> Interval {
-    if (x.sin() & z).is_empty() {
+    let z = z & Interval::new(-1.0, 1.0);
+    if z.is_empty() || x.is_empty() {
+        return Interval::EMPTY;
+    }
+    if z.inf() <= -1.0 && z.sup() >= 1.0 {
+        return x;
+    }
+    let a = asin_encl(z.inf());
+    let b = asin_encl(z.sup());
+    let r = periodic_rev(x, -std::f64::consts::FRAC_PI_2, |j| {
+        let jp = Interval::point(j) * Interval::PI;
+        if (j as i64).rem_euclid(2) == 0 {
+            Interval::raw((jp + a).inf(), (jp + b).sup())
+        } else {
+            Interval::raw((jp - b).inf(), (jp - a).sup())
+        }
+    });
+    // A final forward check catches boxes whose bounds were kept (huge or infinite).
+    if (r.sin() & z).is_empty() {
         Interval::EMPTY
     } else {
-        x
+        r
     }
 }
 
-/// Reverse of `z = cos x` (valid).
+/// Reverse of `z = cos x` (IEEE 1788 `cosRev`): the hull of `{t ∈ x : cos t ∈ z}`, within a
+/// few ulps of the tightest for `|x| ≤ 10¹²`; a bound beyond that (or infinite) is kept as is.
+/// Empty if `z ∩ [−1, 1]` is empty or no point of `x` maps into `z`.
+///
+/// The preimage is `⋃ⱼ` of `jπ + acos(z)` for even `j` and `(j+1)π − acos(z)` for odd `j`.
+///
+/// ```
+/// # use setloc_interval::{Interval, cos_rev};
+/// let x = cos_rev(Interval::new(0.9, 1.0), Interval::new(-3.2, 3.2));
+/// let a = 0.9f64.acos();
+/// assert!(x.contains(-a) && x.contains(a) && x.sup() < a + 1e-12 && x.inf() > -a - 1e-12);
+/// assert!(cos_rev(Interval::new(0.9, 1.0), Interval::new(1.0, 2.0)).is_empty());
+/// ```
 pub fn cos_rev(z: Interval, x: Interval) -> Interval {
-    if (x.cos() & z).is_empty() {
+    let z = z & Interval::new(-1.0, 1.0);
+    if z.is_empty() || x.is_empty() {
+        return Interval::EMPTY;
+    }
+    if z.inf() <= -1.0 && z.sup() >= 1.0 {
+        return x;
+    }
+    // acos is decreasing: acos(z) = [acos(z.sup), acos(z.inf)].
+    let a = acos_encl(z.sup());
+    let b = acos_encl(z.inf());
+    let r = periodic_rev(x, 0.0, |j| {
+        let jp = Interval::point(j) * Interval::PI;
+        if (j as i64).rem_euclid(2) == 0 {
+            Interval::raw((jp + a).inf(), (jp + b).sup())
+        } else {
+            let j1 = Interval::point(j + 1.0) * Interval::PI;
+            Interval::raw((j1 - b).inf(), (j1 - a).sup())
+        }
+    });
+    if (r.cos() & z).is_empty() {
         Interval::EMPTY
     } else {
-        x
+        r
     }
 }
 
-/// Reverse of `z = atan2(y, x)` (valid): returns contracted `(y, x)`.
+/// Reverse of `z = atan2(y, x)`: returns contracted `(y, x)`, never losing a point `(a, b)`
+/// with `atan2(a, b) ∈ z`.
+///
+/// With `θ = z ∩ [−π, π]` and `ρ = √(x² + y²)`: every feasible point satisfies `a = ρ sin θ`,
+/// `b = ρ cos θ`, `a = b·tan θ` (when `cos θ ≠ 0`) and `b = a / tan θ` (when `sin θ ≠ 0`);
+/// `tan θ` is enclosed by `sin θ / cos θ`. Two rounds of these projections are applied.
+/// Empty if no point of the box maps into `z`.
+///
+/// ```
+/// # use setloc_interval::{Interval, atan2_rev};
+/// // angle in [0, 0.1], x ∈ [1, 2] ⇒ y ∈ [0, 2·tan 0.1]
+/// let (y, x) = atan2_rev(Interval::new(0.0, 0.1), Interval::new(-5.0, 5.0), Interval::new(1.0, 2.0));
+/// assert!(y.inf() >= 0.0 && y.sup() < 0.21 && x == Interval::new(1.0, 2.0));
+/// ```
 pub fn atan2_rev(z: Interval, y: Interval, x: Interval) -> (Interval, Interval) {
-    if (y.atan2(x) & z).is_empty() {
-        (Interval::EMPTY, Interval::EMPTY)
-    } else {
-        (y, x)
+    let pi = Interval::PI.sup();
+    let th = z & Interval::new(-pi, pi);
+    let none = (Interval::EMPTY, Interval::EMPTY);
+    if th.is_empty() || y.is_empty() || x.is_empty() {
+        return none;
     }
+    let (s, c) = (th.sin(), th.cos());
+    let (mut y2, mut x2) = (y, x);
+    for _ in 0..2 {
+        if (y2.atan2(x2) & th).is_empty() {
+            return none;
+        }
+        let rho = (x2.sqr() + y2.sqr()).sqrt();
+        y2 = y2 & (rho * s);
+        x2 = x2 & (rho * c);
+        if !c.contains(0.0) {
+            y2 = y2 & (x2 * (s / c));
+        }
+        if !s.contains(0.0) {
+            x2 = x2 & (y2 * (c / s));
+        }
+        if y2.is_empty() || x2.is_empty() {
+            return none;
+        }
+    }
+    if (y2.atan2(x2) & th).is_empty() {
+        return none;
+    }
+    (y2, x2)
 }
 
 /// Reverse of `z = min(x, y)`.

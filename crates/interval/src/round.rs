@@ -1,7 +1,25 @@
-//! Outward rounding helpers: one-ulp steps towards −∞ / +∞.
+//! Directed rounding on top of round-to-nearest.
 //!
 //! With round-to-nearest the exact result `r` of a basic operation lies within half an ulp of
-//! the computed `r̃`, so `down(r̃) ≤ r ≤ up(r̃)`.
+//! the computed `r̃`, so `down(r̃) ≤ r ≤ up(r̃)`. That one-ulp step is valid but usually one ulp
+//! too wide. The `*_down` / `*_up` functions here are **exact directed roundings** (the result
+//! is the largest double `≤ r`, resp. the smallest `≥ r`): they compute `r̃` and the *sign* of
+//! the rounding error `r − r̃` with an error-free transform, and step only when `r̃` lies on the
+//! wrong side of `r`.
+//!
+//! * `a + b`: TwoSum (Knuth) gives `e = r − r̃` exactly whenever no intermediate overflows;
+//!   an overflow makes `e` non-finite and we fall back to the unconditional step.
+//! * `a × b`: `e = fma(a, b, −r̃)` is correctly rounded (Rust's `mul_add` is a true fused
+//!   multiply-add on every platform, in software if needed), so `sign(e) = sign(r − r̃)` unless
+//!   the exact error is so small that it rounds to zero. The exact error is a multiple of
+//!   `2^(e_a + e_b − 104)`, which is `≥ 2^−1074` when `|r̃| ≥ 2^−960`; below that threshold we
+//!   step unconditionally.
+//! * `a ÷ b`: the residual `a − q̃·b` (one `fma`) has the sign of `(r − q̃)·sign(b)`; it is a
+//!   multiple of `2^(e_a − 105)`, representable as nonzero when `|a| ≥ 2^−960`.
+//! * `√a`: the residual `a − s̃²` has the sign of `√a − s̃`; same threshold on `a`.
+//!
+//! Infinite operands give exact (extended-real) results; a finite operation that overflows to
+//! `±∞` is rounded to `±f64::MAX` on the inner side, as IEEE 754 directed rounding would.
 
 /// Largest double strictly below `x` (identity on −∞ and NaN).
 #[inline(always)]
@@ -13,4 +31,198 @@ pub fn down(x: f64) -> f64 {
 #[inline(always)]
 pub fn up(x: f64) -> f64 {
     x.next_up()
+}
+
+/// `2^−960`: below this magnitude the FMA residual tests may underflow, so we step blindly.
+const TINY: f64 = f64::from_bits(((1023 - 960) as u64) << 52);
+
+/// Sign information of `exact − computed`: negative, zero, positive or unknown.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum Sgn {
+    Neg,
+    Zero,
+    Pos,
+    Unknown,
+}
+
+#[inline(always)]
+fn err_of(e: f64) -> Sgn {
+    if e < 0.0 {
+        Sgn::Neg
+    } else if e > 0.0 {
+        Sgn::Pos
+    } else if e == 0.0 {
+        Sgn::Zero
+    } else {
+        Sgn::Unknown
+    }
+}
+
+#[inline(always)]
+fn fix_down(r: f64, e: Sgn) -> f64 {
+    match e {
+        Sgn::Zero | Sgn::Pos => r,
+        Sgn::Neg | Sgn::Unknown => down(r),
+    }
+}
+
+#[inline(always)]
+fn fix_up(r: f64, e: Sgn) -> f64 {
+    match e {
+        Sgn::Zero | Sgn::Neg => r,
+        Sgn::Pos | Sgn::Unknown => up(r),
+    }
+}
+
+#[inline(always)]
+fn sum_err(a: f64, b: f64, s: f64) -> Sgn {
+    if !s.is_finite() {
+        // Exact if an operand is infinite; otherwise an overflow: |exact| < ∞ = |s|.
+        return if a.is_finite() && b.is_finite() {
+            if s > 0.0 { Sgn::Neg } else { Sgn::Pos }
+        } else {
+            Sgn::Zero
+        };
+    }
+    // TwoSum: e = (a + b) − s exactly (no overflow possible once s is finite, except in
+    // pathological intermediate cases, which yield a non-finite e → Unknown).
+    let bb = s - a;
+    let e = (a - (s - bb)) + (b - bb);
+    if e.is_finite() {
+        err_of(e)
+    } else {
+        Sgn::Unknown
+    }
+}
+
+/// `a + b` rounded towards −∞ (exact directed rounding). NaN if `a + b` is NaN.
+#[inline(always)]
+pub fn add_down(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    fix_down(s, sum_err(a, b, s))
+}
+
+/// `a + b` rounded towards +∞.
+#[inline(always)]
+pub fn add_up(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    fix_up(s, sum_err(a, b, s))
+}
+
+/// `a − b` rounded towards −∞.
+#[inline(always)]
+pub fn sub_down(a: f64, b: f64) -> f64 {
+    add_down(a, -b)
+}
+
+/// `a − b` rounded towards +∞.
+#[inline(always)]
+pub fn sub_up(a: f64, b: f64) -> f64 {
+    add_up(a, -b)
+}
+
+#[inline(always)]
+fn mul_err(a: f64, b: f64, p: f64) -> Sgn {
+    if !p.is_finite() {
+        return if a.is_finite() && b.is_finite() {
+            if p > 0.0 { Sgn::Neg } else { Sgn::Pos }
+        } else {
+            Sgn::Zero
+        };
+    }
+    if p.abs() < TINY {
+        // Possible underflow (including p = 0 from nonzero operands): unknown unless an
+        // operand is zero.
+        return if a == 0.0 || b == 0.0 {
+            Sgn::Zero
+        } else {
+            Sgn::Unknown
+        };
+    }
+    err_of(a.mul_add(b, -p))
+}
+
+/// `a × b` rounded towards −∞, with the interval convention `0 × ±∞ = 0`.
+#[inline(always)]
+pub fn mul_down(a: f64, b: f64) -> f64 {
+    if a == 0.0 || b == 0.0 {
+        return 0.0;
+    }
+    let p = a * b;
+    fix_down(p, mul_err(a, b, p))
+}
+
+/// `a × b` rounded towards +∞, with the interval convention `0 × ±∞ = 0`.
+#[inline(always)]
+pub fn mul_up(a: f64, b: f64) -> f64 {
+    if a == 0.0 || b == 0.0 {
+        return 0.0;
+    }
+    let p = a * b;
+    fix_up(p, mul_err(a, b, p))
+}
+
+#[inline(always)]
+fn div_err(a: f64, b: f64, q: f64) -> Sgn {
+    if a == 0.0 || !a.is_finite() || !b.is_finite() {
+        // 0 / b, ∞ / b and a / ∞ are exact in the extended reals (or NaN, never used).
+        return Sgn::Zero;
+    }
+    if !q.is_finite() {
+        return if q > 0.0 { Sgn::Neg } else { Sgn::Pos };
+    }
+    if a.abs() < TINY || q == 0.0 || q.abs() < f64::MIN_POSITIVE {
+        return Sgn::Unknown;
+    }
+    // r = a − q·b; exact quotient − q = r / b.
+    let r = (-q).mul_add(b, a);
+    let e = err_of(r);
+    if b > 0.0 {
+        e
+    } else {
+        match e {
+            Sgn::Neg => Sgn::Pos,
+            Sgn::Pos => Sgn::Neg,
+            other => other,
+        }
+    }
+}
+
+/// `a ÷ b` rounded towards −∞ (`b ≠ 0`; `0 ÷ b = 0`).
+#[inline(always)]
+pub fn div_down(a: f64, b: f64) -> f64 {
+    let q = a / b;
+    fix_down(q, div_err(a, b, q))
+}
+
+/// `a ÷ b` rounded towards +∞ (`b ≠ 0`; `0 ÷ b = 0`).
+#[inline(always)]
+pub fn div_up(a: f64, b: f64) -> f64 {
+    let q = a / b;
+    fix_up(q, div_err(a, b, q))
+}
+
+#[inline(always)]
+fn sqrt_err(a: f64, s: f64) -> Sgn {
+    if a == 0.0 || a == f64::INFINITY {
+        return Sgn::Zero;
+    }
+    if a < TINY {
+        return Sgn::Unknown;
+    }
+    err_of((-s).mul_add(s, a))
+}
+
+/// `√a` rounded towards −∞ (`a ≥ 0`).
+#[inline(always)]
+pub fn sqrt_down(a: f64) -> f64 {
+    let s = a.sqrt();
+    fix_down(s, sqrt_err(a, s))
+}
+
+/// `√a` rounded towards +∞ (`a ≥ 0`).
+#[inline(always)]
+pub fn sqrt_up(a: f64) -> f64 {
+    let s = a.sqrt();
+    fix_up(s, sqrt_err(a, s))
 }
