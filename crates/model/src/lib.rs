@@ -1,0 +1,40 @@
+//! # setloc-model — the drone-fleet model of setloc
+//!
+//! Everything that knows what a drone, a camera or a landmark is, in plain `f64` and
+//! [`setloc_interval::Interval`] data:
+//!
+//! * [`frames`]: **the** frame conventions (rotation order, world → body, rigid mountings),
+//!   written once;
+//! * [`Camera`]: pinhole intrinsics, mounting, projection;
+//! * [`Scenario`]: one epoch of fleet measurements, read from / written to the interchange
+//!   format `schema_version: 1` with validated, path-naming errors ([`DataError`]);
+//!   raw serde mirror in [`interchange`];
+//! * [`result`]: the result format `setloc-result/1`;
+//! * `sim` and `Dataset`: a seeded fleet simulator of the paper's experiment and its
+//!   multi-epoch file format `setloc-dataset/1` (`docs/dataset.md`).
+//!
+//! It turns measurements into **data**. It is not a solver: contractors and the paver live in
+//! `setloc-ctc`; the module that turns a [`Scenario`] into contractors (the per-drone CSP) is
+//! added here separately; cooperation lives in `setloc-coop`. Nothing here prints.
+//!
+//! ```
+//! use setloc_model::{Camera, Pose};
+//! let cam = Camera::tilted_down(560.0, 560.0, 320.0, 180.0, 640, 360, 20f64.to_radians());
+//! let pose = Pose { x: 0.0, y: 0.0, z: 1.5, roll: 0.0, pitch: 0.0, yaw: 0.0 };
+//! let (u, v) = cam.project(&pose, [3.0, 0.0, 1.0]).unwrap();
+//! assert!(cam.in_image(u, v));
+//! ```
+
+pub mod camera;
+pub mod error;
+pub mod export;
+pub mod frames;
+pub mod interchange;
+pub mod result;
+pub mod scenario;
+mod validate;
+
+pub use camera::Camera;
+pub use error::DataError;
+pub use frames::{Pose, RigidTransform, rot_wb};
+pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
