@@ -1,0 +1,131 @@
+//! [`CtcDist`]: the distance constraint `‖a − b‖ = d` in 2-D or 3-D, both ends uncertain.
+//!
+//! Hand-written rather than taped: it is the workhorse of range-based localisation, and the
+//! unrolled forward-backward over `Δᵢ = aᵢ − bᵢ`, `sᵢ = Δᵢ²`, `S = Σ sᵢ`, `d = √S` with no slot
+//! indirection is several times faster than a generic tape.
+
+use crate::Contractor;
+use setloc_interval::{Interval, IntervalBox, sqr_rev};
+
+/// Where a quantity of [`CtcDist`] lives: a box dimension, or a constant interval.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Term {
+    /// Dimension `i` of the contracted box.
+    Dim(usize),
+    /// A known interval (e.g. a base station coordinate or a neighbour's position box).
+    Const(Interval),
+}
+
+impl Term {
+    #[inline(always)]
+    fn get(&self, x: &IntervalBox) -> Interval {
+        match *self {
+            Term::Dim(i) => x[i],
+            Term::Const(c) => c,
+        }
+    }
+
+    /// Writes back a contracted value; a constant is only checked for emptiness.
+    #[inline(always)]
+    fn set(&self, x: &mut IntervalBox, v: Interval) {
+        if let Term::Dim(i) = *self {
+            x[i] = v;
+        }
+    }
+}
+
+/// `‖a − b‖₂ ∈ d` with `a, b ∈ ℝᴺ` (N = 2 or 3).
+///
+/// ```
+/// use setloc_ctc::{Contractor, CtcDist, Term};
+/// use setloc_interval::{Interval, IntervalBox};
+/// // Point (x, y) at distance [1, 1.1] of the origin.
+/// let origin = [Term::Const(Interval::ZERO), Term::Const(Interval::ZERO)];
+/// let mut c = CtcDist::new([Term::Dim(0), Term::Dim(1)], origin, Term::Const(Interval::new(1.0, 1.1)));
+/// let mut b = IntervalBox::new(&[Interval::new(-5.0, 5.0), Interval::new(0.0, 0.1)]);
+/// c.contract(&mut b);
+/// assert!(b[0].sup() <= 1.11 && b[0].inf() >= -1.11);
+/// ```
+#[derive(Clone, Debug)]
+pub struct CtcDist<const N: usize> {
+    a: [Term; N],
+    b: [Term; N],
+    d: Term,
+}
+
+impl<const N: usize> CtcDist<N> {
+    /// The constraint `‖a − b‖ ∈ d`.
+    pub fn new(a: [Term; N], b: [Term; N], d: Term) -> Self {
+        CtcDist { a, b, d }
+    }
+
+    /// Replaces the second end point (e.g. a neighbour's new position box).
+    pub fn set_b(&mut self, b: [Term; N]) {
+        self.b = b;
+    }
+
+    /// Replaces the distance term.
+    pub fn set_d(&mut self, d: Term) {
+        self.d = d;
+    }
+
+    fn run(&self, x: &mut IntervalBox) -> bool {
+        let mut a = [Interval::EMPTY; N];
+        let mut b = [Interval::EMPTY; N];
+        let mut delta = [Interval::EMPTY; N];
+        let mut sq = [Interval::EMPTY; N];
+        let mut s = Interval::ZERO;
+        for i in 0..N {
+            a[i] = self.a[i].get(x);
+            b[i] = self.b[i].get(x);
+            delta[i] = a[i] - b[i];
+            sq[i] = delta[i].sqr();
+            s += sq[i];
+        }
+        let d = self.d.get(x) & s.sqrt();
+        if d.is_empty() {
+            return false;
+        }
+        let s = s & d.sqr();
+        if s.is_empty() {
+            return false;
+        }
+        for i in 0..N {
+            let mut others = Interval::ZERO;
+            for (j, sj) in sq.iter().enumerate() {
+                if j != i {
+                    others += *sj;
+                }
+            }
+            sq[i] = sq[i] & (s - others);
+            delta[i] = sqr_rev(sq[i], delta[i]);
+            a[i] = a[i] & (delta[i] + b[i]);
+            b[i] = b[i] & (a[i] - delta[i]);
+            if a[i].is_empty() || b[i].is_empty() {
+                return false;
+            }
+        }
+        for i in 0..N {
+            self.a[i].set(x, a[i]);
+            self.b[i].set(x, b[i]);
+        }
+        self.d.set(x, d);
+        true
+    }
+}
+
+impl<const N: usize> Contractor for CtcDist<N> {
+    fn contract(&mut self, x: &mut IntervalBox) {
+        if x.is_empty() {
+            return;
+        }
+        if !self.run(x) {
+            x.set_empty();
+        }
+    }
+
+    fn involves(&self, dim: usize) -> bool {
+        let hit = |t: &Term| *t == Term::Dim(dim);
+        self.a.iter().any(hit) || self.b.iter().any(hit) || hit(&self.d)
+    }
+}

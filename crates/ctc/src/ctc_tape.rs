@@ -1,0 +1,177 @@
+//! [`CtcTape`]: the HC4-revise contractor of a compiled tape, with an optional centred form.
+
+use crate::{Contractor, Expr, Tape};
+use setloc_interval::{Interval, IntervalBox, div_rev_hull};
+use std::sync::Arc;
+
+/// Whether [`CtcTape`] adds a centred-form (mean-value) step after forward-backward.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum CenteredForm {
+    /// Forward-backward only.
+    #[default]
+    Off,
+    /// Forward-backward, then the mean-value linearisation `f(m) + ∇f([x])·([x] − m) ∈ Y`
+    /// contracted as a linear constraint (tighter on small boxes, about twice the cost).
+    On,
+}
+
+/// Contractor for the constraints `fᵢ(x) ∈ Yᵢ`, all compiled into one tape: one forward pass,
+/// the outputs intersected with their targets, one backward pass.
+///
+/// ```
+/// use setloc_ctc::{Contractor, CtcTape, Expr};
+/// use setloc_interval::{Interval, IntervalBox};
+/// let (x, y) = (Expr::var(0), Expr::var(1));
+/// let mut ring = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+/// let mut b = IntervalBox::new(&[Interval::new(0.9, 2.0), Interval::new(-0.1, 0.1)]);
+/// ring.contract(&mut b);
+/// assert!(b[0].sup() < 1.01 && b[0].inf() > 0.99);
+/// ```
+#[derive(Clone, Debug)]
+pub struct CtcTape {
+    tape: Arc<Tape>,
+    targets: Vec<Interval>,
+    vals: Vec<Interval>,
+    centered: CenteredForm,
+    mid_vals: Vec<Interval>,
+    grads: Vec<Interval>,
+    mids: Vec<f64>,
+}
+
+impl CtcTape {
+    /// Compiles the constraints `exprᵢ ∈ targetᵢ` over a box of `n_vars` dimensions.
+    pub fn new(constraints: &[(Expr, Interval)], n_vars: usize) -> Self {
+        let exprs: Vec<Expr> = constraints.iter().map(|(e, _)| e.clone()).collect();
+        let tape = Tape::compile(&exprs, n_vars);
+        let vals = tape.workspace();
+        CtcTape {
+            targets: constraints.iter().map(|&(_, y)| y).collect(),
+            mid_vals: vals.clone(),
+            vals,
+            grads: Vec::new(),
+            mids: vec![0.0; n_vars],
+            tape: Arc::new(tape),
+            centered: CenteredForm::Off,
+        }
+    }
+
+    /// Switches the centred-form step on or off.
+    pub fn with_centered_form(mut self, cf: CenteredForm) -> Self {
+        self.centered = cf;
+        if cf == CenteredForm::On {
+            self.grads = vec![Interval::ZERO; self.tape.n_slots() * self.tape.n_vars()];
+        }
+        self
+    }
+
+    /// The compiled tape.
+    pub fn tape(&self) -> &Tape {
+        &self.tape
+    }
+
+    /// Sets parameter `k` (see [`Expr::param`]); a no-op if the expressions do not use it.
+    pub fn set_param(&mut self, k: usize, value: Interval) {
+        if let Some(s) = self.tape.param_slot(k) {
+            self.vals[s] = value;
+            self.mid_vals[s] = value;
+        }
+    }
+
+    /// Replaces the target interval of constraint `i`.
+    pub fn set_target(&mut self, i: usize, y: Interval) {
+        self.targets[i] = y;
+    }
+
+    fn load(&mut self, x: &IntervalBox) {
+        self.vals[..x.len()].copy_from_slice(x.as_slice());
+    }
+
+    /// HC4-revise; returns false if the box is infeasible.
+    fn hc4(&mut self, x: &mut IntervalBox) -> bool {
+        self.load(x);
+        self.tape.forward(&mut self.vals);
+        for (o, y) in self.tape.outputs().iter().zip(&self.targets) {
+            let v = &mut self.vals[*o as usize];
+            *v = *v & *y;
+            if v.is_empty() {
+                return false;
+            }
+        }
+        if !self.tape.backward(&mut self.vals) {
+            return false;
+        }
+        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
+            *xi = *xi & self.vals[i];
+        }
+        !x.is_empty()
+    }
+
+    /// Centred-form step on an already contracted box; returns false if infeasible.
+    fn centered_step(&mut self, x: &mut IntervalBox) -> bool {
+        let n = self.tape.n_vars();
+        self.load(x);
+        self.tape.forward_grad(&mut self.vals, &mut self.grads);
+        for i in 0..n {
+            // The expansion point stays fixed while x narrows: f(x) ∈ f(m) + g·(x − m) holds
+            // for every x in the original box, hence in every sub-box.
+            self.mids[i] = x[i].mid();
+            self.mid_vals[i] = Interval::point(self.mids[i]);
+        }
+        self.tape.forward(&mut self.mid_vals);
+        for (k, &o) in self.tape.outputs().iter().enumerate() {
+            let o = o as usize;
+            let y = self.targets[k];
+            let fm = self.mid_vals[o];
+            let g = &self.grads[o * n..(o + 1) * n];
+            if g.iter().any(|gi| !gi.is_bounded()) || !fm.is_bounded() {
+                continue; // not differentiable (or unbounded) on this box: nothing to gain
+            }
+            // S = f(m) + Σ gᵢ (xᵢ − mᵢ) must meet Y; then each term is contracted in turn.
+            let m = &self.mids;
+            let mut sum = fm;
+            for i in 0..n {
+                sum += g[i] * (x[i] - m[i]);
+            }
+            let s = sum & y;
+            if s.is_empty() {
+                return false;
+            }
+            for i in 0..n {
+                if g[i] == Interval::ZERO {
+                    continue;
+                }
+                let mut others = fm;
+                for j in (0..n).filter(|&j| j != i) {
+                    others += g[j] * (x[j] - m[j]);
+                }
+                let d = div_rev_hull(s - others, g[i], x[i] - m[i]);
+                x[i] = x[i] & (d + m[i]);
+                if x[i].is_empty() {
+                    return false;
+                }
+            }
+        }
+        true
+    }
+}
+
+impl Contractor for CtcTape {
+    fn contract(&mut self, x: &mut IntervalBox) {
+        debug_assert_eq!(
+            x.len(),
+            self.tape.n_vars(),
+            "box and tape dimensions differ"
+        );
+        if x.is_empty() {
+            return;
+        }
+        let ok = self.hc4(x) && (self.centered == CenteredForm::Off || self.centered_step(x));
+        if !ok {
+            x.set_empty();
+        }
+    }
+
+    fn involves(&self, dim: usize) -> bool {
+        self.tape.uses_var(dim)
+    }
+}

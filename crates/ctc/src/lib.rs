@@ -1,0 +1,56 @@
+//! # setloc-ctc — contractor programming on interval boxes
+//!
+//! The constraint engine of setloc, usable on its own for any set-inversion problem (it knows
+//! nothing about drones): the Rust counterpart of Codac's core.
+//!
+//! * [`Contractor`]: one trait, `contract(&mut self, &mut IntervalBox)`, with combinators
+//!   [`Contractor::and`] ([`CtcInter`]), [`Contractor::or`] ([`CtcUnion`]),
+//!   [`Contractor::fixpoint`] ([`CtcFixpoint`]), [`CtcSubset`] (act on some dimensions),
+//!   [`CtcQInter`] (q-relaxed intersection, for outliers).
+//! * [`Expr`] → [`Tape`] → [`CtcTape`]: expressions built by operator overloading, compiled
+//!   **once** into a flat, topologically sorted tape where shared sub-expressions are evaluated
+//!   once; HC4-revise (forward then backward) over a preallocated workspace, so a contraction
+//!   allocates nothing; optional centred form ([`CenteredForm::On`]).
+//! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
+//! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
+//!   pluggable [`Bisector`], a box budget, and a multithreaded variant returning the same set.
+//!
+//! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
+//!
+//! ```
+//! use setloc_ctc::{pave, CtcTape, Eps, Expr};
+//! use setloc_interval::{Interval, IntervalBox};
+//! let (x, y) = (Expr::var(0), Expr::var(1));
+//! let mut ring = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+//! let x0 = IntervalBox::new(&[Interval::new(-2.0, 2.0), Interval::new(-2.0, 2.0)]);
+//! let sp = pave(&x0, &mut ring, &Eps::uniform(0.01, 2)).unwrap();
+//! assert!(sp.hull()[0].sup() < 1.02);
+//! ```
+
+mod bisector;
+mod contractor;
+mod ctc_dist;
+mod ctc_fixpoint;
+mod ctc_inter;
+mod ctc_qinter;
+mod ctc_subset;
+mod ctc_tape;
+mod ctc_union;
+mod expr;
+mod paver;
+mod subpaving;
+mod tape;
+
+pub use bisector::{Bisector, Eps, LargestFirst, LargestScaled};
+pub use contractor::Contractor;
+pub use ctc_dist::{CtcDist, Term};
+pub use ctc_fixpoint::CtcFixpoint;
+pub use ctc_inter::CtcInter;
+pub use ctc_qinter::{CtcQInter, MaxOutliers};
+pub use ctc_subset::CtcSubset;
+pub use ctc_tape::{CenteredForm, CtcTape};
+pub use ctc_union::CtcUnion;
+pub use expr::{BinaryOp, Expr, Node, UnaryOp};
+pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
+pub use subpaving::{PaveStats, Subpaving};
+pub use tape::{Instr, Op, Tape};
