@@ -26,7 +26,10 @@ fn point_in(b: &IntervalBox, t: &[f64]) -> Vec<f64> {
 }
 
 /// Every expression family the drone model uses, plus the rest of the language.
-fn exprs() -> Vec<(Expr, fn(&[f64]) -> f64)> {
+/// An expression and its f64 reference evaluation.
+type Case = (Expr, fn(&[f64]) -> f64);
+
+fn exprs() -> Vec<Case> {
     let (x, y, z) = (Expr::var(0), Expr::var(1), Expr::var(2));
     vec![
         (x.sqr() + y.sqr(), |p| p[0] * p[0] + p[1] * p[1]),

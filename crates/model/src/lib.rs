@@ -10,8 +10,9 @@
 //!   format `schema_version: 1` with validated, path-naming errors ([`DataError`]);
 //!   raw serde mirror in [`interchange`];
 //! * [`result`]: the result format `setloc-result/1`;
-//! * `sim` and `Dataset`: a seeded fleet simulator of the paper's experiment and its
-//!   multi-epoch file format `setloc-dataset/1` (`docs/dataset.md`).
+//! * [`sim`] ([`SimConfig`], [`Trajectory`](trajectory::Trajectory)) and [`Dataset`]: a seeded
+//!   fleet simulator of the paper's experiment and its multi-epoch file format
+//!   `setloc-dataset/1` (`docs/dataset.md`).
 //!
 //! It turns measurements into **data**. It is not a solver: contractors and the paver live in
 //! `setloc-ctc`; the module that turns a [`Scenario`] into contractors (the per-drone CSP) is
@@ -26,15 +27,23 @@
 //! ```
 
 pub mod camera;
+pub mod dataset;
 pub mod error;
 pub mod export;
 pub mod frames;
 pub mod interchange;
 pub mod result;
 pub mod scenario;
+pub mod sim;
+pub mod simconfig;
+pub mod trajectory;
 mod validate;
 
 pub use camera::Camera;
+pub use dataset::{Dataset, Epoch};
 pub use error::DataError;
 pub use frames::{Pose, RigidTransform, rot_wb};
+pub use result::{Box3, DomainStatus, DroneResult, ResultFile};
 pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
+pub use sim::simulate;
+pub use simconfig::{FailureEpisode, FailureKind, RandomFailures, SimConfig};

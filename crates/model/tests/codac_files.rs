@@ -100,3 +100,38 @@ fn landmark_boxes_round_trip() {
     let back = Scenario::from_json_str(&s.to_json().unwrap(), "boxes2").unwrap();
     assert_eq!(back.landmarks, s.landmarks);
 }
+
+/// Every `lo`/`hi` literal of the file, parsed by `str::parse` (correctly rounded), equals the
+/// corresponding bound of the native scenario bit for bit.
+#[test]
+fn bounds_are_read_bit_for_bit() {
+    let text = std::fs::read_to_string(data("coop_scenario.json")).unwrap();
+    let mut literal: Vec<u64> = Vec::new();
+    for key in ["\"lo\":", "\"hi\":"] {
+        for piece in text.split(key).skip(1) {
+            let tok: String = piece
+                .trim_start()
+                .chars()
+                .take_while(|c| !matches!(c, ',' | '}' | '\n'))
+                .collect();
+            literal.push(tok.trim().parse::<f64>().unwrap().to_bits());
+        }
+    }
+    let s = Scenario::from_json_str(&text, "coop").unwrap();
+    let mut native: Vec<u64> = Vec::new();
+    let mut push =
+        |i: setloc_interval::Interval| native.extend([i.inf().to_bits(), i.sup().to_bits()]);
+    for d in &s.drones {
+        [d.z, d.roll, d.pitch, d.base_dist.unwrap()]
+            .into_iter()
+            .for_each(&mut push);
+        d.image
+            .iter()
+            .for_each(|o| [o.u, o.v].into_iter().for_each(&mut push));
+    }
+    s.inter_dist.iter().for_each(|m| push(m.d));
+    literal.sort_unstable();
+    native.sort_unstable();
+    assert_eq!(literal.len(), native.len());
+    assert_eq!(literal, native);
+}
