@@ -1,4 +1,4 @@
-//! Native [`Scenario`] → raw interchange types (the inverse of [`crate::validate`]).
+//! Native [`Scenario`] → raw interchange types (the inverse of the validation behind [`Scenario::from_raw`]).
 //!
 //! Rules: interval bounds are written as they are (`lo = inf`, `hi = sup`), with
 //! `value = mid` for measurements; a degenerate landmark coordinate is written as a number, a

@@ -1,0 +1,277 @@
+//! The seeded fleet simulator: [`simulate`] turns a [`SimConfig`] into a [`Dataset`].
+//!
+//! World: drones hover around homes on a circle about the room centre (for 4 drones, near the
+//! corners, as in the Codac scenario), each facing the centre ([`Trajectory`]); landmarks stand
+//! on pillars and boxes near the centre (heights 0.3–1.5 m, mm-rounded), each visible from at
+//! least one home at `t = 0`. A landmark is observed when it is in front (`Zc > min_depth_m`),
+//! within `max_view_m` and projects inside the image.
+//!
+//! Noise: `value = truth + U(−b, b)`, interval `[value − b, value + b]` rounded outward and
+//! hulled with the truth (a no-op except at the last ulp), so **the truth is inside every
+//! interval** unless the drone's image is under a [`FailureKind::Shift`] episode. Distance
+//! intervals are clamped to `lo >= 0`. Yaw prior: compass `m = yaw + U(−b/2, b/2)`, prior
+//! `[m − b, m + b]` with `b = yaw_prior`. Prior x, y: the room. One ChaCha8 stream drives
+//! everything, in a fixed order: same config ⇒ byte-identical dataset.
+
+use std::f64::consts::TAU;
+
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use setloc_interval::Interval;
+
+use crate::camera::Camera;
+use crate::dataset::{Dataset, Epoch};
+use crate::error::{Ctx, DataError};
+use crate::frames::Pose;
+use crate::scenario::{DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
+use crate::simconfig::{FailureEpisode, FailureKind, SimConfig};
+use crate::trajectory::{Trajectory, uniform};
+
+/// The `generator` name written into simulated scenarios.
+pub const GENERATOR: &str = "setloc-model sim";
+
+/// Runs the simulator. Errors: an invalid config, or landmarks that cannot be placed visibly.
+pub fn simulate(cfg: &SimConfig) -> Result<Dataset, DataError> {
+    let ctx = Ctx::new("<sim config>");
+    cfg.check_in(&ctx)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
+    let c = &cfg.camera;
+    let camera = Camera::tilted_down(c.px, c.py, c.u0, c.v0, c.width, c.height, c.tilt_down_rad);
+    let [rx, ry, rz] = cfg.room;
+    let centre = [(rx[0] + rx[1]) / 2.0, (ry[0] + ry[1]) / 2.0];
+    let half = f64::min(rx[1] - rx[0], ry[1] - ry[0]) / 2.0;
+    let n = cfg.drones;
+    let trajectories: Vec<Trajectory> = (0..n)
+        .map(|k| {
+            let a = 1.25 * std::f64::consts::PI + TAU * k as f64 / n as f64;
+            let r = if n == 1 { 0.55 * half } else { 0.78 * half };
+            let z = (1.5 + uniform(&mut rng, [-0.2, 0.2])).clamp(rz[0] + 0.3, rz[1] - 0.3);
+            // keep 0.6 m from the walls: the excursions are at most 0.5 m
+            let x = (centre[0] + r * a.cos()).clamp(rx[0] + 0.6, rx[1] - 0.6);
+            let y = (centre[1] + r * a.sin()).clamp(ry[0] + 0.6, ry[1] - 0.6);
+            let home = [x, y, z];
+            Trajectory::random(&mut rng, home, centre)
+        })
+        .collect();
+    let homes: Vec<Pose> = trajectories.iter().map(|t| t.pose(0.0)).collect();
+    let mut landmarks = Vec::with_capacity(cfg.landmarks);
+    for _ in 0..cfg.landmarks {
+        let placed = (0..1000).find_map(|_| {
+            let (rad, ang) = (
+                0.3 * half * rng.random::<f64>().sqrt(),
+                uniform(&mut rng, [0.0, TAU]),
+            );
+            let h = uniform(&mut rng, [0.5, 1.3]).clamp(rz[0], rz[1]);
+            let p = [centre[0] + rad * ang.cos(), centre[1] + rad * ang.sin(), h]
+                .map(|v| (v * 1000.0).round() / 1000.0);
+            (homes
+                .iter()
+                .filter(|h| sees(cfg, &camera, h, p).is_some())
+                .count()
+                >= n.min(2))
+            .then_some(p)
+        });
+        let p = placed.ok_or_else(|| {
+            ctx.invalid(
+                "landmarks",
+                cfg.landmarks,
+                "could not place a visible landmark",
+            )
+        })?;
+        landmarks.push(p);
+    }
+    let episodes = failure_episodes(&mut rng, cfg);
+    let world = World {
+        cfg,
+        camera,
+        landmarks,
+        trajectories,
+        episodes,
+    };
+    let epochs = (0..cfg.epochs())
+        .map(|k| world.epoch(&mut rng, k as f64 / cfg.rate_hz))
+        .collect();
+    Ok(Dataset {
+        config: cfg.clone(),
+        epochs,
+    })
+}
+
+/// Pixel of `l` if `pose` observes it (in front, in range, inside the image).
+pub fn sees(cfg: &SimConfig, camera: &Camera, pose: &Pose, l: [f64; 3]) -> Option<(f64, f64)> {
+    let [_, _, zc] = camera.camera_coords(pose, l);
+    let d = (0..3)
+        .map(|a| (l[a] - pose.position()[a]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    let (u, v) = camera.project(pose, l)?;
+    (zc > cfg.min_depth_m && d <= cfg.max_view_m && camera.in_image(u, v)).then_some((u, v))
+}
+
+/// The explicit episodes plus `per_drone` random ones for each drone without explicit ones.
+fn failure_episodes(rng: &mut impl Rng, cfg: &SimConfig) -> Vec<FailureEpisode> {
+    let mut out = cfg.failures.clone();
+    let r = cfg.random_failures;
+    for drone in (0..cfg.drones).filter(|k| !cfg.failures.iter().any(|f| f.drone == *k)) {
+        for _ in 0..r.per_drone {
+            let len = uniform(rng, [r.min_s, r.max_s]).min(cfg.duration_s);
+            let start_s = uniform(rng, [0.0, cfg.duration_s - len]);
+            let kind = if rng.random::<bool>() {
+                FailureKind::Blind
+            } else {
+                FailureKind::Shift
+            };
+            out.push(FailureEpisode {
+                drone,
+                start_s,
+                end_s: start_s + len,
+                kind,
+            });
+        }
+    }
+    out
+}
+
+/// `[value − b, value + b]` around a noisy value, rounded outward and hulled with the truth.
+fn bounded(rng: &mut impl Rng, truth: f64, b: f64) -> Interval {
+    let value = truth + uniform(rng, [-b, b]);
+    Interval::centered(value, b).convex_hull(Interval::point(truth))
+}
+
+/// A distance interval: [`bounded`], clamped to `lo >= 0`.
+fn distance(rng: &mut impl Rng, truth: f64, b: f64) -> Interval {
+    let d = bounded(rng, truth, b);
+    Interval::new(d.inf().max(0.0), d.sup())
+}
+
+fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
+
+struct World<'a> {
+    cfg: &'a SimConfig,
+    camera: Camera,
+    landmarks: Vec<[f64; 3]>,
+    trajectories: Vec<Trajectory>,
+    episodes: Vec<FailureEpisode>,
+}
+
+impl World<'_> {
+    fn epoch(&self, rng: &mut impl Rng, t: f64) -> Epoch {
+        let cfg = self.cfg;
+        let poses: Vec<Pose> = self.trajectories.iter().map(|tr| tr.pose(t)).collect();
+        let mut drones = Vec::with_capacity(poses.len());
+        let mut tracking_failure = Vec::with_capacity(poses.len());
+        for (k, pose) in poses.iter().enumerate() {
+            let fail = self
+                .episodes
+                .iter()
+                .find(|e| e.drone == k && e.start_s <= t && t < e.end_s);
+            let (d, failed) = self.drone(rng, k, pose, fail.map(|e| e.kind));
+            drones.push(d);
+            tracking_failure.push(failed);
+        }
+        let mut inter_dist = Vec::new();
+        for i in 0..poses.len() {
+            for j in i + 1..poses.len() {
+                let truth = dist3(poses[i].position(), poses[j].position());
+                if truth <= cfg.comm_range_m {
+                    let d = distance(rng, truth, cfg.bounds.inter_dist);
+                    inter_dist.push(InterDist {
+                        i: drones[i].id,
+                        j: drones[j].id,
+                        d,
+                        truth: Some(truth),
+                    });
+                }
+            }
+        }
+        let scenario = Scenario {
+            camera: self.camera,
+            room: cfg.room.map(|[lo, hi]| Interval::new(lo, hi)),
+            bounds: cfg.bounds,
+            base_station: cfg.base_station,
+            landmarks: (self.landmarks.iter().enumerate())
+                .map(|(id, p)| Landmark {
+                    id: id as i64,
+                    pos: p.map(Interval::point),
+                })
+                .collect(),
+            drones,
+            inter_dist,
+            seed: Some(cfg.seed),
+            generator: Some(GENERATOR.to_string()),
+        };
+        Epoch {
+            t,
+            scenario,
+            tracking_failure,
+        }
+    }
+
+    /// One drone's measurements; the flag is true iff a reported image point misses its truth.
+    fn drone(
+        &self,
+        rng: &mut impl Rng,
+        k: usize,
+        pose: &Pose,
+        fail: Option<FailureKind>,
+    ) -> (DroneMeas, bool) {
+        let (cfg, b) = (self.cfg, self.cfg.bounds);
+        let shift = (fail == Some(FailureKind::Shift)).then(|| {
+            let (m, a) = (uniform(rng, cfg.shift_px), uniform(rng, [0.0, TAU]));
+            (m * a.cos(), m * a.sin())
+        });
+        let mut image = Vec::new();
+        let mut failed = false;
+        for (n, l) in self.landmarks.iter().enumerate() {
+            let Some((tu, tv)) = sees(cfg, &self.camera, pose, *l) else {
+                continue;
+            };
+            if fail == Some(FailureKind::Blind) {
+                continue;
+            }
+            let (u, v) = match shift {
+                None => (bounded(rng, tu, b.pixel), bounded(rng, tv, b.pixel)),
+                Some((du, dv)) => {
+                    let u =
+                        Interval::centered(tu + du + uniform(rng, [-b.pixel, b.pixel]), b.pixel);
+                    let v =
+                        Interval::centered(tv + dv + uniform(rng, [-b.pixel, b.pixel]), b.pixel);
+                    if !self.camera.in_image(u.mid(), v.mid()) {
+                        continue; // a tracker reports nothing outside the image
+                    }
+                    (u, v)
+                }
+            };
+            failed |= !(u.contains(tu) && v.contains(tv));
+            image.push(ImageObs {
+                landmark_id: n as i64,
+                landmark: n,
+                u,
+                v,
+                true_uv: Some((tu, tv)),
+            });
+        }
+        let base = dist3(pose.position(), cfg.base_station);
+        let base_dist = (!cfg.no_base_dist.contains(&k)).then(|| distance(rng, base, b.base_dist));
+        let compass = pose.yaw + uniform(rng, [-b.yaw_prior / 2.0, b.yaw_prior / 2.0]);
+        let yaw = Interval::centered(compass, b.yaw_prior).convex_hull(Interval::point(pose.yaw));
+        let [rx, ry, _] = cfg.room;
+        let meas = DroneMeas {
+            id: k as u32 + 1,
+            true_pose: Some(*pose),
+            z: bounded(rng, pose.z, b.z),
+            roll: bounded(rng, pose.roll, b.roll),
+            pitch: bounded(rng, pose.pitch, b.pitch),
+            base_dist,
+            image,
+            prior: Prior {
+                x: Interval::new(rx[0], rx[1]),
+                y: Interval::new(ry[0], ry[1]),
+                yaw,
+            },
+        };
+        (meas, failed)
+    }
+}

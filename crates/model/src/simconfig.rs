@@ -1,0 +1,213 @@
+//! [`SimConfig`]: every knob of the fleet simulator, with a paper-like default.
+//!
+//! The default mirrors the experiment of Kenmogne, Drevelle & Marchand: 4 drones, 5 landmarks,
+//! ±0.5 px, ±5 cm ranges, 20 s at 5 Hz (100 epochs) in a 4 × 4 × 2.5 m room, drone R1 (index 0)
+//! without valid image tracking for half of the run (blind 5–10 s, then tracking on wrong
+//! points 10–15 s), the other drones failing occasionally (one random episode each).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Ctx, DataError};
+use crate::interchange::RawCamera;
+use crate::scenario::Bounds;
+
+/// The simulator's configuration (written as `config` in a dataset file).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimConfig {
+    /// Number of drones (ids `1..=drones`, index `k` has id `k + 1`).
+    pub drones: usize,
+    /// Number of landmarks (ids `0..landmarks`).
+    pub landmarks: usize,
+    /// Seed of the ChaCha8 generator: same seed, same dataset, byte for byte.
+    pub seed: u64,
+    /// Length of the run (s).
+    pub duration_s: f64,
+    /// Epoch rate (Hz): epoch `k` is at `t = k / rate_hz`, `k < round(duration_s · rate_hz)`.
+    pub rate_hz: f64,
+    /// Room `[lo, hi]` per world axis (m); also the x, y prior of every drone.
+    pub room: [[f64; 2]; 3],
+    /// Camera intrinsics and downward tilt (as in the scenario format).
+    pub camera: RawCamera,
+    /// Measurement half-widths.
+    pub bounds: Bounds,
+    /// UWB base station position (m).
+    pub base_station: [f64; 3],
+    /// Inter-drone ranges exist only between drones closer than this (m).
+    pub comm_range_m: f64,
+    /// Landmarks farther than this are not seen (m).
+    pub max_view_m: f64,
+    /// Landmarks with optical depth `Zc` below this are not seen (m).
+    pub min_depth_m: f64,
+    /// Indices of drones without a UWB range to the base station.
+    pub no_base_dist: Vec<usize>,
+    /// Magnitude range of the image shift during a [`FailureKind::Shift`] episode (px).
+    pub shift_px: [f64; 2],
+    /// Explicit failure episodes.
+    pub failures: Vec<FailureEpisode>,
+    /// Random failure episodes for the drones without explicit ones.
+    pub random_failures: RandomFailures,
+}
+
+/// A time window in which one drone's image tracking fails.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FailureEpisode {
+    /// Drone index (0-based).
+    pub drone: usize,
+    /// Start time (s, inclusive).
+    pub start_s: f64,
+    /// End time (s, exclusive).
+    pub end_s: f64,
+    /// What the tracker does.
+    pub kind: FailureKind,
+}
+
+/// How image tracking fails.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// No landmark is reported (empty image): the bounds still hold.
+    Blind,
+    /// Every reported point is shifted by a random offset of [`SimConfig::shift_px`] pixels:
+    /// the bounds are violated (`tracking_failure = true`).
+    Shift,
+}
+
+/// Random failure episodes: `per_drone` each, duration uniform in `[min_s, max_s]`, kind 50/50.
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RandomFailures {
+    pub per_drone: usize,
+    pub min_s: f64,
+    pub max_s: f64,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        SimConfig {
+            drones: 4,
+            landmarks: 5,
+            seed: 1,
+            duration_s: 20.0,
+            rate_hz: 5.0,
+            room: [[0.0, 4.0], [0.0, 4.0], [0.0, 2.5]],
+            camera: RawCamera {
+                px: 560.0,
+                py: 560.0,
+                u0: 320.0,
+                v0: 180.0,
+                width: 640,
+                height: 360,
+                tilt_down_rad: 20f64.to_radians(),
+            },
+            bounds: Bounds {
+                pixel: 0.5,
+                base_dist: 0.05,
+                inter_dist: 0.05,
+                z: 0.01,
+                roll: 0.1f64.to_radians(),
+                pitch: 0.1f64.to_radians(),
+                yaw_prior: 10f64.to_radians(),
+            },
+            base_station: [3.8, 0.2, 0.4],
+            comm_range_m: 10.0,
+            max_view_m: 8.0,
+            min_depth_m: 0.1,
+            no_base_dist: Vec::new(),
+            shift_px: [15.0, 40.0],
+            failures: vec![
+                FailureEpisode {
+                    drone: 0,
+                    start_s: 5.0,
+                    end_s: 10.0,
+                    kind: FailureKind::Blind,
+                },
+                FailureEpisode {
+                    drone: 0,
+                    start_s: 10.0,
+                    end_s: 15.0,
+                    kind: FailureKind::Shift,
+                },
+            ],
+            random_failures: RandomFailures {
+                per_drone: 1,
+                min_s: 0.6,
+                max_s: 2.0,
+            },
+        }
+    }
+}
+
+impl SimConfig {
+    /// Number of epochs: `round(duration_s · rate_hz)`.
+    pub fn epochs(&self) -> usize {
+        (self.duration_s * self.rate_hz).round() as usize
+    }
+
+    /// Checks the configuration; errors name the field (`origin` names the source).
+    pub fn check(&self, origin: &str) -> Result<(), DataError> {
+        self.check_in(&Ctx::new(origin))
+    }
+
+    pub(crate) fn check_in(&self, ctx: &Ctx) -> Result<(), DataError> {
+        let pos = |path: &str, x: f64| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(ctx.invalid(path, x, "must be finite and > 0"))
+            }
+        };
+        if self.drones == 0 {
+            return Err(ctx.invalid("drones", 0, "at least one drone"));
+        }
+        pos("duration_s", self.duration_s)?;
+        pos("rate_hz", self.rate_hz)?;
+        pos("comm_range_m", self.comm_range_m)?;
+        pos("max_view_m", self.max_view_m)?;
+        pos("camera.px", self.camera.px)?;
+        pos("camera.py", self.camera.py)?;
+        for (a, [lo, hi]) in self.room.iter().enumerate() {
+            if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+                return Err(ctx.invalid(
+                    format!("room[{a}]"),
+                    format!("[{lo}, {hi}]"),
+                    "need finite lo < hi",
+                ));
+            }
+            let min = if a < 2 { 1.2 } else { 0.6 };
+            if hi - lo < min {
+                return Err(ctx.invalid(
+                    format!("room[{a}]"),
+                    format!("[{lo}, {hi}]"),
+                    format!("need >= {min} m"),
+                ));
+            }
+        }
+        for (name, b) in self.bounds.named() {
+            if !(b.is_finite() && b >= 0.0) {
+                return Err(ctx.invalid(format!("bounds.{name}"), b, "must be finite and >= 0"));
+            }
+        }
+        let [s0, s1] = self.shift_px;
+        if !(s0.is_finite() && s1.is_finite() && 0.0 <= s0 && s0 <= s1) {
+            return Err(ctx.invalid("shift_px", format!("[{s0}, {s1}]"), "need 0 <= lo <= hi"));
+        }
+        for (k, f) in self.failures.iter().enumerate() {
+            if f.drone >= self.drones {
+                return Err(ctx.invalid(
+                    format!("failures[{k}].drone"),
+                    f.drone,
+                    "no drone has this index",
+                ));
+            }
+        }
+        let r = &self.random_failures;
+        if !(r.min_s.is_finite() && r.max_s.is_finite() && 0.0 <= r.min_s && r.min_s <= r.max_s) {
+            return Err(ctx.invalid(
+                "random_failures",
+                format!("[{}, {}]", r.min_s, r.max_s),
+                "need 0 <= min_s <= max_s",
+            ));
+        }
+        Ok(())
+    }
+}
