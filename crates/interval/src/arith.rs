@@ -262,24 +262,20 @@ impl Interval {
             _ => {}
         }
         let m = n.unsigned_abs();
-        let p = if m.is_multiple_of(2) {
-            let a = self.abs();
-            Interval::raw(pow_down(a.lo, m), pow_up(a.hi, m))
-        } else {
-            // Odd power: increasing, with (−t)ⁿ = −tⁿ.
-            let lo = if self.lo >= 0.0 {
-                pow_down(self.lo, m)
-            } else {
-                -pow_up(-self.lo, m)
-            };
-            let hi = if self.hi >= 0.0 {
-                pow_up(self.hi, m)
-            } else {
-                -pow_down(-self.hi, m)
-            };
-            Interval::raw(lo, hi)
-        };
-        if n < 0 { p.recip() } else { p }
+        let p = pow_pos(self, m);
+        if n >= 0 {
+            return p;
+        }
+        // x⁻ᵐ two ways, both valid: 1 / xᵐ, and (1 / x)ᵐ (better near the overflow and
+        // underflow thresholds, e.g. `MAX⁻²`); the intersection is valid and tighter.
+        let a = p.recip();
+        let r = self.recip();
+        if r == Interval::ENTIRE || r.is_empty() {
+            return a;
+        }
+        let b = pow_pos(r, m);
+        let c = a.intersection(b);
+        if c.is_empty() { a } else { c }
     }
 
     /// `|x|`, exact. Empty stays empty.
@@ -329,6 +325,27 @@ impl Interval {
             return Interval::EMPTY;
         }
         Interval::raw(self.lo.max(y.lo), self.hi.max(y.hi))
+    }
+}
+
+/// `xᵐ` for `m ≥ 1` and non-empty `x`, bounds by directed-rounded binary exponentiation.
+fn pow_pos(x: Interval, m: u32) -> Interval {
+    if m.is_multiple_of(2) {
+        let a = x.abs();
+        Interval::raw(pow_down(a.lo, m), pow_up(a.hi, m))
+    } else {
+        // Odd power: increasing, with (−t)ᵐ = −tᵐ.
+        let lo = if x.lo >= 0.0 {
+            pow_down(x.lo, m)
+        } else {
+            -pow_up(-x.lo, m)
+        };
+        let hi = if x.hi >= 0.0 {
+            pow_up(x.hi, m)
+        } else {
+            -pow_down(-x.hi, m)
+        };
+        Interval::raw(lo, hi)
     }
 }
 
