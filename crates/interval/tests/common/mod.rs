@@ -35,7 +35,7 @@ impl Oracle {
     }
 
     pub fn exact(x: f64) -> BigFloat {
-        BigFloat::from_f64(x, P)
+        big(x, P)
     }
 
     /// Enclosure of `op` computed twice, rounded down and up.
@@ -92,12 +92,12 @@ impl Oracle {
     /// covering the exponent; we add the binary exponent to the precision).
     pub fn sin(&mut self, a: f64) -> Big {
         let p = trig_prec(a);
-        let a = BigFloat::from_f64(a, p);
+        let a = big(a, p);
         self.both(|rm, cc| a.sin(p, rm, cc))
     }
     pub fn cos(&mut self, a: f64) -> Big {
         let p = trig_prec(a);
-        let a = BigFloat::from_f64(a, p);
+        let a = big(a, p);
         self.both(|rm, cc| a.cos(p, rm, cc))
     }
     /// atan2(y, x) from atan and π (enclosures combined with directed roundings).
@@ -165,6 +165,18 @@ impl Oracle {
     }
 }
 
+/// Exact conversion of a double (astro-float's `from_f64` mis-converts subnormals, so those are
+/// scaled into the normal range first and scaled back exactly).
+pub fn big(x: f64, p: usize) -> BigFloat {
+    if x != 0.0 && x.is_finite() && x.abs() < f64::MIN_POSITIVE {
+        let scaled = BigFloat::from_f64(x * 2f64.powi(600), p);
+        let k = BigFloat::from_f64(2f64.powi(-600), p);
+        scaled.mul(&k, p, RoundingMode::None)
+    } else {
+        BigFloat::from_f64(x, p)
+    }
+}
+
 fn trig_prec(a: f64) -> usize {
     let e = if a == 0.0 || !a.is_finite() {
         0
@@ -182,7 +194,7 @@ pub fn le(x: f64, b: &BigFloat) -> bool {
     if x == f64::INFINITY {
         return false;
     }
-    matches!(BigFloat::from_f64(x, P).cmp(b), Some(c) if c <= 0)
+    matches!(big(x, P).cmp(b), Some(c) if c <= 0)
 }
 
 /// `b ≤ x` as reals.
@@ -193,7 +205,7 @@ pub fn ge(x: f64, b: &BigFloat) -> bool {
     if x == f64::NEG_INFINITY {
         return false;
     }
-    matches!(BigFloat::from_f64(x, P).cmp(b), Some(c) if c >= 0)
+    matches!(big(x, P).cmp(b), Some(c) if c >= 0)
 }
 
 /// True if the interval certainly contains the exact value enclosed by `v`.
