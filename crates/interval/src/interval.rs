@@ -88,24 +88,45 @@ impl Interval {
     }
 
     /// Lower bound (`+∞` for the empty set).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(1.0, 2.0).inf(), 1.0);
+    /// assert_eq!(Interval::EMPTY.inf(), f64::INFINITY);
+    /// ```
     #[inline(always)]
     pub fn inf(self) -> f64 {
         self.lo
     }
 
     /// Upper bound (`−∞` for the empty set).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(1.0, 2.0).sup(), 2.0);
+    /// ```
     #[inline(always)]
     pub fn sup(self) -> f64 {
         self.hi
     }
 
     /// True for the empty set.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::EMPTY.is_empty() && !Interval::ZERO.is_empty());
+    /// ```
     #[inline(always)]
     pub fn is_empty(self) -> bool {
         self.lo > self.hi
     }
 
     /// True if both bounds are finite (false for the empty set).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::ZERO.is_bounded() && !Interval::POSITIVE.is_bounded());
+    /// ```
     #[inline]
     pub fn is_bounded(self) -> bool {
         !self.is_empty() && self.lo.is_finite() && self.hi.is_finite()
@@ -113,6 +134,12 @@ impl Interval {
 
     /// Width `sup − inf`, rounded up; 0 for the empty set (IEEE 1788 says NaN: setloc prefers a
     /// number that orders sensibly in bisection heuristics).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(1.0, 3.5).wid(), 2.5);
+    /// assert_eq!(Interval::EMPTY.wid(), 0.0);
+    /// ```
     #[inline]
     pub fn wid(self) -> f64 {
         if self.is_empty() {
@@ -123,6 +150,12 @@ impl Interval {
     }
 
     /// Radius: half the width, rounded up so that `[mid − rad, mid + rad]` encloses `self`.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let x = Interval::new(0.0, 1.0);
+    /// assert!(Interval::centered(x.mid(), x.rad()).is_superset(x));
+    /// ```
     #[inline]
     pub fn rad(self) -> f64 {
         if self.is_empty() {
@@ -134,6 +167,13 @@ impl Interval {
 
     /// A midpoint inside the interval (NaN for the empty set). Finite for unbounded intervals:
     /// `0` for the entire line, `±f64::MAX` for half lines.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(1.0, 2.0).mid(), 1.5);
+    /// assert_eq!(Interval::ENTIRE.mid(), 0.0);
+    /// assert!(Interval::EMPTY.mid().is_nan());
+    /// ```
     #[inline]
     pub fn mid(self) -> f64 {
         if self.is_empty() {
@@ -159,6 +199,11 @@ impl Interval {
     }
 
     /// Magnitude `max |x|` (NaN for the empty set).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(-3.0, 2.0).mag(), 3.0);
+    /// ```
     #[inline]
     pub fn mag(self) -> f64 {
         if self.is_empty() {
@@ -169,6 +214,12 @@ impl Interval {
     }
 
     /// Mignitude `min |x|` (NaN for the empty set).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(-3.0, 2.0).mig(), 0.0);
+    /// assert_eq!(Interval::new(2.0, 3.0).mig(), 2.0);
+    /// ```
     #[inline]
     pub fn mig(self) -> f64 {
         if self.is_empty() {
@@ -183,24 +234,45 @@ impl Interval {
     }
 
     /// True if `x ∈ self`.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::new(1.0, 2.0).contains(2.0) && !Interval::ENTIRE.contains(f64::NAN));
+    /// ```
     #[inline(always)]
     pub fn contains(self, x: f64) -> bool {
         self.lo <= x && x <= self.hi
     }
 
     /// True if `self ⊆ other` (the empty set is a subset of everything).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::EMPTY.is_subset(Interval::ZERO) && Interval::ZERO.is_subset(Interval::POSITIVE));
+    /// ```
     #[inline]
     pub fn is_subset(self, other: Interval) -> bool {
         self.is_empty() || (other.lo <= self.lo && self.hi <= other.hi)
     }
 
     /// True if `other ⊆ self`.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::ENTIRE.is_superset(Interval::PI));
+    /// ```
     #[inline]
     pub fn is_superset(self, other: Interval) -> bool {
         other.is_subset(self)
     }
 
     /// True if `self` lies in the interior of `other` (IEEE 1788 `interior`).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::new(1.0, 2.0).is_interior(Interval::new(0.0, 3.0)));
+    /// assert!(!Interval::new(0.0, 2.0).is_interior(Interval::new(0.0, 3.0)));
+    /// ```
     #[inline]
     pub fn is_interior(self, other: Interval) -> bool {
         self.is_empty()
@@ -209,18 +281,36 @@ impl Interval {
     }
 
     /// True if the two intervals share no point.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert!(Interval::new(0.0, 1.0).is_disjoint(Interval::new(1.5, 2.0)));
+    /// assert!(!Interval::new(0.0, 1.0).is_disjoint(Interval::new(1.0, 2.0)));
+    /// ```
     #[inline]
     pub fn is_disjoint(self, other: Interval) -> bool {
         self.is_empty() || other.is_empty() || self.hi < other.lo || other.hi < self.lo
     }
 
     /// Intersection `self ∩ other` (exact).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(0.0, 2.0) & Interval::new(1.0, 3.0), Interval::new(1.0, 2.0));
+    /// assert!((Interval::new(0.0, 1.0) & Interval::new(2.0, 3.0)).is_empty());
+    /// ```
     #[inline(always)]
     pub fn intersection(self, other: Interval) -> Interval {
         Interval::raw(self.lo.max(other.lo), self.hi.min(other.hi))
     }
 
     /// Convex hull `□(self ∪ other)` (exact).
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// assert_eq!(Interval::new(0.0, 1.0) | Interval::new(2.0, 3.0), Interval::new(0.0, 3.0));
+    /// assert_eq!(Interval::EMPTY | Interval::ZERO, Interval::ZERO);
+    /// ```
     #[inline(always)]
     pub fn convex_hull(self, other: Interval) -> Interval {
         // min/max ignore the crossed bounds of an empty operand.
@@ -232,6 +322,12 @@ impl Interval {
 
     /// Splits at `inf + ratio·wid` (ratio in (0,1)); both halves share the cut point, so their
     /// union is exactly `self`. An unbounded interval is cut at its [`Interval::mid`].
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let (a, b) = Interval::new(0.0, 2.0).bisect(0.5);
+    /// assert_eq!((a, b), (Interval::new(0.0, 1.0), Interval::new(1.0, 2.0)));
+    /// ```
     pub fn bisect(self, ratio: f64) -> (Interval, Interval) {
         debug_assert!(ratio > 0.0 && ratio < 1.0);
         if self.is_empty() {

@@ -11,18 +11,58 @@
 //! only IEEE 754 `f64` operations in round-to-nearest mode and widens results outward.
 //!
 //! ## Proof sketch of containment
-//! * Basic operations `+ − × ÷ sqrt` are correctly rounded by IEEE 754: the computed value `r̃`
-//!   satisfies `|r̃ − r| ≤ ½ ulp(r̃)`. Hence `r ∈ [next_down(r̃), next_up(r̃)]`; we take the lower
-//!   bound as `next_down` of the rounded lower endpoint and the upper bound as `next_up` of the
-//!   rounded upper endpoint. Results that are exact (e.g. integers, zero) may still be widened by
-//!   one ulp: valid, at most 1 ulp from tightest.
-//! * Elementary functions come from the `libm` crate (a port of musl/FreeBSD msun), whose
-//!   documented error is below 1 ulp for `sin cos exp log atan2`. We pad their results by two ulps
-//!   (one for the function's error, one for safety) and clamp to the function's known range
-//!   (e.g. `[-1, 1]` for sine).
-//! * Monotone pieces: each unary function is evaluated at interval endpoints on monotone pieces
-//!   and extrema (e.g. `sin` reaching ±1) are detected with an outward-rounded enclosure of
-//!   `x / (π/2)`, so that a doubt always produces the wider answer.
+//! Every operation must return an interval containing the exact (real) result of the
+//! set-based operation (IEEE 1788 "set-based flavor" semantics: the hull of `{f(a, b)}` over the
+//! points of the operands where `f` is defined). Nothing here changes the FPU rounding mode.
+//!
+//! * **Basic operations `+ − × ÷ √ sqr`** are *tightest*: each bound is the exact directed
+//!   rounding of the exact real bound. IEEE 754 round-to-nearest gives `r̃`; an error-free
+//!   transform gives the sign of the error `r − r̃` (TwoSum for sums; one `f64::mul_add`, a true
+//!   fused multiply-add on every platform, for the residual of products, quotients and square
+//!   roots), and we step one ulp (`next_up`/`next_down`) only when `r̃` is on the wrong side.
+//!   Where the residual could underflow (`|r̃| < 2⁻⁹⁶⁰`) or an intermediate overflow, we step
+//!   unconditionally (still valid). See [`round`].
+//! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
+//!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
+//!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.
+//! * **`powi`**: bounds by binary exponentiation with directed roundings of non-negative
+//!   factors (monotone), so each bound is within `2·log₂ n` ulps; `x⁻ⁿ` is the intersection of
+//!   `1 / xⁿ` and `(1 / x)ⁿ`, both valid.
+//! * **Elementary functions** `exp ln sin cos atan2` (and `asin acos` inside the reverse
+//!   operations) come from the `libm` crate (a port of musl/FreeBSD msun), which is *faithful*
+//!   (error < 1 ulp) for these functions. We step its results two ulps outward (one would do;
+//!   the second is a safety margin) and clamp to the known range. Exact special values are
+//!   returned exactly (`e⁰ = 1`, `ln 1 = 0`, `sin 0 = 0`, `atan2(0, x > 0) = 0`). The oracle
+//!   tests measure libm against a correctly rounded big-float library.
+//! * **Monotone pieces**: unary functions are evaluated at endpoints of monotone pieces.
+//!   `sin`/`cos` find interior extrema with an outward enclosure of `x / (π/2)` for
+//!   `|x| ≤ 2²⁰`; for larger arguments (any size up to `f64::MAX`: libm's argument reduction is
+//!   exact) the interval is cut into pieces narrower than 3 < π and an extremum is inside a
+//!   piece iff the derivative's sign differs at its ends (a faithful result never has the wrong
+//!   sign; an exact-zero answer, which cannot happen, would give `[-1, 1]`).
+//! * **Reverse operations** (HC4 backward steps) intersect the operand with an outer enclosure
+//!   of the preimage, so they never remove a feasible point (see [`reverse`](crate#reverse)).
+//!
+//! Everything is checked by the tests: ITF1788 (IEEE 1788 conformance vectors: every result
+//! must contain the standard's), an arbitrary-precision oracle (astro-float) on random and hard
+//! cases (huge trig arguments, subnormals, infinities, signed zeros), and property tests of
+//! every forward and reverse operation.
+//!
+//! ## Accuracy summary
+//! | operations | accuracy per bound |
+//! | --- | --- |
+//! | `+ − × ÷ recip sqr sqrt`, `neg abs min max`, set ops | tightest |
+//! | `powi(n)` | tightest for `\|n\| ≤ 2`, else ≤ `2·log₂\|n\|` ulps |
+//! | `exp ln sin cos atan2` | ≤ 3 ulps (2 ulps padding around a faithful libm result) |
+//! | `sqr_rev abs_rev mul_rev div_rev add_rev sub_rev min_rev max_rev` | hull of the tightest pieces |
+//! | `sin_rev cos_rev` | ≤ a few ulps for bounds up to `10¹²` in magnitude; beyond, that bound is kept |
+//! | `powi_rev` | few ulps (roots verified by directed powers) |
+//! | `atan2_rev` | valid, not tightest (polar projections) |
+//!
+//! ## Reverse
+//! See the functions re-exported from the `reverse` module: `add_rev`, `sub_rev`, `mul_rev`,
+//! `div_rev`, `div_rev_hull`, `sqr_rev`, `sqrt_rev`, `abs_rev`, `powi_rev`, `exp_rev`,
+//! `ln_rev`, `sin_rev`, `cos_rev`, `atan2_rev`, `min_rev`, `max_rev`, `neg_rev`.
 //!
 //! ## Conventions
 //! * The empty set is a value ([`Interval::EMPTY`]); every operation on it returns it.

@@ -7,7 +7,14 @@
 
 use crate::Interval;
 
-/// Reverse of `z = x + y`: `(x ∩ (z − y), y ∩ (z − x'))`.
+/// Reverse of `z = x + y`: `(x ∩ (z − y), y ∩ (z − x'))`, tightest per step. Empty operands
+/// (both) when no point is feasible.
+///
+/// ```
+/// # use setloc_interval::{Interval, add_rev};
+/// let (x, y) = add_rev(Interval::new(0.0, 1.0), Interval::new(0.0, 10.0), Interval::new(0.5, 0.5));
+/// assert_eq!((x, y), (Interval::new(0.0, 0.5), Interval::new(0.5, 0.5)));
+/// ```
 #[inline]
 pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z - y);
@@ -15,7 +22,13 @@ pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     (x2, y2)
 }
 
-/// Reverse of `z = x − y`: `(x ∩ (z + y), y ∩ (x' − z))`.
+/// Reverse of `z = x − y`: `(x ∩ (z + y), y ∩ (x' − z))`, tightest per step.
+///
+/// ```
+/// # use setloc_interval::{Interval, sub_rev};
+/// let (x, _) = sub_rev(Interval::new(0.0, 1.0), Interval::new(-10.0, 10.0), Interval::new(2.0, 3.0));
+/// assert_eq!(x, Interval::new(2.0, 4.0));
+/// ```
 #[inline]
 pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z + y);
@@ -23,13 +36,29 @@ pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     (x2, y2)
 }
 
-/// Reverse of `z = −x`.
+/// Reverse of `z = −x`: `x ∩ −z`, exact.
+///
+/// ```
+/// # use setloc_interval::{Interval, neg_rev};
+/// assert_eq!(neg_rev(Interval::new(1.0, 2.0), Interval::ENTIRE), Interval::new(-2.0, -1.0));
+/// ```
 #[inline]
 pub fn neg_rev(z: Interval, x: Interval) -> Interval {
     x & -z
 }
 
-/// Reverse of `z = x · y`: `x' = {a ∈ x : ∃ b ∈ y, a·b ∈ z}` (hull), then `y'` likewise.
+/// Reverse of `z = x · y`: `x' = hull{a ∈ x : ∃ b ∈ y, a·b ∈ z}`, then `y'` likewise (IEEE 1788
+/// `mulRev`, tightest per step; a divisor straddling zero gives two half lines, intersected
+/// with the operand before the hull). Any operand is kept when `0 ∈ z` and `0 ∈` the other.
+///
+/// ```
+/// # use setloc_interval::{Interval, mul_rev};
+/// let (x, y) = mul_rev(Interval::new(1.0, 2.0), Interval::new(-10.0, 10.0), Interval::new(-1.0, 1.0));
+/// // a·b ∈ [1, 2] with |b| ≤ 1 forces |a| ≥ 1: the hull of the two pieces is still [-10, 10]
+/// assert_eq!(x, Interval::new(-10.0, 10.0));
+/// let (x, _) = mul_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 10.0), Interval::new(-1.0, 1.0));
+/// assert_eq!(x, Interval::new(1.0, 10.0));
+/// ```
 #[inline]
 pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = div_rev_hull(z, y, x);
@@ -37,7 +66,13 @@ pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     (x2, y2)
 }
 
-/// Reverse of `z = x / y`: `x' = x ∩ z·y`, `y' = {b ∈ y : ∃ a ∈ x', a / b ∈ z}`.
+/// Reverse of `z = x / y`: `x' = x ∩ z·y`, `y' = hull{b ∈ y : ∃ a ∈ x', a / b ∈ z}`.
+///
+/// ```
+/// # use setloc_interval::{Interval, div_rev};
+/// let (x, y) = div_rev(Interval::new(2.0, 2.0), Interval::new(0.0, 10.0), Interval::new(1.0, 100.0));
+/// assert_eq!((x, y), (Interval::new(2.0, 10.0), Interval::new(1.0, 5.0)));
+/// ```
 #[inline]
 pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z * y);
@@ -49,6 +84,15 @@ pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// `hull(r ∩ {c / b : c ∈ c_, b ∈ b_})` where `c / b` may be two half lines (IEEE 1788's
 /// `mulRevToPair`, intersected with `r` before taking the hull, which is tighter than dividing
 /// first). Also handles `b ∋ 0, c ∋ 0` (any `r` value is feasible).
+///
+/// ```
+/// # use setloc_interval::{Interval, div_rev_hull};
+/// // {t ∈ [-10, 10] : t·s = 1 for some s ∈ [-1, 2]} = [-10, -1] ∪ [0.5, 10]
+/// let r = div_rev_hull(Interval::point(1.0), Interval::new(-1.0, 2.0), Interval::new(-10.0, 10.0));
+/// assert_eq!(r, Interval::new(-10.0, 10.0));
+/// let r = div_rev_hull(Interval::point(1.0), Interval::new(-1.0, 2.0), Interval::new(0.0, 10.0));
+/// assert_eq!(r, Interval::new(0.5, 10.0));
+/// ```
 pub fn div_rev_hull(c: Interval, b: Interval, r: Interval) -> Interval {
     if c.is_empty() || b.is_empty() || r.is_empty() {
         return Interval::EMPTY;
@@ -92,7 +136,12 @@ pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
     (x & r) | (x & -r)
 }
 
-/// Reverse of `z = √x`: `x ∩ sqr(z ∩ [0, +∞])`.
+/// Reverse of `z = √x`: `x ∩ sqr(z ∩ [0, +∞])`, tightest. Empty if `z < 0`.
+///
+/// ```
+/// # use setloc_interval::{Interval, sqrt_rev};
+/// assert_eq!(sqrt_rev(Interval::new(1.0, 2.0), Interval::ENTIRE), Interval::new(1.0, 4.0));
+/// ```
 #[inline]
 pub fn sqrt_rev(z: Interval, x: Interval) -> Interval {
     let zp = z & Interval::POSITIVE;
@@ -102,19 +151,35 @@ pub fn sqrt_rev(z: Interval, x: Interval) -> Interval {
     x & zp.sqr()
 }
 
-/// Reverse of `z = eˣ`: `x ∩ ln(z)`.
+/// Reverse of `z = eˣ`: `x ∩ ln(z)` (≤ 3 ulps). Empty if `z ≤ 0`.
+///
+/// ```
+/// # use setloc_interval::{Interval, exp_rev};
+/// assert!(exp_rev(Interval::new(1.0, 1.0), Interval::ENTIRE).contains(0.0));
+/// assert!(exp_rev(Interval::new(-1.0, 0.0), Interval::ENTIRE).is_empty());
+/// ```
 #[inline]
 pub fn exp_rev(z: Interval, x: Interval) -> Interval {
     x & z.ln()
 }
 
-/// Reverse of `z = ln x`: `x ∩ exp(z)`.
+/// Reverse of `z = ln x`: `x ∩ exp(z)` (≤ 3 ulps).
+///
+/// ```
+/// # use setloc_interval::{Interval, ln_rev};
+/// assert_eq!(ln_rev(Interval::ZERO, Interval::ENTIRE), Interval::point(1.0));
+/// ```
 #[inline]
 pub fn ln_rev(z: Interval, x: Interval) -> Interval {
     x & z.exp()
 }
 
-/// Reverse of `z = |x|`: `x ∩ (−z' ∪ z')`, `z' = z ∩ [0, +∞]`.
+/// Reverse of `z = |x|`: `hull(x ∩ (−z' ∪ z'))`, `z' = z ∩ [0, +∞]`, exact.
+///
+/// ```
+/// # use setloc_interval::{Interval, abs_rev};
+/// assert_eq!(abs_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 5.0)), Interval::new(1.0, 2.0));
+/// ```
 #[inline]
 pub fn abs_rev(z: Interval, x: Interval) -> Interval {
     let zp = z & Interval::POSITIVE;
@@ -472,7 +537,14 @@ pub fn atan2_rev(z: Interval, y: Interval, x: Interval) -> (Interval, Interval) 
     (y2, x2)
 }
 
-/// Reverse of `z = min(x, y)`.
+/// Reverse of `z = min(x, y)`: both operands are `≥ z.inf`; an operand is `≤ z.sup` when the
+/// other certainly exceeds `z.sup`. Empty pair if `z` is empty.
+///
+/// ```
+/// # use setloc_interval::{Interval, min_rev};
+/// let (x, y) = min_rev(Interval::new(0.0, 1.0), Interval::new(-5.0, 5.0), Interval::new(2.0, 3.0));
+/// assert_eq!((x, y), (Interval::new(0.0, 1.0), Interval::new(2.0, 3.0)));
+/// ```
 pub fn min_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     // min(a, b) ≥ z.inf ⇒ a, b ≥ z.inf. The upper side cannot be split without a union.
     let lower = Interval::new(z.inf(), f64::INFINITY);
@@ -490,7 +562,13 @@ pub fn min_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     (x2, y2)
 }
 
-/// Reverse of `z = max(x, y)`.
+/// Reverse of `z = max(x, y)` (mirror of [`min_rev`]).
+///
+/// ```
+/// # use setloc_interval::{Interval, max_rev};
+/// let (x, _) = max_rev(Interval::new(0.0, 1.0), Interval::new(-5.0, 5.0), Interval::new(-3.0, -2.0));
+/// assert_eq!(x, Interval::new(0.0, 1.0));
+/// ```
 pub fn max_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let (x2, y2) = min_rev(-z, -x, -y);
     (-x2, -y2)
