@@ -27,6 +27,7 @@
 //! ```
 
 pub mod camera;
+pub mod csp;
 pub mod dataset;
 pub mod error;
 pub mod export;

@@ -1,0 +1,117 @@
+//! [`solve_epoch`]: one scenario, end to end — own solves, then cooperation.
+
+use crate::{Estimator, FleetOutcome, Refinement, cooperate, neighbours_of};
+use rayon::prelude::*;
+use setloc_ctc::PaverError;
+use setloc_model::csp::{SolveOptions, solve_drone};
+use setloc_model::result::box3;
+use setloc_model::{DroneResult, ResultFile, Scenario};
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Options of an epoch.
+#[derive(Clone, Debug)]
+pub struct CoopOptions {
+    /// Options of the own solves (and of re-paving).
+    pub solve: SolveOptions,
+    /// Whether to cooperate at all.
+    pub cooperate: bool,
+    /// Refinement method.
+    pub method: Refinement,
+    /// Smallest bound movement (m) that makes a drone re-send (default 1e-4, as Codac's runs).
+    pub tol: f64,
+    /// Round cap (default 100).
+    pub max_rounds: u32,
+}
+
+impl Default for CoopOptions {
+    fn default() -> Self {
+        CoopOptions {
+            solve: SolveOptions::default(),
+            cooperate: true,
+            method: Refinement::Contract,
+            tol: 1e-4,
+            max_rounds: 100,
+        }
+    }
+}
+
+/// The outcome of an epoch.
+#[derive(Clone, Debug)]
+pub struct EpochResult {
+    /// One estimator per drone, in scenario order (domain after cooperation, hull before).
+    pub drones: Vec<Estimator>,
+    /// Cooperation statistics.
+    pub outcome: FleetOutcome,
+    /// Wall time of the own solves (ms, all drones, in parallel).
+    pub own_ms: f64,
+    /// Wall time of the cooperation (ms).
+    pub coop_ms: f64,
+}
+
+impl EpochResult {
+    /// Total wall time (ms).
+    pub fn total_ms(&self) -> f64 {
+        self.own_ms + self.coop_ms
+    }
+
+    /// The interchange result (`setloc-result/1`).
+    pub fn to_result(&self, eps: f64) -> ResultFile {
+        let mut r = ResultFile::new(eps, self.outcome.rounds);
+        r.total_ms = self.total_ms();
+        r.drones = self
+            .drones
+            .iter()
+            .map(|e| DroneResult {
+                id: e.id(),
+                status: e.domain.status,
+                hull: box3(&e.domain.hull3()),
+                hull_before_coop: box3(&e.hull_before),
+                boxes: e.domain.boxes3().filter_map(|b| box3(&b)).collect(),
+                solve_ms: e.domain.solve_ms,
+            })
+            .collect();
+        r
+    }
+}
+
+/// Solves every drone of `scn` (in parallel), then runs the cooperative fixed point.
+pub fn solve_epoch(scn: &Arc<Scenario>, opts: &CoopOptions) -> Result<EpochResult, PaverError> {
+    let start = Instant::now();
+    let domains: Vec<_> = scn
+        .drones
+        .par_iter()
+        .map(|d| solve_drone(scn, d, &opts.solve, &[]))
+        .collect::<Result<_, _>>()?;
+    let own_ms = start.elapsed().as_secs_f64() * 1e3;
+    let nbrs = neighbours_of(scn);
+    let mut fleet: Vec<Estimator> = domains
+        .into_iter()
+        .zip(nbrs)
+        .enumerate()
+        .map(|(k, (dom, n))| {
+            Estimator::new(
+                scn.clone(),
+                k,
+                dom,
+                n,
+                opts.method,
+                opts.solve.clone(),
+                opts.tol,
+            )
+        })
+        .collect();
+    let start = Instant::now();
+    let outcome = if opts.cooperate {
+        cooperate(&mut fleet, opts.max_rounds)?
+    } else {
+        FleetOutcome::default()
+    };
+    let coop_ms = start.elapsed().as_secs_f64() * 1e3;
+    Ok(EpochResult {
+        drones: fleet,
+        outcome,
+        own_ms,
+        coop_ms,
+    })
+}

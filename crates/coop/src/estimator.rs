@@ -1,0 +1,183 @@
+//! [`Estimator`]: one drone's cooperative refinement, as pure logic.
+
+use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
+use setloc_interval::{Interval, IntervalBox};
+use setloc_model::csp::{AttitudeModel, DroneDomain, SolveOptions, Which, dims, pave_which};
+use setloc_model::{DomainStatus, Scenario};
+use std::sync::Arc;
+
+/// How a drone uses its neighbours' boxes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Refinement {
+    /// The paper's method: contract every box of the subpaving with the inter-distance
+    /// constraints and drop the empty ones (no new bisection). Cheap.
+    #[default]
+    Contract,
+    /// Re-pave from the current hull with all own constraints and the inter-distances
+    /// (tighter, several times the cost).
+    Repave,
+}
+
+/// A neighbour and the measured distance to it (both ends' measurements intersected).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Neighbour {
+    /// Neighbour id.
+    pub id: u32,
+    /// `d_kj`.
+    pub d: Interval,
+}
+
+/// One drone in the cooperation: its current domain and what it knows of its neighbours.
+#[derive(Clone, Debug)]
+pub struct Estimator {
+    /// Current pose domain.
+    pub domain: DroneDomain,
+    /// Hull over `(x, y, yaw)` after the own solve, before any cooperation.
+    pub hull_before: [Interval; 3],
+    neighbours: Vec<Neighbour>,
+    method: Refinement,
+    opts: SolveOptions,
+    tol: f64,
+    scn: Arc<Scenario>,
+    index: usize,
+}
+
+impl Estimator {
+    /// The estimator of drone number `index` of `scn`, starting from its own `domain`.
+    /// `tol` (m) is the smallest bound movement that counts as a change worth re-sending.
+    pub fn new(
+        scn: Arc<Scenario>,
+        index: usize,
+        domain: DroneDomain,
+        neighbours: Vec<Neighbour>,
+        method: Refinement,
+        opts: SolveOptions,
+        tol: f64,
+    ) -> Self {
+        Estimator {
+            hull_before: domain.hull3(),
+            domain,
+            neighbours,
+            method,
+            opts,
+            tol,
+            scn,
+            index,
+        }
+    }
+
+    /// Drone id.
+    pub fn id(&self) -> u32 {
+        self.domain.id
+    }
+
+    /// Neighbours with a measured distance.
+    pub fn neighbours(&self) -> &[Neighbour] {
+        &self.neighbours
+    }
+
+    /// The position box `(x, y, z)` to send.
+    pub fn position(&self) -> [Interval; 3] {
+        self.domain.position_hull()
+    }
+
+    /// Contracts the domain with the neighbours' position boxes `(id, box)` (unknown ids and
+    /// empty boxes are ignored). Returns true if the position box moved by more than the
+    /// tolerance.
+    pub fn refine(&mut self, boxes: &[(u32, [Interval; 3])]) -> Result<bool, PaverError> {
+        if self.domain.paving.is_empty() {
+            return Ok(false);
+        }
+        let known: Vec<(Neighbour, [Interval; 3])> = self
+            .neighbours
+            .iter()
+            .filter_map(|n| {
+                boxes
+                    .iter()
+                    .find(|(id, b)| *id == n.id && b.iter().all(|i| !i.is_empty()))
+                    .map(|(_, b)| (*n, *b))
+            })
+            .collect();
+        if known.is_empty() {
+            return Ok(false);
+        }
+        let before = self.position();
+        match self.method {
+            Refinement::Contract => self.contract(&known),
+            Refinement::Repave => self.repave(&known)?,
+        }
+        if self.domain.paving.is_empty() {
+            self.domain.status = DomainStatus::Empty;
+        }
+        if self.opts.attitude == AttitudeModel::Shared && !self.domain.paving.is_empty() {
+            self.domain.z = self.domain.paving.hull()[dims::Z];
+        }
+        let after = self.position();
+        Ok(before.iter().zip(after.iter()).any(|(b, a)| {
+            a.is_empty()
+                || (a.inf() - b.inf()).abs() > self.tol
+                || (b.sup() - a.sup()).abs() > self.tol
+        }))
+    }
+
+    fn z_term(&self) -> Term {
+        match self.opts.attitude {
+            AttitudeModel::Constants => Term::Const(self.domain.z),
+            AttitudeModel::Shared => Term::Dim(dims::Z),
+        }
+    }
+
+    fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+        let a = [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()];
+        let mut ctcs: Vec<CtcDist<3>> = known
+            .iter()
+            .map(|(n, p)| {
+                CtcDist::new(
+                    a,
+                    [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
+                    Term::Const(n.d),
+                )
+            })
+            .collect();
+        let mut before = IntervalBox::default();
+        self.domain.paving.retain_mut(|b| {
+            // A few passes over the neighbours: each distance can sharpen the others' effect.
+            for _ in 0..4 {
+                before.clone_from(b);
+                for c in ctcs.iter_mut() {
+                    c.contract(b);
+                }
+                if b.is_empty() || before.max_wid() - b.max_wid() <= 1e-3 * before.max_wid() {
+                    break;
+                }
+            }
+            !b.is_empty()
+        });
+    }
+
+    fn repave(&mut self, known: &[(Neighbour, [Interval; 3])]) -> Result<(), PaverError> {
+        let [x, y] = [Expr::var(dims::X), Expr::var(dims::Y)];
+        let z = match self.opts.attitude {
+            AttitudeModel::Constants => Expr::constant(self.domain.z),
+            AttitudeModel::Shared => Expr::var(dims::Z),
+        };
+        let extra: Vec<(Expr, Interval)> = known
+            .iter()
+            .map(|(n, p)| {
+                (
+                    (&x - p[0]).sqr() + (&y - p[1]).sqr() + (&z - p[2]).sqr(),
+                    (n.d & Interval::POSITIVE).sqr(),
+                )
+            })
+            .collect();
+        let which = if self.domain.status == DomainStatus::Ok {
+            Which::ImageAndBase
+        } else {
+            Which::BaseOnly
+        };
+        let hull = self.domain.paving.hull().clone();
+        let drone = &self.scn.drones[self.index];
+        self.domain.paving = pave_which(&self.scn, drone, &self.opts, which, &extra, Some(&hull))?;
+        Ok(())
+    }
+}

@@ -1,0 +1,33 @@
+//! # setloc-coop — cooperative localisation by position-box exchange
+//!
+//! The paper's second step (Section 3.2): each drone contracts its own pose domain with the
+//! inter-drone distances `d_kj = ‖p_k − p_j‖`, using the position boxes `[p_j]` its neighbours
+//! send; a drone whose box shrank re-sends it; the fleet iterates to a fixed point.
+//!
+//! * [`Estimator`]: one drone's pure logic — its domain, its measured ranges to neighbours,
+//!   [`Estimator::refine`] with a neighbour's box. No I/O, no clock.
+//! * [`cooperate`]: the synchronous, deterministic fixed point over a fleet (round `r` uses the
+//!   boxes of round `r − 1`), used by `setloc solve` and the evaluation.
+//! * [`Transport`] and [`run_actors`]: the same protocol with each drone an independent actor
+//!   (a thread) that only sees messages, over any transport. [`ChannelBus`] is the in-process
+//!   transport, with injectable loss, duplication, reordering and delay ([`Faults`]); messages
+//!   carry their round, so the actors reproduce [`cooperate`] exactly, whatever the faults.
+//! * [`solve_epoch`]: own solves (in parallel) then cooperation, for one scenario.
+//!
+//! Per-drone cost depends on the number of neighbours, never on the fleet size.
+
+mod actor;
+mod bus;
+mod epoch;
+mod estimator;
+mod fleet;
+mod message;
+mod transport;
+
+pub use actor::{ActorError, run_actors};
+pub use bus::{ChannelBus, Faults};
+pub use epoch::{CoopOptions, EpochResult, solve_epoch};
+pub use estimator::{Estimator, Neighbour, Refinement};
+pub use fleet::{FleetOutcome, cooperate, neighbours_of};
+pub use message::PositionMsg;
+pub use transport::Transport;

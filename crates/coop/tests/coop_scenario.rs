@@ -1,0 +1,141 @@
+//! Cooperation on Codac's four-drone `coop_scenario.json` at eps 0.05.
+
+use setloc_coop::*;
+use setloc_model::csp::SolveOptions;
+use setloc_model::{DomainStatus, Scenario};
+use std::sync::Arc;
+use std::time::Duration;
+
+fn scenario() -> Arc<Scenario> {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/bench/codac/coop_scenario.json");
+    assert!(
+        p.is_file(),
+        "missing {} (the shared folder must sit beside the repository)",
+        p.display()
+    );
+    Arc::new(Scenario::from_path(p).unwrap())
+}
+
+fn opts(method: Refinement) -> CoopOptions {
+    CoopOptions {
+        solve: SolveOptions {
+            eps: 0.05,
+            yaw_eps: 0.05,
+            ..Default::default()
+        },
+        method,
+        ..Default::default()
+    }
+}
+
+fn truth_inside(e: &Estimator, scn: &Scenario, k: usize) -> bool {
+    let t = scn.drones[k].true_pose.unwrap();
+    e.domain
+        .boxes3()
+        .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw))
+}
+
+/// Codac's contract-method hull widths (x, y) after cooperation (RESULTS.md, eps 0.05).
+const CODAC_CONTRACT: [[f64; 2]; 4] = [
+    [0.110, 0.141],
+    [0.227, 0.235],
+    [0.407, 0.154],
+    [0.412, 0.249],
+];
+
+#[test]
+fn contract_method_keeps_truth_and_beats_codac() {
+    let scn = scenario();
+    let r = solve_epoch(&scn, &opts(Refinement::Contract)).unwrap();
+    assert_eq!(
+        r.drones[3].domain.status,
+        DomainStatus::BaseOnly,
+        "drone 3 sees no landmark"
+    );
+    for (k, e) in r.drones.iter().enumerate() {
+        assert!(truth_inside(e, &scn, k), "drone {k}: truth outside");
+        let h = e.domain.hull3();
+        eprintln!(
+            "drone {k}: before {:.3} x {:.3} -> after {:.3} x {:.3} ({} boxes)",
+            e.hull_before[0].wid(),
+            e.hull_before[1].wid(),
+            h[0].wid(),
+            h[1].wid(),
+            e.domain.paving.len()
+        );
+        assert!(
+            h[0].wid() <= CODAC_CONTRACT[k][0] + 1e-3 && h[1].wid() <= CODAC_CONTRACT[k][1] + 1e-3,
+            "drone {k}: {:?} wider than Codac {:?}",
+            [h[0].wid(), h[1].wid()],
+            CODAC_CONTRACT[k]
+        );
+    }
+    // The blind drone comes out well located (Codac: 2.88 x 2.88 m -> 0.41 x 0.25 m).
+    assert!(r.drones[3].hull_before[0].wid() > 2.0);
+    assert!(r.outcome.rounds >= 1);
+}
+
+#[test]
+fn repave_method_is_tighter_still_and_keeps_truth() {
+    let scn = scenario();
+    let c = solve_epoch(&scn, &opts(Refinement::Contract)).unwrap();
+    let r = solve_epoch(&scn, &opts(Refinement::Repave)).unwrap();
+    for (k, e) in r.drones.iter().enumerate() {
+        assert!(truth_inside(e, &scn, k), "drone {k}: truth outside");
+        let (hr, hc) = (e.domain.hull3(), c.drones[k].domain.hull3());
+        assert!(
+            hr[0].wid() <= hc[0].wid() + 1e-9 && hr[1].wid() <= hc[1].wid() + 1e-9,
+            "drone {k}: repave wider than contract"
+        );
+    }
+}
+
+#[test]
+fn actors_reproduce_the_synchronous_fixed_point_under_faults() {
+    let scn = scenario();
+    let o = opts(Refinement::Contract);
+    let sync = solve_epoch(&scn, &o).unwrap();
+    for faults in [
+        Faults::NONE,
+        Faults {
+            loss: 0.3,
+            duplicate: 0.3,
+            delay: 0.3,
+            seed: 7,
+        },
+    ] {
+        let mut own = solve_epoch(
+            &scn,
+            &CoopOptions {
+                cooperate: false,
+                ..o.clone()
+            },
+        )
+        .unwrap();
+        let ids: Vec<u32> = own.drones.iter().map(|e| e.id()).collect();
+        let nbrs: Vec<Vec<u32>> = own
+            .drones
+            .iter()
+            .map(|e| e.neighbours().iter().map(|n| n.id).collect())
+            .collect();
+        let bus = ChannelBus::fleet(&ids, &nbrs, faults);
+        let out = run_actors(
+            &mut own.drones,
+            bus,
+            100,
+            ids.len() as u32,
+            Duration::from_secs(30),
+        )
+        .unwrap();
+        assert_eq!(out.rounds, sync.outcome.rounds, "{faults:?}");
+        for (a, s) in own.drones.iter().zip(&sync.drones) {
+            assert_eq!(
+                a.domain.paving.boxes(),
+                s.domain.paving.boxes(),
+                "drone {} differs under {faults:?}",
+                a.id()
+            );
+        }
+    }
+}

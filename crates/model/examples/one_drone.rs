@@ -1,0 +1,84 @@
+//! Solve drone 0 of a scenario file and print box count, hull widths and time, for each
+//! attitude model and centred-form setting.
+//! Run: `cargo run --release -p setloc-model --example one_drone -- ../shared/bench/codac/scenario.json 0.01`
+
+use setloc_ctc::CenteredForm;
+use setloc_model::Scenario;
+use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let path = args
+        .get(1)
+        .map(String::as_str)
+        .unwrap_or("../shared/bench/codac/scenario.json");
+    let eps: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.01);
+    let scn = Scenario::from_path(path).expect("scenario");
+    tape_size(&scn);
+    for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
+        for (centered, fixpoint_ratio) in [
+            (CenteredForm::Off, 0.0),
+            (CenteredForm::On, 0.0),
+            (CenteredForm::On, 0.05),
+            (CenteredForm::On, 0.01),
+        ] {
+            let opts = SolveOptions {
+                eps,
+                yaw_eps: eps,
+                attitude,
+                centered,
+                fixpoint_ratio,
+                ..Default::default()
+            };
+            let mut times = Vec::new();
+            let mut last = None;
+            for _ in 0..21 {
+                let d = solve_drone(&scn, &scn.drones[0], &opts, &[]).expect("solve");
+                times.push(d.solve_ms);
+                last = Some(d);
+            }
+            times.sort_by(f64::total_cmp);
+            let d = last.unwrap();
+            let h = d.hull3();
+            println!(
+                "{attitude:?} {centered:?} fix {fixpoint_ratio}: {:?} {} boxes, {} contractions, widths {:.4} {:.4} {:.4}, median {:.3} ms",
+                d.status,
+                d.paving.len(),
+                d.paving.stats.contractions,
+                h[0].wid(),
+                h[1].wid(),
+                h[2].wid(),
+                times[10]
+            );
+        }
+    }
+}
+
+#[allow(dead_code)]
+fn tape_size(scn: &Scenario) {
+    use setloc_model::csp::{DroneCsp, Which};
+    let csp = DroneCsp::build(
+        scn,
+        &scn.drones[0],
+        Which::ImageAndBase,
+        AttitudeModel::Constants,
+        CenteredForm::On,
+        &[],
+    )
+    .unwrap();
+    println!(
+        "tape: {} instrs, {} slots",
+        csp.ctc.tape().instrs().len(),
+        csp.ctc.tape().n_slots()
+    );
+    let mut c = csp.ctc.clone();
+    let t = std::time::Instant::now();
+    for _ in 0..10000 {
+        let mut b = csp.x0.clone();
+        setloc_ctc::Contractor::contract(&mut c, &mut b);
+    }
+    println!(
+        "one contraction of the prior box: {:.2} µs",
+        t.elapsed().as_secs_f64() * 1e6 / 10000.0
+    );
+}

@@ -1,0 +1,78 @@
+//! [`DroneCsp`]: one drone's constraints compiled into a single tape, with its initial box.
+
+use super::{AttitudeModel, LandmarkObs, PoseExprs, RangeToBase};
+use crate::{DroneMeas, Scenario};
+use setloc_ctc::{CenteredForm, CtcTape, Expr};
+use setloc_interval::{Interval, IntervalBox};
+
+/// Which measurements enter the CSP.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    /// Image points (projection + front) and the base range: the paper's `H_img+base`.
+    ImageAndBase,
+    /// The base range alone (with the altitude): the fallback arc `H_base`.
+    BaseOnly,
+}
+
+/// A drone's CSP ready to pave: the contractor and the initial box.
+#[derive(Clone, Debug)]
+pub struct DroneCsp {
+    /// Forward-backward contractor of all constraints.
+    pub ctc: CtcTape,
+    /// Initial box: the prior on `(x, y, yaw)` (+ measured z, roll, pitch in tight mode).
+    pub x0: IntervalBox,
+    /// Number of constraints compiled.
+    pub n_constraints: usize,
+}
+
+impl DroneCsp {
+    /// Builds the CSP of `drone` from `which` measurements plus `extra` constraints (e.g. the
+    /// inter-distances of cooperation, written over the same box). `None` if no constraint at all
+    /// applies (no usable measurement).
+    pub fn build(
+        scn: &Scenario,
+        drone: &DroneMeas,
+        which: Which,
+        attitude: AttitudeModel,
+        centered: CenteredForm,
+        extra: &[(Expr, Interval)],
+    ) -> Option<DroneCsp> {
+        let pose = PoseExprs::new(drone, attitude);
+        let mut cs: Vec<(Expr, Interval)> = Vec::new();
+        if which == Which::ImageAndBase {
+            for obs in &drone.image {
+                cs.extend(LandmarkObs::constraints(
+                    &pose,
+                    &scn.camera,
+                    &scn.landmarks[obs.landmark],
+                    obs,
+                ));
+            }
+        }
+        if let Some(d) = drone.base_dist {
+            cs.push(RangeToBase::constraint(&pose, scn.base_station, d));
+        }
+        cs.extend(extra.iter().cloned());
+        if cs.is_empty() {
+            return None;
+        }
+        let x0 = Self::initial_box(drone, attitude);
+        let n = x0.len();
+        Some(DroneCsp {
+            ctc: CtcTape::new(&cs, n).with_centered_form(centered),
+            x0,
+            n_constraints: cs.len(),
+        })
+    }
+
+    /// The prior box of `drone` in the solver's layout.
+    pub fn initial_box(drone: &DroneMeas, attitude: AttitudeModel) -> IntervalBox {
+        let p = &drone.prior;
+        match attitude {
+            AttitudeModel::Constants => IntervalBox::new(&[p.x, p.y, p.yaw]),
+            AttitudeModel::Shared => {
+                IntervalBox::new(&[p.x, p.y, p.yaw, drone.z, drone.roll, drone.pitch])
+            }
+        }
+    }
+}

@@ -1,0 +1,179 @@
+//! [`solve_drone`]: pave one drone's CSP, with the paper's inconsistency management.
+
+use super::{AttitudeModel, DroneCsp, Which, dims};
+use crate::{DomainStatus, DroneMeas, Scenario};
+use setloc_ctc::{CenteredForm, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
+use setloc_interval::{Interval, IntervalBox};
+use std::time::Instant;
+
+/// Options of a single-drone solve.
+#[derive(Clone, Debug)]
+pub struct SolveOptions {
+    /// Paver precision on x and y (m). Default 0.01.
+    pub eps: f64,
+    /// Paver precision on yaw (rad). Default: numerically equal to `eps` (a 1 cm arc at 1 m),
+    /// as in the Codac reference runs.
+    pub yaw_eps: f64,
+    /// Paper model or tight mode.
+    pub attitude: AttitudeModel,
+    /// Centred-form refinement in every contraction (default on: tighter and fewer boxes).
+    pub centered: CenteredForm,
+    /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
+    pub attitude_eps: [f64; 3],
+    /// Box budget of each paving.
+    pub max_boxes: usize,
+    /// Repeat each contraction while a component shrinks by more than this fraction of its
+    /// width (0: a single forward-backward pass per box). Default 0.05: on the drone problem it
+    /// narrows the hull by about a quarter for 1.7× the time.
+    pub fixpoint_ratio: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            eps: 0.01,
+            yaw_eps: 0.01,
+            attitude: AttitudeModel::Constants,
+            centered: CenteredForm::On,
+            attitude_eps: [f64::INFINITY; 3],
+            max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
+            fixpoint_ratio: 0.05,
+        }
+    }
+}
+
+impl SolveOptions {
+    /// The per-dimension precision for the solver's box layout.
+    pub fn eps_vec(&self) -> Eps {
+        match self.attitude {
+            AttitudeModel::Constants => Eps::per_dim(&[self.eps, self.eps, self.yaw_eps]),
+            AttitudeModel::Shared => {
+                let [z, r, p] = self.attitude_eps;
+                Eps::per_dim(&[self.eps, self.eps, self.yaw_eps, z, r, p])
+            }
+        }
+    }
+
+    /// A paver with these options.
+    pub fn paver(&self) -> Paver {
+        Paver::new(self.eps_vec()).max_boxes(self.max_boxes)
+    }
+}
+
+/// A drone's pose domain.
+#[derive(Clone, Debug)]
+pub struct DroneDomain {
+    /// Drone id.
+    pub id: u32,
+    /// Which CSP produced the domain.
+    pub status: DomainStatus,
+    /// The outer subpaving, in the solver's box layout.
+    pub paving: Subpaving,
+    /// Altitude enclosure (the measurement, or its contraction in tight mode).
+    pub z: Interval,
+    /// Wall time of the solve (ms).
+    pub solve_ms: f64,
+}
+
+impl DroneDomain {
+    /// Bounding box of the position `(x, y, z)` (empty intervals if the domain is empty).
+    pub fn position_hull(&self) -> [Interval; 3] {
+        let h = self.paving.hull();
+        let z = if h.len() > dims::Z {
+            h[dims::Z]
+        } else if self.paving.is_empty() {
+            Interval::EMPTY
+        } else {
+            self.z
+        };
+        [h[dims::X], h[dims::Y], z]
+    }
+
+    /// Hull over `(x, y, yaw)`.
+    pub fn hull3(&self) -> [Interval; 3] {
+        let h = self.paving.hull();
+        [h[dims::X], h[dims::Y], h[dims::YAW]]
+    }
+
+    /// The boxes projected on `(x, y, yaw)`.
+    pub fn boxes3(&self) -> impl Iterator<Item = [Interval; 3]> + '_ {
+        self.paving
+            .iter()
+            .map(|b| [b[dims::X], b[dims::Y], b[dims::YAW]])
+    }
+}
+
+/// Solves one drone: image + base range; if that set is empty (image bounds violated), the
+/// base range alone (`base_only`); if that is empty too, `empty`. A drone without image points
+/// goes straight to `base_only`; without any usable measurement its domain is its prior box
+/// (`base_only`, nothing contracted). `extra` constraints (cooperation) join every CSP.
+pub fn solve_drone(
+    scn: &Scenario,
+    drone: &DroneMeas,
+    opts: &SolveOptions,
+    extra: &[(Expr, Interval)],
+) -> Result<DroneDomain, PaverError> {
+    let start = Instant::now();
+    let (status, paving) = if drone.image.is_empty() {
+        (
+            DomainStatus::BaseOnly,
+            pave_which(scn, drone, opts, Which::BaseOnly, extra, None)?,
+        )
+    } else {
+        let sp = pave_which(scn, drone, opts, Which::ImageAndBase, extra, None)?;
+        if sp.is_empty() {
+            (
+                DomainStatus::BaseOnly,
+                pave_which(scn, drone, opts, Which::BaseOnly, extra, None)?,
+            )
+        } else {
+            (DomainStatus::Ok, sp)
+        }
+    };
+    let status = if paving.is_empty() {
+        DomainStatus::Empty
+    } else {
+        status
+    };
+    let z = if opts.attitude == AttitudeModel::Shared {
+        paving.hull()[dims::Z]
+    } else {
+        drone.z
+    };
+    Ok(DroneDomain {
+        id: drone.id,
+        status,
+        paving,
+        z,
+        solve_ms: start.elapsed().as_secs_f64() * 1e3,
+    })
+}
+
+/// Paves the CSP of `which` measurements (+ `extra`) from `x0` (default: the prior box). With no
+/// constraint at all the result is `x0` itself.
+pub fn pave_which(
+    scn: &Scenario,
+    drone: &DroneMeas,
+    opts: &SolveOptions,
+    which: Which,
+    extra: &[(Expr, Interval)],
+    x0: Option<&IntervalBox>,
+) -> Result<Subpaving, PaverError> {
+    match DroneCsp::build(scn, drone, which, opts.attitude, opts.centered, extra) {
+        Some(mut csp) if opts.fixpoint_ratio > 0.0 => {
+            let mut ctc = CtcFixpoint::new(&mut csp.ctc, opts.fixpoint_ratio).max_iter(8);
+            opts.paver().pave(x0.unwrap_or(&csp.x0), &mut ctc)
+        }
+        Some(mut csp) => opts.paver().pave(x0.unwrap_or(&csp.x0), &mut csp.ctc),
+        None => {
+            let x0 = x0
+                .cloned()
+                .unwrap_or_else(|| DroneCsp::initial_box(drone, opts.attitude));
+            Ok(Subpaving::from_boxes(
+                x0.len(),
+                vec![x0],
+                Default::default(),
+            ))
+        }
+    }
+}
