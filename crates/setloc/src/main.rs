@@ -1,4 +1,48 @@
-//! `setloc` command-line interface (thin: parsing, reporting, pictures).
-fn main() {
-    println!("setloc {}", env!("CARGO_PKG_VERSION"));
+//! `setloc` — guaranteed cooperative localization of drone fleets by interval analysis.
+//!
+//! The binary is thin: it parses arguments ([`cli`]), runs one command ([`cmd`]), prints
+//! summaries and tables ([`table`]) and draws pictures ([`figures`]). The algorithms live in
+//! the library crates (`setloc-model`, `setloc-coop`).
+//!
+//! Exit codes: 0 solved, 1 inconsistent data (some drone's domain is empty), 2 bad input or
+//! any other error (message on stderr).
+
+mod cli;
+mod cmd;
+mod figures;
+mod table;
+
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    run(cli::parse())
+}
+
+/// Runs a parsed command line and maps its outcome to the exit code.
+fn run(args: cli::Args) -> ExitCode {
+    match cmd::dispatch(args) {
+        Ok(cmd::Outcome::Solved) => ExitCode::SUCCESS,
+        Ok(cmd::Outcome::Inconsistent) => ExitCode::from(1),
+        Err(e) => {
+            eprintln!("error: {}", message(&e));
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// The error and its causes, `: `-separated, skipping a cause its parent already quotes
+/// (e.g. an I/O error inside a `DataError` that names the file).
+fn message(e: &anyhow::Error) -> String {
+    let mut s = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if s.contains(&c) {
+            continue;
+        }
+        if !s.is_empty() {
+            s.push_str(": ");
+        }
+        s.push_str(&c);
+    }
+    s
 }

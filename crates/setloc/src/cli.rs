@@ -1,0 +1,161 @@
+//! Command-line syntax (clap derive). Values are checked here only for their shape; the
+//! commands validate their meaning.
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Guaranteed cooperative localization of drone fleets by interval analysis
+/// (Kenmogne, Drevelle, Marchand: "Cooperative Localization of Drones by using Interval
+/// Methods").
+///
+/// Exit codes: 0 solved, 1 inconsistent data (some drone's domain is empty), 2 bad input or
+/// error.
+#[derive(Debug, Parser)]
+#[command(name = "setloc", version, arg_required_else_help = true)]
+pub struct Args {
+    /// The command to run.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Solve one scenario (interchange format v1): own solves, then cooperation.
+    Solve(SolveArgs),
+    /// Simulate a fleet flight and write a dataset (setloc-dataset/1).
+    Sim(SimArgs),
+    /// Evaluate a dataset for fleet sizes 1..n: Table 1 of the paper, CSV/JSON, figures.
+    Eval(EvalArgs),
+    /// Simulate the paper-like default flight, evaluate it, print Table 1, draw figures.
+    Demo(DemoArgs),
+}
+
+/// Solver options shared by `solve`, `eval` and `demo`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct SolverArgs {
+    /// Paver precision on x and y (m).
+    #[arg(long, default_value_t = 0.01, value_name = "E")]
+    pub eps: f64,
+    /// Paver precision on yaw (rad). Default: numerically equal to --eps (a 1 cm arc at 1 m
+    /// for eps 0.01), as in the Codac reference runs.
+    #[arg(long, value_name = "E")]
+    pub yaw_eps: Option<f64>,
+    /// How a drone uses its neighbours' boxes: `contract` (the paper's: contract every box)
+    /// or `repave` (re-pave from the hull with the inter-distances; tighter, slower).
+    #[arg(long, value_enum, default_value_t = Method::Contract)]
+    pub method: Method,
+    /// Tight attitude model: z, roll, pitch are shared variables of all constraints instead of
+    /// interval constants in each (narrower sets, slower).
+    #[arg(long)]
+    pub tight: bool,
+}
+
+/// Cooperative refinement method.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Method {
+    /// Contract every box with the inter-distances (the paper's method).
+    Contract,
+    /// Re-pave from the hull with own constraints and inter-distances.
+    Repave,
+}
+
+/// `setloc solve`.
+#[derive(Debug, clap::Args)]
+pub struct SolveArgs {
+    /// Scenario file (interchange format, schema_version 1).
+    pub scenario: PathBuf,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    /// Own solves only: no cooperation (`rounds` = 0).
+    #[arg(long)]
+    pub no_coop: bool,
+    /// Run N times; timings in the result are medians.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub repeat: u32,
+    /// Write the result (setloc-result/1) to this file; `-` writes it to stdout (the summary
+    /// then goes to stderr). Without --out only the summary is printed.
+    #[arg(long, value_name = "RESULT.json")]
+    pub out: Option<PathBuf>,
+}
+
+/// Simulator settings shared by `sim` and `demo` (defaults: the model's SimConfig).
+#[derive(Debug, Clone, clap::Args)]
+pub struct SimSettings {
+    /// Fleet size [default: 4].
+    #[arg(long, value_name = "N")]
+    pub drones: Option<usize>,
+    /// Number of landmarks [default: 5].
+    #[arg(long, value_name = "M")]
+    pub landmarks: Option<usize>,
+    /// Random seed [default: 1].
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Flight duration (s) [default: 20].
+    #[arg(long, value_name = "T")]
+    pub duration: Option<f64>,
+    /// Measurement rate (Hz) [default: 5].
+    #[arg(long, value_name = "HZ")]
+    pub rate: Option<f64>,
+}
+
+/// `setloc sim`.
+#[derive(Debug, clap::Args)]
+pub struct SimArgs {
+    #[command(flatten)]
+    pub sim: SimSettings,
+    /// Output dataset file.
+    #[arg(long, value_name = "DATASET.json")]
+    pub out: PathBuf,
+}
+
+/// Evaluation settings shared by `eval` and `demo`.
+#[derive(Debug, Clone, clap::Args)]
+pub struct EvalSettings {
+    /// Fleet sizes to evaluate (the first k drones of every epoch) [default: 1..=n].
+    #[arg(long, value_delimiter = ',', value_name = "K,K,...")]
+    pub fleet_sizes: Option<Vec<usize>>,
+    /// Times (s) of the epochs to draw subpavings at [default: 4 picked automatically,
+    /// including epochs with blind drones].
+    #[arg(long, value_delimiter = ',', value_name = "T,T,...")]
+    pub figures_at: Option<Vec<f64>>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `setloc eval`.
+#[derive(Debug, clap::Args)]
+pub struct EvalArgs {
+    /// Dataset file (setloc-dataset/1).
+    pub dataset: PathBuf,
+    #[command(flatten)]
+    pub solver: SolverArgs,
+    #[command(flatten)]
+    pub eval: EvalSettings,
+    /// Output directory for tables and figures.
+    #[arg(long, default_value = "setloc-eval", value_name = "DIR")]
+    pub out: PathBuf,
+}
+
+/// `setloc demo`.
+#[derive(Debug, clap::Args)]
+pub struct DemoArgs {
+    /// Output directory.
+    #[arg(long, default_value = "setloc-out", value_name = "DIR")]
+    pub out: PathBuf,
+    /// Paver precision (m on x, y; rad on yaw) [default: the demo's own, printed].
+    #[arg(long, value_name = "E", hide = true)]
+    pub eps: Option<f64>,
+    /// Flight duration (s) [default: 20].
+    #[arg(long, value_name = "T", hide = true)]
+    pub duration: Option<f64>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Parses the process arguments (clap exits with code 2 on a syntax error, 0 on --help).
+pub fn parse() -> Args {
+    Args::parse()
+}

@@ -1,0 +1,72 @@
+//! One module per command; [`dispatch`] runs the parsed one.
+
+mod demo;
+mod eval;
+mod sim;
+mod solve;
+
+use crate::cli::{Args, Command, Method, SolverArgs};
+use anyhow::{Result, bail};
+use setloc_coop::{CoopOptions, Refinement};
+use setloc_model::csp::{AttitudeModel, SolveOptions};
+
+/// What a successful command found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every domain is non-empty (exit 0).
+    Solved,
+    /// Some drone's domain is empty: the data are inconsistent (exit 1).
+    Inconsistent,
+}
+
+/// Runs the command of `args`.
+pub fn dispatch(args: Args) -> Result<Outcome> {
+    match args.command {
+        Command::Solve(a) => solve::run(&a),
+        Command::Sim(a) => sim::run(&a),
+        Command::Eval(a) => eval::run(&a),
+        Command::Demo(a) => demo::run(&a),
+    }
+}
+
+/// Checks the solver flags and turns them into the cooperation options.
+pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
+    let yaw_eps = s.yaw_eps.unwrap_or(s.eps);
+    for (flag, v) in [("--eps", s.eps), ("--yaw-eps", yaw_eps)] {
+        if !(v.is_finite() && v > 0.0) {
+            bail!("{flag} = {v}: must be finite and > 0");
+        }
+    }
+    Ok(CoopOptions {
+        solve: SolveOptions {
+            eps: s.eps,
+            yaw_eps,
+            attitude: if s.tight {
+                AttitudeModel::Shared
+            } else {
+                AttitudeModel::Constants
+            },
+            ..Default::default()
+        },
+        cooperate,
+        method: match s.method {
+            Method::Contract => Refinement::Contract,
+            Method::Repave => Refinement::Repave,
+        },
+        ..Default::default()
+    })
+}
+
+/// The median of `xs` (mean of the two middle values for an even count; 0 if empty).
+pub fn median(mut xs: Vec<f64>) -> f64 {
+    if xs.is_empty() {
+        return 0.0;
+    }
+    xs.sort_by(f64::total_cmp);
+    let n = xs.len();
+    if n % 2 == 1 {
+        xs[n / 2]
+    } else {
+        (xs[n / 2 - 1] + xs[n / 2]) / 2.0
+    }
+}

@@ -1,0 +1,69 @@
+//! Human-readable reports: the `solve` summary and the paper's Table 1.
+
+use setloc_coop::EpochResult;
+use setloc_model::result::Box3;
+use setloc_model::{DomainStatus, ResultFile};
+use std::fmt::Write;
+
+fn status_name(s: DomainStatus) -> &'static str {
+    match s {
+        DomainStatus::Ok => "ok",
+        DomainStatus::BaseOnly => "base_only",
+        DomainStatus::Empty => "empty",
+    }
+}
+
+fn widths(b: &Option<Box3>) -> String {
+    match b {
+        Some(b) => format!(
+            "{:.3}/{:.3}/{:.3}",
+            b[0][1] - b[0][0],
+            b[1][1] - b[1][0],
+            b[2][1] - b[2][0]
+        ),
+        None => "empty".to_string(),
+    }
+}
+
+/// The `solve` summary: one line per drone, then the cooperation and the timings.
+pub fn solve_summary(
+    r: &ResultFile,
+    run: &EpochResult,
+    own_ms: f64,
+    coop_ms: f64,
+    repeat: u32,
+) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "{:>4}  {:<9}  {:>6}  {:<23}    {:<23}  {:>9}",
+        "id", "status", "boxes", "hull x/y/yaw before", "after coop", "solve ms"
+    );
+    for d in &r.drones {
+        let _ = writeln!(
+            s,
+            "{:>4}  {:<9}  {:>6}  {:<23} -> {:<23}  {:>9.1}",
+            d.id,
+            status_name(d.status),
+            d.boxes.len(),
+            widths(&d.hull_before_coop),
+            widths(&d.hull),
+            d.solve_ms
+        );
+    }
+    let o = &run.outcome;
+    let _ = writeln!(
+        s,
+        "rounds {}{}, messages {}; own solves {own_ms:.1} ms + cooperation {coop_ms:.1} ms = total {:.1} ms{}",
+        r.rounds,
+        if o.truncated { " (truncated)" } else { "" },
+        o.messages,
+        r.total_ms,
+        if repeat > 1 {
+            format!(" (medians of {repeat} runs)")
+        } else {
+            String::new()
+        }
+    );
+    s
+}
