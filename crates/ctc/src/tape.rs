@@ -390,7 +390,16 @@ fn deriv(op: Op, z: Interval, a: Interval, b: Interval, da: Interval, db: Interv
             BinaryOp::Sub => da - db,
             BinaryOp::Mul => da * b + a * db,
             BinaryOp::Div => (da - z * db) / b,
-            BinaryOp::Atan2 => (b * da - a * db) / (a.sqr() + b.sqr()),
+            BinaryOp::Atan2 => {
+                // atan2(y = a, x = b) jumps by 2π across the negative x axis: no mean-value
+                // form holds on a box meeting it (nor at the origin), so the derivative is
+                // reported unbounded and the centred form skips the constraint.
+                if b.inf() <= 0.0 && a.contains(0.0) {
+                    Interval::ENTIRE
+                } else {
+                    (b * da - a * db) / (a.sqr() + b.sqr())
+                }
+            }
             BinaryOp::Min | BinaryOp::Max => {
                 // Where the choice of operand is ambiguous, the derivative is in their hull.
                 let pick_a = if o == BinaryOp::Min {

@@ -15,13 +15,17 @@
 //! set-based operation (IEEE 1788 "set-based flavor" semantics: the hull of `{f(a, b)}` over the
 //! points of the operands where `f` is defined). Nothing here changes the FPU rounding mode.
 //!
-//! * **Basic operations `+ − × ÷ √ sqr`** are *tightest*: each bound is the exact directed
-//!   rounding of the exact real bound. IEEE 754 round-to-nearest gives `r̃`; an error-free
-//!   transform gives the sign of the error `r − r̃` (TwoSum for sums; one `f64::mul_add`, a true
-//!   fused multiply-add on every platform, for the residual of products, quotients and square
-//!   roots), and we step one ulp (`next_up`/`next_down`) only when `r̃` is on the wrong side.
-//!   Where the residual could underflow (`|r̃| < 2⁻⁹⁶⁰`) or an intermediate overflow, we step
-//!   unconditionally (still valid). See [`round`].
+//! * **Basic operations `+ − × ÷ √ sqr`**: IEEE 754 round-to-nearest gives `r̃` with
+//!   `|r − r̃| ≤ ½ ulp`, so `r ∈ [next_down(r̃), next_up(r̃)]`. Two modes, chosen at compile time
+//!   ([`round::EXACT_ROUNDING`]):
+//!   - with a hardware fused multiply-add (aarch64; x86-64 built with `fma`), bounds are
+//!     *tightest*: an error-free transform gives the sign of `r − r̃` (TwoSum for sums, one
+//!     `mul_add` residual for products, quotients and square roots) and we step one ulp only
+//!     when `r̃` is on the wrong side (unconditionally where the residual could underflow);
+//!   - elsewhere (`mul_add` is then a library call dearer than the whole operation) every
+//!     inexact bound is stepped one ulp outward: valid, at most one ulp from tightest. Exact
+//!     zeros stay exact (a zero sum is exact; a zero product is exact when an operand is zero).
+//!   See [`round`].
 //! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
 //!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
 //!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.
@@ -51,7 +55,8 @@
 //! ## Accuracy summary
 //! | operations | accuracy per bound |
 //! | --- | --- |
-//! | `+ − × ÷ recip sqr sqrt`, `neg abs min max`, set ops | tightest |
+//! | `+ − × ÷ recip sqr sqrt` | tightest with FMA, else ≤ 1 ulp |
+//! | `neg abs min max`, set ops | tightest |
 //! | `powi(n)` | tightest for `\|n\| ≤ 2`, else ≤ `2·log₂\|n\|` ulps |
 //! | `exp ln sin cos atan2` | ≤ 3 ulps (2 ulps padding around a faithful libm result) |
 //! | `sqr_rev abs_rev mul_rev div_rev add_rev sub_rev min_rev max_rev` | hull of the tightest pieces |

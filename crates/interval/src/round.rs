@@ -21,16 +21,44 @@
 //! Infinite operands give exact (extended-real) results; a finite operation that overflows to
 //! `±∞` is rounded to `±f64::MAX` on the inner side, as IEEE 754 directed rounding would.
 
+/// True where the exact directed roundings are used: targets with a hardware fused
+/// multiply-add (aarch64 always; x86-64 only when built with the `fma` target feature).
+/// Elsewhere `f64::mul_add` is a library call costing more than the whole interval operation,
+/// so `+ − × ÷ √` step one ulp outward unconditionally instead — still valid, at most one ulp
+/// from tightest per bound, and about five times cheaper than the error-free transforms (the
+/// HC4 hot loop is made of these operations).
+pub const EXACT_ROUNDING: bool = cfg!(any(target_arch = "aarch64", target_feature = "fma"));
+
 /// Largest double strictly below `x` (identity on −∞ and NaN).
 #[inline(always)]
 pub fn down(x: f64) -> f64 {
-    x.next_down()
+    -up(-x)
 }
 
 /// Smallest double strictly above `x` (identity on +∞ and NaN).
+///
+/// Branch-free (the hot loops call it twice per operation): `x + 0.0` turns −0 into +0, then a
+/// finite double's successor is one step of its bit pattern, up for a positive sign bit and down
+/// for a negative one; +∞ and NaN are returned as they are.
 #[inline(always)]
 pub fn up(x: f64) -> f64 {
-    x.next_up()
+    let y = x + 0.0;
+    let b = y.to_bits() as i64;
+    // b ≥ 0: b + 1; b < 0 (sign bit set): b − 1.
+    let next = f64::from_bits((b + 1 + ((b >> 63) << 1)) as u64);
+    if y < f64::INFINITY { next } else { y }
+}
+
+/// Minimum of two non-NaN doubles (one `minsd`; `f64::min` also handles NaN, at a cost).
+#[inline(always)]
+pub(crate) fn fmin(a: f64, b: f64) -> f64 {
+    if a < b { a } else { b }
+}
+
+/// Maximum of two non-NaN doubles.
+#[inline(always)]
+pub(crate) fn fmax(a: f64, b: f64) -> f64 {
+    if a > b { a } else { b }
 }
 
 /// `2^−960`: below this magnitude the FMA residual tests may underflow, so we step blindly.
@@ -99,6 +127,10 @@ fn sum_err(a: f64, b: f64, s: f64) -> Sgn {
 #[inline(always)]
 pub fn add_down(a: f64, b: f64) -> f64 {
     let s = a + b;
+    if !EXACT_ROUNDING {
+        // A zero sum is exact (an underflowing sum is exact: Hauser), so it is not stepped.
+        return if s == 0.0 { 0.0 } else { down(s) };
+    }
     fix_down(s, sum_err(a, b, s))
 }
 
@@ -106,6 +138,9 @@ pub fn add_down(a: f64, b: f64) -> f64 {
 #[inline(always)]
 pub fn add_up(a: f64, b: f64) -> f64 {
     let s = a + b;
+    if !EXACT_ROUNDING {
+        return if s == 0.0 { 0.0 } else { up(s) };
+    }
     fix_up(s, sum_err(a, b, s))
 }
 
@@ -149,6 +184,9 @@ pub fn mul_down(a: f64, b: f64) -> f64 {
         return 0.0;
     }
     let p = a * b;
+    if !EXACT_ROUNDING {
+        return down(p);
+    }
     fix_down(p, mul_err(a, b, p))
 }
 
@@ -159,6 +197,9 @@ pub fn mul_up(a: f64, b: f64) -> f64 {
         return 0.0;
     }
     let p = a * b;
+    if !EXACT_ROUNDING {
+        return up(p);
+    }
     fix_up(p, mul_err(a, b, p))
 }
 
@@ -192,6 +233,14 @@ fn div_err(a: f64, b: f64, q: f64) -> Sgn {
 #[inline(always)]
 pub fn div_down(a: f64, b: f64) -> f64 {
     let q = a / b;
+    if !EXACT_ROUNDING {
+        // 0 / b, ∞ / b and a / ∞ are exact; everything else steps.
+        return if a == 0.0 || !a.is_finite() || !b.is_finite() {
+            q
+        } else {
+            down(q)
+        };
+    }
     fix_down(q, div_err(a, b, q))
 }
 
@@ -199,6 +248,13 @@ pub fn div_down(a: f64, b: f64) -> f64 {
 #[inline(always)]
 pub fn div_up(a: f64, b: f64) -> f64 {
     let q = a / b;
+    if !EXACT_ROUNDING {
+        return if a == 0.0 || !a.is_finite() || !b.is_finite() {
+            q
+        } else {
+            up(q)
+        };
+    }
     fix_up(q, div_err(a, b, q))
 }
 
@@ -217,6 +273,13 @@ fn sqrt_err(a: f64, s: f64) -> Sgn {
 #[inline(always)]
 pub fn sqrt_down(a: f64) -> f64 {
     let s = a.sqrt();
+    if !EXACT_ROUNDING {
+        return if a == 0.0 || a == f64::INFINITY {
+            s
+        } else {
+            down(s)
+        };
+    }
     fix_down(s, sqrt_err(a, s))
 }
 
@@ -224,5 +287,12 @@ pub fn sqrt_down(a: f64) -> f64 {
 #[inline(always)]
 pub fn sqrt_up(a: f64) -> f64 {
     let s = a.sqrt();
+    if !EXACT_ROUNDING {
+        return if a == 0.0 || a == f64::INFINITY {
+            s
+        } else {
+            up(s)
+        };
+    }
     fix_up(s, sqrt_err(a, s))
 }

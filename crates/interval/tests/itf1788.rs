@@ -546,7 +546,17 @@ fn itf1788_conformance() {
         ("pown", 0.7),
     ];
     let mut low = Vec::new();
+    // Without a hardware FMA, × ÷ √ step one ulp outward (see `round::EXACT_ROUNDING`): valid,
+    // not tightest, so only containment (and the ulp bound below) is required of them.
+    let one_ulp_ops = [
+        "add", "sub", "mul", "div", "sqrt", "sqr", "recip", "mulRev", "sqrRev", "pown",
+    ];
     for (op, min) in tight_min {
+        let min = &if !setloc_interval::round::EXACT_ROUNDING && one_ulp_ops.contains(op) {
+            0.0
+        } else {
+            *min
+        };
         let c = &counts[*op];
         let n = c.tight + c.wider + c.fail + c.tighter;
         let r = (c.tight + c.tighter) as f64 / n as f64;

@@ -221,6 +221,22 @@ fn trig_huge_arguments() {
     }
 }
 
+/// `actual` must contain `expected`; where exact directed rounding is compiled in
+/// (`round::EXACT_ROUNDING`) it must equal it, elsewhere be at most one ulp wider per bound.
+#[track_caller]
+fn assert_close(actual: Interval, expected: Interval) {
+    if setloc_interval::round::EXACT_ROUNDING || expected.is_empty() {
+        assert_eq!(actual, expected);
+        return;
+    }
+    assert!(
+        actual.is_superset(expected)
+            && actual.inf() >= setloc_interval::down(expected.inf())
+            && actual.sup() <= setloc_interval::up(expected.sup()),
+        "{actual:?} is not within one ulp of {expected:?}"
+    );
+}
+
 #[test]
 fn hard_cases() {
     let mut o = Oracle::new();
@@ -228,39 +244,39 @@ fn hard_cases() {
     let sub = 5e-324;
     // Signed zeros are the same point.
     let z = Interval::new(-0.0, 0.0);
-    assert_eq!(z + z, Interval::ZERO);
-    assert_eq!(z * Interval::ENTIRE, Interval::ZERO);
-    assert_eq!(Interval::new(-0.0, -0.0).sqrt(), Interval::ZERO);
-    assert_eq!(
+    assert_close(z + z, Interval::ZERO);
+    assert_close(z * Interval::ENTIRE, Interval::ZERO);
+    assert_close(Interval::new(-0.0, -0.0).sqrt(), Interval::ZERO);
+    assert_close(
         Interval::point(-0.0).atan2(Interval::new(-2.0, -1.0)),
-        Interval::PI
+        Interval::PI,
     );
-    assert_eq!(Interval::point(-0.0).exp(), Interval::point(1.0));
+    assert_close(Interval::point(-0.0).exp(), Interval::point(1.0));
     // Division by intervals containing zero.
     let one = Interval::point(1.0);
-    assert_eq!(one / Interval::new(-0.0, 2.0), Interval::new(0.5, inf));
-    assert_eq!(one / Interval::new(-2.0, -0.0), Interval::new(-inf, -0.5));
-    assert_eq!(one / Interval::new(-1.0, 1.0), Interval::ENTIRE);
+    assert_close(one / Interval::new(-0.0, 2.0), Interval::new(0.5, inf));
+    assert_close(one / Interval::new(-2.0, -0.0), Interval::new(-inf, -0.5));
+    assert_close(one / Interval::new(-1.0, 1.0), Interval::ENTIRE);
     assert!((one / Interval::new(-0.0, 0.0)).is_empty());
-    assert_eq!(
+    assert_close(
         Interval::new(0.0, 1.0) / Interval::new(0.0, 1.0),
-        Interval::POSITIVE
+        Interval::POSITIVE,
     );
     // Infinities.
     let e = Interval::ENTIRE;
-    assert_eq!(e + e, e);
-    assert_eq!(e * e, e);
-    assert_eq!(
+    assert_close(e + e, e);
+    assert_close(e * e, e);
+    assert_close(
         Interval::new(1.0, inf) * Interval::new(-inf, -1.0),
-        Interval::new(-inf, -1.0)
+        Interval::new(-inf, -1.0),
     );
-    assert_eq!(e.sin(), Interval::new(-1.0, 1.0));
-    assert_eq!(Interval::new(-inf, 0.0).exp(), Interval::new(0.0, 1.0));
-    assert_eq!(Interval::new(0.0, inf).ln(), e);
+    assert_close(e.sin(), Interval::new(-1.0, 1.0));
+    assert_close(Interval::new(-inf, 0.0).exp(), Interval::new(0.0, 1.0));
+    assert_close(Interval::new(0.0, inf).ln(), e);
     // Overflow: MAX + MAX encloses the real 2·MAX.
     let m = Interval::point(f64::MAX);
-    assert_eq!(m + m, Interval::new(f64::MAX, inf));
-    assert_eq!(m * m, Interval::new(f64::MAX, inf));
+    assert_close(m + m, Interval::new(f64::MAX, inf));
+    assert_close(m * m, Interval::new(f64::MAX, inf));
     // Subnormals: products and quotients that underflow.
     let s = Interval::point(sub);
     for r in [
@@ -311,7 +327,7 @@ fn hard_cases() {
     assert!(one.contains(1.0) && !one.contains(f64::NAN));
     // Exact results are tight.
     assert!(Interval::point(2.0).sqrt().sqr().contains(2.0));
-    assert_eq!(Interval::point(0.1) + Interval::point(0.2), {
+    assert_close(Interval::point(0.1) + Interval::point(0.2), {
         let s: f64 = 0.1 + 0.2; // 0.30000000000000004, exact sum is just below
         Interval::new(s.next_down(), s)
     });
