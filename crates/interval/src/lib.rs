@@ -25,7 +25,7 @@
 //!   - elsewhere (`mul_add` is then a library call dearer than the whole operation) every
 //!     inexact bound is stepped one ulp outward: valid, at most one ulp from tightest. Exact
 //!     zeros stay exact (a zero sum is exact; a zero product is exact when an operand is zero).
-//!   See [`round`].
+//!     See [`round`].
 //! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
 //!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
 //!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.
