@@ -15,6 +15,13 @@ fn main() {
     let eps: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let scn = Scenario::from_path(path).expect("scenario");
     tape_size(&scn);
+    if let (Some(z), Some(a)) = (
+        args.get(3).and_then(|s| s.parse().ok()),
+        args.get(4).and_then(|s| s.parse().ok()),
+    ) {
+        tight_bisected(&scn, eps, z, a);
+        return;
+    }
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
         for (centered, fixpoint_ratio) in [
             (CenteredForm::Off, 0.0),
@@ -80,5 +87,28 @@ fn tape_size(scn: &Scenario) {
     println!(
         "one contraction of the prior box: {:.2} µs",
         t.elapsed().as_secs_f64() * 1e6 / 10000.0
+    );
+}
+
+/// Tight mode with bisected attitude: `one_drone FILE EPS ZEPS ANGEPS`.
+#[allow(dead_code)]
+pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
+    let opts = SolveOptions {
+        eps,
+        yaw_eps: eps,
+        attitude: AttitudeModel::Shared,
+        attitude_eps: [zeps, aeps, aeps],
+        ..Default::default()
+    };
+    let t = std::time::Instant::now();
+    let d = solve_drone(scn, &scn.drones[0], &opts, &[]).expect("solve");
+    let h = d.hull3();
+    println!(
+        "Shared bisected z {zeps} ang {aeps}: {} boxes, widths {:.4} {:.4} {:.4}, {:.1} ms",
+        d.paving.len(),
+        h[0].wid(),
+        h[1].wid(),
+        h[2].wid(),
+        t.elapsed().as_secs_f64() * 1e3
     );
 }
