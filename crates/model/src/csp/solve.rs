@@ -159,9 +159,17 @@ pub fn pave_which(
     extra: &[(Expr, Interval)],
     x0: Option<&IntervalBox>,
 ) -> Result<Subpaving, PaverError> {
-    match DroneCsp::build(scn, drone, which, opts.attitude, opts.centered, extra) {
-        Some(mut csp) if opts.fixpoint_ratio > 0.0 => {
-            let mut ctc = CtcFixpoint::new(&mut csp.ctc, opts.fixpoint_ratio).max_iter(8);
+    // The arc alone is a thin 2-D set paved by many small boxes: there the centred form and the
+    // fixpoint cost more than they save (same boxes, twice the time), so plain HC4 is used.
+    let arc_only = which == Which::BaseOnly && extra.is_empty();
+    let (centered, fixpoint_ratio) = if arc_only {
+        (CenteredForm::Off, 0.0)
+    } else {
+        (opts.centered, opts.fixpoint_ratio)
+    };
+    match DroneCsp::build(scn, drone, which, opts.attitude, centered, extra) {
+        Some(mut csp) if fixpoint_ratio > 0.0 => {
+            let mut ctc = CtcFixpoint::new(&mut csp.ctc, fixpoint_ratio).max_iter(8);
             opts.paver().pave(x0.unwrap_or(&csp.x0), &mut ctc)
         }
         Some(mut csp) => opts.paver().pave(x0.unwrap_or(&csp.x0), &mut csp.ctc),
