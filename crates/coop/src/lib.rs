@@ -13,6 +13,7 @@
 //!   transport, with injectable loss, duplication, reordering and delay ([`Faults`]); messages
 //!   carry their round, so the actors reproduce [`cooperate`] exactly, whatever the faults.
 //! * [`solve_epoch`]: own solves (in parallel) then cooperation, for one scenario.
+//! * [`evaluate_dataset`]: the paper's fleet-size experiment (Table 1) over a dataset.
 //!
 //! Per-drone cost depends on the number of neighbours, never on the fleet size.
 
@@ -20,6 +21,7 @@ mod actor;
 mod bus;
 mod epoch;
 mod estimator;
+mod eval;
 mod fleet;
 mod message;
 mod transport;
@@ -28,6 +30,9 @@ pub use actor::{ActorError, run_actors};
 pub use bus::{ChannelBus, Faults};
 pub use epoch::{CoopOptions, EpochResult, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
+pub use eval::{
+    DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,
+};
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
 pub use message::PositionMsg;
 pub use transport::Transport;
