@@ -182,3 +182,83 @@ fn no_subcommand_prints_help_and_version() {
     assert!(o.status.success());
     assert!(String::from_utf8_lossy(&o.stdout).starts_with("setloc "));
 }
+
+fn assert_figure(dir: &Path, name: &str) {
+    let png = std::fs::read(dir.join(format!("{name}.png"))).unwrap();
+    assert!(png.starts_with(b"\x89PNG"), "{name}.png");
+    assert!(png.len() > 20_000, "{name}.png is only {} bytes", png.len());
+    let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
+    assert!(svg.contains("<svg") && svg.contains("<text"), "{name}.svg");
+}
+
+#[test]
+fn sim_then_eval_writes_tables_and_figures() {
+    let dir = temp_dir("sim_eval");
+    let ds = dir.join("ds.json");
+    let o = setloc(&["sim", "--drones", "2", "--duration", "2", "--out", s(&ds)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = dir.join("eval");
+    let o = setloc(&[
+        "eval",
+        s(&ds),
+        "--eps",
+        "0.05",
+        "--fleet-sizes",
+        "1,2",
+        "--figures-at",
+        "0,1.2",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("(a) Mean width"), "{stdout}");
+    assert!(stdout.contains("2 UAVs"), "{stdout}");
+    let csv = std::fs::read_to_string(out.join("table1.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 1 + 2, "{csv}");
+    assert!(csv.starts_with("fleet,id,epochs,empty,mean_width,mean_wx,mean_wy,mean_err"));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("table1.json")).unwrap()).unwrap();
+    assert_eq!(json["rows"][1]["fleet"], 2);
+    let cell = &json["rows"][1]["drones"][0];
+    assert_eq!(cell["epochs"], 10);
+    // the simulated truth is inside every interval outside failure episodes
+    assert_eq!(cell["contained"], cell["checked"]);
+    let epochs = std::fs::read_to_string(out.join("epochs.csv")).unwrap();
+    assert_eq!(epochs.lines().count(), 1 + 10 * 3);
+    for f in ["subpavings", "fleet_sizes", "timeseries"] {
+        assert_figure(&out, f);
+    }
+
+    // bad evaluation flags and data: exit 2, nothing solved
+    let o = setloc(&["eval", s(&ds), "--fleet-sizes", "3", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("--fleet-sizes: 3"), "{}", stderr(&o));
+    let o = setloc(&["eval", s(&ds), "--figures-at", "99", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(2));
+    let bad = dir.join("bad.json");
+    let text = std::fs::read_to_string(&ds).unwrap();
+    std::fs::write(&bad, text.replacen("\"t\": 0.2", "\"t\": -5.0", 1)).unwrap();
+    let o = setloc(&["eval", s(&bad), "--out", s(&dir.join("bad"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("epochs[1].t"), "{}", stderr(&o));
+    assert!(!dir.join("bad").exists());
+}
+
+#[test]
+fn demo_writes_everything() {
+    let dir = temp_dir("demo");
+    let o = setloc(&["demo", "--eps", "0.05", "--duration", "2", "--out", s(&dir)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("4 UAVs"), "{stdout}");
+    for f in ["dataset.json", "table1.csv", "table1.json", "epochs.csv"] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+        assert!(stdout.contains(f), "{f} not listed");
+    }
+    for f in ["subpavings", "fleet_sizes", "timeseries"] {
+        assert_figure(&dir, f);
+    }
+    let ds = setloc_model::Dataset::from_path(dir.join("dataset.json")).unwrap();
+    assert_eq!(ds.epochs.len(), 10);
+}

@@ -1,10 +1,55 @@
-//! `setloc demo`.
+//! `setloc demo`: the paper's experiment end to end with no input — simulate the default
+//! flight (4 drones, 5 landmarks, ±0.5 px, ±5 cm, 20 s with blind and shifted-image episodes),
+//! evaluate fleet sizes 1 to 4, print Table 1, write the dataset, tables and figures.
 
-use super::Outcome;
-use crate::cli::DemoArgs;
-use anyhow::{Result, bail};
+use super::eval::{evaluate, print_files};
+use super::{Outcome, coop_options};
+use crate::cli::{DemoArgs, EvalSettings, Method, SolverArgs};
+use anyhow::Result;
+use setloc_model::{SimConfig, simulate};
+use std::time::Instant;
+
+/// Paver precision of the demo (m on x, y; rad on yaw): the solver default.
+pub const DEMO_EPS: f64 = 0.01;
 
 /// Runs `setloc demo`.
-pub fn run(_a: &DemoArgs) -> Result<Outcome> {
-    bail!("not yet implemented")
+pub fn run(a: &DemoArgs) -> Result<Outcome> {
+    let start = Instant::now();
+    let mut cfg = SimConfig::default();
+    if let Some(t) = a.duration {
+        cfg.duration_s = t;
+    }
+    let ds = simulate(&cfg)?;
+    let solver = SolverArgs {
+        eps: a.eps.unwrap_or(DEMO_EPS),
+        yaw_eps: None,
+        method: Method::Contract,
+        tight: false,
+    };
+    let coop = coop_options(&solver, true)?;
+    std::fs::create_dir_all(&a.out)
+        .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", a.out.display()))?;
+    let dataset = a.out.join("dataset.json");
+    ds.write(&dataset)?;
+    println!(
+        "simulated {} drones, {} landmarks, {} epochs over {} s (seed {}), eps {} m / {} rad, \
+         method contract\n",
+        cfg.drones,
+        cfg.landmarks,
+        ds.epochs.len(),
+        cfg.duration_s,
+        cfg.seed,
+        coop.solve.eps,
+        coop.solve.yaw_eps
+    );
+    let settings = EvalSettings {
+        fleet_sizes: None,
+        figures_at: None,
+        quiet: a.quiet,
+    };
+    let mut files = vec![dataset];
+    files.extend(evaluate(&ds, &coop, Method::Contract, &settings, &a.out)?);
+    print_files(&files);
+    println!("demo done in {:.1} s", start.elapsed().as_secs_f64());
+    Ok(Outcome::Solved)
 }
