@@ -26,6 +26,12 @@ pub enum Command {
     /// Simulate a fleet flight and write a dataset (setloc-dataset/1).
     Sim(SimArgs),
     /// Evaluate a dataset for fleet sizes 1..n: Table 1 of the paper, CSV/JSON, figures.
+    ///
+    /// For each fleet size k the first k drones of every epoch cooperate (with the
+    /// inter-distances among them). Width = max(wx, wy) of the horizontal bounding box; error =
+    /// distance from its centre to the truth; containment counted over the epochs where no
+    /// drone of the fleet has a tracking failure. Empty domains are reported in the table (the
+    /// exit code stays 0).
     Eval(EvalArgs),
     /// Simulate the paper-like default flight, evaluate it, print Table 1, draw figures.
     Demo(DemoArgs),

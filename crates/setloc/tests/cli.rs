@@ -262,3 +262,21 @@ fn demo_writes_everything() {
     let ds = setloc_model::Dataset::from_path(dir.join("dataset.json")).unwrap();
     assert_eq!(ds.epochs.len(), 10);
 }
+
+#[test]
+fn inconsistent_data_exit_1_with_result() {
+    let dir = temp_dir("inconsistent");
+    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["drones"][1]["meas"]["base_dist"] =
+        serde_json::json!({"value": 50.05, "lo": 50.0, "hi": 50.1});
+    let input = dir.join("scenario.json");
+    std::fs::write(&input, v.to_string()).unwrap();
+    let out = dir.join("result.json");
+    let o = setloc(&["solve", s(&input), "--eps", "0.05", "--out", s(&out)]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("inconsistent data"), "{}", stderr(&o));
+    let r = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "r").unwrap();
+    assert_eq!(r.drones[1].status, DomainStatus::Empty);
+    assert!(r.drones[1].boxes.is_empty() && r.drones[1].hull.is_none());
+}

@@ -45,7 +45,20 @@ pub fn run(a: &SolveArgs) -> Result<Outcome> {
         }
         None => print!("{summary}"),
     }
-    Ok(outcome_of(&result))
+    let outcome = outcome_of(&result);
+    if outcome == Outcome::Inconsistent {
+        let empty: Vec<String> = result
+            .drones
+            .iter()
+            .filter(|d| d.status == DomainStatus::Empty)
+            .map(|d| d.id.to_string())
+            .collect();
+        eprintln!(
+            "inconsistent data: empty domain for drone id {} (even with the base-distance fallback)",
+            empty.join(", ")
+        );
+    }
+    Ok(outcome)
 }
 
 /// `Inconsistent` if some drone's final domain is empty.
