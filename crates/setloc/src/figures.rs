@@ -274,7 +274,7 @@ pub fn time_series(
 ) -> Result<Vec<PathBuf>> {
     both(
         base,
-        (1100, 900),
+        (1200, 900),
         |a| draw_series_panels(a, title, widths, errors),
         |a| draw_series_panels(a, title, widths, errors),
     )
@@ -321,7 +321,9 @@ fn draw_series_panel<DB: DrawingBackend>(
     if t1 <= t0 {
         t1 = t0 + 1.0;
     }
-    let mut chart = ChartBuilder::on(area)
+    let (plot, legend) = area.split_horizontally(area.dim_in_pixel().0.saturating_sub(190));
+    draw_series_legend(&legend, series)?;
+    let mut chart = ChartBuilder::on(&plot)
         .margin(12)
         .x_label_area_size(38)
         .y_label_area_size(60)
@@ -341,8 +343,8 @@ fn draw_series_panel<DB: DrawingBackend>(
     let clamp = |v: f64| v.max(LOG_FLOOR);
     for s in series {
         let c = drone_colour(s.index);
-        for (k, part) in segments(&s.alone).into_iter().enumerate() {
-            let e = chart
+        for part in segments(&s.alone) {
+            chart
                 .draw_series(DashedLineSeries::new(
                     part.into_iter().map(|(t, v)| (t, clamp(v))),
                     6,
@@ -350,35 +352,52 @@ fn draw_series_panel<DB: DrawingBackend>(
                     c.stroke_width(2),
                 ))
                 .map_err(draw_err)?;
-            if k == 0 {
-                e.label(format!("R{} alone", s.id)).legend(move |(x, y)| {
-                    DashedPathElement::new([(x, y), (x + 18, y)], 4, 3, c.stroke_width(2))
-                });
-            }
         }
-        for (k, part) in segments(&s.coop).into_iter().enumerate() {
-            let e = chart
+        for part in segments(&s.coop) {
+            chart
                 .draw_series(LineSeries::new(
                     part.into_iter().map(|(t, v)| (t, clamp(v))),
                     c.stroke_width(2),
                 ))
                 .map_err(draw_err)?;
-            if k == 0 {
-                e.label(format!("R{} cooperative", s.id))
-                    .legend(move |(x, y)| {
-                        PathElement::new([(x, y), (x + 18, y)], c.stroke_width(2))
-                    });
-            }
         }
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .label_font((SANS, 12))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK.mix(0.5))
-        .draw()
+    Ok(())
+}
+
+/// The legend column right of a time-series panel, in pixel coordinates.
+fn draw_series_legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    series: &[Series],
+) -> Result<()> {
+    let font = (SANS, 14).into_font().color(&BLACK);
+    let mut y = 30;
+    for s in series {
+        let c = drone_colour(s.index);
+        area.draw(&PathElement::new([(5, y), (35, y)], c.stroke_width(2)))
+            .map_err(draw_err)?;
+        area.draw(&Text::new(
+            format!("R{} cooperative", s.id),
+            (42, y - 8),
+            font.clone(),
+        ))
         .map_err(draw_err)?;
+        y += 22;
+        area.draw(&DashedPathElement::new(
+            [(5, y), (35, y)],
+            6,
+            4,
+            c.stroke_width(2),
+        ))
+        .map_err(draw_err)?;
+        area.draw(&Text::new(
+            format!("R{} alone", s.id),
+            (42, y - 8),
+            font.clone(),
+        ))
+        .map_err(draw_err)?;
+        y += 28;
+    }
     Ok(())
 }
 
