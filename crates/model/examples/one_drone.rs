@@ -15,6 +15,10 @@ fn main() {
     let eps: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let scn = Scenario::from_path(path).expect("scenario");
     tape_size(&scn);
+    if args.get(3).map(String::as_str) == Some("attitude") {
+        attitude_report(&scn, eps);
+        return;
+    }
     if let (Some(z), Some(a)) = (
         args.get(3).and_then(|s| s.parse().ok()),
         args.get(4).and_then(|s| s.parse().ok()),
@@ -111,4 +115,17 @@ pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
         h[2].wid(),
         t.elapsed().as_secs_f64() * 1e3
     );
+}
+
+/// Prints the attitude part of tight-mode boxes (how much the shared variables are narrowed).
+#[allow(dead_code)]
+pub fn attitude_report(scn: &Scenario, eps: f64) {
+    let opts = SolveOptions { eps, yaw_eps: eps, attitude: AttitudeModel::Shared, ..Default::default() };
+    let d = solve_drone(scn, &scn.drones[0], &opts, &[]).expect("solve");
+    let m = &scn.drones[0];
+    println!("measured z {:.5} roll {:.6} pitch {:.6}", m.z.wid(), m.roll.wid(), m.pitch.wid());
+    let h = d.paving.hull();
+    println!("hull     z {:.5} roll {:.6} pitch {:.6}", h[3].wid(), h[4].wid(), h[5].wid());
+    let mean = |k: usize| d.paving.iter().map(|b| b[k].wid()).sum::<f64>() / d.paving.len() as f64;
+    println!("mean box z {:.5} roll {:.6} pitch {:.6} | x {:.5} y {:.5} yaw {:.5}", mean(3), mean(4), mean(5), mean(0), mean(1), mean(2));
 }
