@@ -34,8 +34,13 @@ pub struct CtcTape {
     vals: Vec<Interval>,
     centered: CenteredForm,
     mid_vals: Vec<Interval>,
+    /// Sparse gradient arena ([`Tape::grad_workspace`]).
     grads: Vec<Interval>,
     mids: Vec<f64>,
+    /// Scratch of the centred step: the terms `gᵢ·(xᵢ − mᵢ)` of one output, and their suffix
+    /// sums.
+    terms: Vec<Interval>,
+    suffix: Vec<Interval>,
 }
 
 impl CtcTape {
@@ -50,6 +55,8 @@ impl CtcTape {
             vals,
             grads: Vec::new(),
             mids: vec![0.0; n_vars],
+            terms: Vec::new(),
+            suffix: Vec::new(),
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
         }
@@ -59,7 +66,10 @@ impl CtcTape {
     pub fn with_centered_form(mut self, cf: CenteredForm) -> Self {
         self.centered = cf;
         if cf == CenteredForm::On {
-            self.grads = vec![Interval::ZERO; self.tape.n_slots() * self.tape.n_vars()];
+            self.grads = self.tape.grad_workspace();
+            let n = self.tape.n_vars();
+            self.terms = vec![Interval::ZERO; n];
+            self.suffix = vec![Interval::ZERO; n + 1];
         }
         self
     }
@@ -107,10 +117,23 @@ impl CtcTape {
     }
 
     /// Centred-form step on an already contracted box; returns false if infeasible.
+    ///
+    /// For each output `f ∈ Y` with gradient enclosure `g` over the box and expansion point
+    /// `m`: `f(x) ∈ f(m) + Σ gᵢ (xᵢ − mᵢ)` for every `x` in the box (mean value theorem), so
+    /// `S = (f(m) + Σ gᵢ (xᵢ − mᵢ)) ∩ Y` must be non-empty, and each term is contracted in turn:
+    /// `gᵢ (xᵢ − mᵢ) ∈ S − f(m) − Σ_{j≠i} gⱼ (xⱼ − mⱼ)`. Only the variables the output depends
+    /// on have terms (the others have a zero gradient and would not be contracted). The sum over
+    /// `j ≠ i` is `prefix + suffix`: the prefix over the already contracted `xⱼ` (j < i),
+    /// extended after each step, and the suffix sums over the not yet contracted ones (j > i),
+    /// precomputed — O(n) per output instead of O(n²), each an outward enclosure of the same
+    /// real sum. If the centred enclosure `f(m) + Σ …` is already inside `Y` the output is
+    /// skipped: then `S − Σ_{j≠i}` contains every term `gᵢ (xᵢ − mᵢ)`, and the step could not
+    /// remove any point.
     fn centered_step(&mut self, x: &mut IntervalBox) -> bool {
         let n = self.tape.n_vars();
         self.load(x);
-        self.tape.forward_grad(&mut self.vals, &mut self.grads);
+        self.tape
+            .forward_grad_sparse(&mut self.vals, &mut self.grads);
         for i in 0..n {
             // The expansion point stays fixed while x narrows: f(x) ∈ f(m) + g·(x − m) holds
             // for every x in the original box, hence in every sub-box.
@@ -118,36 +141,57 @@ impl CtcTape {
             self.mid_vals[i] = Interval::point(self.mids[i]);
         }
         self.tape.forward(&mut self.mid_vals);
+        let m = &self.mids;
         for (k, &o) in self.tape.outputs().iter().enumerate() {
             let o = o as usize;
             let y = self.targets[k];
             let fm = self.mid_vals[o];
-            let g = &self.grads[o * n..(o + 1) * n];
+            let (vars, p0) = self.tape.grad_row(o);
+            let g = &self.grads[p0..p0 + vars.len()];
             if g.iter().any(|gi| !gi.is_bounded()) || !fm.is_bounded() {
                 continue; // not differentiable (or unbounded) on this box: nothing to gain
             }
-            // S = f(m) + Σ gᵢ (xᵢ − mᵢ) must meet Y; then each term is contracted in turn.
-            let m = &self.mids;
+            let r = vars.len();
+            let terms = &mut self.terms[..r];
             let mut sum = fm;
-            for i in 0..n {
-                sum += g[i] * (x[i] - m[i]);
+            for ((t, gi), &v) in terms.iter_mut().zip(g).zip(vars) {
+                let v = v as usize;
+                *t = *gi * (x[v] - m[v]);
+                sum += *t;
+            }
+            if sum.is_subset(y) {
+                continue; // no contraction possible (see above)
             }
             let s = sum & y;
             if s.is_empty() {
                 return false;
             }
-            for i in 0..n {
-                if g[i] == Interval::ZERO {
-                    continue;
+            // suffix[j] = terms[j] + … + terms[r − 1]; suffix[r] is unused (no term).
+            let suffix = &mut self.suffix[..=r];
+            if r > 0 {
+                suffix[r - 1] = terms[r - 1];
+                for j in (0..r - 1).rev() {
+                    suffix[j] = terms[j] + suffix[j + 1];
                 }
-                let mut others = fm;
-                for j in (0..n).filter(|&j| j != i) {
-                    others += g[j] * (x[j] - m[j]);
+            }
+            let mut prefix = fm;
+            for (j, (gi, &v)) in g.iter().zip(vars).enumerate() {
+                let v = v as usize;
+                if *gi == Interval::ZERO {
+                    continue; // zero term, nothing to contract
                 }
-                let d = div_rev_hull(s - others, g[i], x[i] - m[i]);
-                x[i] = x[i] & (d + m[i]);
-                if x[i].is_empty() {
+                let others = if j + 1 < r {
+                    prefix + suffix[j + 1]
+                } else {
+                    prefix
+                };
+                let d = div_rev_hull(s - others, *gi, x[v] - m[v]);
+                x[v] = x[v] & (d + m[v]);
+                if x[v].is_empty() {
                     return false;
+                }
+                if j + 1 < r {
+                    prefix += *gi * (x[v] - m[v]);
                 }
             }
         }

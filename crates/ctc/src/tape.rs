@@ -45,6 +45,43 @@ pub struct Tape {
     /// Slot of parameter k, if the parameter is used.
     params: Vec<Option<u32>>,
     var_used: Vec<bool>,
+    grad: GradPlan,
+}
+
+/// Sparse forward-mode differentiation plan, fixed at compile time.
+///
+/// Every slot `s` has a *row*: the variables it depends on (structurally), in increasing order,
+/// `row_vars[row_start[s]..row_start[s + 1]]`; the derivative `∂s/∂x_{row_vars[p]}` lives at
+/// position `p` of the gradient arena. Derivatives outside the row are identically zero and are
+/// neither stored nor computed. A variable's row is itself, with the constant derivative 1;
+/// constants and parameters have empty rows. Only instruction rows are written by
+/// [`Tape::forward_grad_sparse`], so the arena's other entries keep their initial values.
+#[derive(Clone, Debug, Default)]
+struct GradPlan {
+    row_start: Vec<u32>,
+    row_vars: Vec<u32>,
+    /// Per instruction with a non-empty row: what to compute.
+    instrs: Vec<GradInstr>,
+    /// `(d_out, d_a, d_b)` arena positions, `NONE` where the operand does not depend on the var.
+    entries: Vec<[u32; 3]>,
+    /// The initial arena: 1 at the variables' own entries, 0 elsewhere.
+    init: Vec<Interval>,
+}
+
+/// Marks a missing operand derivative (structurally zero).
+const NONE: u32 = u32::MAX;
+
+#[derive(Clone, Copy, Debug)]
+struct GradInstr {
+    op: Op,
+    a: u32,
+    b: u32,
+    out: u32,
+    /// Range of `GradPlan::entries`.
+    first: u32,
+    last: u32,
+    /// For `sin`/`cos`: a slot holding `cos a` / `sin a` if the tape computes it (else NONE).
+    partner: u32,
 }
 
 #[derive(Hash, PartialEq, Eq)]
@@ -57,6 +94,8 @@ enum Key {
 struct Compiler {
     n_vars: usize,
     leaves: Vec<Interval>,
+    /// Per leaf: true for a parameter (its value is not known at compile time).
+    leaf_is_param: Vec<bool>,
     leaf_params: Vec<(usize, usize)>,
     instrs: Vec<(Op, u32, u32)>,
     keys: HashMap<Key, u32>,
@@ -116,12 +155,30 @@ impl Compiler {
         if let Some(k) = param {
             self.leaf_params.push((k, self.leaves.len()));
         }
+        self.leaf_is_param.push(param.is_some());
         self.leaves.push(value);
         self.keys.insert(key, s);
         s
     }
 
+    /// The value of temporary slot `s` if it is a constant leaf (not a parameter).
+    fn const_value(&self, s: u32) -> Option<Interval> {
+        if (LEAF..INSTR).contains(&s) {
+            let k = (s - LEAF) as usize;
+            (!self.leaf_is_param[k]).then(|| self.leaves[k])
+        } else {
+            None
+        }
+    }
+
     fn instr(&mut self, op: Op, a: u32, b: u32) -> u32 {
+        // Constant folding: an operation on constants is evaluated once, here, with the same
+        // (outward-rounded) code the tape would run, so the slot gets exactly the value every
+        // forward pass would compute; it becomes a read-only constant leaf.
+        if let (Some(va), Some(vb)) = (self.const_value(a), self.const_value(b)) {
+            let v = eval(op, va, vb);
+            return self.leaf(Key::Const(v.inf().to_bits(), v.sup().to_bits()), v, None);
+        }
         *self.keys.entry(Key::Op(op, a, b)).or_insert_with(|| {
             self.instrs.push((op, a, b));
             INSTR + self.instrs.len() as u32 - 1
@@ -138,6 +195,7 @@ impl Tape {
         let mut c = Compiler {
             n_vars,
             leaves: Vec::new(),
+            leaf_is_param: Vec::new(),
             leaf_params: Vec::new(),
             instrs: Vec::new(),
             keys: HashMap::new(),
@@ -173,18 +231,23 @@ impl Tape {
         for &(k, leaf) in &c.leaf_params {
             params[k] = Some((first_leaf + leaf) as u32);
         }
+        let outputs: Vec<u32> = roots.into_iter().map(map).collect();
+        let grad = GradPlan::build(n_vars, init.len(), &instrs);
         let mut var_used = vec![false; n_vars];
-        for e in exprs {
-            mark_vars(e, &mut var_used);
+        for &o in &outputs {
+            for &v in grad.row(o as usize) {
+                var_used[v as usize] = true;
+            }
         }
         Tape {
             n_vars,
             init,
             first_instr_slot,
             instrs,
-            outputs: roots.into_iter().map(map).collect(),
+            outputs,
             params,
             var_used,
+            grad,
         }
     }
 
@@ -265,36 +328,199 @@ impl Tape {
 
     /// Forward evaluation with the interval gradient (forward-mode differentiation):
     /// `grads[slot * n_vars + i]` encloses `∂slot/∂x_i` over the box in `vals[0..n_vars]`.
+    ///
+    /// Dense layout for callers; [`Tape::forward_grad_sparse`] is the fast path.
     pub fn forward_grad(&self, vals: &mut [Interval], grads: &mut [Interval]) {
         let n = self.n_vars;
-        for g in grads[..self.first_instr_slot * n].iter_mut() {
+        let mut sparse = self.grad_workspace();
+        self.forward_grad_sparse(vals, &mut sparse);
+        for g in grads[..self.n_slots() * n].iter_mut() {
             *g = Interval::ZERO;
         }
-        for i in 0..n {
-            grads[i * n + i] = Interval::point(1.0);
+        for s in 0..self.n_slots() {
+            let start = self.grad.row_start[s] as usize;
+            for (p, &v) in self.grad.row(s).iter().enumerate() {
+                grads[s * n + v as usize] = sparse[start + p];
+            }
         }
-        for ins in &self.instrs {
-            let (ia, ib, io) = (ins.a as usize, ins.b as usize, ins.out as usize);
-            let (a, b) = (vals[ia], vals[ib]);
-            let z = eval(ins.op, a, b);
-            vals[io] = z;
-            for i in 0..n {
-                let (da, db) = (grads[ia * n + i], grads[ib * n + i]);
-                grads[io * n + i] = deriv(ins.op, z, a, b, da, db);
+    }
+
+    /// A fresh sparse gradient arena for [`Tape::forward_grad_sparse`].
+    pub fn grad_workspace(&self) -> Vec<Interval> {
+        self.grad.init.clone()
+    }
+
+    /// The sparse gradient row of `slot`: the variables it depends on (increasing) and the
+    /// arena position of the first one (the others follow contiguously). Derivatives with
+    /// respect to the other variables are identically zero.
+    pub fn grad_row(&self, slot: usize) -> (&[u32], usize) {
+        (self.grad.row(slot), self.grad.row_start[slot] as usize)
+    }
+
+    /// Forward evaluation with the sparse interval gradient: after the call, for every slot `s`,
+    /// `grads[p + k]` encloses `∂s/∂x_{vars[k]}` over the box in `vals[0..n_vars]`, where
+    /// `(vars, p) = grad_row(s)`. `grads` must come from [`Tape::grad_workspace`] (only
+    /// instruction rows are written; the variables' unit derivatives are kept from it).
+    pub fn forward_grad_sparse(&self, vals: &mut [Interval], grads: &mut [Interval]) {
+        self.forward(vals);
+        let entries = &self.grad.entries;
+        for gi in &self.grad.instrs {
+            let (a, b, z) = (
+                vals[gi.a as usize],
+                vals[gi.b as usize],
+                vals[gi.out as usize],
+            );
+            let ents = &entries[gi.first as usize..gi.last as usize];
+            match gi.op {
+                Op::Unary(u) => {
+                    // dz = f'(a) · da (the factor computed once for all variables).
+                    let factor = match u {
+                        UnaryOp::Neg => Interval::point(-1.0),
+                        UnaryOp::Sqr => Interval::new(2.0 * a.inf(), 2.0 * a.sup()),
+                        UnaryOp::Sqrt => Interval::new(2.0 * z.inf(), 2.0 * z.sup()),
+                        UnaryOp::Powi(n) => f64::from(n) * a.powi(n - 1),
+                        UnaryOp::Sin => {
+                            if gi.partner != NONE {
+                                vals[gi.partner as usize]
+                            } else {
+                                a.cos()
+                            }
+                        }
+                        UnaryOp::Cos => {
+                            -(if gi.partner != NONE {
+                                vals[gi.partner as usize]
+                            } else {
+                                a.sin()
+                            })
+                        }
+                        UnaryOp::Exp => z,
+                        UnaryOp::Ln => a,
+                        UnaryOp::Abs => {
+                            if a.inf() >= 0.0 {
+                                Interval::point(1.0)
+                            } else if a.sup() <= 0.0 {
+                                Interval::point(-1.0)
+                            } else {
+                                Interval::new(-1.0, 1.0)
+                            }
+                        }
+                    };
+                    for &[o, pa, _] in ents {
+                        let da = grads[pa as usize];
+                        grads[o as usize] = if da == Interval::ZERO {
+                            Interval::ZERO
+                        } else {
+                            match u {
+                                UnaryOp::Neg => -da,
+                                UnaryOp::Sqrt | UnaryOp::Ln => da / factor,
+                                UnaryOp::Abs if factor.inf() == factor.sup() => {
+                                    if factor.inf() > 0.0 { da } else { -da }
+                                }
+                                _ => factor * da,
+                            }
+                        };
+                    }
+                }
+                Op::Binary(o) => {
+                    for &[out, pa, pb] in ents {
+                        let da = (pa != NONE).then(|| grads[pa as usize]);
+                        let db = (pb != NONE).then(|| grads[pb as usize]);
+                        grads[out as usize] = deriv2(o, z, a, b, da, db);
+                    }
+                }
             }
         }
     }
 }
 
-fn mark_vars(e: &Expr, used: &mut [bool]) {
-    match e.node() {
-        Node::Var(i) => used[*i] = true,
-        Node::Const(_) | Node::Param(_) => {}
-        Node::Unary(_, a) => mark_vars(a, used),
-        Node::Binary(_, a, b) => {
-            mark_vars(a, used);
-            mark_vars(b, used);
+impl GradPlan {
+    fn build(n_vars: usize, n_slots: usize, instrs: &[Instr]) -> GradPlan {
+        let mut row_start = Vec::with_capacity(n_slots + 1);
+        let mut row_vars: Vec<u32> = Vec::new();
+        let mut init = Vec::new();
+        row_start.push(0u32);
+        for i in 0..n_vars {
+            row_vars.push(i as u32);
+            init.push(Interval::point(1.0));
+            row_start.push(row_vars.len() as u32);
         }
+        // Constants and parameters: empty rows.
+        let first_instr = instrs.first().map_or(n_slots, |i| i.out as usize);
+        for _ in n_vars..first_instr {
+            row_start.push(row_vars.len() as u32);
+        }
+        // sin/cos partners: slot of `sin a` (resp. `cos a`) for each argument slot `a`.
+        let mut sin_of = HashMap::new();
+        let mut cos_of = HashMap::new();
+        for ins in instrs {
+            match ins.op {
+                Op::Unary(UnaryOp::Sin) => sin_of.insert(ins.a, ins.out),
+                Op::Unary(UnaryOp::Cos) => cos_of.insert(ins.a, ins.out),
+                _ => None,
+            };
+        }
+        let mut plan_instrs = Vec::new();
+        let mut entries = Vec::new();
+        for ins in instrs {
+            debug_assert_eq!(ins.out as usize, row_start.len() - 1);
+            let (ra, rb) = (ins.a as usize, ins.b as usize);
+            let (sa, ea) = (row_start[ra] as usize, row_start[ra + 1] as usize);
+            let (sb, eb) = (row_start[rb] as usize, row_start[rb + 1] as usize);
+            let unary = matches!(ins.op, Op::Unary(_));
+            let first = entries.len() as u32;
+            // Merge the two sorted rows (a unary operation has no second row).
+            let (mut p, mut q) = (sa, if unary { eb } else { sb });
+            while p < ea || q < eb {
+                let va = if p < ea { row_vars[p] } else { u32::MAX };
+                let vb = if q < eb { row_vars[q] } else { u32::MAX };
+                let v = va.min(vb);
+                let da = if va == v {
+                    p += 1;
+                    (p - 1) as u32
+                } else {
+                    NONE
+                };
+                let db = if vb == v {
+                    q += 1;
+                    (q - 1) as u32
+                } else {
+                    NONE
+                };
+                entries.push([row_vars.len() as u32, da, db]);
+                row_vars.push(v);
+                init.push(Interval::ZERO);
+            }
+            row_start.push(row_vars.len() as u32);
+            let last = entries.len() as u32;
+            if last > first {
+                let partner = match ins.op {
+                    Op::Unary(UnaryOp::Sin) => cos_of.get(&ins.a).copied().unwrap_or(NONE),
+                    Op::Unary(UnaryOp::Cos) => sin_of.get(&ins.a).copied().unwrap_or(NONE),
+                    _ => NONE,
+                };
+                plan_instrs.push(GradInstr {
+                    op: ins.op,
+                    a: ins.a,
+                    b: ins.b,
+                    out: ins.out,
+                    first,
+                    last,
+                    partner,
+                });
+            }
+        }
+        GradPlan {
+            row_start,
+            row_vars,
+            instrs: plan_instrs,
+            entries,
+            init,
+        }
+    }
+
+    /// Variables slot `s` depends on, in increasing order.
+    fn row(&self, s: usize) -> &[u32] {
+        &self.row_vars[self.row_start[s] as usize..self.row_start[s + 1] as usize]
     }
 }
 
@@ -355,71 +581,76 @@ fn rev(op: Op, z: Interval, a: Interval, b: Interval) -> (Interval, Interval) {
     }
 }
 
-/// Derivative of one operation (chain rule), as an enclosure over the box.
+/// Derivative of a binary operation (chain rule) as an enclosure over the box; `None` is a
+/// structurally zero operand derivative (at least one is present).
 #[inline(always)]
-fn deriv(op: Op, z: Interval, a: Interval, b: Interval, da: Interval, db: Interval) -> Interval {
-    let zero = Interval::ZERO;
-    match op {
-        Op::Unary(u) => {
-            if da == zero {
-                return zero;
+fn deriv2(
+    o: BinaryOp,
+    z: Interval,
+    a: Interval,
+    b: Interval,
+    da: Option<Interval>,
+    db: Option<Interval>,
+) -> Interval {
+    match o {
+        BinaryOp::Add => match (da, db) {
+            (Some(da), Some(db)) => da + db,
+            (Some(d), None) | (None, Some(d)) => d,
+            (None, None) => Interval::ZERO,
+        },
+        BinaryOp::Sub => match (da, db) {
+            (Some(da), Some(db)) => da - db,
+            (Some(da), None) => da,
+            (None, Some(db)) => -db,
+            (None, None) => Interval::ZERO,
+        },
+        BinaryOp::Mul => match (da, db) {
+            (Some(da), Some(db)) => da * b + a * db,
+            (Some(da), None) => da * b,
+            (None, Some(db)) => a * db,
+            (None, None) => Interval::ZERO,
+        },
+        BinaryOp::Div => match (da, db) {
+            (Some(da), Some(db)) => (da - z * db) / b,
+            (Some(da), None) => da / b,
+            (None, Some(db)) => -(z * db) / b,
+            (None, None) => Interval::ZERO,
+        },
+        BinaryOp::Atan2 => {
+            // atan2(y = a, x = b) jumps by 2π across the negative x axis: no mean-value form
+            // holds on a box meeting it (nor at the origin), so the derivative is reported
+            // unbounded and the centred form skips the constraint.
+            if b.inf() <= 0.0 && a.contains(0.0) {
+                return Interval::ENTIRE;
             }
-            match u {
-                UnaryOp::Neg => -da,
-                UnaryOp::Sqr => 2.0 * a * da,
-                UnaryOp::Sqrt => da / (2.0 * z),
-                UnaryOp::Powi(n) => f64::from(n) * a.powi(n - 1) * da,
-                UnaryOp::Sin => a.cos() * da,
-                UnaryOp::Cos => -(a.sin() * da),
-                UnaryOp::Exp => z * da,
-                UnaryOp::Ln => da / a,
-                UnaryOp::Abs => {
-                    let s = if a.inf() >= 0.0 {
-                        Interval::point(1.0)
-                    } else if a.sup() <= 0.0 {
-                        Interval::point(-1.0)
-                    } else {
-                        Interval::new(-1.0, 1.0)
-                    };
-                    s * da
-                }
+            let num = match (da, db) {
+                (Some(da), Some(db)) => b * da - a * db,
+                (Some(da), None) => b * da,
+                (None, Some(db)) => -(a * db),
+                (None, None) => Interval::ZERO,
+            };
+            num / (a.sqr() + b.sqr())
+        }
+        BinaryOp::Min | BinaryOp::Max => {
+            let (da, db) = (da.unwrap_or(Interval::ZERO), db.unwrap_or(Interval::ZERO));
+            // Where the choice of operand is ambiguous, the derivative is in their hull.
+            let pick_a = if o == BinaryOp::Min {
+                a.sup() < b.inf()
+            } else {
+                a.inf() > b.sup()
+            };
+            let pick_b = if o == BinaryOp::Min {
+                b.sup() < a.inf()
+            } else {
+                b.inf() > a.sup()
+            };
+            if pick_a {
+                da
+            } else if pick_b {
+                db
+            } else {
+                da | db
             }
         }
-        Op::Binary(o) => match o {
-            BinaryOp::Add => da + db,
-            BinaryOp::Sub => da - db,
-            BinaryOp::Mul => da * b + a * db,
-            BinaryOp::Div => (da - z * db) / b,
-            BinaryOp::Atan2 => {
-                // atan2(y = a, x = b) jumps by 2π across the negative x axis: no mean-value
-                // form holds on a box meeting it (nor at the origin), so the derivative is
-                // reported unbounded and the centred form skips the constraint.
-                if b.inf() <= 0.0 && a.contains(0.0) {
-                    Interval::ENTIRE
-                } else {
-                    (b * da - a * db) / (a.sqr() + b.sqr())
-                }
-            }
-            BinaryOp::Min | BinaryOp::Max => {
-                // Where the choice of operand is ambiguous, the derivative is in their hull.
-                let pick_a = if o == BinaryOp::Min {
-                    a.sup() < b.inf()
-                } else {
-                    a.inf() > b.sup()
-                };
-                let pick_b = if o == BinaryOp::Min {
-                    b.sup() < a.inf()
-                } else {
-                    b.inf() > a.sup()
-                };
-                if pick_a {
-                    da
-                } else if pick_b {
-                    db
-                } else {
-                    da | db
-                }
-            }
-        },
     }
 }

@@ -1,0 +1,59 @@
+//! Deterministic workload for instruction-count profiling (`valgrind --tool=callgrind`):
+//! `perf_solve <scenario> <mode> <reps>` with mode `solve` (the default paper solve: Constants,
+//! centred form, fixpoint 0.05), `shared` (same in tight mode) or `ctc` (contractions of the
+//! prior box, centred form, no fixpoint).
+
+use setloc_ctc::{CenteredForm, Contractor};
+use setloc_model::Scenario;
+use setloc_model::csp::{AttitudeModel, DroneCsp, SolveOptions, Which, solve_drone};
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let scn = Scenario::from_path(&args[1]).expect("scenario");
+    let mode = args.get(2).map(String::as_str).unwrap_or("solve");
+    let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    match mode {
+        "ctc" => {
+            let csp = DroneCsp::build(
+                &scn,
+                &scn.drones[0],
+                Which::ImageAndBase,
+                AttitudeModel::Constants,
+                CenteredForm::On,
+                &[],
+            )
+            .unwrap();
+            let mut c = csp.ctc.clone();
+            let mut w = 0.0;
+            for _ in 0..reps {
+                let mut b = csp.x0.clone();
+                c.contract(&mut b);
+                w += b[0].wid();
+            }
+            println!("{w}");
+        }
+        _ => {
+            let attitude = if mode == "shared" {
+                AttitudeModel::Shared
+            } else {
+                AttitudeModel::Constants
+            };
+            let opts = SolveOptions {
+                attitude,
+                ..Default::default()
+            };
+            for _ in 0..reps {
+                let d = solve_drone(&scn, &scn.drones[0], &opts, &[]).expect("solve");
+                let h = d.hull3();
+                println!(
+                    "{} boxes {} contractions {:.4} {:.4} {:.4}",
+                    d.paving.len(),
+                    d.paving.stats.contractions,
+                    h[0].wid(),
+                    h[1].wid(),
+                    h[2].wid()
+                );
+            }
+        }
+    }
+}
