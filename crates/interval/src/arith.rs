@@ -103,32 +103,25 @@ impl Interval {
     /// ```
     #[inline(always)]
     pub fn mul(self, y: Interval) -> Interval {
+        let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
+        if !EXACT_ROUNDING {
+            // Fast path: four finite bounds (so both operands are non-empty: an empty interval
+            // has infinite bounds) give four finite or overflowing products, never NaN, and
+            // `0 × finite = 0` needs no special case.
+            let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
+            if m < POS_INF {
+                return mul_stepped(a, b, c, d, a * c, a * d, b * c, b * d);
+            }
+        }
         if self.is_empty() || y.is_empty() {
             return Interval::EMPTY;
         }
-        let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
         if !EXACT_ROUNDING {
             // Four products, branch-free but for the `0 × ∞ = 0` convention. Each is within half
             // an ulp of the exact product, so stepping the min down and the max up encloses them
             // all.
             let (p1, p2, p3, p4) = (bmul(a, c), bmul(a, d), bmul(b, c), bmul(b, d));
-            let lo = fmin(fmin(p1, p2), fmin(p3, p4));
-            let hi = fmax(fmax(p1, p2), fmax(p3, p4));
-            if lo != 0.0 && hi != 0.0 {
-                return Interval {
-                    lo: down(lo),
-                    hi: up(hi),
-                };
-            }
-            // A zero bound is exact only if no nonzero product underflowed to zero.
-            let uf = |p: f64, u: f64, v: f64| p == 0.0 && u != 0.0 && v != 0.0;
-            let underflow = uf(p1, a, c) || uf(p2, a, d) || uf(p3, b, c) || uf(p4, b, d);
-            let step_lo = lo != 0.0 || underflow;
-            let step_hi = hi != 0.0 || underflow;
-            return Interval {
-                lo: if step_lo { down(lo) } else { 0.0 },
-                hi: if step_hi { up(hi) } else { 0.0 },
-            };
+            return mul_stepped(a, b, c, d, p1, p2, p3, p4);
         }
         let (lo, hi) = match (class(self), class(y)) {
             (Class::Pos, Class::Pos) => (mul_down(a, c), mul_up(b, d)),
@@ -161,7 +154,38 @@ impl Interval {
     /// assert!((Interval::ZERO / Interval::new(-1.0, 1.0)).is_superset(Interval::ZERO)); // tightest, or 1 ulp wider without FMA
     /// assert!((Interval::new(1.0, 2.0) / Interval::ZERO).is_empty());
     /// ```
+    #[inline(always)]
     pub fn div(self, y: Interval) -> Interval {
+        if !EXACT_ROUNDING {
+            // Fast path: finite bounds (hence non-empty operands) and a divisor of constant
+            // sign. For y > 0 the quotient is increasing in the dividend and monotone in the
+            // divisor with the dividend's sign, so the lower bound is `a / (a ≥ 0 ? d : c)` and
+            // the upper `b / (b ≥ 0 ? c : d)`; y < 0 is `(−x) / (−y)`. A zero dividend bound
+            // gives an exact zero; every other quotient is stepped one ulp outward (an
+            // underflowing quotient too: `down(0) < 0`).
+            let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
+            let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
+            if m < POS_INF && (c > 0.0 || d < 0.0) {
+                let (a, b, c, d) = if c > 0.0 { (a, b, c, d) } else { (-b, -a, -d, -c) };
+                let lo = if a == 0.0 {
+                    0.0
+                } else {
+                    down(a / if a >= 0.0 { d } else { c })
+                };
+                let hi = if b == 0.0 {
+                    0.0
+                } else {
+                    up(b / if b >= 0.0 { c } else { d })
+                };
+                return Interval { lo, hi };
+            }
+        }
+        self.div_general(y)
+    }
+
+    /// [`Interval::div`] for all cases.
+    #[inline(never)]
+    fn div_general(self, y: Interval) -> Interval {
         if self.is_empty() || y.is_empty() || (y.lo == 0.0 && y.hi == 0.0) {
             return Interval::EMPTY;
         }
@@ -238,12 +262,14 @@ impl Interval {
             return Interval::EMPTY;
         }
         let (l, h) = (self.lo, self.hi);
+        // No NaN here (non-empty bounds; a product of a nonzero by itself), so the cheap
+        // min/max apply; `max(0)` repairs a lower bound stepped below an underflowed zero.
         if l >= 0.0 {
-            Interval::raw(mul_down(l, l).max(0.0), mul_up(h, h))
+            Interval::raw(fmax(mul_down(l, l), 0.0), mul_up(h, h))
         } else if h <= 0.0 {
-            Interval::raw(mul_down(h, h).max(0.0), mul_up(l, l))
+            Interval::raw(fmax(mul_down(h, h), 0.0), mul_up(l, l))
         } else {
-            let m = (-l).max(h);
+            let m = fmax(-l, h);
             Interval::raw(0.0, mul_up(m, m))
         }
     }
@@ -352,6 +378,50 @@ impl Interval {
             return Interval::EMPTY;
         }
         Interval::raw(self.lo.max(y.lo), self.hi.max(y.hi))
+    }
+}
+
+/// The non-FMA product `[a, b] × [c, d]` from its four bound products (computed with the
+/// `0 × ∞ = 0` convention, none NaN): each is within half an ulp of the exact product, so
+/// stepping the min down and the max up encloses them all; a zero bound is kept exact unless
+/// some nonzero product underflowed to zero.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn mul_stepped(a: f64, b: f64, c: f64, d: f64, p1: f64, p2: f64, p3: f64, p4: f64) -> Interval {
+    let lo = fmin(fmin(p1, p2), fmin(p3, p4));
+    let hi = fmax(fmax(p1, p2), fmax(p3, p4));
+    if lo != 0.0 && hi != 0.0 {
+        return Interval {
+            lo: down(lo),
+            hi: up(hi),
+        };
+    }
+    mul_zero_bound(a, b, c, d, p1, p2, p3, p4, lo, hi)
+}
+
+/// Slow part of [`mul_stepped`]: a bound is zero.
+#[allow(clippy::too_many_arguments)]
+#[cold]
+#[inline(never)]
+fn mul_zero_bound(
+    a: f64,
+    b: f64,
+    c: f64,
+    d: f64,
+    p1: f64,
+    p2: f64,
+    p3: f64,
+    p4: f64,
+    lo: f64,
+    hi: f64,
+) -> Interval {
+    let uf = |p: f64, u: f64, v: f64| p == 0.0 && u != 0.0 && v != 0.0;
+    let underflow = uf(p1, a, c) || uf(p2, a, d) || uf(p3, b, c) || uf(p4, b, d);
+    let step_lo = lo != 0.0 || underflow;
+    let step_hi = hi != 0.0 || underflow;
+    Interval {
+        lo: if step_lo { down(lo) } else { 0.0 },
+        hi: if step_hi { up(hi) } else { 0.0 },
     }
 }
 

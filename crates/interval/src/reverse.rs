@@ -95,7 +95,19 @@ pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// let r = div_rev_hull(Interval::point(1.0), Interval::new(-1.0, 2.0), Interval::new(0.0, 10.0));
 /// assert!((r).is_superset(Interval::new(0.5, 10.0))); // tightest, or 1 ulp wider without FMA
 /// ```
+#[inline(always)]
 pub fn div_rev_hull(c: Interval, b: Interval, r: Interval) -> Interval {
+    // Common case first: a divisor of constant sign (not touching zero), where the result is
+    // the plain `r ∩ c / b` (an empty operand gives an empty quotient or intersection).
+    if b.inf() > 0.0 || b.sup() < 0.0 {
+        return r & (c / b);
+    }
+    div_rev_hull_general(c, b, r)
+}
+
+/// [`div_rev_hull`] for a divisor touching or containing zero (or empty).
+#[inline(never)]
+fn div_rev_hull_general(c: Interval, b: Interval, r: Interval) -> Interval {
     if c.is_empty() || b.is_empty() || r.is_empty() {
         return Interval::EMPTY;
     }

@@ -1,7 +1,8 @@
 //! Deterministic workload for instruction-count profiling (`valgrind --tool=callgrind`):
 //! `perf_solve <scenario> <mode> <reps>` with mode `solve` (the default paper solve: Constants,
 //! centred form, fixpoint 0.05), `shared` (same in tight mode) or `ctc` (contractions of the
-//! prior box, centred form, no fixpoint).
+//! prior box, centred form, no fixpoint); `off` is the paper solve with HC4 only (no centred
+//! form, no fixpoint).
 
 use setloc_ctc::{CenteredForm, Contractor};
 use setloc_model::Scenario;
@@ -38,10 +39,14 @@ fn main() {
             } else {
                 AttitudeModel::Constants
             };
-            let opts = SolveOptions {
+            let mut opts = SolveOptions {
                 attitude,
                 ..Default::default()
             };
+            if mode == "off" {
+                opts.centered = CenteredForm::Off;
+                opts.fixpoint_ratio = 0.0;
+            }
             for _ in 0..reps {
                 let d = solve_drone(&scn, &scn.drones[0], &opts, &[]).expect("solve");
                 let h = d.hull3();
