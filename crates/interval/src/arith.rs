@@ -166,7 +166,11 @@ impl Interval {
             let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
             let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
             if m < POS_INF && (c > 0.0 || d < 0.0) {
-                let (a, b, c, d) = if c > 0.0 { (a, b, c, d) } else { (-b, -a, -d, -c) };
+                let (a, b, c, d) = if c > 0.0 {
+                    (a, b, c, d)
+                } else {
+                    (-b, -a, -d, -c)
+                };
                 let lo = if a == 0.0 {
                     0.0
                 } else {
