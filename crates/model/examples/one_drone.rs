@@ -120,12 +120,35 @@ pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
 /// Prints the attitude part of tight-mode boxes (how much the shared variables are narrowed).
 #[allow(dead_code)]
 pub fn attitude_report(scn: &Scenario, eps: f64) {
-    let opts = SolveOptions { eps, yaw_eps: eps, attitude: AttitudeModel::Shared, ..Default::default() };
+    let opts = SolveOptions {
+        eps,
+        yaw_eps: eps,
+        attitude: AttitudeModel::Shared,
+        ..Default::default()
+    };
     let d = solve_drone(scn, &scn.drones[0], &opts, &[]).expect("solve");
     let m = &scn.drones[0];
-    println!("measured z {:.5} roll {:.6} pitch {:.6}", m.z.wid(), m.roll.wid(), m.pitch.wid());
+    println!(
+        "measured z {:.5} roll {:.6} pitch {:.6}",
+        m.z.wid(),
+        m.roll.wid(),
+        m.pitch.wid()
+    );
     let h = d.paving.hull();
-    println!("hull     z {:.5} roll {:.6} pitch {:.6}", h[3].wid(), h[4].wid(), h[5].wid());
+    println!(
+        "hull     z {:.5} roll {:.6} pitch {:.6}",
+        h[3].wid(),
+        h[4].wid(),
+        h[5].wid()
+    );
     let mean = |k: usize| d.paving.iter().map(|b| b[k].wid()).sum::<f64>() / d.paving.len() as f64;
-    println!("mean box z {:.5} roll {:.6} pitch {:.6} | x {:.5} y {:.5} yaw {:.5}", mean(3), mean(4), mean(5), mean(0), mean(1), mean(2));
+    println!(
+        "mean box z {:.5} roll {:.6} pitch {:.6} | x {:.5} y {:.5} yaw {:.5}",
+        mean(3),
+        mean(4),
+        mean(5),
+        mean(0),
+        mean(1),
+        mean(2)
+    );
 }
