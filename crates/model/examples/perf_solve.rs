@@ -2,7 +2,8 @@
 //! `perf_solve <scenario> <mode> <reps>` with mode `solve` (the default paper solve: Constants,
 //! centred form, fixpoint 0.05), `shared` (same in tight mode) or `ctc` (contractions of the
 //! prior box, centred form, no fixpoint); `off` is the paper solve with HC4 only (no centred
-//! form, no fixpoint).
+//! form, no fixpoint); `ring` is the engine benchmark's HC4 of `x² + y² ∈ [1, 1.01]` (the
+//! scenario is loaded but unused).
 
 use setloc_ctc::{CenteredForm, Contractor};
 use setloc_model::Scenario;
@@ -14,6 +15,20 @@ fn main() {
     let mode = args.get(2).map(String::as_str).unwrap_or("solve");
     let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     match mode {
+        "ring" => {
+            use setloc_ctc::{CtcTape, Expr};
+            use setloc_interval::{Interval, IntervalBox};
+            let (x, y) = (Expr::var(0), Expr::var(1));
+            let mut r = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+            let b0 = IntervalBox::new(&[Interval::new(0.5, 1.5), Interval::new(-0.2, 0.3)]);
+            let mut w = 0.0;
+            for _ in 0..reps {
+                let mut b = b0.clone();
+                r.contract(std::hint::black_box(&mut b));
+                w += b[0].wid();
+            }
+            println!("{w}");
+        }
         "ctc" => {
             let csp = DroneCsp::build(
                 &scn,
