@@ -1,8 +1,10 @@
 //! [`Estimator`]: one drone's cooperative refinement, as pure logic.
 
-use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
+use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
-use setloc_model::csp::{AttitudeModel, DroneDomain, SolveOptions, Which, dims, pave_which};
+use setloc_model::csp::{
+    AttitudeModel, DroneCsp, DroneDomain, SolveOptions, Which, dims, pave_which,
+};
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
 
@@ -10,11 +12,12 @@ use std::sync::Arc;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub enum Refinement {
     /// The paper's method: contract every box of the subpaving with the inter-distance
-    /// constraints and drop the empty ones (no new bisection). Cheap.
+    /// constraints (alternated with the drone's own constraints) and drop the empty ones (no
+    /// new bisection). Cheap.
     #[default]
     Contract,
-    /// Re-pave from the current hull with all own constraints and the inter-distances
-    /// (tighter, several times the cost).
+    /// Re-pave from the current hull with all own constraints and the inter-distances, then
+    /// contract as `Contract` does (tighter, several times the cost).
     Repave,
 }
 
@@ -40,6 +43,9 @@ pub struct Estimator {
     tol: f64,
     scn: Arc<Scenario>,
     index: usize,
+    /// The drone's own constraints (built on first use), re-applied to every box after the
+    /// inter-distances: a box must satisfy both, and each sharpens the other.
+    own: Option<CtcTape>,
 }
 
 impl Estimator {
@@ -63,6 +69,7 @@ impl Estimator {
             tol,
             scn,
             index,
+            own: None,
         }
     }
 
@@ -104,7 +111,12 @@ impl Estimator {
         let before = self.position();
         match self.method {
             Refinement::Contract => self.contract(&known),
-            Refinement::Repave => self.repave(&known)?,
+            Refinement::Repave => {
+                // Re-pave, then contract the new boxes as the `Contract` method does: the new
+                // boxes are smaller, so the contraction bites harder.
+                self.repave(&known)?;
+                self.contract(&known);
+            }
         }
         if self.domain.paving.is_empty() {
             self.domain.status = DomainStatus::Empty;
@@ -127,7 +139,28 @@ impl Estimator {
         }
     }
 
+    fn which(&self) -> Which {
+        if self.domain.status == DomainStatus::Ok {
+            Which::ImageAndBase
+        } else {
+            Which::BaseOnly
+        }
+    }
+
     fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+        if self.own.is_none() {
+            let drone = &self.scn.drones[self.index];
+            self.own = DroneCsp::build(
+                &self.scn,
+                drone,
+                self.which(),
+                self.opts.attitude,
+                self.opts.centered,
+                &[],
+            )
+            .map(|c| c.ctc);
+        }
+        let mut own = self.own.take();
         let a = [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()];
         let mut ctcs: Vec<CtcDist<3>> = known
             .iter()
@@ -147,12 +180,16 @@ impl Estimator {
                 for c in ctcs.iter_mut() {
                     c.contract(b);
                 }
+                if let Some(o) = own.as_mut() {
+                    o.contract(b);
+                }
                 if b.is_empty() || before.max_wid() - b.max_wid() <= 1e-3 * before.max_wid() {
                     break;
                 }
             }
             !b.is_empty()
         });
+        self.own = own;
     }
 
     fn repave(&mut self, known: &[(Neighbour, [Interval; 3])]) -> Result<(), PaverError> {

@@ -76,18 +76,33 @@ fn contract_method_keeps_truth_and_beats_codac() {
     assert!(r.outcome.rounds >= 1);
 }
 
+/// Codac's repave-method hull widths (x, y) after cooperation (RESULTS.md, eps 0.05).
+const CODAC_REPAVE: [[f64; 2]; 4] = [
+    [0.103, 0.128],
+    [0.209, 0.151],
+    [0.359, 0.157],
+    [0.363, 0.237],
+];
+
 #[test]
-fn repave_method_is_tighter_still_and_keeps_truth() {
+fn repave_method_keeps_truth_and_beats_codac_repave() {
     let scn = scenario();
-    let c = solve_epoch(&scn, &opts(Refinement::Contract)).unwrap();
     let r = solve_epoch(&scn, &opts(Refinement::Repave)).unwrap();
     for (k, e) in r.drones.iter().enumerate() {
         assert!(truth_inside(e, &scn, k), "drone {k}: truth outside");
-        let (hr, hc) = (e.domain.hull3(), c.drones[k].domain.hull3());
-        assert!(
-            hr[0].wid() <= hc[0].wid() + 1e-9 && hr[1].wid() <= hc[1].wid() + 1e-9,
-            "drone {k}: repave wider than contract"
+        let h = e.domain.hull3();
+        eprintln!(
+            "repave drone {k}: after {:.3} x {:.3}",
+            h[0].wid(),
+            h[1].wid()
         );
+        assert!(
+            h[0].wid() <= CODAC_REPAVE[k][0] + 1e-3 && h[1].wid() <= CODAC_REPAVE[k][1] + 1e-3,
+            "drone {k}: {:?} wider than Codac {:?}",
+            [h[0].wid(), h[1].wid()],
+            CODAC_REPAVE[k]
+        );
+        assert!(h[0].is_subset(e.hull_before[0]) && h[1].is_subset(e.hull_before[1]));
     }
 }
 

@@ -1,6 +1,6 @@
 //! [`CtcTape`]: the HC4-revise contractor of a compiled tape, with an optional centred form.
 
-use crate::{Contractor, Expr, Tape};
+use crate::{Contractor, Expr, LinearScratch, Tape, precond_gauss_seidel};
 use setloc_interval::{Interval, IntervalBox, div_rev_hull};
 use std::sync::Arc;
 
@@ -13,6 +13,10 @@ pub enum CenteredForm {
     /// Forward-backward, then the mean-value linearisation `f(m) + ∇f([x])·([x] − m) ∈ Y`
     /// contracted as a linear constraint (tighter on small boxes, about twice the cost).
     On,
+    /// As `On`, then all the linearisations together: a preconditioned interval Gauss–Seidel
+    /// step ([`crate::precond_gauss_seidel`]) that sees how the constraints agree on shared
+    /// variables (several times tighter when many constraints pin few variables).
+    Joint,
 }
 
 /// Contractor for the constraints `fᵢ(x) ∈ Yᵢ`, all compiled into one tape: one forward pass,
@@ -41,6 +45,11 @@ pub struct CtcTape {
     /// sums.
     terms: Vec<Interval>,
     suffix: Vec<Interval>,
+    /// Scratch of the joint step: the dense Jacobian (outputs × variables), `Y − f(m)`, `x − m`.
+    joint_a: Vec<Interval>,
+    joint_b: Vec<Interval>,
+    joint_d: Vec<Interval>,
+    lin: LinearScratch,
 }
 
 impl CtcTape {
@@ -57,6 +66,10 @@ impl CtcTape {
             mids: vec![0.0; n_vars],
             terms: Vec::new(),
             suffix: Vec::new(),
+            joint_a: Vec::new(),
+            joint_b: Vec::new(),
+            joint_d: Vec::new(),
+            lin: LinearScratch::default(),
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
         }
@@ -65,11 +78,15 @@ impl CtcTape {
     /// Switches the centred-form step on or off.
     pub fn with_centered_form(mut self, cf: CenteredForm) -> Self {
         self.centered = cf;
-        if cf == CenteredForm::On {
+        if cf != CenteredForm::Off {
             self.grads = self.tape.grad_workspace();
             let n = self.tape.n_vars();
             self.terms = vec![Interval::ZERO; n];
             self.suffix = vec![Interval::ZERO; n + 1];
+            let m = self.tape.outputs().len();
+            self.joint_a = vec![Interval::ZERO; m * n];
+            self.joint_b = vec![Interval::ENTIRE; m];
+            self.joint_d = vec![Interval::ZERO; n];
         }
         self
     }
@@ -193,6 +210,49 @@ impl CtcTape {
                 if j + 1 < r {
                     prefix += *gi * (x[v] - m[v]);
                 }
+            }
+        }
+        if self.centered == CenteredForm::Joint {
+            return self.joint_step(x);
+        }
+        true
+    }
+
+    /// All outputs' linearisations at once (the gradients and `f(m)` of [`Self::centered_step`],
+    /// still valid on the narrowed box): `∇f · (x − m) ∈ Y − f(m)`, contracted by preconditioned
+    /// Gauss–Seidel. Returns false if infeasible.
+    fn joint_step(&mut self, x: &mut IntervalBox) -> bool {
+        let n = self.tape.n_vars();
+        let outputs = self.tape.outputs();
+        if outputs.len() < 2 {
+            return true;
+        }
+        for (k, &o) in outputs.iter().enumerate() {
+            let o = o as usize;
+            let row = &mut self.joint_a[k * n..(k + 1) * n];
+            row.fill(Interval::ZERO);
+            let (vars, p0) = self.tape.grad_row(o);
+            for (t, &v) in vars.iter().enumerate() {
+                row[v as usize] = self.grads[p0 + t];
+            }
+            // Rows with an unbounded entry or right-hand side are skipped by the solver.
+            self.joint_b[k] = self.targets[k] - self.mid_vals[o];
+        }
+        for i in 0..n {
+            self.joint_d[i] = x[i] - self.mids[i];
+        }
+        if !precond_gauss_seidel(
+            &self.joint_a,
+            &self.joint_b,
+            &mut self.joint_d,
+            &mut self.lin,
+        ) {
+            return false;
+        }
+        for i in 0..n {
+            x[i] = x[i] & (self.joint_d[i] + self.mids[i]);
+            if x[i].is_empty() {
+                return false;
             }
         }
         true

@@ -59,7 +59,7 @@ proptest! {
         t in prop::collection::vec(0.0f64..=1.0, 3),
         which in 0usize..9,
         slack in 0.0f64..1.0,
-        cf in any::<bool>(),
+        cf in 0usize..3,
     ) {
         let (e, f) = exprs().swap_remove(which);
         let b = make_box(&parts);
@@ -69,7 +69,7 @@ proptest! {
         // A target that contains f(p) (with a margin far above f64 error).
         let y = Interval::new(v - slack - 1e-6 * v.abs() - 1e-9, v + slack * 0.5 + 1e-6 * v.abs() + 1e-9);
         let mut c = CtcTape::new(&[(e, y)], 3)
-            .with_centered_form(if cf { CenteredForm::On } else { CenteredForm::Off });
+            .with_centered_form([CenteredForm::Off, CenteredForm::On, CenteredForm::Joint][cf]);
         let mut x = b.clone();
         c.contract(&mut x);
         prop_assert!(x.contains(&p), "removed {:?} from {:?} -> {:?}", p, b, x);

@@ -15,6 +15,10 @@ fn main() {
     let eps: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let scn = Scenario::from_path(path).expect("scenario");
     tape_size(&scn);
+    if args.get(3).map(String::as_str) == Some("small") {
+        small_box(&scn, eps);
+        return;
+    }
     if args.get(3).map(String::as_str) == Some("attitude") {
         attitude_report(&scn, eps);
         return;
@@ -32,6 +36,8 @@ fn main() {
             (CenteredForm::On, 0.0),
             (CenteredForm::On, 0.05),
             (CenteredForm::On, 0.01),
+            (CenteredForm::Joint, 0.0),
+            (CenteredForm::Joint, 0.05),
         ] {
             let opts = SolveOptions {
                 eps,
@@ -151,4 +157,33 @@ pub fn attitude_report(scn: &Scenario, eps: f64) {
         mean(1),
         mean(2)
     );
+}
+
+/// Contraction power on one small box around the truth, per centred-form variant.
+#[allow(dead_code)]
+pub fn small_box(scn: &Scenario, r: f64) {
+    use setloc_ctc::Contractor;
+    use setloc_interval::{Interval, IntervalBox};
+    use setloc_model::csp::{DroneCsp, Which};
+    let d = &scn.drones[0];
+    let t = d.true_pose.unwrap();
+    for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
+        for cf in [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint] {
+            let mut csp = DroneCsp::build(scn, d, Which::ImageAndBase, attitude, cf, &[]).unwrap();
+            let mut b: Vec<Interval> = vec![
+                Interval::centered(t.x, r),
+                Interval::centered(t.y, r),
+                Interval::centered(t.yaw, r),
+            ];
+            if attitude == AttitudeModel::Shared {
+                b.extend([d.z, d.roll, d.pitch]);
+            }
+            let mut b = IntervalBox::new(&b);
+            for _ in 0..20 {
+                csp.ctc.contract(&mut b);
+            }
+            let w: Vec<String> = b.iter().map(|i| format!("{:.5}", i.wid())).collect();
+            println!("{attitude:?} {cf:?} r={r}: {}", w.join(" "));
+        }
+    }
 }

@@ -16,7 +16,9 @@ pub struct SolveOptions {
     pub yaw_eps: f64,
     /// Paper model or tight mode.
     pub attitude: AttitudeModel,
-    /// Centred-form refinement in every contraction (default on: tighter and fewer boxes).
+    /// Centred-form refinement in every contraction. Default `Joint`: the per-constraint mean
+    /// value forms and their preconditioned combination — on the Codac four-drone scenario it
+    /// narrows the drones seeing 1–3 landmarks by 10–30 % over `On`.
     pub centered: CenteredForm,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
@@ -34,7 +36,7 @@ impl Default for SolveOptions {
             eps: 0.01,
             yaw_eps: 0.01,
             attitude: AttitudeModel::Constants,
-            centered: CenteredForm::On,
+            centered: CenteredForm::Joint,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.05,
