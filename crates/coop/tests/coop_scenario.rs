@@ -154,3 +154,21 @@ fn actors_reproduce_the_synchronous_fixed_point_under_faults() {
         }
     }
 }
+
+#[test]
+fn ranges_measured_by_both_ends_are_intersected() {
+    let mut scn = (*scenario()).clone();
+    let first = scn.inter_dist[0];
+    // The same pair measured from the other end, narrower on one side.
+    let mut back = first;
+    std::mem::swap(&mut back.i, &mut back.j);
+    back.d = setloc_interval::Interval::new(first.d.inf() + 0.01, first.d.sup() + 0.5);
+    scn.inter_dist.push(back);
+    let n = neighbours_of(&scn);
+    let i = scn.drones.iter().position(|d| d.id == first.i).unwrap();
+    let j = scn.drones.iter().position(|d| d.id == first.j).unwrap();
+    let want = first.d & back.d;
+    assert_eq!(n[i].iter().filter(|x| x.id == first.j).count(), 1);
+    assert_eq!(n[i].iter().find(|x| x.id == first.j).unwrap().d, want);
+    assert_eq!(n[j].iter().find(|x| x.id == first.i).unwrap().d, want);
+}

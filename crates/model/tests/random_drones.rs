@@ -94,7 +94,7 @@ fn scenario(
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(1500))]
+    #![proptest_config(ProptestConfig::with_cases(3000))]
 
     #[test]
     fn truth_is_always_in_the_domain(
