@@ -1,6 +1,6 @@
 //! [`Estimator`]: one drone's cooperative refinement, as pure logic.
 
-use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
+use setloc_ctc::{CenteredForm, Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
     AttitudeModel, DroneCsp, DroneDomain, SolveOptions, Which, dims, pave_which,
@@ -155,7 +155,8 @@ impl Estimator {
                 drone,
                 self.which(),
                 self.opts.attitude,
-                self.opts.centered,
+                // Forward-backward only: cheap per box; the centred form already ran at paving.
+                CenteredForm::Off,
                 &[],
             )
             .map(|c| c.ctc);
