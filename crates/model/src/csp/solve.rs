@@ -25,8 +25,9 @@ pub struct SolveOptions {
     /// Box budget of each paving.
     pub max_boxes: usize,
     /// Repeat each contraction while a component shrinks by more than this fraction of its
-    /// width (0: a single forward-backward pass per box). Default 0.05: on the drone problem it
-    /// narrows the hull by about a quarter for 1.7× the time.
+    /// width (0: a single forward-backward pass per box). Default 0.1: on Codac's drone at eps
+    /// 0.01 it narrows the hull by a fifth (0.080 / 0.075 / 0.045 against 0.101 / 0.108 / 0.064
+    /// with one pass) for about 1.4× the time; 0.05 and 0.2 were both slower and no tighter.
     pub fixpoint_ratio: f64,
 }
 
@@ -39,7 +40,7 @@ impl Default for SolveOptions {
             centered: CenteredForm::Joint,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
-            fixpoint_ratio: 0.05,
+            fixpoint_ratio: 0.1,
         }
     }
 }
