@@ -6,7 +6,7 @@
 //! * [`time_series`]: domain widths and errors over time per drone, with and without
 //!   cooperation.
 
-use anyhow::{Result, anyhow};
+use anyhow::{Context, Result, anyhow, bail};
 use plotters::coord::Shift;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
@@ -94,7 +94,31 @@ fn both(
     let svg = base.with_extension("svg");
     draw_png(BitMapBackend::new(&png, size).into_drawing_area())?;
     draw_svg(SVGBackend::new(&svg, size).into_drawing_area())?;
+    embed_font_in_svg(&svg)?;
     Ok(vec![png, svg])
+}
+
+/// Makes the SVG carry its font: plotters' SVG backend names `sans-serif`, which each viewer
+/// resolves to some local font; an `@font-face` with the TrueType bytes as a data URL makes the
+/// text render as in the PNG everywhere.
+fn embed_font_in_svg(path: &Path) -> Result<()> {
+    use base64::Engine as _;
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let Some(end) = text.find('>') else {
+        bail!("{}: not an SVG document", path.display())
+    };
+    let data = base64::engine::general_purpose::STANDARD.encode(FONT);
+    let style = format!(
+        "\n<defs><style>@font-face {{ font-family: \"setloc DejaVu Sans\"; src: url(data:font/ttf;base64,{data}) format(\"truetype\"); }}</style></defs>"
+    );
+    let body = text[end + 1..].replace(
+        "font-family=\"sans-serif\"",
+        "font-family=\"setloc DejaVu Sans, DejaVu Sans, sans-serif\"",
+    );
+    std::fs::write(path, format!("{}{style}{body}", &text[..=end]))
+        .with_context(|| format!("writing {}", path.display()))?;
+    Ok(())
 }
 
 /// Draws map panels in a grid (2 columns) to `base.{png,svg}`.
