@@ -189,6 +189,10 @@ fn assert_figure(dir: &Path, name: &str) {
     assert!(png.len() > 20_000, "{name}.png is only {} bytes", png.len());
     let svg = std::fs::read_to_string(dir.join(format!("{name}.svg"))).unwrap();
     assert!(svg.contains("<svg") && svg.contains("<text"), "{name}.svg");
+    assert!(
+        svg.contains("@font-face") && svg.contains("font-family=\"setloc DejaVu Sans"),
+        "{name}.svg does not embed its font"
+    );
 }
 
 #[test]
