@@ -47,6 +47,16 @@ pub enum DataError {
 }
 
 impl DataError {
+    /// Reads a whole text file: `(name for error messages, contents)`, or an `Io` error naming
+    /// the file.
+    pub(crate) fn read_file(path: &std::path::Path) -> Result<(String, String), DataError> {
+        let file = path.display().to_string();
+        match std::fs::read_to_string(path) {
+            Ok(text) => Ok((file, text)),
+            Err(source) => Err(DataError::Io { file, source }),
+        }
+    }
+
     /// The JSON path of the offending field, if the error has one.
     pub fn path(&self) -> Option<&str> {
         match self {

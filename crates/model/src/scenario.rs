@@ -137,12 +137,7 @@ pub struct InterDist {
 impl Scenario {
     /// Reads and validates a scenario file; errors name `path`.
     pub fn from_path(path: impl AsRef<Path>) -> Result<Self, DataError> {
-        let path = path.as_ref();
-        let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| DataError::Io {
-            file: file.clone(),
-            source,
-        })?;
+        let (file, text) = DataError::read_file(path.as_ref())?;
         Self::from_json_str(&text, &file)
     }
 
