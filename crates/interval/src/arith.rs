@@ -1,8 +1,9 @@
 //! Basic arithmetic: `+ − × ÷`, `sqr`, `sqrt`, `powi`, `abs`, `min`, `max`.
 //!
-//! Every bound is computed with the exact directed roundings of [`crate::round`] (`add_down`,
-//! `mul_up`, …), so `+ − × ÷ sqr sqrt` return the **tightest** `f64` enclosure (the result of
-//! IEEE 1788's set-based flavor with exact directed rounding). The rules for infinities follow
+//! Every bound is computed with the directed roundings of [`crate::round`] (`add_down`,
+//! `mul_up`, …): with a hardware FMA they are exact, so `+ − × ÷ sqr sqrt` return the tightest
+//! `f64` enclosure (IEEE 1788's set-based flavor); elsewhere each inexact bound is stepped one
+//! ulp outward (at most one ulp from tightest). The rules for infinities follow
 //! IEEE 1788: inside interval products `0 × ∞ = 0`, and division returns the hull of
 //! `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
 
@@ -47,7 +48,7 @@ fn class(x: Interval) -> Class {
 // The named methods mirror IEEE 1788 (`add`, `mul`, …) and are what the operators call.
 #[allow(clippy::should_implement_trait)]
 impl Interval {
-    /// `x + y`, **tightest**. Empty if either operand is.
+    /// `x + y`, tightest with a hardware FMA, else ≤ 1 ulp per bound. Empty if either operand is.
     ///
     /// Domain: all of `ℝ̄ × ℝ̄`; `[−∞, a] + [b, +∞]` is the entire line.
     ///
@@ -55,7 +56,7 @@ impl Interval {
     /// # use setloc_interval::Interval;
     /// let s = Interval::new(0.1, 0.2) + Interval::new(0.2, 0.3);
     /// assert!(s.contains(0.1 + 0.2) && s.inf() <= 0.3 && s.sup() >= 0.5);
-    /// assert!((Interval::new(1.0, 2.0) + Interval::new(3.0, 4.0)).is_superset(Interval::new(4.0, 6.0))); // tightest, or 1 ulp wider without FMA
+    /// assert!((Interval::new(1.0, 2.0) + Interval::new(3.0, 4.0)).is_within_ulp_of(Interval::new(4.0, 6.0))); // tightest with FMA
     /// ```
     #[inline(always)]
     pub fn add(self, y: Interval) -> Interval {
@@ -65,12 +66,12 @@ impl Interval {
         Interval::raw(add_down(self.lo, y.lo), add_up(self.hi, y.hi))
     }
 
-    /// `x − y`, **tightest**. Empty if either operand is.
+    /// `x − y`, tightest with a hardware FMA, else ≤ 1 ulp per bound. Empty if either operand is.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let d = Interval::new(1.0, 2.0) - Interval::new(0.5, 1.0);
-    /// assert!((d).is_superset(Interval::new(0.0, 1.5))); // tightest, or 1 ulp wider without FMA
+    /// assert!((d).is_within_ulp_of(Interval::new(0.0, 1.5))); // tightest with FMA
     /// ```
     #[inline(always)]
     pub fn sub(self, y: Interval) -> Interval {
@@ -82,7 +83,7 @@ impl Interval {
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((-Interval::new(1.0, 2.0)).is_superset(Interval::new(-2.0, -1.0))); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(-Interval::new(1.0, 2.0), Interval::new(-2.0, -1.0));
     /// ```
     #[inline(always)]
     pub fn neg(self) -> Interval {
@@ -92,14 +93,14 @@ impl Interval {
         }
     }
 
-    /// `x × y`, **tightest**, with `0 × ∞ = 0` (so `[0, 0] × [−∞, +∞] = [0, 0]`). Empty if
+    /// `x × y`, tightest with a hardware FMA, else ≤ 1 ulp per bound, with `0 × ∞ = 0` (so `[0, 0] × [−∞, +∞] = [0, 0]`). Empty if
     /// either operand is.
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let p = Interval::new(-1.0, 2.0) * Interval::new(3.0, 4.0);
-    /// assert!((p).is_superset(Interval::new(-4.0, 8.0))); // tightest, or 1 ulp wider without FMA
-    /// assert!((Interval::ZERO * Interval::ENTIRE).is_superset(Interval::ZERO)); // tightest, or 1 ulp wider without FMA
+    /// assert!((p).is_within_ulp_of(Interval::new(-4.0, 8.0))); // tightest with FMA
+    /// assert_eq!(Interval::ZERO * Interval::ENTIRE, Interval::ZERO);
     /// ```
     #[inline(always)]
     pub fn mul(self, y: Interval) -> Interval {
@@ -140,7 +141,7 @@ impl Interval {
         Interval::raw(lo, hi)
     }
 
-    /// `x ÷ y`, **tightest**: the hull of `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
+    /// `x ÷ y`, tightest with a hardware FMA, else ≤ 1 ulp per bound: the hull of `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
     ///
     /// Empty if either operand is empty or `y = [0, 0]`; `[0, 0] ÷ y = [0, 0]` otherwise; a
     /// half line when `y` touches zero at one end; the entire line when `y` contains zero in its
@@ -149,9 +150,9 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// let q = Interval::new(1.0, 2.0) / Interval::new(0.0, 4.0);
-    /// assert!((q).is_superset(Interval::new(0.25, f64::INFINITY))); // tightest, or 1 ulp wider without FMA
-    /// assert!((Interval::new(-1.0, 2.0) / Interval::new(-1.0, 1.0)).is_superset(Interval::ENTIRE)); // tightest, or 1 ulp wider without FMA
-    /// assert!((Interval::ZERO / Interval::new(-1.0, 1.0)).is_superset(Interval::ZERO)); // tightest, or 1 ulp wider without FMA
+    /// assert!((q).is_within_ulp_of(Interval::new(0.25, f64::INFINITY))); // tightest with FMA
+    /// assert_eq!(Interval::new(-1.0, 2.0) / Interval::new(-1.0, 1.0), Interval::ENTIRE);
+    /// assert_eq!(Interval::ZERO / Interval::new(-1.0, 1.0), Interval::ZERO);
     /// assert!((Interval::new(1.0, 2.0) / Interval::ZERO).is_empty());
     /// ```
     #[inline(always)]
@@ -246,19 +247,19 @@ impl Interval {
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((Interval::new(2.0, 4.0).recip()).is_superset(Interval::new(0.25, 0.5))); // tightest, or 1 ulp wider without FMA
-    /// assert!((Interval::new(0.0, 2.0).recip()).is_superset(Interval::new(0.5, f64::INFINITY))); // tightest, or 1 ulp wider without FMA
+    /// assert!((Interval::new(2.0, 4.0).recip()).is_within_ulp_of(Interval::new(0.25, 0.5))); // tightest with FMA
+    /// assert!((Interval::new(0.0, 2.0).recip()).is_within_ulp_of(Interval::new(0.5, f64::INFINITY))); // tightest with FMA
     /// ```
     #[inline]
     pub fn recip(self) -> Interval {
         Interval::point(1.0).div(self)
     }
 
-    /// `x²` (tighter than `x × x`: the result is never negative), **tightest**.
+    /// `x²` (tighter than `x × x`: the result is never negative), tightest with a hardware FMA, else ≤ 1 ulp per bound.
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((Interval::new(-1.0, 2.0).sqr()).is_superset(Interval::new(0.0, 4.0))); // tightest, or 1 ulp wider without FMA
+    /// assert!((Interval::new(-1.0, 2.0).sqr()).is_within_ulp_of(Interval::new(0.0, 4.0))); // tightest with FMA
     /// ```
     #[inline]
     pub fn sqr(self) -> Interval {
@@ -278,12 +279,12 @@ impl Interval {
         }
     }
 
-    /// `√x` over `x ∩ [0, +∞]`, **tightest**. Empty if `x < 0` (no real square root).
+    /// `√x` over `x ∩ [0, +∞]`, tightest with a hardware FMA, else ≤ 1 ulp per bound. Empty if `x < 0` (no real square root).
     ///
     /// ```
     /// # use setloc_interval::Interval;
     /// let r = Interval::new(-1.0, 4.0).sqrt();
-    /// assert!((r).is_superset(Interval::new(0.0, 2.0))); // tightest, or 1 ulp wider without FMA
+    /// assert!((r).is_within_ulp_of(Interval::new(0.0, 2.0))); // tightest with FMA
     /// assert!(Interval::new(-2.0, -1.0).sqrt().is_empty());
     /// ```
     #[inline]
@@ -303,9 +304,11 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// let c = Interval::new(-2.0, 1.0).powi(3);
-    /// assert!((c).is_superset(Interval::new(-8.0, 1.0))); // tightest, or 1 ulp wider without FMA
+    /// // Within 2·log₂3 ≈ 3 ulps of the tightest [-8, 1]:
+    /// assert!(c.is_superset(Interval::new(-8.0, 1.0)) && c.inf() > -8.00001 && c.sup() < 1.00001);
     /// assert_eq!(Interval::new(-2.0, 1.0).powi(2).inf(), 0.0);
-    /// assert!((Interval::new(-1.0, 1.0).powi(-2)).is_superset(Interval::new(1.0, f64::INFINITY))); // tightest, or 1 ulp wider without FMA
+    /// let r = Interval::new(-1.0, 1.0).powi(-2);
+    /// assert!(r.is_superset(Interval::new(1.0, f64::INFINITY)) && r.inf() > 0.99999);
     /// ```
     pub fn powi(self, n: i32) -> Interval {
         if self.is_empty() {
@@ -339,7 +342,7 @@ impl Interval {
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((Interval::new(-3.0, 2.0).abs()).is_superset(Interval::new(0.0, 3.0))); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(Interval::new(-3.0, 2.0).abs(), Interval::new(0.0, 3.0));
     /// ```
     #[inline]
     pub fn abs(self) -> Interval {
@@ -359,7 +362,7 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// let m = Interval::new(0.0, 3.0).min(Interval::new(1.0, 2.0));
-    /// assert!((m).is_superset(Interval::new(0.0, 2.0))); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(m, Interval::new(0.0, 2.0));
     /// ```
     #[inline]
     pub fn min(self, y: Interval) -> Interval {
@@ -374,7 +377,7 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// let m = Interval::new(0.0, 3.0).max(Interval::new(1.0, 2.0));
-    /// assert!((m).is_superset(Interval::new(1.0, 3.0))); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(m, Interval::new(1.0, 3.0));
     /// ```
     #[inline]
     pub fn max(self, y: Interval) -> Interval {

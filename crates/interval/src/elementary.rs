@@ -58,7 +58,7 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// assert!(Interval::new(0.0, 1.0).exp().contains(std::f64::consts::E));
-    /// assert!((Interval::new(f64::NEG_INFINITY, 0.0).exp()).is_superset(Interval::new(0.0, 1.0))); // tightest, or 1 ulp wider without FMA
+    /// assert!((Interval::new(f64::NEG_INFINITY, 0.0).exp()).is_within_ulp_of(Interval::new(0.0, 1.0))); // tightest with FMA
     /// ```
     pub fn exp(self) -> Interval {
         if self.is_empty() {
@@ -87,7 +87,7 @@ impl Interval {
     /// ```
     /// # use setloc_interval::Interval;
     /// assert!(Interval::new(1.0, std::f64::consts::E).ln().contains(1.0));
-    /// assert!((Interval::new(0.0, 1.0).ln()).is_superset(Interval::new(f64::NEG_INFINITY, 0.0))); // tightest, or 1 ulp wider without FMA
+    /// assert!((Interval::new(0.0, 1.0).ln()).is_within_ulp_of(Interval::new(f64::NEG_INFINITY, 0.0))); // tightest with FMA
     /// assert!(Interval::new(-2.0, 0.0).ln().is_empty());
     /// ```
     pub fn ln(self) -> Interval {

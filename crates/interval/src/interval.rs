@@ -256,6 +256,22 @@ impl Interval {
         self.is_empty() || (other.lo <= self.lo && self.hi <= other.hi)
     }
 
+    /// True if `self` contains `tightest` and each bound lies at most one ulp outside it: the
+    /// accuracy of `+ − × ÷ √` without a hardware FMA (see [`crate::round::EXACT_ROUNDING`]).
+    /// Handy in tests that state the tightest result.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let s = Interval::new(1.0, 2.0) + Interval::new(3.0, 4.0);
+    /// assert!(s.is_within_ulp_of(Interval::new(4.0, 6.0)));
+    /// assert!(!Interval::new(3.9, 6.0).is_within_ulp_of(Interval::new(4.0, 6.0)));
+    /// ```
+    pub fn is_within_ulp_of(self, tightest: Interval) -> bool {
+        self.is_superset(tightest)
+            && (tightest.is_empty()
+                || (self.lo >= crate::down(tightest.lo) && self.hi <= crate::up(tightest.hi)))
+    }
+
     /// True if `other ⊆ self`.
     ///
     /// ```
@@ -297,7 +313,7 @@ impl Interval {
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((Interval::new(0.0, 2.0) & Interval::new(1.0, 3.0)).is_superset(Interval::new(1.0, 2.0))); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(Interval::new(0.0, 2.0) & Interval::new(1.0, 3.0), Interval::new(1.0, 2.0));
     /// assert!((Interval::new(0.0, 1.0) & Interval::new(2.0, 3.0)).is_empty());
     /// ```
     #[inline(always)]
@@ -309,8 +325,8 @@ impl Interval {
     ///
     /// ```
     /// # use setloc_interval::Interval;
-    /// assert!((Interval::new(0.0, 1.0) | Interval::new(2.0, 3.0)).is_superset(Interval::new(0.0, 3.0))); // tightest, or 1 ulp wider without FMA
-    /// assert!((Interval::EMPTY | Interval::ZERO).is_superset(Interval::ZERO)); // tightest, or 1 ulp wider without FMA
+    /// assert_eq!(Interval::new(0.0, 1.0) | Interval::new(2.0, 3.0), Interval::new(0.0, 3.0));
+    /// assert_eq!(Interval::EMPTY | Interval::ZERO, Interval::ZERO);
     /// ```
     #[inline(always)]
     pub fn convex_hull(self, other: Interval) -> Interval {

@@ -28,7 +28,7 @@ pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// ```
 /// # use setloc_interval::{Interval, sub_rev};
 /// let (x, _) = sub_rev(Interval::new(0.0, 1.0), Interval::new(-10.0, 10.0), Interval::new(2.0, 3.0));
-/// assert!((x).is_superset(Interval::new(2.0, 4.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((x).is_within_ulp_of(Interval::new(2.0, 4.0))); // tightest with FMA
 /// ```
 #[inline]
 pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
@@ -41,7 +41,7 @@ pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 ///
 /// ```
 /// # use setloc_interval::{Interval, neg_rev};
-/// assert!((neg_rev(Interval::new(1.0, 2.0), Interval::ENTIRE)).is_superset(Interval::new(-2.0, -1.0))); // tightest, or 1 ulp wider without FMA
+/// assert_eq!(neg_rev(Interval::new(1.0, 2.0), Interval::ENTIRE), Interval::new(-2.0, -1.0));
 /// ```
 #[inline]
 pub fn neg_rev(z: Interval, x: Interval) -> Interval {
@@ -56,9 +56,9 @@ pub fn neg_rev(z: Interval, x: Interval) -> Interval {
 /// # use setloc_interval::{Interval, mul_rev};
 /// let (x, y) = mul_rev(Interval::new(1.0, 2.0), Interval::new(-10.0, 10.0), Interval::new(-1.0, 1.0));
 /// // a·b ∈ [1, 2] with |b| ≤ 1 forces |a| ≥ 1: the hull of the two pieces is still [-10, 10]
-/// assert!((x).is_superset(Interval::new(-10.0, 10.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((x).is_within_ulp_of(Interval::new(-10.0, 10.0))); // tightest with FMA
 /// let (x, _) = mul_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 10.0), Interval::new(-1.0, 1.0));
-/// assert!((x).is_superset(Interval::new(1.0, 10.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((x).is_within_ulp_of(Interval::new(1.0, 10.0))); // tightest with FMA
 /// ```
 #[inline]
 pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
@@ -91,9 +91,9 @@ pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// # use setloc_interval::{Interval, div_rev_hull};
 /// // {t ∈ [-10, 10] : t·s = 1 for some s ∈ [-1, 2]} = [-10, -1] ∪ [0.5, 10]
 /// let r = div_rev_hull(Interval::point(1.0), Interval::new(-1.0, 2.0), Interval::new(-10.0, 10.0));
-/// assert!((r).is_superset(Interval::new(-10.0, 10.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((r).is_within_ulp_of(Interval::new(-10.0, 10.0))); // tightest with FMA
 /// let r = div_rev_hull(Interval::point(1.0), Interval::new(-1.0, 2.0), Interval::new(0.0, 10.0));
-/// assert!((r).is_superset(Interval::new(0.5, 10.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((r).is_within_ulp_of(Interval::new(0.5, 10.0))); // tightest with FMA
 /// ```
 #[inline(always)]
 pub fn div_rev_hull(c: Interval, b: Interval, r: Interval) -> Interval {
@@ -154,7 +154,7 @@ pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
 ///
 /// ```
 /// # use setloc_interval::{Interval, sqrt_rev};
-/// assert!((sqrt_rev(Interval::new(1.0, 2.0), Interval::ENTIRE)).is_superset(Interval::new(1.0, 4.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((sqrt_rev(Interval::new(1.0, 2.0), Interval::ENTIRE)).is_within_ulp_of(Interval::new(1.0, 4.0))); // tightest with FMA
 /// ```
 #[inline]
 pub fn sqrt_rev(z: Interval, x: Interval) -> Interval {
@@ -181,7 +181,7 @@ pub fn exp_rev(z: Interval, x: Interval) -> Interval {
 ///
 /// ```
 /// # use setloc_interval::{Interval, ln_rev};
-/// assert!((ln_rev(Interval::ZERO, Interval::ENTIRE)).is_superset(Interval::point(1.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((ln_rev(Interval::ZERO, Interval::ENTIRE)).is_within_ulp_of(Interval::point(1.0))); // tightest with FMA
 /// ```
 #[inline]
 pub fn ln_rev(z: Interval, x: Interval) -> Interval {
@@ -192,7 +192,7 @@ pub fn ln_rev(z: Interval, x: Interval) -> Interval {
 ///
 /// ```
 /// # use setloc_interval::{Interval, abs_rev};
-/// assert!((abs_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 5.0))).is_superset(Interval::new(1.0, 2.0))); // tightest, or 1 ulp wider without FMA
+/// assert_eq!(abs_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 5.0)), Interval::new(1.0, 2.0));
 /// ```
 #[inline]
 pub fn abs_rev(z: Interval, x: Interval) -> Interval {
@@ -581,7 +581,7 @@ pub fn min_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// ```
 /// # use setloc_interval::{Interval, max_rev};
 /// let (x, _) = max_rev(Interval::new(0.0, 1.0), Interval::new(-5.0, 5.0), Interval::new(-3.0, -2.0));
-/// assert!((x).is_superset(Interval::new(0.0, 1.0))); // tightest, or 1 ulp wider without FMA
+/// assert!((x).is_within_ulp_of(Interval::new(0.0, 1.0))); // tightest with FMA
 /// ```
 pub fn max_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let (x2, y2) = min_rev(-z, -x, -y);

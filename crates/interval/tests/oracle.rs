@@ -230,9 +230,7 @@ fn assert_close(actual: Interval, expected: Interval) {
         return;
     }
     assert!(
-        actual.is_superset(expected)
-            && actual.inf() >= setloc_interval::down(expected.inf())
-            && actual.sup() <= setloc_interval::up(expected.sup()),
+        actual.is_within_ulp_of(expected),
         "{actual:?} is not within one ulp of {expected:?}"
     );
 }
