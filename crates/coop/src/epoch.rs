@@ -3,7 +3,7 @@
 use crate::{Estimator, FleetOutcome, Refinement, cooperate, neighbours_of};
 use rayon::prelude::*;
 use setloc_ctc::PaverError;
-use setloc_model::csp::{SolveOptions, solve_drone};
+use setloc_model::csp::{DroneDomain, SolveOptions, solve_drone};
 use setloc_model::result::box3;
 use setloc_model::{DroneResult, ResultFile, Scenario};
 use std::sync::Arc;
@@ -75,19 +75,16 @@ impl EpochResult {
     }
 }
 
-/// Solves every drone of `scn` (in parallel), then runs the cooperative fixed point.
-pub fn solve_epoch(scn: &Arc<Scenario>, opts: &CoopOptions) -> Result<EpochResult, PaverError> {
-    let start = Instant::now();
-    let domains: Vec<_> = scn
-        .drones
-        .par_iter()
-        .map(|d| solve_drone(scn, d, &opts.solve, &[]))
-        .collect::<Result<_, _>>()?;
-    let own_ms = start.elapsed().as_secs_f64() * 1e3;
-    let nbrs = neighbours_of(scn);
-    let mut fleet: Vec<Estimator> = domains
+/// One estimator per drone of `scn` (in order), starting from its own `domains`, with the
+/// neighbours and ranges of `scn`'s inter-distances.
+pub fn estimators(
+    scn: &Arc<Scenario>,
+    domains: Vec<DroneDomain>,
+    opts: &CoopOptions,
+) -> Vec<Estimator> {
+    domains
         .into_iter()
-        .zip(nbrs)
+        .zip(neighbours_of(scn))
         .enumerate()
         .map(|(k, (dom, n))| {
             Estimator::new(
@@ -100,7 +97,19 @@ pub fn solve_epoch(scn: &Arc<Scenario>, opts: &CoopOptions) -> Result<EpochResul
                 opts.tol,
             )
         })
-        .collect();
+        .collect()
+}
+
+/// Solves every drone of `scn` (in parallel), then runs the cooperative fixed point.
+pub fn solve_epoch(scn: &Arc<Scenario>, opts: &CoopOptions) -> Result<EpochResult, PaverError> {
+    let start = Instant::now();
+    let domains: Vec<_> = scn
+        .drones
+        .par_iter()
+        .map(|d| solve_drone(scn, d, &opts.solve, &[]))
+        .collect::<Result<_, _>>()?;
+    let own_ms = start.elapsed().as_secs_f64() * 1e3;
+    let mut fleet = estimators(scn, domains, opts);
     let start = Instant::now();
     let outcome = if opts.cooperate {
         cooperate(&mut fleet, opts.max_rounds)?

@@ -9,7 +9,7 @@
 //! Epochs run in parallel (rayon); records come back in epoch order, so every statistic is
 //! independent of the thread count (timings aside).
 
-use crate::{CoopOptions, Estimator, cooperate, neighbours_of};
+use crate::{CoopOptions, cooperate, estimators};
 use rayon::prelude::*;
 use setloc_ctc::PaverError;
 use setloc_model::csp::{DroneDomain, solve_drone};
@@ -88,22 +88,7 @@ pub fn evaluate_epoch(
             continue;
         }
         let sub = Arc::new(sub_fleet(scn, k));
-        let mut fleet: Vec<Estimator> = own[..k]
-            .iter()
-            .zip(neighbours_of(&sub))
-            .enumerate()
-            .map(|(i, (dom, n))| {
-                Estimator::new(
-                    sub.clone(),
-                    i,
-                    dom.clone(),
-                    n,
-                    opts.coop.method,
-                    opts.coop.solve.clone(),
-                    opts.coop.tol,
-                )
-            })
-            .collect();
+        let mut fleet = estimators(&sub, own[..k].to_vec(), &opts.coop);
         let start = Instant::now();
         let outcome = cooperate(&mut fleet, opts.coop.max_rounds)?;
         let coop_ms = start.elapsed().as_secs_f64() * 1e3;

@@ -28,7 +28,7 @@ mod transport;
 
 pub use actor::{ActorError, run_actors};
 pub use bus::{ChannelBus, Faults};
-pub use epoch::{CoopOptions, EpochResult, solve_epoch};
+pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
 pub use eval::{
     DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,

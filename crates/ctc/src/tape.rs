@@ -326,25 +326,6 @@ impl Tape {
         true
     }
 
-    /// Forward evaluation with the interval gradient (forward-mode differentiation):
-    /// `grads[slot * n_vars + i]` encloses `∂slot/∂x_i` over the box in `vals[0..n_vars]`.
-    ///
-    /// Dense layout for callers; [`Tape::forward_grad_sparse`] is the fast path.
-    pub fn forward_grad(&self, vals: &mut [Interval], grads: &mut [Interval]) {
-        let n = self.n_vars;
-        let mut sparse = self.grad_workspace();
-        self.forward_grad_sparse(vals, &mut sparse);
-        for g in grads[..self.n_slots() * n].iter_mut() {
-            *g = Interval::ZERO;
-        }
-        for s in 0..self.n_slots() {
-            let start = self.grad.row_start[s] as usize;
-            for (p, &v) in self.grad.row(s).iter().enumerate() {
-                grads[s * n + v as usize] = sparse[start + p];
-            }
-        }
-    }
-
     /// A fresh sparse gradient arena for [`Tape::forward_grad_sparse`].
     pub fn grad_workspace(&self) -> Vec<Interval> {
         self.grad.init.clone()
