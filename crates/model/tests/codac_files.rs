@@ -2,9 +2,9 @@
 
 use setloc_model::Scenario;
 
-fn data(name: &str) -> String {
-    format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"))
-}
+mod common;
+
+use common::codac as data;
 
 #[test]
 fn single_drone_scenario_parses() {

@@ -3,9 +3,12 @@
 use serde_json::{Value, json};
 use setloc_model::{DataError, Scenario};
 
+mod common;
+
+use common::codac as data;
+
 fn base(name: &str) -> Value {
-    let path = format!("{}/tests/data/{name}", env!("CARGO_MANIFEST_DIR"));
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+    serde_json::from_str(&std::fs::read_to_string(data(name)).unwrap()).unwrap()
 }
 
 /// Sets (or, with `None`, removes) the field at a `/`-separated JSON pointer.
@@ -82,8 +85,7 @@ fn optional_fields_may_be_absent() {
 
 #[test]
 fn python_nan_token_names_file_line_and_column() {
-    let path = format!("{}/tests/data/scenario.json", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path)
+    let text = std::fs::read_to_string(data("scenario.json"))
         .unwrap()
         .replace("1.4550011257515512", "NaN");
     let err = Scenario::from_json_str(&text, "nan.json").unwrap_err();
@@ -108,8 +110,7 @@ fn python_nan_token_names_file_line_and_column() {
 
 #[test]
 fn overflowing_number_is_rejected() {
-    let path = format!("{}/tests/data/scenario.json", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(path)
+    let text = std::fs::read_to_string(data("scenario.json"))
         .unwrap()
         .replace("1.4550011257515512", "1e999");
     let err = Scenario::from_json_str(&text, "big.json").unwrap_err();

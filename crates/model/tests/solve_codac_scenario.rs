@@ -5,18 +5,10 @@ use setloc_model::DomainStatus;
 use setloc_model::Scenario;
 use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
 
-fn bench_dir() -> std::path::PathBuf {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/bench/codac");
-    assert!(
-        p.is_dir(),
-        "missing {} (the shared folder must sit beside the repository)",
-        p.display()
-    );
-    p
-}
+mod common;
 
 fn inner_points() -> Vec<[f64; 3]> {
-    let text = std::fs::read_to_string(bench_dir().join("inner_points.json")).unwrap();
+    let text = std::fs::read_to_string(common::codac("inner_points.json")).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["xyz_psi_points"]
         .as_array()
@@ -34,7 +26,7 @@ fn inner_points() -> Vec<[f64; 3]> {
 }
 
 fn check(attitude: AttitudeModel, eps: f64) -> [f64; 3] {
-    let scn = Scenario::from_path(bench_dir().join("scenario.json")).unwrap();
+    let scn = Scenario::from_path(common::codac("scenario.json")).unwrap();
     let drone = &scn.drones[0];
     let opts = SolveOptions {
         eps,
