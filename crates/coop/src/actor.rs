@@ -115,6 +115,13 @@ impl<'a, T: Transport> Actor<'a, T> {
         }
     }
 
+    /// Re-publishes the last messages sent (a neighbour may have lost them).
+    fn resend(&mut self) {
+        for m in &self.sent {
+            self.t.publish(m);
+        }
+    }
+
     fn receive(&mut self, buf: &mut Vec<PositionMsg>) {
         buf.clear();
         self.t.drain(buf);
@@ -173,9 +180,7 @@ impl<'a, T: Transport> Actor<'a, T> {
                     });
                 }
                 if last_resend.elapsed() > Duration::from_millis(2) {
-                    for m in self.sent.clone() {
-                        self.t.publish(&m);
-                    }
+                    self.resend();
                     last_resend = Instant::now();
                 }
                 std::thread::sleep(Duration::from_micros(50));
@@ -227,9 +232,7 @@ impl<'a, T: Transport> Actor<'a, T> {
                 });
             }
             self.receive(&mut buf);
-            for m in self.sent.clone() {
-                self.t.publish(&m);
-            }
+            self.resend();
             std::thread::sleep(Duration::from_micros(200));
         }
         Ok((latest, self.count, truncated))
