@@ -3,7 +3,7 @@
 use setloc_ctc::{CenteredForm, Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
-    AttitudeModel, DroneCsp, DroneDomain, SolveOptions, Which, dims, pave_which,
+    AttitudeModel, CspForm, DroneCsp, DroneDomain, SolveOptions, Which, dims, pave_which,
 };
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
@@ -154,9 +154,13 @@ impl Estimator {
                 &self.scn,
                 drone,
                 self.which(),
-                self.opts.attitude,
-                // Forward-backward only: cheap per box; the centred form already ran at paving.
-                CenteredForm::Off,
+                CspForm {
+                    attitude: self.opts.attitude,
+                    projection: self.opts.projection,
+                    // Forward-backward only: cheap per box; the centred form already ran at
+                    // paving.
+                    centered: CenteredForm::Off,
+                },
                 &[],
             )
             .map(|c| c.ctc);

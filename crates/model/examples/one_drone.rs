@@ -35,9 +35,12 @@ fn main() {
             (CenteredForm::Off, 0.0),
             (CenteredForm::On, 0.0),
             (CenteredForm::On, 0.05),
-            (CenteredForm::On, 0.01),
+            (CenteredForm::On, 0.1),
+            (CenteredForm::On, 0.2),
             (CenteredForm::Joint, 0.0),
             (CenteredForm::Joint, 0.05),
+            (CenteredForm::Joint, 0.1),
+            (CenteredForm::Joint, 0.2),
         ] {
             let opts = SolveOptions {
                 eps,
@@ -73,13 +76,16 @@ fn main() {
 
 #[allow(dead_code)]
 fn tape_size(scn: &Scenario) {
-    use setloc_model::csp::{DroneCsp, Which};
+    use setloc_model::csp::{CspForm, DroneCsp, Which};
     let csp = DroneCsp::build(
         scn,
         &scn.drones[0],
         Which::ImageAndBase,
-        AttitudeModel::Constants,
-        CenteredForm::On,
+        CspForm {
+            attitude: AttitudeModel::Constants,
+            centered: CenteredForm::On,
+            ..Default::default()
+        },
         &[],
     )
     .unwrap();
@@ -164,12 +170,23 @@ pub fn attitude_report(scn: &Scenario, eps: f64) {
 pub fn small_box(scn: &Scenario, r: f64) {
     use setloc_ctc::Contractor;
     use setloc_interval::{Interval, IntervalBox};
-    use setloc_model::csp::{DroneCsp, Which};
+    use setloc_model::csp::{CspForm, DroneCsp, Which};
     let d = &scn.drones[0];
     let t = d.true_pose.unwrap();
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
         for cf in [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint] {
-            let mut csp = DroneCsp::build(scn, d, Which::ImageAndBase, attitude, cf, &[]).unwrap();
+            let mut csp = DroneCsp::build(
+                scn,
+                d,
+                Which::ImageAndBase,
+                CspForm {
+                    attitude,
+                    centered: cf,
+                    ..Default::default()
+                },
+                &[],
+            )
+            .unwrap();
             let mut b: Vec<Interval> = vec![
                 Interval::centered(t.x, r),
                 Interval::centered(t.y, r),

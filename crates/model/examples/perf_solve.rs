@@ -7,7 +7,7 @@
 
 use setloc_ctc::{CenteredForm, Contractor};
 use setloc_model::Scenario;
-use setloc_model::csp::{AttitudeModel, DroneCsp, SolveOptions, Which, solve_drone};
+use setloc_model::csp::{AttitudeModel, CspForm, DroneCsp, SolveOptions, Which, solve_drone};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -34,8 +34,11 @@ fn main() {
                 &scn,
                 &scn.drones[0],
                 Which::ImageAndBase,
-                AttitudeModel::Constants,
-                CenteredForm::On,
+                CspForm {
+                    attitude: AttitudeModel::Constants,
+                    centered: CenteredForm::On,
+                    ..Default::default()
+                },
                 &[],
             )
             .unwrap();

@@ -1,11 +1,11 @@
 //! The guarantee on random drones: random pose, landmarks in view, uniform noise within the
 //! bounds — the truth must always lie in the domain (both attitude models, with and without
-//! the image). Noise is drawn in 99.8 % of each bound so that the f64 rounding of the simulated
+//! the image, pixel and ray forms, general camera mountings). Noise is drawn in 99.8 % of each bound so that the f64 rounding of the simulated
 //! "true" pixel (≈1e-13 px) can never push the real one outside its interval.
 
 use proptest::prelude::*;
 use setloc_interval::Interval;
-use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
+use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions, solve_drone};
 use setloc_model::frames::{mat_t_vec, mat_vec};
 use setloc_model::{
     Bounds, Camera, DomainStatus, DroneMeas, ImageObs, Landmark, Pose, Prior, Scenario,
@@ -26,15 +26,35 @@ fn scenario(
     base: [f64; 3],
     image: bool,
     lm_box: f64,
+    mount: Mount,
 ) -> Scenario {
-    let camera = Camera::tilted_down(560.0, 560.0, 320.0, 180.0, 640, 360, 20f64.to_radians());
+    let mut camera = Camera::tilted_down(
+        560.0,
+        560.0,
+        320.0,
+        180.0,
+        640,
+        360,
+        mount.tilt.to_radians(),
+    );
+    // A general mounting: the camera also turned about its optical axis, and off the body
+    // origin (exercises the ray form's camera-centre offset).
+    let (s, c) = mount.spin.sin_cos();
+    let r = camera.body_to_camera.rot;
+    camera.body_to_camera.rot = [
+        std::array::from_fn(|m| c * r[0][m] - s * r[1][m]),
+        std::array::from_fn(|m| s * r[0][m] + c * r[1][m]),
+        r[2],
+    ];
+    camera.body_to_camera.trans = mount.trans;
     let r_wb = pose.rot_wb();
     let mut landmarks = Vec::new();
     let mut obs = Vec::new();
     for (k, &(xn, yn, zc)) in cams.iter().enumerate() {
         // A point at normalised image coordinates (xn, yn) and depth zc, back to the world.
         let c = [xn * zc, yn * zc, zc];
-        let b = mat_t_vec(&camera.body_to_camera.rot, c);
+        let bc = mat_t_vec(&camera.body_to_camera.rot, c);
+        let b: [f64; 3] = std::array::from_fn(|m| bc[m] + mount.trans[m]);
         let w = mat_vec(&r_wb, b);
         let l = [pose.x + w[0], pose.y + w[1], pose.z + w[2]];
         let (u, v) = camera.project(&pose, l).expect("in front");
@@ -93,6 +113,33 @@ fn scenario(
     }
 }
 
+/// Camera mounting of a random drone.
+#[derive(Clone, Copy, Debug)]
+struct Mount {
+    /// Downward tilt (degrees).
+    tilt: f64,
+    /// Turn about the optical axis (rad).
+    spin: f64,
+    /// Camera centre in the body frame (m).
+    trans: [f64; 3],
+}
+
+fn mounts() -> impl Strategy<Value = Mount> {
+    prop_oneof![
+        Just(Mount {
+            tilt: 20.0,
+            spin: 0.0,
+            trans: [0.0; 3]
+        }),
+        (
+            0.0f64..45.0,
+            -0.3f64..0.3,
+            prop::array::uniform3(-0.1f64..0.1)
+        )
+            .prop_map(|(tilt, spin, trans)| Mount { tilt, spin, trans }),
+    ]
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(3000))]
 
@@ -106,11 +153,20 @@ proptest! {
         tight in any::<bool>(),
         image in prop::bool::weighted(0.85),
         lm_box in prop::sample::select(vec![0.0, 0.0, 0.02]),
+        mount in mounts(),
+        pixel_form in prop::bool::weighted(0.25),
     ) {
         let pose = Pose { x, y, z, roll, pitch, yaw };
-        let scn = scenario(pose, &cams, &noise, [base.0, base.1, base.2], image, lm_box);
+        let scn = scenario(pose, &cams, &noise, [base.0, base.1, base.2], image, lm_box, mount);
         let attitude = if tight { AttitudeModel::Shared } else { AttitudeModel::Constants };
-        let opts = SolveOptions { eps: 0.05, yaw_eps: 0.05, attitude, ..Default::default() };
+        let projection = if pixel_form { ProjectionForm::Pixel } else { ProjectionForm::Ray };
+        let opts = SolveOptions {
+            eps: 0.05,
+            yaw_eps: 0.05,
+            attitude,
+            projection,
+            ..Default::default()
+        };
         let dom = solve_drone(&scn, &scn.drones[0], &opts, &[]).unwrap();
         let expected = if image { DomainStatus::Ok } else { DomainStatus::BaseOnly };
         prop_assert_eq!(dom.status, expected);

@@ -3,7 +3,7 @@
 
 use setloc_model::DomainStatus;
 use setloc_model::Scenario;
-use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
+use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions, solve_drone};
 
 mod common;
 
@@ -25,13 +25,14 @@ fn inner_points() -> Vec<[f64; 3]> {
         .collect()
 }
 
-fn check(attitude: AttitudeModel, eps: f64) -> [f64; 3] {
+fn check(attitude: AttitudeModel, projection: ProjectionForm, eps: f64) -> [f64; 3] {
     let scn = Scenario::from_path(common::codac("scenario.json")).unwrap();
     let drone = &scn.drones[0];
     let opts = SolveOptions {
         eps,
         yaw_eps: eps,
         attitude,
+        projection,
         ..Default::default()
     };
     let dom = solve_drone(&scn, drone, &opts, &[]).unwrap();
@@ -54,7 +55,7 @@ fn check(attitude: AttitudeModel, eps: f64) -> [f64; 3] {
 
 #[test]
 fn paper_model_contains_all_feasible_points() {
-    let w = check(AttitudeModel::Constants, 0.01);
+    let w = check(AttitudeModel::Constants, ProjectionForm::Ray, 0.01);
     // Codac fb_cf at eps 0.01: 0.0996 / 0.1059 / 0.0634 — we must be no wider.
     eprintln!("paper model hull widths at eps 0.01: {w:?}");
     assert!(w[0] <= 0.0996 && w[1] <= 0.1059 && w[2] <= 0.0634, "{w:?}");
@@ -62,8 +63,17 @@ fn paper_model_contains_all_feasible_points() {
 
 #[test]
 fn tight_model_contains_all_feasible_points() {
-    let w = check(AttitudeModel::Shared, 0.01);
+    let w = check(AttitudeModel::Shared, ProjectionForm::Ray, 0.01);
     eprintln!("tight model hull widths at eps 0.01: {w:?}");
     // The true set is at least 0.0205 / 0.0184 / 0.0115 wide.
     assert!(w[0] >= 0.0205 && w[1] >= 0.0184 && w[2] >= 0.0115, "{w:?}");
+}
+
+#[test]
+fn pixel_form_contains_all_feasible_points() {
+    for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
+        let w = check(attitude, ProjectionForm::Pixel, 0.01);
+        eprintln!("{attitude:?}, pixel form: hull widths at eps 0.01: {w:?}");
+        assert!(w[0] <= 0.0996 && w[1] <= 0.1059 && w[2] <= 0.0634, "{w:?}");
+    }
 }

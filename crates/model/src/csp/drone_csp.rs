@@ -1,6 +1,6 @@
 //! [`DroneCsp`]: one drone's constraints compiled into a single tape, with its initial box.
 
-use super::{AttitudeModel, LandmarkObs, PoseExprs, RangeToBase};
+use super::{AttitudeModel, LandmarkObs, PoseExprs, ProjectionForm, RangeToBase};
 use crate::{DroneMeas, Scenario};
 use setloc_ctc::{CenteredForm, CtcTape, Expr};
 use setloc_interval::{Interval, IntervalBox};
@@ -12,6 +12,17 @@ pub enum Which {
     ImageAndBase,
     /// The base range alone (with the altitude): the fallback arc `H_base`.
     BaseOnly,
+}
+
+/// How a drone's constraints are written and contracted.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct CspForm {
+    /// How z, roll and pitch enter.
+    pub attitude: AttitudeModel,
+    /// Pixel or ray form of the image constraints.
+    pub projection: ProjectionForm,
+    /// Centred-form step of the tape contractor.
+    pub centered: CenteredForm,
 }
 
 /// A drone's CSP ready to pave: the contractor and the initial box.
@@ -33,16 +44,17 @@ impl DroneCsp {
         scn: &Scenario,
         drone: &DroneMeas,
         which: Which,
-        attitude: AttitudeModel,
-        centered: CenteredForm,
+        form: CspForm,
         extra: &[(Expr, Interval)],
     ) -> Option<DroneCsp> {
-        let pose = PoseExprs::new(drone, attitude);
+        let pose = PoseExprs::new(drone, form.attitude);
         let mut cs: Vec<(Expr, Interval)> = Vec::new();
         if which == Which::ImageAndBase {
             for obs in &drone.image {
-                cs.extend(LandmarkObs::constraints(
+                cs.extend(LandmarkObs::constraints_in(
+                    form.projection,
                     &pose,
+                    drone,
                     &scn.camera,
                     &scn.landmarks[obs.landmark],
                     obs,
@@ -56,10 +68,10 @@ impl DroneCsp {
         if cs.is_empty() {
             return None;
         }
-        let x0 = Self::initial_box(drone, attitude);
+        let x0 = Self::initial_box(drone, form.attitude);
         let n = x0.len();
         Some(DroneCsp {
-            ctc: CtcTape::new(&cs, n).with_centered_form(centered),
+            ctc: CtcTape::new(&cs, n).with_centered_form(form.centered),
             x0,
             n_constraints: cs.len(),
         })

@@ -1,18 +1,180 @@
-//! [`LandmarkObs`]: one landmark seen in the image — projection and front constraints.
+//! [`LandmarkObs`]: one landmark seen in the image — projection and front constraints, in the
+//! pixel form or the (default, equivalent) ray form.
 
-use super::PoseExprs;
-use crate::{Camera, ImageObs, Landmark};
-use setloc_ctc::Expr;
+use super::{AttitudeModel, PoseExprs};
+use crate::{Camera, DroneMeas, ImageObs, Landmark};
+use setloc_ctc::{Expr, Tape};
 use setloc_interval::Interval;
 
-/// The constraints of one image point: with camera coordinates `(Xc, Yc, Zc)`,
-/// `Xc / Zc ∈ ([u] − u0) / px`, `Yc / Zc ∈ ([v] − v0) / py` (the pinhole model
-/// `u = px·Xc/Zc + u0` solved for the normalised coordinate, so no constant is re-added at
-/// every contraction) and the front constraint `Zc ∈ [0, +∞)`.
+/// How [`LandmarkObs`] writes the pinhole constraints of one image point.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum ProjectionForm {
+    /// The camera coordinates `(Xc, Yc, Zc)` of the landmark as expressions of the pose, and
+    /// `Xc/Zc ∈ ([u] − u0)/px`, `Yc/Zc ∈ ([v] − v0)/py`, `Zc ≥ 0` (Codac's model).
+    Pixel,
+    /// The same constraints solved for the ray (see [`LandmarkObs`]): in the yaw frame, the
+    /// horizontal offset to the landmark has a known direction and extent. Fewer operations per
+    /// contraction, and roll, pitch and z are shared by the u and v constraints of a landmark.
+    /// Falls back to [`ProjectionForm::Pixel`] for a ray that is nearly horizontal or vertical.
+    #[default]
+    Ray,
+}
+
+/// The constraints of one image point.
+///
+/// **Pixel form.** With camera coordinates `(Xc, Yc, Zc)`: `Xc / Zc ∈ ([u] − u0) / px`,
+/// `Yc / Zc ∈ ([v] − v0) / py` (the pinhole model `u = px·Xc/Zc + u0` solved for the
+/// normalised coordinate, so no constant is re-added at every contraction) and the front
+/// constraint `Zc ∈ [0, +∞)`.
+///
+/// **Ray form.** The landmark `L` is seen at normalised pixel `n = (xn, yn, 1)` with `Zc = t ≥ 0`
+/// exactly when `c = t·n`, i.e. in body coordinates `b = t·Rᵀn + T` (mounting `c = R(b − T)`),
+/// and in the *yaw frame* `e = Rz(ψ)ᵀ(L − p)`:
+/// `e = t·q + h` with `q = Ry(θ)Rx(φ)Rᵀn`, `h = Ry(θ)Rx(φ)T`. The vertical component gives the
+/// depth, `t = (Lz − z − h₃)/q₃`, so the horizontal offset obeys, along the dominant axis `a` of
+/// `q` and the other axis `o`:
+///
+/// * `e_a − h_a = t·q_a` (extent; `t ≥ 0` is the front constraint),
+/// * `(e_o − h_o)/(e_a − h_a) = q_o/q_a` (direction).
+///
+/// Only `e₁ = cψ·dx + sψ·dy`, `e₂ = cψ·dy − sψ·dx` (`d = L − p`) involve the unknowns
+/// (x, y, ψ); with [`AttitudeModel::Constants`] the right-hand sides depend on measurements
+/// only and are enclosed once per solve ([`Tape::enclose`]: natural ∩ mean-value form over
+/// `(z, φ, θ, xn, yn, Lz)`, where dependency is second-order). Every pose satisfying the pixel
+/// form satisfies the ray form and conversely (u and v of one landmark now share one attitude,
+/// which the physical pose does), so the set is the same or tighter, never smaller than the
+/// truth. With [`AttitudeModel::Shared`] both sides stay expressions of the box.
 pub struct LandmarkObs;
 
+/// The ray of one observation as expressions: `q` (direction in the yaw frame), `h` (camera
+/// centre offset in the yaw frame, `None` for a camera at the body origin), depth `t`.
+struct RayExprs {
+    q: [Expr; 3],
+    h: Option<[Expr; 3]>,
+    t: Expr,
+}
+
+/// `Ry(θ)·Rx(φ)·b`: a body vector in the yaw frame, from the cosines and sines of roll, pitch.
+fn tilt(cr: &Expr, sr: &Expr, cp: &Expr, sp: &Expr, b: &[Expr; 3]) -> [Expr; 3] {
+    let g2 = cr * &b[1] - sr * &b[2];
+    let g3 = sr * &b[1] + cr * &b[2];
+    [cp * &b[0] + sp * &g3, g2, cp * &g3 - sp * &b[0]]
+}
+
+impl RayExprs {
+    fn new(
+        camera: &Camera,
+        att: [&Expr; 5], // cos roll, sin roll, cos pitch, sin pitch, z
+        xn: &Expr,
+        yn: &Expr,
+        lz: &Expr,
+    ) -> RayExprs {
+        let [cr, sr, cp, sp, z] = att;
+        let rot = camera.body_to_camera.rot;
+        let n = [xn.clone(), yn.clone(), Expr::constant(1.0)];
+        // Rᵀn, skipping the zero entries of the mounting rotation.
+        let v: [Expr; 3] = std::array::from_fn(|m| {
+            let mut acc: Option<Expr> = None;
+            for (k, nk) in n.iter().enumerate() {
+                let r = rot[k][m];
+                if r == 0.0 {
+                    continue;
+                }
+                let term = if r == 1.0 { nk.clone() } else { r * nk };
+                acc = Some(match acc {
+                    None => term,
+                    Some(a) => a + term,
+                });
+            }
+            acc.unwrap_or_else(|| Expr::constant(0.0))
+        });
+        let q = tilt(cr, sr, cp, sp, &v);
+        let trans = camera.body_to_camera.trans;
+        let h = (trans != [0.0; 3]).then(|| {
+            let tb = trans.map(Expr::constant);
+            tilt(cr, sr, cp, sp, &tb)
+        });
+        let rise = match &h {
+            Some(h) => lz - z - &h[2],
+            None => lz - z,
+        };
+        let t = &rise / &q[2];
+        RayExprs { q, h, t }
+    }
+}
+
+/// The ray form's right-hand sides over the measured attitude: `(axis a, t, t·q_a, q_o/q_a,
+/// h_a, h_o)`, or `None` where the form does not apply (depth unbounded: a horizontal ray;
+/// `q_a` not bounded away from zero).
+struct RayBounds {
+    axis: usize,
+    t: Interval,
+    extent: Interval,
+    direction: Interval,
+    h: Option<[Interval; 2]>,
+}
+
+impl RayBounds {
+    fn new(
+        camera: &Camera,
+        drone: &DroneMeas,
+        l: &Landmark,
+        xn: Interval,
+        yn: Interval,
+    ) -> Option<Self> {
+        let vars: Vec<Expr> = (0..6).map(Expr::var).collect();
+        let (z, roll, pitch) = (&vars[0], &vars[1], &vars[2]);
+        let (cr, sr, cp, sp) = (roll.cos(), roll.sin(), pitch.cos(), pitch.sin());
+        let ray = RayExprs::new(
+            camera,
+            [&cr, &sr, &cp, &sp, z],
+            &vars[3],
+            &vars[4],
+            &vars[5],
+        );
+        let mut outs = vec![
+            ray.t.clone(),
+            &ray.t * &ray.q[0],
+            &ray.t * &ray.q[1],
+            &ray.q[1] / &ray.q[0],
+            &ray.q[0] / &ray.q[1],
+            ray.q[0].clone(),
+            ray.q[1].clone(),
+        ];
+        if let Some(h) = &ray.h {
+            outs.push(h[0].clone());
+            outs.push(h[1].clone());
+        }
+        let at = [drone.z, drone.roll, drone.pitch, xn, yn, l.pos[2]];
+        let r = Tape::compile(&outs, 6).enclose(&at);
+        let t = r[0];
+        let axis = if r[5].mag() >= r[6].mag() { 0 } else { 1 };
+        let qa = r[5 + axis];
+        if !t.is_bounded() || t.is_empty() || qa.contains(0.0) || !qa.is_bounded() {
+            return None;
+        }
+        let front = t & Interval::POSITIVE;
+        let extent = r[1 + axis] & (front * qa);
+        let direction = r[3 + axis];
+        let h = ray.h.as_ref().map(|_| {
+            if axis == 0 {
+                [r[7], r[8]]
+            } else {
+                [r[8], r[7]]
+            }
+        });
+        Some(RayBounds {
+            axis,
+            t,
+            extent,
+            direction,
+            h,
+        })
+    }
+}
+
 impl LandmarkObs {
-    /// `(expression, target)` pairs for observation `obs` of `landmark`.
+    /// `(expression, target)` pairs for observation `obs` of `landmark` in the pixel form.
     pub fn constraints(
         pose: &PoseExprs,
         camera: &Camera,
@@ -20,8 +182,65 @@ impl LandmarkObs {
         obs: &ImageObs,
     ) -> [(Expr, Interval); 3] {
         let [xc, yc, zc] = pose.camera_coords(camera, landmark.pos);
-        let xn = (obs.u - camera.u0) / camera.px;
-        let yn = (obs.v - camera.v0) / camera.py;
+        let (xn, yn) = Self::normalised(camera, obs);
         [(&xc / &zc, xn), (&yc / &zc, yn), (zc, Interval::POSITIVE)]
+    }
+
+    /// The normalised image coordinates `(([u] − u0)/px, ([v] − v0)/py)`.
+    pub fn normalised(camera: &Camera, obs: &ImageObs) -> (Interval, Interval) {
+        (
+            (obs.u - camera.u0) / camera.px,
+            (obs.v - camera.v0) / camera.py,
+        )
+    }
+
+    /// The constraints of `obs` in `form` (the ray form falls back to the pixel form where it
+    /// does not apply, see [`ProjectionForm::Ray`]).
+    pub fn constraints_in(
+        form: ProjectionForm,
+        pose: &PoseExprs,
+        drone: &DroneMeas,
+        camera: &Camera,
+        landmark: &Landmark,
+        obs: &ImageObs,
+    ) -> Vec<(Expr, Interval)> {
+        let (xn, yn) = Self::normalised(camera, obs);
+        let bounds = match form {
+            ProjectionForm::Pixel => None,
+            ProjectionForm::Ray => RayBounds::new(camera, drone, landmark, xn, yn),
+        };
+        let Some(rb) = bounds else {
+            return Self::constraints(pose, camera, landmark, obs).to_vec();
+        };
+        let e = pose.yaw_frame_offset(landmark.pos);
+        let (a, o) = (rb.axis, 1 - rb.axis);
+        match pose.attitude() {
+            AttitudeModel::Constants => {
+                let (wa, wo) = match rb.h {
+                    Some([ha, ho]) => (&e[a] - ha, &e[o] - ho),
+                    None => (e[a].clone(), e[o].clone()),
+                };
+                vec![(&wo / &wa, rb.direction), (wa, rb.extent)]
+            }
+            AttitudeModel::Shared => {
+                let [cr, sr, cp, sp, z] = pose.attitude_exprs();
+                let (xn, yn, lz) = (
+                    Expr::constant(xn),
+                    Expr::constant(yn),
+                    Expr::constant(landmark.pos[2]),
+                );
+                let ray = RayExprs::new(camera, [&cr, &sr, &cp, &sp, &z], &xn, &yn, &lz);
+                let (wa, wo) = match &ray.h {
+                    Some(h) => (&e[a] - &h[a], &e[o] - &h[o]),
+                    None => (e[a].clone(), e[o].clone()),
+                };
+                let zero = Interval::ZERO;
+                vec![
+                    (&wo / &wa - &ray.q[o] / &ray.q[a], zero),
+                    (&wa - &ray.t * &ray.q[a], zero),
+                    (ray.t.clone(), rb.t & Interval::POSITIVE),
+                ]
+            }
+        }
     }
 }

@@ -14,8 +14,8 @@ mod pose_exprs;
 mod range_to_base;
 mod solve;
 
-pub use drone_csp::{DroneCsp, Which};
-pub use landmark_obs::LandmarkObs;
+pub use drone_csp::{CspForm, DroneCsp, Which};
+pub use landmark_obs::{LandmarkObs, ProjectionForm};
 pub use pose_exprs::PoseExprs;
 pub use range_to_base::RangeToBase;
 pub use solve::{DroneDomain, SolveOptions, pave_which, solve_drone};

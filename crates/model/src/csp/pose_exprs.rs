@@ -11,6 +11,7 @@ use setloc_interval::Interval;
 /// With [`AttitudeModel::Constants`] (the paper's model) z, roll and pitch are interval
 /// constants; with [`AttitudeModel::Shared`] they are box variables (dims 3, 4, 5).
 pub struct PoseExprs {
+    model: AttitudeModel,
     x: Expr,
     y: Expr,
     z: Expr,
@@ -46,6 +47,7 @@ impl PoseExprs {
             }
         };
         PoseExprs {
+            model,
             x: Expr::var(dims::X),
             y: Expr::var(dims::Y),
             z,
@@ -63,14 +65,37 @@ impl PoseExprs {
         [self.x.clone(), self.y.clone(), self.z.clone()]
     }
 
+    /// How z, roll and pitch enter.
+    pub fn attitude(&self) -> AttitudeModel {
+        self.model
+    }
+
+    /// `[cos φ, sin φ, cos θ, sin θ, z]`: constants or expressions of the box, per the model.
+    pub fn attitude_exprs(&self) -> [Expr; 5] {
+        [
+            self.cos_roll.clone(),
+            self.sin_roll.clone(),
+            self.cos_pitch.clone(),
+            self.sin_pitch.clone(),
+            self.z.clone(),
+        ]
+    }
+
+    /// The horizontal offset to a world point in the yaw frame, `Rz(ψ)ᵀ (L − p)` (x and y):
+    /// `e₁ = cψ·dx + sψ·dy`, `e₂ = cψ·dy − sψ·dx` with `d = L − p`.
+    pub fn yaw_frame_offset(&self, l: [Interval; 3]) -> [Expr; 2] {
+        let dx = Expr::constant(l[0]) - &self.x;
+        let dy = Expr::constant(l[1]) - &self.y;
+        let e1 = &self.cos_yaw * &dx + &self.sin_yaw * &dy;
+        let e2 = &self.cos_yaw * &dy - &self.sin_yaw * &dx;
+        [e1, e2]
+    }
+
     /// Body coordinates of a world point (possibly a box): `b = R_WBᵀ (L − p)`, in the order of
     /// [`crate::frames::world_to_body`]: `e = Rz(ψ)ᵀ d`, `g = Ry(θ)ᵀ e`, `b = Rx(φ)ᵀ g`.
     pub fn world_to_body(&self, l: [Interval; 3]) -> [Expr; 3] {
-        let dx = Expr::constant(l[0]) - &self.x;
-        let dy = Expr::constant(l[1]) - &self.y;
+        let [e1, e2] = self.yaw_frame_offset(l);
         let dz = Expr::constant(l[2]) - &self.z;
-        let e1 = &self.cos_yaw * &dx + &self.sin_yaw * &dy;
-        let e2 = &self.cos_yaw * &dy - &self.sin_yaw * &dx;
         let g1 = &self.cos_pitch * &e1 - &self.sin_pitch * &dz;
         let g3 = &self.sin_pitch * &e1 + &self.cos_pitch * &dz;
         let b2 = &self.cos_roll * &e2 + &self.sin_roll * &g3;

@@ -1,6 +1,6 @@
 //! [`solve_drone`]: pave one drone's CSP, with the paper's inconsistency management.
 
-use super::{AttitudeModel, DroneCsp, Which, dims};
+use super::{AttitudeModel, CspForm, DroneCsp, ProjectionForm, Which, dims};
 use crate::{DomainStatus, DroneMeas, Scenario};
 use setloc_ctc::{CenteredForm, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
 use setloc_interval::{Interval, IntervalBox};
@@ -16,6 +16,8 @@ pub struct SolveOptions {
     pub yaw_eps: f64,
     /// Paper model or tight mode.
     pub attitude: AttitudeModel,
+    /// Pixel or ray form of the image constraints (default: ray).
+    pub projection: ProjectionForm,
     /// Centred-form refinement in every contraction. Default `Joint`: the per-constraint mean
     /// value forms and their preconditioned combination — on the Codac four-drone scenario it
     /// narrows the drones seeing 1–3 landmarks by 10–30 % over `On`.
@@ -37,6 +39,7 @@ impl Default for SolveOptions {
             eps: 0.01,
             yaw_eps: 0.01,
             attitude: AttitudeModel::Constants,
+            projection: ProjectionForm::Ray,
             centered: CenteredForm::Joint,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
@@ -170,7 +173,12 @@ pub fn pave_which(
     } else {
         (opts.centered, opts.fixpoint_ratio)
     };
-    match DroneCsp::build(scn, drone, which, opts.attitude, centered, extra) {
+    let form = CspForm {
+        attitude: opts.attitude,
+        projection: opts.projection,
+        centered,
+    };
+    match DroneCsp::build(scn, drone, which, form, extra) {
         Some(mut csp) if fixpoint_ratio > 0.0 => {
             let mut ctc = CtcFixpoint::new(&mut csp.ctc, fixpoint_ratio).max_iter(8);
             opts.paver().pave(x0.unwrap_or(&csp.x0), &mut ctc)
