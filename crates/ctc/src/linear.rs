@@ -16,6 +16,7 @@ use setloc_interval::{Interval, div_rev_hull};
 #[derive(Clone, Debug, Default)]
 pub struct LinearScratch {
     mid: Vec<f64>,
+    weights: Vec<f64>,
     rows: Vec<usize>,
     normal: Vec<f64>,
     pinv: Vec<f64>,
@@ -42,10 +43,21 @@ pub fn precond_gauss_seidel(
     if r == 0 || n == 0 {
         return true;
     }
-    // M = mid(A) on the usable rows (r×n), N = MᵀM + δI (n×n).
-    s.mid.clear();
+    // M = W·mid(A) on the usable rows (r×n), N = MᵀM + δI (n×n). The weights W = 1/wid(bₖ)
+    // make P = N⁻¹Mᵀ·W a weighted least-squares inverse: rows known precisely count more, so
+    // the combined right-hand side λ·b is narrow (unweighted, one loose row — a ±5 cm range
+    // among sub-pixel image rows — widens every combination).
+    s.weights.clear();
+    let wmax = s.rows.iter().map(|&k| b[k].wid()).fold(0.0, f64::max);
     for &k in &s.rows {
-        s.mid.extend(a[k * n..(k + 1) * n].iter().map(|x| x.mid()));
+        let w = b[k].wid().max(1e-9 * wmax);
+        s.weights.push(if w > 0.0 { 1.0 / w } else { 1.0 });
+    }
+    s.mid.clear();
+    for (t, &k) in s.rows.iter().enumerate() {
+        let w = s.weights[t];
+        s.mid
+            .extend(a[k * n..(k + 1) * n].iter().map(|x| w * x.mid()));
     }
     s.normal.clear();
     s.normal.resize(n * n, 0.0);
@@ -58,8 +70,18 @@ pub fn precond_gauss_seidel(
     if !(trace > 0.0 && trace.is_finite()) {
         return true;
     }
+    // The box is information too: `dⱼ ∈ [dⱼ]` as a row of weight 1/wid(dⱼ). In the normal
+    // matrix it adds 1/wid(dⱼ)² to the diagonal; the combination λ then no longer cancels
+    // every other coefficient exactly, but leaves small multiples of the narrow variables (a
+    // measured attitude) that the Gauss–Seidel step below bounds by their widths.
     for i in 0..n {
-        s.normal[i * n + i] += 1e-12 * trace;
+        let w = d[i].wid();
+        let prior = if w > 0.0 && w.is_finite() {
+            1.0 / (w * w)
+        } else {
+            0.0
+        };
+        s.normal[i * n + i] += 1e-12 * trace + prior.min(1e12 * trace);
     }
     // P = N⁻¹ Mᵀ (n×r) by Gauss–Jordan with partial pivoting on [N | Mᵀ].
     s.pinv.clear();
@@ -108,7 +130,7 @@ pub fn precond_gauss_seidel(
     for i in 0..n {
         let pv = s.normal[i * n + i];
         for k in 0..r {
-            s.pinv[i * r + k] /= pv;
+            s.pinv[i * r + k] *= s.weights[k] / pv;
         }
     }
     // Gauss–Seidel on the preconditioned system, one variable at a time.

@@ -53,7 +53,7 @@ fn main() {
             let mut times = Vec::new();
             let mut last = None;
             for _ in 0..21 {
-                let d = solve_drone(&scn, &scn.drones[0], &opts, &[]).expect("solve");
+                let d = solve_drone(&scn, &scn.drones[drone_index()], &opts, &[]).expect("solve");
                 times.push(d.solve_ms);
                 last = Some(d);
             }
@@ -79,7 +79,7 @@ fn tape_size(scn: &Scenario) {
     use setloc_model::csp::{CspForm, DroneCsp, Which};
     let csp = DroneCsp::build(
         scn,
-        &scn.drones[0],
+        &scn.drones[drone_index()],
         Which::ImageAndBase,
         CspForm {
             attitude: AttitudeModel::Constants,
@@ -117,7 +117,7 @@ pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
         ..Default::default()
     };
     let t = std::time::Instant::now();
-    let d = solve_drone(scn, &scn.drones[0], &opts, &[]).expect("solve");
+    let d = solve_drone(scn, &scn.drones[drone_index()], &opts, &[]).expect("solve");
     let h = d.hull3();
     println!(
         "Shared bisected z {zeps} ang {aeps}: {} boxes, widths {:.4} {:.4} {:.4}, {:.1} ms",
@@ -138,8 +138,8 @@ pub fn attitude_report(scn: &Scenario, eps: f64) {
         attitude: AttitudeModel::Shared,
         ..Default::default()
     };
-    let d = solve_drone(scn, &scn.drones[0], &opts, &[]).expect("solve");
-    let m = &scn.drones[0];
+    let d = solve_drone(scn, &scn.drones[drone_index()], &opts, &[]).expect("solve");
+    let m = &scn.drones[drone_index()];
     println!(
         "measured z {:.5} roll {:.6} pitch {:.6}",
         m.z.wid(),
@@ -171,7 +171,7 @@ pub fn small_box(scn: &Scenario, r: f64) {
     use setloc_ctc::Contractor;
     use setloc_interval::{Interval, IntervalBox};
     use setloc_model::csp::{CspForm, DroneCsp, Which};
-    let d = &scn.drones[0];
+    let d = &scn.drones[drone_index()];
     let t = d.true_pose.unwrap();
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
         for cf in [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint] {
@@ -203,4 +203,12 @@ pub fn small_box(scn: &Scenario, r: f64) {
             println!("{attitude:?} {cf:?} r={r}: {}", w.join(" "));
         }
     }
+}
+
+/// The drone to solve: `DRONE=k` in the environment (default 0).
+fn drone_index() -> usize {
+    std::env::var("DRONE")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(0)
 }

@@ -1,5 +1,6 @@
-//! The single-drone solve on Codac's `scenario.json`: the truth and all 318 verified feasible
-//! points of `inner_points.json` must lie in the union of boxes, in both attitude models.
+//! The single-drone solve on Codac's `scenario.json`: the truth and the verified feasible
+//! points of `inner_points.json` must lie in the union of boxes, in both attitude models and
+//! both projection forms.
 
 use setloc_model::DomainStatus;
 use setloc_model::Scenario;
@@ -7,24 +8,26 @@ use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions, solve_drone
 
 mod common;
 
-fn inner_points() -> Vec<[f64; 3]> {
+/// The verified feasible points of `key` in `inner_points.json`, each cut to its first `dims`
+/// coordinates.
+fn points(key: &str, dims: usize) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(common::codac("inner_points.json")).unwrap();
     let v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["xyz_psi_points"]
+    v[key]
         .as_array()
         .unwrap()
         .iter()
         .map(|p| {
             let a = p.as_array().unwrap();
-            [
-                a[0].as_f64().unwrap(),
-                a[1].as_f64().unwrap(),
-                a[2].as_f64().unwrap(),
-            ]
+            a[..dims].iter().map(|c| c.as_f64().unwrap()).collect()
         })
         .collect()
 }
 
+/// Solves drone 0 and checks the truth and the feasible points of its model: every one of the
+/// 318 points in (x, y, ψ) for the paper model; for the tight model the 312 *joint* points, in
+/// all six dimensions (x, y, ψ, z, φ, θ): the 6 *relaxed* points use one attitude per landmark,
+/// which the physical (tight) set rightly excludes.
 fn check(attitude: AttitudeModel, projection: ProjectionForm, eps: f64) -> [f64; 3] {
     let scn = Scenario::from_path(common::codac("scenario.json")).unwrap();
     let drone = &scn.drones[0];
@@ -38,14 +41,22 @@ fn check(attitude: AttitudeModel, projection: ProjectionForm, eps: f64) -> [f64;
     let dom = solve_drone(&scn, drone, &opts, &[]).unwrap();
     assert_eq!(dom.status, DomainStatus::Ok);
     let t = drone.true_pose.unwrap();
-    let inside = |p: [f64; 3]| dom.boxes3().any(|b| (0..3).all(|i| b[i].contains(p[i])));
-    assert!(inside([t.x, t.y, t.yaw]), "truth outside the domain");
-    let pts = inner_points();
-    assert_eq!(pts.len(), 318);
-    let missed: Vec<_> = pts.iter().filter(|p| !inside(**p)).collect();
+    let inside = |p: &[f64]| {
+        dom.paving
+            .iter()
+            .any(|b| p.iter().enumerate().all(|(i, c)| b[i].contains(*c)))
+    };
+    let (pts, n) = match attitude {
+        AttitudeModel::Constants => (points("xyz_psi_points", 3), 318),
+        AttitudeModel::Shared => (points("joint_points", 6), 312),
+    };
+    let truth = [t.x, t.y, t.yaw, t.z, t.roll, t.pitch];
+    assert!(inside(&truth[..pts[0].len()]), "truth outside the domain");
+    assert_eq!(pts.len(), n);
+    let missed: Vec<_> = pts.iter().filter(|p| !inside(p)).collect();
     assert!(
         missed.is_empty(),
-        "{} of 318 feasible points missed, e.g. {:?}",
+        "{} of {n} feasible points missed, e.g. {:?}",
         missed.len(),
         missed.first()
     );

@@ -19,17 +19,18 @@ pub struct SolveOptions {
     /// Pixel or ray form of the image constraints (default: ray).
     pub projection: ProjectionForm,
     /// Centred-form refinement in every contraction. Default `Joint`: the per-constraint mean
-    /// value forms and their preconditioned combination — on the Codac four-drone scenario it
-    /// narrows the drones seeing 1–3 landmarks by 10–30 % over `On`.
+    /// value forms and their preconditioned combination — on the Codac four-drone scenario the
+    /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
     pub centered: CenteredForm,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
     pub max_boxes: usize,
     /// Repeat each contraction while a component shrinks by more than this fraction of its
-    /// width (0: a single forward-backward pass per box). Default 0.1: on Codac's drone at eps
-    /// 0.01 it narrows the hull by a fifth (0.080 / 0.075 / 0.045 against 0.101 / 0.108 / 0.064
-    /// with one pass) for about 1.4× the time; 0.05 and 0.2 were both slower and no tighter.
+    /// width (0: a single pass per box). Default 0.2: on Codac's drone at eps 0.01 (ray form,
+    /// joint centred form) it halves the boxes (63 → 39) and narrows the hull by a fifth
+    /// (0.094 / 0.093 / 0.055 → 0.076 / 0.059 / 0.040) for 1.5× the time; 0.05 and 0.1 were
+    /// slower and no tighter.
     pub fixpoint_ratio: f64,
 }
 
@@ -43,7 +44,7 @@ impl Default for SolveOptions {
             centered: CenteredForm::Joint,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
-            fixpoint_ratio: 0.1,
+            fixpoint_ratio: 0.2,
         }
     }
 }
