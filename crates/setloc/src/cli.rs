@@ -55,6 +55,19 @@ pub struct SolverArgs {
     /// interval constants in each (narrower sets, slower).
     #[arg(long)]
     pub tight: bool,
+    /// How image points are written: `ray` (the pixel bounds solved for the ray through the
+    /// landmark; faster and tighter) or `pixel` (u and v as functions of the pose, as Codac).
+    #[arg(long, value_enum, default_value_t = Projection::Ray)]
+    pub projection: Projection,
+}
+
+/// Form of the pinhole constraints.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Projection {
+    /// Direction and depth of the ray in the yaw frame (default).
+    Ray,
+    /// `Xc/Zc`, `Yc/Zc` and `Zc ≥ 0` in camera coordinates.
+    Pixel,
 }
 
 /// Cooperative refinement method.

@@ -4,7 +4,7 @@
 
 use super::eval::{evaluate, print_files};
 use super::{Outcome, coop_options};
-use crate::cli::{DemoArgs, EvalSettings, Method, SolverArgs};
+use crate::cli::{DemoArgs, EvalSettings, Method, Projection, SolverArgs};
 use anyhow::Result;
 use setloc_model::{SimConfig, simulate};
 use std::time::Instant;
@@ -25,6 +25,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         yaw_eps: None,
         method: Method::Contract,
         tight: false,
+        projection: Projection::Ray,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)

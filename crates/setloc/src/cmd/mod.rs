@@ -5,10 +5,10 @@ mod eval;
 mod sim;
 mod solve;
 
-use crate::cli::{Args, Command, Method, SolverArgs};
+use crate::cli::{Args, Command, Method, Projection, SolverArgs};
 use anyhow::{Result, bail};
 use setloc_coop::{CoopOptions, Refinement};
-use setloc_model::csp::{AttitudeModel, SolveOptions};
+use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions};
 
 /// What a successful command found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -45,6 +45,10 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
                 AttitudeModel::Shared
             } else {
                 AttitudeModel::Constants
+            },
+            projection: match s.projection {
+                Projection::Ray => ProjectionForm::Ray,
+                Projection::Pixel => ProjectionForm::Pixel,
             },
             ..Default::default()
         },
