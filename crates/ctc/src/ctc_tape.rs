@@ -113,7 +113,7 @@ impl CtcTape {
         self.vals[..x.len()].copy_from_slice(x.as_slice());
     }
 
-    /// HC4-revise; returns false if the box is infeasible.
+    /// HC4-revise on a non-empty box; returns false if the box is infeasible.
     fn hc4(&mut self, x: &mut IntervalBox) -> bool {
         self.load(x);
         self.tape.forward(&mut self.vals);
@@ -127,10 +127,11 @@ impl CtcTape {
         if !self.tape.backward(&mut self.vals) {
             return false;
         }
-        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
-            *xi = *xi & self.vals[i];
+        // Backward only narrows the variables, and none is empty: this copies them back.
+        for (xi, v) in x.as_mut_slice().iter_mut().zip(&self.vals) {
+            *xi = *xi & *v;
         }
-        !x.is_empty()
+        true
     }
 
     /// Centred-form step on an already contracted box; returns false if infeasible.

@@ -38,14 +38,66 @@ pub struct Tape {
     n_vars: usize,
     /// Value of every slot before a call: constants set, the rest entire.
     init: Vec<Interval>,
-    /// First slot holding an instruction result (slots below it and ≥ n_vars are read-only).
-    first_instr_slot: usize,
     instrs: Vec<Instr>,
+    /// The instructions as the hot loops run them (see [`Step`]).
+    steps: Vec<Step>,
+    /// Number of slots proper; the workspace has one more *sink* slot per read-only operand
+    /// use, after them (see [`Step`]).
+    n_slots: usize,
     outputs: Vec<u32>,
     /// Slot of parameter k, if the parameter is used.
     params: Vec<Option<u32>>,
     var_used: Vec<bool>,
     grad: GradPlan,
+}
+
+/// An operation of the tape, flattened so that dispatch is one jump table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Code {
+    Neg,
+    Sqr,
+    Sqrt,
+    Powi(i32),
+    Sin,
+    Cos,
+    Exp,
+    Ln,
+    Abs,
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Atan2,
+    Min,
+    Max,
+    /// A binary operation whose operands are one slot (`x · x`): both narrowings apply to it.
+    Same(BinaryOp),
+}
+
+/// One instruction as [`Tape::forward`] and [`Tape::backward`] run it.
+///
+/// Backward writes the narrowed operands to `wa`, `wb` unconditionally: the operand's own slot
+/// when it is writable (a variable or an instruction result), else a *sink* slot of its own
+/// past the slots proper, for a constant or a parameter, which must keep its value. Nothing
+/// reads a sink but the final emptiness check, so no step tests writability or emptiness:
+///
+/// * an empty narrowing of a read-only operand stays in its sink until that check;
+/// * every reverse operation returns narrowings inside its operands, and all of them empty
+///   when the result `z` is empty (tested below), so an empty instruction slot empties all
+///   its operands in turn when its own step runs, down to variables and sinks.
+///
+/// Hence some narrowing is empty iff some variable or sink is empty at the end, and otherwise
+/// every step computes exactly what a step-by-step check would have.
+#[derive(Clone, Copy, Debug)]
+struct Step {
+    code: Code,
+    out: u32,
+    a: u32,
+    /// Equal to `a` for unary operations.
+    b: u32,
+    wa: u32,
+    /// Unused for unary operations and [`Code::Same`].
+    wb: u32,
 }
 
 /// Sparse forward-mode differentiation plan, fixed at compile time.
@@ -232,7 +284,56 @@ impl Tape {
             params[k] = Some((first_leaf + leaf) as u32);
         }
         let outputs: Vec<u32> = roots.into_iter().map(map).collect();
-        let grad = GradPlan::build(n_vars, init.len(), &instrs);
+        let n_slots = init.len();
+        let writable = |s: u32| (s as usize) < n_vars || s as usize >= first_instr_slot;
+        let mut sink = |s: u32| {
+            if writable(s) {
+                s
+            } else {
+                init.push(Interval::ENTIRE);
+                init.len() as u32 - 1
+            }
+        };
+        let steps: Vec<Step> = instrs
+            .iter()
+            .map(|ins| {
+                let code = match ins.op {
+                    Op::Unary(u) => match u {
+                        UnaryOp::Neg => Code::Neg,
+                        UnaryOp::Sqr => Code::Sqr,
+                        UnaryOp::Sqrt => Code::Sqrt,
+                        UnaryOp::Powi(n) => Code::Powi(n),
+                        UnaryOp::Sin => Code::Sin,
+                        UnaryOp::Cos => Code::Cos,
+                        UnaryOp::Exp => Code::Exp,
+                        UnaryOp::Ln => Code::Ln,
+                        UnaryOp::Abs => Code::Abs,
+                    },
+                    Op::Binary(o) if ins.a == ins.b => Code::Same(o),
+                    Op::Binary(o) => match o {
+                        BinaryOp::Add => Code::Add,
+                        BinaryOp::Sub => Code::Sub,
+                        BinaryOp::Mul => Code::Mul,
+                        BinaryOp::Div => Code::Div,
+                        BinaryOp::Atan2 => Code::Atan2,
+                        BinaryOp::Min => Code::Min,
+                        BinaryOp::Max => Code::Max,
+                    },
+                };
+                let wa = sink(ins.a);
+                let two = matches!(ins.op, Op::Binary(_)) && ins.a != ins.b;
+                let wb = if two { sink(ins.b) } else { wa };
+                Step {
+                    code,
+                    out: ins.out,
+                    a: ins.a,
+                    b: ins.b,
+                    wa,
+                    wb,
+                }
+            })
+            .collect();
+        let grad = GradPlan::build(n_vars, n_slots, &instrs);
         let mut var_used = vec![false; n_vars];
         for &o in &outputs {
             for &v in grad.row(o as usize) {
@@ -242,8 +343,9 @@ impl Tape {
         Tape {
             n_vars,
             init,
-            first_instr_slot,
             instrs,
+            steps,
+            n_slots,
             outputs,
             params,
             var_used,
@@ -256,9 +358,10 @@ impl Tape {
         self.n_vars
     }
 
-    /// Number of slots (size of a workspace).
+    /// Number of slots (variables, constants, parameters and instruction results; a workspace
+    /// also holds scratch slots after them).
     pub fn n_slots(&self) -> usize {
-        self.init.len()
+        self.n_slots
     }
 
     /// The instructions, in evaluation order.
@@ -276,7 +379,7 @@ impl Tape {
         self.var_used.get(i).copied().unwrap_or(false)
     }
 
-    /// A fresh workspace: one value per slot, constants set.
+    /// A fresh workspace: one value per slot, constants set, then the scratch slots.
     pub fn workspace(&self) -> Vec<Interval> {
         self.init.clone()
     }
@@ -286,44 +389,102 @@ impl Tape {
         self.params.get(k).copied().flatten().map(|s| s as usize)
     }
 
-    /// True if backward steps may write into `slot` (variables and instruction results; not
-    /// constants or parameters, which must keep their value across calls).
-    #[inline(always)]
-    fn writable(&self, slot: usize) -> bool {
-        slot < self.n_vars || slot >= self.first_instr_slot
-    }
-
-    /// Forward (natural) evaluation: `vals[0..n_vars]` must hold the variables.
+    /// Forward (natural) evaluation: `vals` is a workspace whose `vals[0..n_vars]` hold the
+    /// variables.
     #[inline]
     pub fn forward(&self, vals: &mut [Interval]) {
-        for ins in &self.instrs {
-            let a = vals[ins.a as usize];
-            let b = vals[ins.b as usize];
-            vals[ins.out as usize] = eval(ins.op, a, b);
+        for s in &self.steps {
+            let a = vals[s.a as usize];
+            let b = vals[s.b as usize];
+            vals[s.out as usize] = match s.code {
+                Code::Neg => -a,
+                Code::Sqr => a.sqr(),
+                Code::Sqrt => a.sqrt(),
+                Code::Powi(n) => a.powi(n),
+                Code::Sin => a.sin(),
+                Code::Cos => a.cos(),
+                Code::Exp => a.exp(),
+                Code::Ln => a.ln(),
+                Code::Abs => a.abs(),
+                Code::Add => a + b,
+                Code::Sub => a - b,
+                Code::Mul => a * b,
+                Code::Div => a / b,
+                Code::Atan2 => a.atan2(b),
+                Code::Min => a.min(b),
+                Code::Max => a.max(b),
+                Code::Same(o) => eval(Op::Binary(o), a, a),
+            };
         }
     }
 
-    /// Backward (HC4-revise) propagation after the outputs were intersected with their targets.
-    /// Returns `false` as soon as some slot becomes empty (the box is infeasible).
+    /// Backward (HC4-revise) propagation after the outputs were intersected with their targets
+    /// (`vals` as left by [`Tape::forward`]). Returns `false` if some slot became empty (the box
+    /// is infeasible; the variables are then not all narrowed).
     #[inline]
     pub fn backward(&self, vals: &mut [Interval]) -> bool {
-        for ins in self.instrs.iter().rev() {
-            let z = vals[ins.out as usize];
-            let (ia, ib) = (ins.a as usize, ins.b as usize);
-            let (a, b) = (vals[ia], vals[ib]);
-            let (a2, b2) = rev(ins.op, z, a, b);
-            if a2.is_empty() || b2.is_empty() {
-                return false;
-            }
-            if self.writable(ia) {
-                vals[ia] = a2;
-            }
-            if matches!(ins.op, Op::Binary(_)) && self.writable(ib) {
-                // For `x · x` (a == b) both narrowings apply to the same slot.
-                vals[ib] = if ia == ib { a2 & b2 } else { b2 };
+        for s in self.steps.iter().rev() {
+            let z = vals[s.out as usize];
+            let a = vals[s.a as usize];
+            let b = vals[s.b as usize];
+            let (wa, wb) = (s.wa as usize, s.wb as usize);
+            // Each arm stores its results itself (no tuple merged after the match: that went
+            // through memory and stalled store forwarding).
+            match s.code {
+                Code::Neg => vals[wa] = iv::neg_rev(z, a),
+                Code::Sqr => vals[wa] = iv::sqr_rev(z, a),
+                Code::Sqrt => vals[wa] = iv::sqrt_rev(z, a),
+                Code::Powi(n) => vals[wa] = iv::powi_rev(z, a, n),
+                Code::Sin => vals[wa] = iv::sin_rev(z, a),
+                Code::Cos => vals[wa] = iv::cos_rev(z, a),
+                Code::Exp => vals[wa] = iv::exp_rev(z, a),
+                Code::Ln => vals[wa] = iv::ln_rev(z, a),
+                Code::Abs => vals[wa] = iv::abs_rev(z, a),
+                Code::Add => {
+                    let (a2, b2) = iv::add_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Sub => {
+                    let (a2, b2) = iv::sub_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Mul => {
+                    let (a2, b2) = iv::mul_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Div => {
+                    let (a2, b2) = iv::div_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Atan2 => {
+                    let (a2, b2) = iv::atan2_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Min => {
+                    let (a2, b2) = iv::min_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Max => {
+                    let (a2, b2) = iv::max_rev(z, a, b);
+                    vals[wa] = a2;
+                    vals[wb] = b2;
+                }
+                Code::Same(o) => {
+                    let (a2, b2) = rev(Op::Binary(o), z, a, a);
+                    vals[wa] = a2 & b2;
+                }
             }
         }
-        true
+        // See `Step`: an empty slot anywhere shows in a variable or a sink.
+        let (vars, rest) = vals.split_at(self.n_vars);
+        let sinks = &rest[self.n_slots - self.n_vars..];
+        !vars.iter().chain(sinks).any(|v| v.is_empty())
     }
 
     /// Enclosures of the outputs' ranges over the box `x` (one per output, in order): the
@@ -679,6 +840,70 @@ fn deriv2(
                 db
             } else {
                 da | db
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The two facts [`Tape::backward`] relies on instead of testing every step (see [`Step`]):
+    /// narrowings lie inside their operands, and an empty result empties every operand.
+    #[test]
+    fn reverse_ops_keep_emptiness() {
+        let e = Interval::EMPTY;
+        let vals = [
+            e,
+            Interval::ENTIRE,
+            Interval::ZERO,
+            Interval::new(-2.0, 3.0),
+            Interval::new(0.5, 1.5),
+            Interval::new(-1.5, -0.25),
+            Interval::new(0.0, f64::INFINITY),
+            Interval::new(f64::NEG_INFINITY, -1.0),
+            Interval::point(1.0),
+        ];
+        let unary = [
+            UnaryOp::Neg,
+            UnaryOp::Sqr,
+            UnaryOp::Sqrt,
+            UnaryOp::Powi(3),
+            UnaryOp::Powi(-2),
+            UnaryOp::Sin,
+            UnaryOp::Cos,
+            UnaryOp::Exp,
+            UnaryOp::Ln,
+            UnaryOp::Abs,
+        ];
+        let binary = [
+            BinaryOp::Add,
+            BinaryOp::Sub,
+            BinaryOp::Mul,
+            BinaryOp::Div,
+            BinaryOp::Atan2,
+            BinaryOp::Min,
+            BinaryOp::Max,
+        ];
+        let ops = unary
+            .iter()
+            .map(|&u| Op::Unary(u))
+            .chain(binary.iter().map(|&b| Op::Binary(b)));
+        for op in ops {
+            for &z in &vals {
+                for &a in &vals {
+                    for &b in &vals {
+                        let (a2, b2) = rev(op, z, a, b);
+                        assert!(a2.is_subset(a), "{op:?} z={z} a={a} b={b}: {a2}");
+                        if matches!(op, Op::Binary(_)) {
+                            assert!(b2.is_subset(b), "{op:?} z={z} a={a} b={b}: {b2}");
+                        }
+                        if z.is_empty() {
+                            assert!(a2.is_empty() && b2.is_empty(), "{op:?} a={a} b={b}");
+                        }
+                    }
+                }
             }
         }
     }

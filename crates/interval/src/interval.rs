@@ -84,8 +84,16 @@ impl Interval {
         if lo <= hi {
             Interval { lo, hi }
         } else {
-            Self::EMPTY
+            // Out of line and cold, so that this stays a predictable branch: as a select the
+            // compiler spent a dozen vector instructions on every call.
+            Self::empty_cold()
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn empty_cold() -> Self {
+        Self::EMPTY
     }
 
     /// Lower bound (`+∞` for the empty set).
@@ -391,6 +399,7 @@ impl fmt::Display for Interval {
 impl std::ops::BitAnd for Interval {
     type Output = Interval;
     /// Intersection.
+    #[inline(always)]
     fn bitand(self, rhs: Interval) -> Interval {
         self.intersection(rhs)
     }
@@ -399,6 +408,7 @@ impl std::ops::BitAnd for Interval {
 impl std::ops::BitOr for Interval {
     type Output = Interval;
     /// Convex hull.
+    #[inline(always)]
     fn bitor(self, rhs: Interval) -> Interval {
         self.convex_hull(rhs)
     }

@@ -16,7 +16,7 @@ use crate::Interval;
 /// assert!(x.is_superset(Interval::new(0.0, 0.5)) && y == Interval::new(0.5, 0.5));
 /// assert!(x.sup() < 0.51);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z - y);
     let y2 = y & (z - x2);
@@ -30,7 +30,7 @@ pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// let (x, _) = sub_rev(Interval::new(0.0, 1.0), Interval::new(-10.0, 10.0), Interval::new(2.0, 3.0));
 /// assert!((x).is_within_ulp_of(Interval::new(2.0, 4.0))); // tightest with FMA
 /// ```
-#[inline]
+#[inline(always)]
 pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z + y);
     let y2 = y & (x2 - z);
@@ -43,7 +43,7 @@ pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// # use setloc_interval::{Interval, neg_rev};
 /// assert_eq!(neg_rev(Interval::new(1.0, 2.0), Interval::ENTIRE), Interval::new(-2.0, -1.0));
 /// ```
-#[inline]
+#[inline(always)]
 pub fn neg_rev(z: Interval, x: Interval) -> Interval {
     x & -z
 }
@@ -60,7 +60,7 @@ pub fn neg_rev(z: Interval, x: Interval) -> Interval {
 /// let (x, _) = mul_rev(Interval::new(1.0, 2.0), Interval::new(0.0, 10.0), Interval::new(-1.0, 1.0));
 /// assert!((x).is_within_ulp_of(Interval::new(1.0, 10.0))); // tightest with FMA
 /// ```
-#[inline]
+#[inline(always)]
 pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = div_rev_hull(z, y, x);
     let y2 = div_rev_hull(z, x2, y);
@@ -75,7 +75,7 @@ pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// assert!(x.is_superset(Interval::new(2.0, 10.0)) && y.is_superset(Interval::new(1.0, 5.0)));
 /// assert!(x.inf() > 1.99 && y.sup() < 5.01);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let x2 = x & (z * y);
     // a = z·b  ⇔  b ∈ a / z (for z ∌ 0), handled by the pair division.
@@ -141,7 +141,7 @@ fn div_rev_hull_general(c: Interval, b: Interval, r: Interval) -> Interval {
 /// let x = sqr_rev(Interval::new(1.0, 4.0), Interval::new(0.0, 10.0));
 /// assert!(x.contains(1.0) && x.contains(2.0) && x.inf() > 0.99 && x.sup() < 2.01);
 /// ```
-#[inline]
+#[inline(always)]
 pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
     let r = z.sqrt();
     if r.is_empty() {
@@ -156,7 +156,7 @@ pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
 /// # use setloc_interval::{Interval, sqrt_rev};
 /// assert!((sqrt_rev(Interval::new(1.0, 2.0), Interval::ENTIRE)).is_within_ulp_of(Interval::new(1.0, 4.0))); // tightest with FMA
 /// ```
-#[inline]
+#[inline(always)]
 pub fn sqrt_rev(z: Interval, x: Interval) -> Interval {
     let zp = z & Interval::POSITIVE;
     if zp.is_empty() {
