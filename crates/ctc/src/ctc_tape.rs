@@ -109,13 +109,19 @@ impl CtcTape {
         self.targets[i] = y;
     }
 
-    fn load(&mut self, x: &IntervalBox) {
-        self.vals[..x.len()].copy_from_slice(x.as_slice());
+    /// Copies the box into the workspace; false if some component is empty. (One loop for
+    /// both: tiny boxes are common, and `copy_from_slice` cost a `memcpy` call.)
+    fn load(&mut self, x: &IntervalBox) -> bool {
+        let mut empty = false;
+        for (v, xi) in self.vals.iter_mut().zip(x.as_slice()) {
+            *v = *xi;
+            empty |= xi.is_empty();
+        }
+        !empty
     }
 
-    /// HC4-revise on a non-empty box; returns false if the box is infeasible.
+    /// HC4-revise on the box just loaded; returns false if the box is infeasible.
     fn hc4(&mut self, x: &mut IntervalBox) -> bool {
-        self.load(x);
         self.tape.forward(&mut self.vals);
         for (o, y) in self.tape.outputs().iter().zip(&self.targets) {
             let v = &mut self.vals[*o as usize];
@@ -267,8 +273,8 @@ impl Contractor for CtcTape {
             self.tape.n_vars(),
             "box and tape dimensions differ"
         );
-        if x.is_empty() {
-            return;
+        if !self.load(x) {
+            return; // an empty box stays as it is
         }
         let ok = self.hc4(x) && (self.centered == CenteredForm::Off || self.centered_step(x));
         if !ok {

@@ -9,8 +9,8 @@
 
 use crate::Interval;
 use crate::round::{
-    EXACT_ROUNDING, add_down, add_up, div_down, div_up, down, fmax, fmin, mul_down, mul_up,
-    sqrt_down, sqrt_up, sub_down, sub_up, up,
+    EXACT_ROUNDING, add_down, add_up, div_down, div_up, down, down_nz, fmax, fmin, mul_down,
+    mul_up, sqrt_down, sqrt_up, sub_down, sub_up, up, up_nz,
 };
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
@@ -399,8 +399,8 @@ fn mul_stepped(a: f64, b: f64, c: f64, d: f64, p1: f64, p2: f64, p3: f64, p4: f6
     let hi = fmax(fmax(p1, p2), fmax(p3, p4));
     if lo != 0.0 && hi != 0.0 {
         return Interval {
-            lo: down(lo),
-            hi: up(hi),
+            lo: down_nz(lo),
+            hi: up_nz(hi),
         };
     }
     mul_zero_bound(a, b, c, d, p1, p2, p3, p4, lo, hi)

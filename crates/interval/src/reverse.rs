@@ -6,6 +6,7 @@
 //! is feasible.
 
 use crate::Interval;
+use crate::round::{fmax, fmin};
 
 /// Reverse of `z = x + y`: `(x ∩ (z − y), y ∩ (z − x'))`, tightest per step. Empty operands
 /// (both) when no point is feasible.
@@ -143,11 +144,26 @@ fn div_rev_hull_general(c: Interval, b: Interval, r: Interval) -> Interval {
 /// ```
 #[inline(always)]
 pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
-    let r = z.sqrt();
-    if r.is_empty() {
-        return Interval::EMPTY;
+    let r = z.sqrt(); // empty if z is (or z < 0); then so is every piece below
+    if x.lo > 0.0 {
+        return x & r; // x ∩ −r ⊆ [−∞, 0] is empty (also when x is)
     }
-    (x & r) | (x & -r)
+    if x.hi < 0.0 {
+        return x & -r;
+    }
+    // x ∋ 0: the hull of the two pieces, either possibly empty (the same bounds as
+    // `(x & r) | (x & -r)`, without making empty pieces canonical first).
+    let (plo, phi) = (fmax(x.lo, r.lo), fmin(x.hi, r.hi));
+    let (nlo, nhi) = (fmax(x.lo, -r.hi), fmin(x.hi, -r.lo));
+    match (plo <= phi, nlo <= nhi) {
+        (true, true) => Interval {
+            lo: fmin(plo, nlo),
+            hi: fmax(phi, nhi),
+        },
+        (true, false) => Interval { lo: plo, hi: phi },
+        (false, true) => Interval { lo: nlo, hi: nhi },
+        (false, false) => Interval::EMPTY,
+    }
 }
 
 /// Reverse of `z = √x`: `x ∩ sqr(z ∩ [0, +∞])`, tightest. Empty if `z < 0`.
@@ -586,4 +602,45 @@ pub fn min_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 pub fn max_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
     let (x2, y2) = min_rev(-z, -x, -y);
     (-x2, -y2)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `sqr_rev` by its definition, bit for bit (signed zeros included).
+    #[test]
+    fn sqr_rev_is_the_hull_of_both_pieces() {
+        let pts = [
+            f64::NEG_INFINITY,
+            -4.0,
+            -1.0,
+            -0.5,
+            -0.0,
+            0.0,
+            0.25,
+            1.0,
+            2.0,
+            9.0,
+            f64::INFINITY,
+        ];
+        let mut ivs = vec![Interval::EMPTY];
+        for &a in &pts {
+            for &b in &pts {
+                ivs.push(Interval::new(a, b));
+            }
+        }
+        let bits = |i: Interval| (i.inf().to_bits(), i.sup().to_bits());
+        for &z in &ivs {
+            for &x in &ivs {
+                let r = z.sqrt();
+                let want = if r.is_empty() {
+                    Interval::EMPTY
+                } else {
+                    (x & r) | (x & -r)
+                };
+                assert_eq!(bits(sqr_rev(z, x)), bits(want), "z={z} x={x}");
+            }
+        }
+    }
 }

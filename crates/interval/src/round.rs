@@ -49,6 +49,30 @@ pub fn up(x: f64) -> f64 {
     if y < f64::INFINITY { next } else { y }
 }
 
+/// [`down`] for `x ≠ 0` (the callers test for an exact zero anyway): the bit pattern steps
+/// down for `x > 0` (`+∞` to `MAX`) and up in magnitude for `x < 0`; `−∞` and NaN are kept.
+/// Equal to `down(x)` there, without the sign flips and the `−0` fix-up.
+#[inline(always)]
+pub(crate) fn down_nz(x: f64) -> f64 {
+    let b = x.to_bits() as i64;
+    if x > f64::NEG_INFINITY {
+        f64::from_bits((b - 1 + ((b >> 63) & 2)) as u64)
+    } else {
+        x
+    }
+}
+
+/// [`up`] for `x ≠ 0` (mirror of [`down_nz`]).
+#[inline(always)]
+pub(crate) fn up_nz(x: f64) -> f64 {
+    let b = x.to_bits() as i64;
+    if x < f64::INFINITY {
+        f64::from_bits((b + 1 - ((b >> 63) & 2)) as u64)
+    } else {
+        x
+    }
+}
+
 /// Minimum of two non-NaN doubles (one `minsd`; `f64::min` also handles NaN, at a cost).
 #[inline(always)]
 pub(crate) fn fmin(a: f64, b: f64) -> f64 {
@@ -129,7 +153,7 @@ pub fn add_down(a: f64, b: f64) -> f64 {
     let s = a + b;
     if !EXACT_ROUNDING {
         // A zero sum is exact (an underflowing sum is exact: Hauser), so it is not stepped.
-        return if s == 0.0 { 0.0 } else { down(s) };
+        return if s == 0.0 { 0.0 } else { down_nz(s) };
     }
     fix_down(s, sum_err(a, b, s))
 }
@@ -139,7 +163,7 @@ pub fn add_down(a: f64, b: f64) -> f64 {
 pub fn add_up(a: f64, b: f64) -> f64 {
     let s = a + b;
     if !EXACT_ROUNDING {
-        return if s == 0.0 { 0.0 } else { up(s) };
+        return if s == 0.0 { 0.0 } else { up_nz(s) };
     }
     fix_up(s, sum_err(a, b, s))
 }
@@ -274,10 +298,12 @@ fn sqrt_err(a: f64, s: f64) -> Sgn {
 pub fn sqrt_down(a: f64) -> f64 {
     let s = a.sqrt();
     if !EXACT_ROUNDING {
-        return if a == 0.0 || a == f64::INFINITY {
-            s
+        // √0 and √∞ are exact (and NaN stays NaN); for a finite a > 0, s is a positive
+        // normal double, whose predecessor is one bit pattern below.
+        return if a > 0.0 && a < f64::INFINITY {
+            f64::from_bits(s.to_bits() - 1)
         } else {
-            down(s)
+            s
         };
     }
     fix_down(s, sqrt_err(a, s))
@@ -288,11 +314,47 @@ pub fn sqrt_down(a: f64) -> f64 {
 pub fn sqrt_up(a: f64) -> f64 {
     let s = a.sqrt();
     if !EXACT_ROUNDING {
-        return if a == 0.0 || a == f64::INFINITY {
-            s
+        // As in `sqrt_down`: s < √MAX, so its successor is finite and one pattern above.
+        return if a > 0.0 && a < f64::INFINITY {
+            f64::from_bits(s.to_bits() + 1)
         } else {
-            up(s)
+            s
         };
     }
     fix_up(s, sqrt_err(a, s))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nonzero_steps_equal_the_general_ones() {
+        let mut xs = vec![
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            -f64::MAX,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            1.0,
+            -1.0,
+            0.1,
+            -3.5e300,
+        ];
+        let mut r: u64 = 0x9E37_79B9_7F4A_7C15;
+        for _ in 0..10_000 {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            xs.push(f64::from_bits(r));
+        }
+        for x in xs.into_iter().filter(|x| *x != 0.0 && !x.is_nan()) {
+            assert_eq!(down_nz(x).to_bits(), down(x).to_bits(), "{x:e}");
+            assert_eq!(up_nz(x).to_bits(), up(x).to_bits(), "{x:e}");
+        }
+        assert!(down_nz(f64::NAN).is_nan() && up_nz(f64::NAN).is_nan());
+    }
 }
