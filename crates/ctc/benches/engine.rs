@@ -22,6 +22,14 @@ fn bench(c: &mut Criterion) {
             x
         })
     });
+    // The same without the copy of the box (a `SmallVec` clone and move: a third of the above).
+    c.bench_function("hc4 ring, box copy excluded (one contraction)", |b| {
+        b.iter_batched_ref(
+            || b0.clone(),
+            |x| r.contract(black_box(x)),
+            criterion::BatchSize::SmallInput,
+        )
+    });
     let mut rcf = ring().with_centered_form(CenteredForm::On);
     c.bench_function("hc4+centred ring (one contraction)", |b| {
         b.iter(|| {
