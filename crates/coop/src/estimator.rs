@@ -160,6 +160,7 @@ impl Estimator {
                     // Forward-backward only: cheap per box; the centred form already ran at
                     // paving.
                     centered: CenteredForm::Off,
+                    joint_refinement: 0,
                 },
                 &[],
             )

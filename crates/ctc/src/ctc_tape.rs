@@ -91,6 +91,13 @@ impl CtcTape {
         self
     }
 
+    /// With [`CenteredForm::Joint`], refines each Gauss–Seidel combination by `steps`
+    /// iterations towards the narrowest one ([`LinearScratch::with_refinement`]; default 0).
+    pub fn with_joint_refinement(mut self, steps: usize) -> Self {
+        self.lin = LinearScratch::with_refinement(steps);
+        self
+    }
+
     /// The compiled tape.
     pub fn tape(&self) -> &Tape {
         &self.tape

@@ -83,8 +83,8 @@ pub fn precond_gauss_seidel(
     // matrix it adds 1/wid(dⱼ)² to the diagonal; the combination λ then no longer cancels
     // every other coefficient exactly, but leaves small multiples of the narrow variables (a
     // measured attitude) that the Gauss–Seidel step below bounds by their widths.
-    for i in 0..n {
-        let w = d[i].wid();
+    for (i, di) in d.iter().enumerate() {
+        let w = di.wid();
         let prior = if w > 0.0 && w.is_finite() {
             1.0 / (w * w)
         } else {
@@ -208,15 +208,15 @@ fn refine_l1(i: usize, n: usize, d: &[Interval], s: &mut LinearScratch) -> bool 
         s.normal.resize(n * n, 0.0);
         for (t, &w) in s.omega.iter().enumerate() {
             let at = &s.raw[t * n..(t + 1) * n];
-            for p in 0..n {
-                let wp = w * at[p];
-                for q in 0..n {
-                    s.normal[p * n + q] += wp * at[q];
+            for (p, &ap) in at.iter().enumerate() {
+                let wp = w * ap;
+                for (q, &aq) in at.iter().enumerate() {
+                    s.normal[p * n + q] += wp * aq;
                 }
             }
         }
-        for j in 0..n {
-            let rd = d[j].rad();
+        for (j, dj) in d.iter().enumerate() {
+            let rd = dj.rad();
             let nu = if rd > 0.0 && rd.is_finite() {
                 s.mu[j].abs().max(floor) / rd
             } else if rd == 0.0 {

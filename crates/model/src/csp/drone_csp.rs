@@ -23,6 +23,8 @@ pub struct CspForm {
     pub projection: ProjectionForm,
     /// Centred-form step of the tape contractor.
     pub centered: CenteredForm,
+    /// Refinement steps of the joint centred form ([`CtcTape::with_joint_refinement`]).
+    pub joint_refinement: usize,
 }
 
 /// A drone's CSP ready to pave: the contractor and the initial box.
@@ -71,7 +73,9 @@ impl DroneCsp {
         let x0 = Self::initial_box(drone, form.attitude);
         let n = x0.len();
         Some(DroneCsp {
-            ctc: CtcTape::new(&cs, n).with_centered_form(form.centered),
+            ctc: CtcTape::new(&cs, n)
+                .with_centered_form(form.centered)
+                .with_joint_refinement(form.joint_refinement),
             x0,
             n_constraints: cs.len(),
         })

@@ -22,6 +22,11 @@ pub struct SolveOptions {
     /// value forms and their preconditioned combination — on the Codac four-drone scenario the
     /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
     pub centered: CenteredForm,
+    /// Refinement steps of the joint centred form towards the narrowest combination of the
+    /// linearised constraints (`None`: 6 in tight mode, where six variables share ten image
+    /// rows and it halves the boxes — 28 → 16 on Codac's drone, hull 0.056 → 0.047 in x —
+    /// and 0 in the paper model, where least squares is about as good at a third of the cost).
+    pub joint_refinement: Option<usize>,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
@@ -42,6 +47,7 @@ impl Default for SolveOptions {
             attitude: AttitudeModel::Constants,
             projection: ProjectionForm::Ray,
             centered: CenteredForm::Joint,
+            joint_refinement: None,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.2,
@@ -178,6 +184,10 @@ pub fn pave_which(
         attitude: opts.attitude,
         projection: opts.projection,
         centered,
+        joint_refinement: opts.joint_refinement.unwrap_or(match opts.attitude {
+            AttitudeModel::Shared => 6,
+            AttitudeModel::Constants => 0,
+        }),
     };
     match DroneCsp::build(scn, drone, which, form, extra) {
         Some(mut csp) if fixpoint_ratio > 0.0 => {
