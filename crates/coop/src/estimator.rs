@@ -155,12 +155,11 @@ impl Estimator {
                 drone,
                 self.which(),
                 CspForm {
-                    attitude: self.opts.attitude,
-                    projection: self.opts.projection,
                     // Forward-backward only: cheap per box; the centred form already ran at
                     // paving.
                     centered: CenteredForm::Off,
-                    joint_refinement: 0,
+                    joint_lp: false,
+                    ..self.opts.csp_form()
                 },
                 &[],
             )

@@ -91,10 +91,10 @@ impl CtcTape {
         self
     }
 
-    /// With [`CenteredForm::Joint`], refines each Gauss–Seidel combination by `steps`
-    /// iterations towards the narrowest one ([`LinearScratch::with_refinement`]; default 0).
-    pub fn with_joint_refinement(mut self, steps: usize) -> Self {
-        self.lin = LinearScratch::with_refinement(steps);
+    /// With [`CenteredForm::Joint`], also bounds each variable with the row combinations that a
+    /// small linear program finds best ([`LinearScratch::with_lp`]; default off).
+    pub fn with_joint_lp(mut self, on: bool) -> Self {
+        self.lin = LinearScratch::default().with_lp(on);
         self
     }
 

@@ -48,6 +48,7 @@ fn main() {
                 attitude,
                 centered,
                 fixpoint_ratio,
+                projection: Some(projection()),
                 ..Default::default()
             };
             let mut times = Vec::new();
@@ -211,4 +212,12 @@ fn drone_index() -> usize {
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(0)
+}
+
+/// The projection form: `PROJECTION=pixel` in the environment (default: ray).
+fn projection() -> setloc_model::csp::ProjectionForm {
+    match std::env::var("PROJECTION").as_deref() {
+        Ok("pixel") => setloc_model::csp::ProjectionForm::Pixel,
+        _ => setloc_model::csp::ProjectionForm::Ray,
+    }
 }

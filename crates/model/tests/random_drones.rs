@@ -164,7 +164,7 @@ proptest! {
             eps: 0.05,
             yaw_eps: 0.05,
             attitude,
-            projection,
+            projection: Some(projection),
             ..Default::default()
         };
         let dom = solve_drone(&scn, &scn.drones[0], &opts, &[]).unwrap();

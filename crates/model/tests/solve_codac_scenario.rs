@@ -28,7 +28,7 @@ fn points(key: &str, dims: usize) -> Vec<Vec<f64>> {
 /// 318 points in (x, y, ψ) for the paper model; for the tight model the 312 *joint* points, in
 /// all six dimensions (x, y, ψ, z, φ, θ): the 6 *relaxed* points use one attitude per landmark,
 /// which the physical (tight) set rightly excludes.
-fn check(attitude: AttitudeModel, projection: ProjectionForm, eps: f64) -> [f64; 3] {
+fn check(attitude: AttitudeModel, projection: Option<ProjectionForm>, eps: f64) -> [f64; 3] {
     let scn = Scenario::from_path(common::codac("scenario.json")).unwrap();
     let drone = &scn.drones[0];
     let opts = SolveOptions {
@@ -66,7 +66,7 @@ fn check(attitude: AttitudeModel, projection: ProjectionForm, eps: f64) -> [f64;
 
 #[test]
 fn paper_model_contains_all_feasible_points() {
-    let w = check(AttitudeModel::Constants, ProjectionForm::Ray, 0.01);
+    let w = check(AttitudeModel::Constants, None, 0.01);
     // Codac fb_cf at eps 0.01: 0.0996 / 0.1059 / 0.0634 — we must be no wider.
     eprintln!("paper model hull widths at eps 0.01: {w:?}");
     assert!(w[0] <= 0.0996 && w[1] <= 0.1059 && w[2] <= 0.0634, "{w:?}");
@@ -74,16 +74,23 @@ fn paper_model_contains_all_feasible_points() {
 
 #[test]
 fn tight_model_contains_all_feasible_points() {
-    let w = check(AttitudeModel::Shared, ProjectionForm::Ray, 0.01);
+    let w = check(AttitudeModel::Shared, None, 0.01);
     eprintln!("tight model hull widths at eps 0.01: {w:?}");
-    // The true set is at least 0.0205 / 0.0184 / 0.0115 wide.
-    assert!(w[0] >= 0.0205 && w[1] >= 0.0184 && w[2] >= 0.0115, "{w:?}");
+    // The true set is at least 0.0205 / 0.0184 / 0.0115 wide (RESULTS.md); the goal is a hull
+    // within 1.5× of that.
+    let lower = [0.0205, 0.0184, 0.0115];
+    for k in 0..3 {
+        assert!(w[k] >= lower[k] && w[k] <= 1.5 * lower[k], "{w:?}");
+    }
+    let ray = check(AttitudeModel::Shared, Some(ProjectionForm::Ray), 0.01);
+    eprintln!("tight model, ray form: {ray:?}");
+    assert!((0..3).all(|k| ray[k] >= lower[k]), "{ray:?}");
 }
 
 #[test]
 fn pixel_form_contains_all_feasible_points() {
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
-        let w = check(attitude, ProjectionForm::Pixel, 0.01);
+        let w = check(attitude, Some(ProjectionForm::Pixel), 0.01);
         eprintln!("{attitude:?}, pixel form: hull widths at eps 0.01: {w:?}");
         assert!(w[0] <= 0.0996 && w[1] <= 0.1059 && w[2] <= 0.0634, "{w:?}");
     }

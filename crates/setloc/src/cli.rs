@@ -56,9 +56,14 @@ pub struct SolverArgs {
     #[arg(long)]
     pub tight: bool,
     /// How image points are written: `ray` (the pixel bounds solved for the ray through the
-    /// landmark; faster and tighter) or `pixel` (u and v as functions of the pose, as Codac).
-    #[arg(long, value_enum, default_value_t = Projection::Ray)]
-    pub projection: Projection,
+    /// landmark) or `pixel` (u and v as functions of the pose, as Codac). Default: ray in the
+    /// paper model (faster, narrower), pixel with --tight (narrower there).
+    #[arg(long, value_enum)]
+    pub projection: Option<Projection>,
+    /// Linear programs in every contraction (on by default with --tight): each unknown bounded
+    /// by the best combination of the linearised constraints; narrower, about twice the time.
+    #[arg(long)]
+    pub lp: bool,
 }
 
 /// Form of the pinhole constraints.

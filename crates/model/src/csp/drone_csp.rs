@@ -23,8 +23,8 @@ pub struct CspForm {
     pub projection: ProjectionForm,
     /// Centred-form step of the tape contractor.
     pub centered: CenteredForm,
-    /// Refinement steps of the joint centred form ([`CtcTape::with_joint_refinement`]).
-    pub joint_refinement: usize,
+    /// Linear programs in the joint centred form ([`CtcTape::with_joint_lp`]).
+    pub joint_lp: bool,
 }
 
 /// A drone's CSP ready to pave: the contractor and the initial box.
@@ -75,7 +75,7 @@ impl DroneCsp {
         Some(DroneCsp {
             ctc: CtcTape::new(&cs, n)
                 .with_centered_form(form.centered)
-                .with_joint_refinement(form.joint_refinement),
+                .with_joint_lp(form.joint_lp),
             x0,
             n_constraints: cs.len(),
         })

@@ -16,17 +16,21 @@ pub struct SolveOptions {
     pub yaw_eps: f64,
     /// Paper model or tight mode.
     pub attitude: AttitudeModel,
-    /// Pixel or ray form of the image constraints (default: ray).
-    pub projection: ProjectionForm,
+    /// Pixel or ray form of the image constraints. `None` (default): the ray form in the
+    /// paper model (4× faster and narrower there), the pixel form in tight mode (with the
+    /// linear programs it is the tighter of the two: 0.023 / 0.021 / 0.013 against 0.029 /
+    /// 0.029 / 0.017 on Codac's drone).
+    pub projection: Option<ProjectionForm>,
     /// Centred-form refinement in every contraction. Default `Joint`: the per-constraint mean
     /// value forms and their preconditioned combination — on the Codac four-drone scenario the
     /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
     pub centered: CenteredForm,
-    /// Refinement steps of the joint centred form towards the narrowest combination of the
-    /// linearised constraints (`None`: 6 in tight mode, where six variables share ten image
-    /// rows and it halves the boxes — 28 → 16 on Codac's drone, hull 0.056 → 0.047 in x —
-    /// and 0 in the paper model, where least squares is about as good at a third of the cost).
-    pub joint_refinement: Option<usize>,
+    /// Linear programs in the joint centred form: each variable bounded both ways by the row
+    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). `None` (default):
+    /// on in tight mode, where six variables share the image rows and it brings the hull
+    /// within 1.15× of the true set (0.050 → 0.023 in x), off in the paper model (there it
+    /// narrows the hull by a seventh, 0.076 → 0.065 in x, for twice the time).
+    pub lp: Option<bool>,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
@@ -45,9 +49,9 @@ impl Default for SolveOptions {
             eps: 0.01,
             yaw_eps: 0.01,
             attitude: AttitudeModel::Constants,
-            projection: ProjectionForm::Ray,
+            projection: None,
             centered: CenteredForm::Joint,
-            joint_refinement: None,
+            lp: None,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.2,
@@ -64,6 +68,21 @@ impl SolveOptions {
                 let [z, r, p] = self.attitude_eps;
                 Eps::per_dim(&[self.eps, self.eps, self.yaw_eps, z, r, p])
             }
+        }
+    }
+
+    /// The constraint form these options select (defaults resolved per attitude model).
+    pub fn csp_form(&self) -> CspForm {
+        let tight = self.attitude == AttitudeModel::Shared;
+        CspForm {
+            attitude: self.attitude,
+            projection: self.projection.unwrap_or(if tight {
+                ProjectionForm::Pixel
+            } else {
+                ProjectionForm::Ray
+            }),
+            centered: self.centered,
+            joint_lp: self.lp.unwrap_or(tight),
         }
     }
 
@@ -181,13 +200,8 @@ pub fn pave_which(
         (opts.centered, opts.fixpoint_ratio)
     };
     let form = CspForm {
-        attitude: opts.attitude,
-        projection: opts.projection,
         centered,
-        joint_refinement: opts.joint_refinement.unwrap_or(match opts.attitude {
-            AttitudeModel::Shared => 6,
-            AttitudeModel::Constants => 0,
-        }),
+        ..opts.csp_form()
     };
     match DroneCsp::build(scn, drone, which, form, extra) {
         Some(mut csp) if fixpoint_ratio > 0.0 => {

@@ -4,7 +4,7 @@
 
 use super::eval::{evaluate, print_files};
 use super::{Outcome, coop_options};
-use crate::cli::{DemoArgs, EvalSettings, Method, Projection, SolverArgs};
+use crate::cli::{DemoArgs, EvalSettings, Method, SolverArgs};
 use anyhow::Result;
 use setloc_model::{SimConfig, simulate};
 use std::time::Instant;
@@ -25,7 +25,8 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         yaw_eps: None,
         method: Method::Contract,
         tight: false,
-        projection: Projection::Ray,
+        projection: None,
+        lp: false,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)

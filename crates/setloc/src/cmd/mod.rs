@@ -46,10 +46,11 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             } else {
                 AttitudeModel::Constants
             },
-            projection: match s.projection {
+            projection: s.projection.map(|p| match p {
                 Projection::Ray => ProjectionForm::Ray,
                 Projection::Pixel => ProjectionForm::Pixel,
-            },
+            }),
+            lp: s.lp.then_some(true),
             ..Default::default()
         },
         cooperate,
