@@ -77,6 +77,36 @@ proptest! {
     }
 
     #[test]
+    fn joint_systems_keep_feasible_points(
+        parts in prop::collection::vec(interval(), 3),
+        t in prop::collection::vec(0.0f64..=1.0, 3),
+        which in prop::collection::vec(0usize..9, 2..=4),
+        slack in prop::collection::vec(0.0f64..0.1, 4),
+        lp in any::<bool>(),
+    ) {
+        // Several constraints through one point: the joint step (least squares, and the linear
+        // programs when `lp`) must keep it.
+        let b = make_box(&parts);
+        let p = point_in(&b, &t);
+        let all = exprs();
+        let mut cs = Vec::new();
+        for (k, &w) in which.iter().enumerate() {
+            let (e, f) = all[w].clone();
+            let v = f(&p);
+            prop_assume!(v.is_finite());
+            let m = slack[k] + 1e-6 * v.abs() + 1e-9;
+            cs.push((e, Interval::new(v - m, v + 0.5 * m)));
+        }
+        let mut c = CtcTape::new(&cs, 3)
+            .with_centered_form(CenteredForm::Joint)
+            .with_joint_lp(lp);
+        let mut x = b.clone();
+        c.contract(&mut x);
+        prop_assert!(x.contains(&p), "removed {:?} from {:?} -> {:?}", p, b, x);
+        prop_assert!(x.is_subset(&b));
+    }
+
+    #[test]
     fn dist_keeps_feasible_points(
         parts in prop::collection::vec(interval(), 7),
         t in prop::collection::vec(0.0f64..=1.0, 7),
