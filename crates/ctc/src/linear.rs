@@ -10,7 +10,7 @@
 //! and interval arithmetic encloses `Σⱼ (Σₖ λₖ Aₖⱼ) dⱼ`. The pseudo-inverse is computed in plain
 //! `f64` for that reason.
 
-use setloc_interval::round::{mul_down, mul_up};
+use setloc_interval::round::{down, up};
 use setloc_interval::{Interval, div_rev_hull};
 
 /// Reusable scratch for [`precond_gauss_seidel`] (no allocation once sized).
@@ -21,6 +21,7 @@ pub struct LinearScratch {
     cost: Vec<f64>,
     basis: Vec<usize>,
     xb: Vec<f64>,
+    red: Vec<f64>,
     mid: Vec<f64>,
     weights: Vec<f64>,
     rows: Vec<usize>,
@@ -259,36 +260,35 @@ fn lp_combination(
     }
     let scale = s.raw.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let tol = 1e-12 * scale;
+    // Reduced costs c − c_B·B⁻¹A, kept up to date by the pivots; basic columns are at 0.
+    s.red.clear();
+    s.red.extend_from_slice(&s.cost);
+    for (row, &c) in s.basis.iter().enumerate() {
+        let cb = s.cost[c];
+        for (rv, t) in s.red.iter_mut().zip(&s.tab[row * cols..(row + 1) * cols]) {
+            *rv -= cb * t;
+        }
+    }
     for _ in 0..8 * cols {
-        // Entering column: the largest reduced cost (Dantzig).
+        // Entering column: the largest scaled reduced cost (Dantzig).
         let mut enter = None;
         let mut best = 1e-12;
-        for v in 0..cols {
-            if s.cost[v] == f64::NEG_INFINITY || s.basis.contains(&v) {
-                continue;
-            }
-            let mut rc = s.cost[v];
-            for row in 0..n {
-                let cb = s.cost[s.basis[row]];
-                rc -= cb * s.tab[row * cols + v];
-            }
-            let rel = rc / (1.0 + s.cost[v].abs());
-            if rel > best {
+        for (v, (&rc, &c)) in s.red.iter().zip(&s.cost).enumerate() {
+            let rel = rc / (1.0 + c.abs());
+            if rel > best && c != f64::NEG_INFINITY {
                 best = rel;
                 enter = Some(v);
             }
         }
         let Some(v) = enter else {
-            // Optimal.
+            // Optimal. The dual variables are the multipliers: λ = p − q, from the basis.
             s.lam.clear();
             s.lam.resize(r, 0.0);
-            // The dual variables are the multipliers: λ = p − q, from the basic values.
-            for row in 0..n {
-                let c = s.basis[row];
+            for (&c, &x) in s.basis.iter().zip(&s.xb) {
                 if c < r {
-                    s.lam[c] += s.xb[row];
+                    s.lam[c] += x;
                 } else if c < 2 * r {
-                    s.lam[c - r] -= s.xb[row];
+                    s.lam[c - r] -= x;
                 }
             }
             return if s.lam.iter().all(|l| l.is_finite()) {
@@ -311,8 +311,8 @@ fn lp_combination(
             }
         }
         let Some(lr) = leave else {
-            // Unbounded dual: the primal looks infeasible. The ray (column v with the basis
-            // moving along −B⁻¹a_v) is the certificate candidate.
+            // Unbounded dual: the primal looks infeasible. The ray (column v up, the basis
+            // along −B⁻¹a_v) is the certificate candidate.
             s.lam.clear();
             s.lam.resize(r, 0.0);
             let add = |c: usize, w: f64, lam: &mut Vec<f64>| {
@@ -324,9 +324,8 @@ fn lp_combination(
             };
             add(v, 1.0, &mut s.lam);
             for row in 0..n {
-                let c = s.basis[row];
                 let w = -s.tab[row * cols + v];
-                add(c, w, &mut s.lam);
+                add(s.basis[row], w, &mut s.lam);
             }
             return if s.lam.iter().all(|l| l.is_finite()) {
                 Lp::Infeasible
@@ -334,27 +333,37 @@ fn lp_combination(
                 Lp::Nothing
             };
         };
-        // Pivot on (lr, v).
-        let pv = s.tab[lr * cols + v];
-        for c in 0..cols {
-            s.tab[lr * cols + c] /= pv;
+        // Pivot on (lr, v): normalise the pivot row, eliminate v from the others and from the
+        // reduced costs.
+        let (before, rest) = s.tab.split_at_mut(lr * cols);
+        let (prow, after) = rest.split_at_mut(cols);
+        let pv = prow[v];
+        for t in prow.iter_mut() {
+            *t /= pv;
         }
         s.xb[lr] /= pv;
-        for row in 0..n {
-            if row == lr {
-                continue;
-            }
-            let f = s.tab[row * cols + v];
+        let xl = s.xb[lr];
+        let eliminate = |row: &mut [f64], x: &mut f64| {
+            let f = row[v];
             if f != 0.0 {
-                for c in 0..cols {
-                    s.tab[row * cols + c] -= f * s.tab[lr * cols + c];
+                for (t, p) in row.iter_mut().zip(prow.iter()) {
+                    *t -= f * p;
                 }
-                s.xb[row] -= f * s.xb[lr];
-                if s.xb[row] < 0.0 {
-                    s.xb[row] = 0.0; // round-off; keeps the iterate feasible
-                }
+                // Round-off could push a basic value below 0: keep the iterate feasible.
+                *x = (*x - f * xl).max(0.0);
             }
+        };
+        for (row, chunk) in before.chunks_exact_mut(cols).enumerate() {
+            eliminate(chunk, &mut s.xb[row]);
         }
+        for (k, chunk) in after.chunks_exact_mut(cols).enumerate() {
+            eliminate(chunk, &mut s.xb[lr + 1 + k]);
+        }
+        let f = s.red[v];
+        for (rv, p) in s.red.iter_mut().zip(prow.iter()) {
+            *rv -= f * p;
+        }
+        s.red[v] = 0.0;
         s.basis[lr] = v;
     }
     Lp::Nothing
@@ -371,17 +380,10 @@ fn certifies_empty(
 ) -> bool {
     let n = d.len();
     let mut lhs = Interval::ZERO;
-    for j in 0..n {
-        let mut cj = Interval::ZERO;
-        for (t, &k) in rows.iter().enumerate() {
-            cj += scale(lam[t], a[k * n + j]);
-        }
-        lhs += cj * d[j];
+    for (j, dj) in d.iter().enumerate() {
+        lhs += combine(lam, rows.iter().map(|&k| a[k * n + j])) * *dj;
     }
-    let mut rhs = Interval::ZERO;
-    for (t, &k) in rows.iter().enumerate() {
-        rhs += scale(lam[t], b[k]);
-    }
+    let rhs = combine(lam, rows.iter().map(|&k| b[k]));
     (lhs & rhs).is_empty()
 }
 
@@ -396,16 +398,10 @@ fn gs_step(
     lam: &[f64],
 ) -> bool {
     let n = d.len();
-    let mut rhs = Interval::ZERO;
-    for (t, &k) in rows.iter().enumerate() {
-        rhs += scale(lam[t], b[k]);
-    }
+    let mut rhs = combine(lam, rows.iter().map(|&k| b[k]));
     let mut ci = Interval::ZERO;
     for j in 0..n {
-        let mut cj = Interval::ZERO;
-        for (t, &k) in rows.iter().enumerate() {
-            cj += scale(lam[t], a[k * n + j]);
-        }
+        let cj = combine(lam, rows.iter().map(|&k| a[k * n + j]));
         if j == i {
             ci = cj;
         } else {
@@ -433,19 +429,39 @@ impl LinearScratch {
     }
 }
 
-/// `l · x` for a finite real `l` and a bounded `x` (the usable rows): two directed products
-/// instead of the four of an interval product.
-#[inline(always)]
-fn scale(l: f64, x: Interval) -> Interval {
-    if l == 0.0 || x.is_empty() {
-        return if x.is_empty() { x } else { Interval::ZERO };
+/// `Σₜ λₜ xₜ` for finite reals `λₜ` and bounded intervals `xₜ` (the usable rows), enclosed
+/// by two plain floating-point dot products and one error bound instead of an outward-rounded
+/// operation per term. Each bound is `Σₜ λₜ eₜ` with `eₜ` the end of `xₜ` that `λₜ`'s sign
+/// selects; recursive summation of `m` rounded products errs by at most
+/// `γₘ Σ |λₜ eₜ|`, `γₘ = m·u/(1 − m·u) < (m + 1)·2⁻⁵³` for `m·u < 1/2` (Higham, *Accuracy and
+/// Stability*, §3.1), plus at most `m` underflows of `2⁻¹⁰⁷⁴` each: the bound used,
+/// `(m + 1)·2⁻⁵² · Σ|…| + m·2⁻¹⁰²²`, doubles both, which also covers the rounding of the
+/// absolute sum itself and of the bound's own computation (then stepped up once more).
+#[inline]
+fn combine(lam: &[f64], xs: impl Iterator<Item = Interval>) -> Interval {
+    let (mut lo, mut hi, mut mag) = (0.0f64, 0.0f64, 0.0f64);
+    let mut m = 0usize;
+    for (&l, x) in lam.iter().zip(xs) {
+        if x.is_empty() {
+            return Interval::EMPTY;
+        }
+        let (a, b) = if l >= 0.0 {
+            (x.inf(), x.sup())
+        } else {
+            (x.sup(), x.inf())
+        };
+        let (pa, pb) = (l * a, l * b);
+        lo += pa;
+        hi += pb;
+        mag += pa.abs().max(pb.abs());
+        m += 1;
     }
-    let (p, q) = if l > 0.0 {
-        (x.inf(), x.sup())
-    } else {
-        (x.sup(), x.inf())
-    };
-    Interval::new(mul_down(l, p), mul_up(l, q))
+    let mf = m as f64;
+    let err = up((mf + 1.0) * f64::EPSILON * mag + mf * f64::MIN_POSITIVE);
+    if !err.is_finite() {
+        return Interval::ENTIRE; // overflow somewhere: give up tightness, keep validity
+    }
+    Interval::new(down(lo - err), up(hi + err))
 }
 
 #[cfg(test)]
