@@ -2,52 +2,94 @@
 //! that copying a box in a paver does not allocate.
 
 use crate::Interval;
-use smallvec::SmallVec;
 use std::ops::{Index, IndexMut};
 
+/// Dimensions stored inline.
+const INLINE: usize = 8;
+
 /// A box `[x₁] × … × [xₙ]`. It is empty as soon as one component is empty.
-#[derive(Clone, PartialEq, Default)]
+#[derive(Clone)]
 pub struct IntervalBox {
-    c: SmallVec<[Interval; 8]>,
+    c: Repr,
+}
+
+/// Up to [`INLINE`] components in a fixed array (unused entries are [`Interval::ZERO`]), so a
+/// clone is one fixed-size copy: `SmallVec`'s clone went through a length-dependent extend
+/// with capacity checks, a third of a small HC4 contraction.
+#[derive(Clone)]
+enum Repr {
+    Inline { len: u8, c: [Interval; INLINE] },
+    Heap(Vec<Interval>),
+}
+
+impl Default for IntervalBox {
+    fn default() -> Self {
+        IntervalBox::new(&[])
+    }
+}
+
+impl PartialEq for IntervalBox {
+    fn eq(&self, other: &Self) -> bool {
+        self.as_slice() == other.as_slice()
+    }
 }
 
 impl IntervalBox {
     /// A box from its components.
     pub fn new(components: &[Interval]) -> Self {
-        IntervalBox {
-            c: SmallVec::from_slice(components),
+        if components.len() <= INLINE {
+            let mut c = [Interval::ZERO; INLINE];
+            c[..components.len()].copy_from_slice(components);
+            IntervalBox {
+                c: Repr::Inline {
+                    len: components.len() as u8,
+                    c,
+                },
+            }
+        } else {
+            IntervalBox {
+                c: Repr::Heap(components.to_vec()),
+            }
         }
     }
 
     /// The n-dimensional entire box.
     pub fn entire(n: usize) -> Self {
-        IntervalBox {
-            c: SmallVec::from_elem(Interval::ENTIRE, n),
+        if n <= INLINE {
+            let mut c = [Interval::ZERO; INLINE];
+            c[..n].fill(Interval::ENTIRE);
+            IntervalBox {
+                c: Repr::Inline { len: n as u8, c },
+            }
+        } else {
+            IntervalBox {
+                c: Repr::Heap(vec![Interval::ENTIRE; n]),
+            }
         }
     }
 
     /// Number of dimensions.
     #[inline]
     pub fn len(&self) -> usize {
-        self.c.len()
+        self.as_slice().len()
     }
 
     /// True if the box has no dimension.
     #[inline]
     pub fn is_empty_dims(&self) -> bool {
-        self.c.is_empty()
+        self.as_slice().is_empty()
     }
 
     /// True if some component is empty (the box is the empty set).
     #[inline]
     pub fn is_empty(&self) -> bool {
-        self.c.iter().any(|i| i.is_empty())
+        self.as_slice().iter().any(|i| i.is_empty())
     }
 
     /// Marks the whole box empty (every component).
     #[inline]
     pub fn set_empty(&mut self) {
-        for i in self.c.iter_mut() {
+        for i in self.as_mut_slice().iter_mut() {
             *i = Interval::EMPTY;
         }
     }
@@ -55,23 +97,29 @@ impl IntervalBox {
     /// Components as a slice.
     #[inline]
     pub fn as_slice(&self) -> &[Interval] {
-        &self.c
+        match &self.c {
+            Repr::Inline { len, c } => &c[..*len as usize],
+            Repr::Heap(v) => v,
+        }
     }
 
     /// Components as a mutable slice.
     #[inline]
     pub fn as_mut_slice(&mut self) -> &mut [Interval] {
-        &mut self.c
+        match &mut self.c {
+            Repr::Inline { len, c } => &mut c[..*len as usize],
+            Repr::Heap(v) => v,
+        }
     }
 
     /// Iterator over the components.
     pub fn iter(&self) -> std::slice::Iter<'_, Interval> {
-        self.c.iter()
+        self.as_slice().iter()
     }
 
     /// Widths of all components.
     pub fn widths(&self) -> impl Iterator<Item = f64> + '_ {
-        self.c.iter().map(|i| i.wid())
+        self.as_slice().iter().map(|i| i.wid())
     }
 
     /// Largest component width.
@@ -81,7 +129,7 @@ impl IntervalBox {
 
     /// Midpoint of each component.
     pub fn mid(&self) -> Vec<f64> {
-        self.c.iter().map(|i| i.mid()).collect()
+        self.as_slice().iter().map(|i| i.mid()).collect()
     }
 
     /// Volume (product of widths); 0 for an empty box.
@@ -95,22 +143,21 @@ impl IntervalBox {
 
     /// True if the point lies in the box.
     pub fn contains(&self, p: &[f64]) -> bool {
-        p.len() == self.len() && self.c.iter().zip(p).all(|(i, &x)| i.contains(x))
+        p.len() == self.len() && self.as_slice().iter().zip(p).all(|(i, &x)| i.contains(x))
     }
 
     /// True if `self ⊆ other`.
     pub fn is_subset(&self, other: &IntervalBox) -> bool {
         self.is_empty()
             || self
-                .c
                 .iter()
-                .zip(other.c.iter())
+                .zip(other.as_slice().iter())
                 .all(|(a, b)| a.is_subset(*b))
     }
 
     /// Componentwise intersection, in place.
     pub fn intersect_with(&mut self, other: &IntervalBox) {
-        for (a, b) in self.c.iter_mut().zip(other.c.iter()) {
+        for (a, b) in self.as_mut_slice().iter_mut().zip(other.as_slice().iter()) {
             *a = *a & *b;
         }
     }
@@ -121,29 +168,27 @@ impl IntervalBox {
             return;
         }
         if self.is_empty() {
-            self.c.clone_from(&other.c);
+            self.clone_from(other);
             return;
         }
-        for (a, b) in self.c.iter_mut().zip(other.c.iter()) {
+        for (a, b) in self.as_mut_slice().iter_mut().zip(other.as_slice().iter()) {
             *a = *a | *b;
         }
     }
 
     /// Splits dimension `i` at `ratio` of its width.
     pub fn bisect(&self, i: usize, ratio: f64) -> (IntervalBox, IntervalBox) {
-        let (l, r) = self.c[i].bisect(ratio);
+        let (l, r) = self[i].bisect(ratio);
         let mut a = self.clone();
         let mut b = self.clone();
-        a.c[i] = l;
-        b.c[i] = r;
+        a[i] = l;
+        b[i] = r;
         (a, b)
     }
 
     /// The sub-box made of the given dimensions, in order.
     pub fn project(&self, dims: &[usize]) -> IntervalBox {
-        IntervalBox {
-            c: dims.iter().map(|&d| self.c[d]).collect(),
-        }
+        dims.iter().map(|&d| self[d]).collect()
     }
 }
 
@@ -151,35 +196,54 @@ impl Index<usize> for IntervalBox {
     type Output = Interval;
     #[inline(always)]
     fn index(&self, i: usize) -> &Interval {
-        &self.c[i]
+        &self.as_slice()[i]
     }
 }
 
 impl IndexMut<usize> for IntervalBox {
     #[inline(always)]
     fn index_mut(&mut self, i: usize) -> &mut Interval {
-        &mut self.c[i]
+        &mut self.as_mut_slice()[i]
     }
 }
 
 impl std::fmt::Debug for IntervalBox {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_list().entries(self.c.iter()).finish()
+        f.debug_list().entries(self.as_slice().iter()).finish()
     }
 }
 
 impl From<Vec<Interval>> for IntervalBox {
     fn from(v: Vec<Interval>) -> Self {
-        IntervalBox {
-            c: SmallVec::from_vec(v),
+        if v.len() <= INLINE {
+            Self::new(&v)
+        } else {
+            IntervalBox { c: Repr::Heap(v) }
         }
     }
 }
 
 impl FromIterator<Interval> for IntervalBox {
     fn from_iter<T: IntoIterator<Item = Interval>>(iter: T) -> Self {
-        IntervalBox {
-            c: iter.into_iter().collect(),
+        let mut c = [Interval::ZERO; INLINE];
+        let mut it = iter.into_iter();
+        for len in 0..=INLINE {
+            match it.next() {
+                None => {
+                    return IntervalBox {
+                        c: Repr::Inline { len: len as u8, c },
+                    };
+                }
+                Some(x) if len < INLINE => c[len] = x,
+                Some(x) => {
+                    // Too long: spill to the heap.
+                    let mut v = c.to_vec();
+                    v.push(x);
+                    v.extend(it);
+                    return IntervalBox { c: Repr::Heap(v) };
+                }
+            }
         }
+        unreachable!("the loop returns by its last iteration")
     }
 }
