@@ -561,4 +561,70 @@ mod tests {
             &mut LinearScratch::default().with_lp(true)
         ));
     }
+
+    /// `x = k·2^-s` exactly as an integer at scale 2^-s (None if `x` is not such a multiple
+    /// or does not fit).
+    fn at_scale(x: f64, s: i32) -> Option<i128> {
+        if x == 0.0 {
+            return Some(0);
+        }
+        let bits = x.to_bits();
+        let exp = ((bits >> 52) & 0x7ff) as i32;
+        let mant = (bits & ((1u64 << 52) - 1)) | if exp > 0 { 1u64 << 52 } else { 0 };
+        let e = if exp > 0 { exp - 1075 } else { -1074 }; // x = mant · 2^e
+        let shift = e + s;
+        let m = mant as i128 * if x < 0.0 { -1 } else { 1 };
+        if shift >= 0 {
+            if shift > 60 { None } else { Some(m << shift) }
+        } else if (-shift) < 127 && m % (1i128 << (-shift)) == 0 {
+            Some(m >> (-shift))
+        } else {
+            None
+        }
+    }
+
+    #[test]
+    fn combine_encloses_the_exact_sum() {
+        // λₜ = aₜ·2⁻³⁰, xₜ = bₜ·2⁻⁴⁰ with |aₜ|, |bₜ| < 2⁵²: every product is an integer at scale
+        // 2⁻⁷⁰ and the exact sum fits in an i128; the enclosure must contain it.
+        let mut seed = 987654321u64;
+        let mut rnd = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed
+        };
+        for _ in 0..20000 {
+            let m = 1 + (rnd() % 12) as usize;
+            let mut lam = Vec::new();
+            let mut xs = Vec::new();
+            let (mut lo_exact, mut hi_exact) = (0i128, 0i128);
+            for _ in 0..m {
+                let a = (rnd() >> 12) as i64 * if rnd() % 2 == 0 { 1 } else { -1 };
+                let b1 = (rnd() >> (12 + rnd() % 40)) as i64 * if rnd() % 2 == 0 { 1 } else { -1 };
+                let b2 = b1 + (rnd() >> (12 + rnd() % 45)) as i64;
+                let l = a as f64 * 2f64.powi(-30);
+                lam.push(l);
+                xs.push(Interval::new(
+                    b1 as f64 * 2f64.powi(-40),
+                    b2 as f64 * 2f64.powi(-40),
+                ));
+                let (p1, p2) = (a as i128 * b1 as i128, a as i128 * b2 as i128);
+                lo_exact += p1.min(p2);
+                hi_exact += p1.max(p2);
+            }
+            let c = combine(&lam, xs.iter().copied());
+            let (lo, hi) = (c.inf(), c.sup());
+            // Compare at scale 2⁻⁷⁰ where representable; otherwise compare as floats with the
+            // exact value rounded outward (both sides are far from the bound then).
+            match (at_scale(lo, 70), at_scale(hi, 70)) {
+                (Some(l), Some(h)) => assert!(l <= lo_exact && hi_exact <= h, "{c:?}"),
+                _ => {
+                    let scale = 2f64.powi(-70);
+                    assert!(lo <= lo_exact as f64 * scale * (1.0 + 1e-15) + 1e-300);
+                    assert!(hi >= hi_exact as f64 * scale * (1.0 - 1e-15) - 1e-300);
+                }
+            }
+        }
+    }
 }
