@@ -1,7 +1,7 @@
 //! [`CtcTape`]: the HC4-revise contractor of a compiled tape, with an optional centred form.
 
 use crate::{Contractor, Expr, LinearScratch, Tape, precond_gauss_seidel};
-use setloc_interval::{Interval, IntervalBox, div_rev_hull};
+use setloc_interval::{Interval, IntervalBox, IntervalVec, div_rev_hull};
 use std::sync::Arc;
 
 /// Whether [`CtcTape`] adds a centred-form (mean-value) step after forward-backward.
@@ -35,9 +35,9 @@ pub enum CenteredForm {
 pub struct CtcTape {
     tape: Arc<Tape>,
     targets: Vec<Interval>,
-    vals: Vec<Interval>,
+    vals: IntervalVec,
     centered: CenteredForm,
-    mid_vals: Vec<Interval>,
+    mid_vals: IntervalVec,
     /// Sparse gradient arena ([`Tape::grad_workspace`]).
     grads: Vec<Interval>,
     mids: Vec<f64>,
@@ -106,8 +106,8 @@ impl CtcTape {
     /// Sets parameter `k` (see [`Expr::param`]); a no-op if the expressions do not use it.
     pub fn set_param(&mut self, k: usize, value: Interval) {
         if let Some(s) = self.tape.param_slot(k) {
-            self.vals[s] = value;
-            self.mid_vals[s] = value;
+            self.vals.set(s, value);
+            self.mid_vals.set(s, value);
         }
     }
 
@@ -116,23 +116,18 @@ impl CtcTape {
         self.targets[i] = y;
     }
 
-    /// Copies the box into the workspace; false if some component is empty. (One loop for
-    /// both: tiny boxes are common, and `copy_from_slice` cost a `memcpy` call.)
+    /// Copies the box into the workspace; false if some component is empty.
+    #[inline]
     fn load(&mut self, x: &IntervalBox) -> bool {
-        let mut empty = false;
-        for (v, xi) in self.vals.iter_mut().zip(x.as_slice()) {
-            *v = *xi;
-            empty |= xi.is_empty();
-        }
-        !empty
+        self.vals.load(x.as_slice())
     }
 
     /// HC4-revise on the box just loaded; returns false if the box is infeasible.
     fn hc4(&mut self, x: &mut IntervalBox) -> bool {
         self.tape.forward(&mut self.vals);
         for (o, y) in self.tape.outputs().iter().zip(&self.targets) {
-            let v = &mut self.vals[*o as usize];
-            *v = *v & *y;
+            let v = self.vals.get(*o as usize) & *y;
+            self.vals.set(*o as usize, v);
             if v.is_empty() {
                 return false;
             }
@@ -141,8 +136,8 @@ impl CtcTape {
             return false;
         }
         // Backward only narrows the variables, and none is empty: this copies them back.
-        for (xi, v) in x.as_mut_slice().iter_mut().zip(&self.vals) {
-            *xi = *xi & *v;
+        for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
+            *xi = *xi & self.vals.get(i);
         }
         true
     }
@@ -169,14 +164,14 @@ impl CtcTape {
             // The expansion point stays fixed while x narrows: f(x) ∈ f(m) + g·(x − m) holds
             // for every x in the original box, hence in every sub-box.
             self.mids[i] = x[i].mid();
-            self.mid_vals[i] = Interval::point(self.mids[i]);
+            self.mid_vals.set(i, Interval::point(self.mids[i]));
         }
         self.tape.forward(&mut self.mid_vals);
         let m = &self.mids;
         for (k, &o) in self.tape.outputs().iter().enumerate() {
             let o = o as usize;
             let y = self.targets[k];
-            let fm = self.mid_vals[o];
+            let fm = self.mid_vals.get(o);
             let (vars, p0) = self.tape.grad_row(o);
             let g = &self.grads[p0..p0 + vars.len()];
             if g.iter().any(|gi| !gi.is_bounded()) || !fm.is_bounded() {
@@ -250,7 +245,7 @@ impl CtcTape {
                 row[v as usize] = self.grads[p0 + t];
             }
             // Rows with an unbounded entry or right-hand side are skipped by the solver.
-            self.joint_b[k] = self.targets[k] - self.mid_vals[o];
+            self.joint_b[k] = self.targets[k] - self.mid_vals.get(o);
         }
         for i in 0..n {
             self.joint_d[i] = x[i] - self.mids[i];

@@ -7,7 +7,7 @@
 //! slot (hash-consing), so nothing is evaluated twice.
 
 use crate::expr::{BinaryOp, Expr, Node, UnaryOp};
-use setloc_interval::{self as iv, Interval};
+use setloc_interval::{self as iv, Interval, IntervalVec};
 use std::collections::HashMap;
 
 /// An operation of the tape.
@@ -37,7 +37,7 @@ pub struct Instr {
 pub struct Tape {
     n_vars: usize,
     /// Value of every slot before a call: constants set, the rest entire.
-    init: Vec<Interval>,
+    init: IntervalVec,
     instrs: Vec<Instr>,
     /// The instructions as the hot loops run them (see [`Step`]).
     steps: Vec<Step>,
@@ -265,8 +265,10 @@ impl Tape {
                 s
             }
         };
-        let mut init = vec![Interval::ENTIRE; first_instr_slot + c.instrs.len()];
-        init[first_leaf..first_instr_slot].copy_from_slice(&c.leaves);
+        let mut init = IntervalVec::from_elem(Interval::ENTIRE, first_instr_slot + c.instrs.len());
+        for (k, &v) in c.leaves.iter().enumerate() {
+            init.set(first_leaf + k, v);
+        }
         let instrs: Vec<Instr> = c
             .instrs
             .iter()
@@ -380,7 +382,7 @@ impl Tape {
     }
 
     /// A fresh workspace: one value per slot, constants set, then the scratch slots.
-    pub fn workspace(&self) -> Vec<Interval> {
+    pub fn workspace(&self) -> IntervalVec {
         self.init.clone()
     }
 
@@ -389,14 +391,16 @@ impl Tape {
         self.params.get(k).copied().flatten().map(|s| s as usize)
     }
 
-    /// Forward (natural) evaluation: `vals` is a workspace whose `vals[0..n_vars]` hold the
-    /// variables.
+    /// Forward (natural) evaluation: `vals` is a workspace whose first `n_vars` intervals hold
+    /// the variables.
     #[inline]
-    pub fn forward(&self, vals: &mut [Interval]) {
+    pub fn forward(&self, vals: &mut IntervalVec) {
+        let mut vals = vals.as_mut_view();
         for s in &self.steps {
-            let a = vals[s.a as usize];
-            let b = vals[s.b as usize];
-            vals[s.out as usize] = match s.code {
+            let a = vals.get(s.a as usize);
+            // The second operand is loaded by the binary arms only.
+            let b = || vals.get(s.b as usize);
+            let r = match s.code {
                 Code::Neg => -a,
                 Code::Sqr => a.sqr(),
                 Code::Sqrt => a.sqrt(),
@@ -406,15 +410,16 @@ impl Tape {
                 Code::Exp => a.exp(),
                 Code::Ln => a.ln(),
                 Code::Abs => a.abs(),
-                Code::Add => a + b,
-                Code::Sub => a - b,
-                Code::Mul => a * b,
-                Code::Div => a / b,
-                Code::Atan2 => a.atan2(b),
-                Code::Min => a.min(b),
-                Code::Max => a.max(b),
+                Code::Add => a + b(),
+                Code::Sub => a - b(),
+                Code::Mul => a * b(),
+                Code::Div => a / b(),
+                Code::Atan2 => a.atan2(b()),
+                Code::Min => a.min(b()),
+                Code::Max => a.max(b()),
                 Code::Same(o) => eval(Op::Binary(o), a, a),
             };
+            vals.set(s.out as usize, r);
         }
     }
 
@@ -422,69 +427,68 @@ impl Tape {
     /// (`vals` as left by [`Tape::forward`]). Returns `false` if some slot became empty (the box
     /// is infeasible; the variables are then not all narrowed).
     #[inline]
-    pub fn backward(&self, vals: &mut [Interval]) -> bool {
+    pub fn backward(&self, vals: &mut IntervalVec) -> bool {
+        let mut vals = vals.as_mut_view();
         for s in self.steps.iter().rev() {
-            let z = vals[s.out as usize];
-            let a = vals[s.a as usize];
-            let b = vals[s.b as usize];
+            let z = vals.get(s.out as usize);
+            let a = vals.get(s.a as usize);
+            let b = || vals.get(s.b as usize);
             let (wa, wb) = (s.wa as usize, s.wb as usize);
             // Each arm stores its results itself (no tuple merged after the match: that went
             // through memory and stalled store forwarding).
             match s.code {
-                Code::Neg => vals[wa] = iv::neg_rev(z, a),
-                Code::Sqr => vals[wa] = iv::sqr_rev(z, a),
-                Code::Sqrt => vals[wa] = iv::sqrt_rev(z, a),
-                Code::Powi(n) => vals[wa] = iv::powi_rev(z, a, n),
-                Code::Sin => vals[wa] = iv::sin_rev(z, a),
-                Code::Cos => vals[wa] = iv::cos_rev(z, a),
-                Code::Exp => vals[wa] = iv::exp_rev(z, a),
-                Code::Ln => vals[wa] = iv::ln_rev(z, a),
-                Code::Abs => vals[wa] = iv::abs_rev(z, a),
+                Code::Neg => vals.set(wa, iv::neg_rev(z, a)),
+                Code::Sqr => vals.set(wa, iv::sqr_rev(z, a)),
+                Code::Sqrt => vals.set(wa, iv::sqrt_rev(z, a)),
+                Code::Powi(n) => vals.set(wa, iv::powi_rev(z, a, n)),
+                Code::Sin => vals.set(wa, iv::sin_rev(z, a)),
+                Code::Cos => vals.set(wa, iv::cos_rev(z, a)),
+                Code::Exp => vals.set(wa, iv::exp_rev(z, a)),
+                Code::Ln => vals.set(wa, iv::ln_rev(z, a)),
+                Code::Abs => vals.set(wa, iv::abs_rev(z, a)),
                 Code::Add => {
-                    let (a2, b2) = iv::add_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::add_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Sub => {
-                    let (a2, b2) = iv::sub_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::sub_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Mul => {
-                    let (a2, b2) = iv::mul_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::mul_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Div => {
-                    let (a2, b2) = iv::div_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::div_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Atan2 => {
-                    let (a2, b2) = iv::atan2_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::atan2_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Min => {
-                    let (a2, b2) = iv::min_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::min_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Max => {
-                    let (a2, b2) = iv::max_rev(z, a, b);
-                    vals[wa] = a2;
-                    vals[wb] = b2;
+                    let (a2, b2) = iv::max_rev(z, a, b());
+                    vals.set(wa, a2);
+                    vals.set(wb, b2);
                 }
                 Code::Same(o) => {
                     let (a2, b2) = rev(Op::Binary(o), z, a, a);
-                    vals[wa] = a2 & b2;
+                    vals.set(wa, a2 & b2);
                 }
             }
         }
         // See `Step`: an empty slot anywhere shows in a variable or a sink.
-        let (vars, rest) = vals.split_at(self.n_vars);
-        let sinks = &rest[self.n_slots - self.n_vars..];
-        !vars.iter().chain(sinks).any(|v| v.is_empty())
+        !vals.any_empty(0..self.n_vars) && !vals.any_empty(self.n_slots..vals.len())
     }
 
     /// Enclosures of the outputs' ranges over the box `x` (one per output, in order): the
@@ -505,21 +509,21 @@ impl Tape {
     pub fn enclose(&self, x: &[Interval]) -> Vec<Interval> {
         assert_eq!(x.len(), self.n_vars, "box and tape dimensions differ");
         let mut vals = self.workspace();
-        vals[..x.len()].copy_from_slice(x);
+        vals.load(x);
         let mut grads = self.grad_workspace();
         self.forward_grad_sparse(&mut vals, &mut grads);
         let mut mid_vals = self.workspace();
-        for (mv, xi) in mid_vals.iter_mut().zip(x) {
-            *mv = Interval::point(xi.mid());
+        for (i, xi) in x.iter().enumerate() {
+            mid_vals.set(i, Interval::point(xi.mid()));
         }
         self.forward(&mut mid_vals);
         self.outputs
             .iter()
             .map(|&o| {
                 let o = o as usize;
-                let natural = vals[o];
+                let natural = vals.get(o);
                 let (vars, p0) = self.grad_row(o);
-                let mut centred = mid_vals[o];
+                let mut centred = mid_vals.get(o);
                 for (k, &v) in vars.iter().enumerate() {
                     let v = v as usize;
                     centred += grads[p0 + k] * (x[v] - x[v].mid());
@@ -548,17 +552,17 @@ impl Tape {
     }
 
     /// Forward evaluation with the sparse interval gradient: after the call, for every slot `s`,
-    /// `grads[p + k]` encloses `∂s/∂x_{vars[k]}` over the box in `vals[0..n_vars]`, where
+    /// `grads[p + k]` encloses `∂s/∂x_{vars[k]}` over the box in the first `n_vars` intervals of `vals`, where
     /// `(vars, p) = grad_row(s)`. `grads` must come from [`Tape::grad_workspace`] (only
     /// instruction rows are written; the variables' unit derivatives are kept from it).
-    pub fn forward_grad_sparse(&self, vals: &mut [Interval], grads: &mut [Interval]) {
+    pub fn forward_grad_sparse(&self, vals: &mut IntervalVec, grads: &mut [Interval]) {
         self.forward(vals);
         let entries = &self.grad.entries;
         for gi in &self.grad.instrs {
             let (a, b, z) = (
-                vals[gi.a as usize],
-                vals[gi.b as usize],
-                vals[gi.out as usize],
+                vals.get(gi.a as usize),
+                vals.get(gi.b as usize),
+                vals.get(gi.out as usize),
             );
             let ents = &entries[gi.first as usize..gi.last as usize];
             match gi.op {
@@ -571,14 +575,14 @@ impl Tape {
                         UnaryOp::Powi(n) => f64::from(n) * a.powi(n - 1),
                         UnaryOp::Sin => {
                             if gi.partner != NONE {
-                                vals[gi.partner as usize]
+                                vals.get(gi.partner as usize)
                             } else {
                                 a.cos()
                             }
                         }
                         UnaryOp::Cos => {
                             -(if gi.partner != NONE {
-                                vals[gi.partner as usize]
+                                vals.get(gi.partner as usize)
                             } else {
                                 a.sin()
                             })

@@ -86,10 +86,12 @@ mod arith;
 mod elementary;
 mod ibox;
 mod interval;
+mod ivec;
 mod reverse;
 pub mod round;
 
 pub use ibox::IntervalBox;
 pub use interval::Interval;
+pub use ivec::{IntervalSliceMut, IntervalVec};
 pub use reverse::*;
 pub use round::{down, up};

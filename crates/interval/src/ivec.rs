@@ -1,0 +1,199 @@
+//! [`IntervalVec`]: a vector of intervals stored as two arrays of bounds.
+
+use crate::Interval;
+
+/// A vector of intervals stored as separate lower- and upper-bound arrays (struct of arrays).
+///
+/// Meant for interpreters' workspaces where each step reads results the previous steps have
+/// just written: an operation's bounds are computed (and stored) one by one, and reading an
+/// `Interval` back from an array of `Interval`s is one 16-byte load that the processor cannot
+/// forward from two pending 8-byte stores (a store-forwarding stall of about a dozen cycles,
+/// per operand). Separate arrays make every access a scalar one. Every element is a valid
+/// interval, since only [`Interval`]s are ever stored.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct IntervalVec {
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+}
+
+impl IntervalVec {
+    /// `n` copies of `x`.
+    pub fn from_elem(x: Interval, n: usize) -> Self {
+        IntervalVec {
+            lo: vec![x.lo; n],
+            hi: vec![x.hi; n],
+        }
+    }
+
+    /// Number of intervals.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.lo.len()
+    }
+
+    /// True if there are no intervals.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.lo.is_empty()
+    }
+
+    /// Interval `i`.
+    ///
+    /// # Panics
+    /// If `i ≥ len()`.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Interval {
+        Interval {
+            lo: self.lo[i],
+            hi: self.hi[i],
+        }
+    }
+
+    /// Sets interval `i`.
+    ///
+    /// # Panics
+    /// If `i ≥ len()`.
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, x: Interval) {
+        self.lo[i] = x.lo;
+        self.hi[i] = x.hi;
+    }
+
+    /// A view for hot loops (see [`IntervalSliceMut`]).
+    #[inline(always)]
+    pub fn as_mut_view(&mut self) -> IntervalSliceMut<'_> {
+        let n = self.lo.len();
+        IntervalSliceMut {
+            lo: &mut self.lo[..n],
+            hi: &mut self.hi[..n],
+        }
+    }
+
+    /// Appends an interval.
+    pub fn push(&mut self, x: Interval) {
+        self.lo.push(x.lo);
+        self.hi.push(x.hi);
+    }
+
+    /// Copies `xs` into the first `xs.len()` intervals; true if none of them is empty.
+    ///
+    /// # Panics
+    /// If `xs.len() > len()`.
+    #[inline]
+    pub fn load(&mut self, xs: &[Interval]) -> bool {
+        let n = xs.len();
+        let (lo, hi) = (&mut self.lo[..n], &mut self.hi[..n]);
+        let mut empty = false;
+        for (i, x) in xs.iter().enumerate() {
+            lo[i] = x.lo;
+            hi[i] = x.hi;
+            empty |= x.lo > x.hi;
+        }
+        !empty
+    }
+
+    /// True if some interval in `range` is empty.
+    ///
+    /// # Panics
+    /// If the range is out of bounds.
+    #[inline]
+    pub fn any_empty(&self, range: std::ops::Range<usize>) -> bool {
+        let (lo, hi) = (&self.lo[range.clone()], &self.hi[range]);
+        lo.iter().zip(hi).any(|(l, h)| l > h)
+    }
+
+    /// The intervals, in order.
+    pub fn iter(&self) -> impl Iterator<Item = Interval> + '_ {
+        self.lo
+            .iter()
+            .zip(&self.hi)
+            .map(|(&lo, &hi)| Interval { lo, hi })
+    }
+}
+
+/// A mutable view of an [`IntervalVec`] whose two bound slices visibly have the same length,
+/// so that an access checks its index once, not once per bound.
+#[derive(Debug)]
+pub struct IntervalSliceMut<'a> {
+    lo: &'a mut [f64],
+    hi: &'a mut [f64],
+}
+
+impl IntervalSliceMut<'_> {
+    /// Number of intervals.
+    #[inline(always)]
+    pub fn len(&self) -> usize {
+        self.lo.len()
+    }
+
+    /// True if there are no intervals.
+    #[inline(always)]
+    pub fn is_empty(&self) -> bool {
+        self.lo.is_empty()
+    }
+
+    /// Interval `i`.
+    ///
+    /// # Panics
+    /// If `i ≥ len()`.
+    #[inline(always)]
+    pub fn get(&self, i: usize) -> Interval {
+        Interval {
+            lo: self.lo[i],
+            hi: self.hi[i],
+        }
+    }
+
+    /// Sets interval `i`.
+    ///
+    /// # Panics
+    /// If `i ≥ len()`.
+    #[inline(always)]
+    pub fn set(&mut self, i: usize, x: Interval) {
+        self.lo[i] = x.lo;
+        self.hi[i] = x.hi;
+    }
+
+    /// True if some interval in `range` is empty.
+    ///
+    /// # Panics
+    /// If the range is out of bounds.
+    #[inline]
+    pub fn any_empty(&self, range: std::ops::Range<usize>) -> bool {
+        let (lo, hi) = (&self.lo[range.clone()], &self.hi[range]);
+        lo.iter().zip(hi).any(|(l, h)| l > h)
+    }
+}
+
+impl From<&[Interval]> for IntervalVec {
+    fn from(xs: &[Interval]) -> Self {
+        IntervalVec {
+            lo: xs.iter().map(|x| x.lo).collect(),
+            hi: xs.iter().map(|x| x.hi).collect(),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn round_trip() {
+        let xs = [Interval::new(1.0, 2.0), Interval::EMPTY, Interval::ENTIRE];
+        let mut v = IntervalVec::from(&xs[..]);
+        assert_eq!(v.iter().collect::<Vec<_>>(), xs);
+        assert!(v.any_empty(0..3) && !v.any_empty(2..3));
+        assert!(!v.load(&xs[..2]) && v.load(&xs[2..]));
+        assert_eq!(v.get(0), Interval::ENTIRE);
+        v.set(1, Interval::ZERO);
+        v.push(Interval::POSITIVE);
+        assert_eq!(v.len(), 4);
+        assert_eq!(v.get(1), Interval::ZERO);
+        assert_eq!(v.get(3), Interval::POSITIVE);
+        let mut w = v.as_mut_view();
+        w.set(0, Interval::EMPTY);
+        assert!(w.len() == 4 && w.any_empty(0..1) && !w.any_empty(1..4));
+        assert_eq!(w.get(0), Interval::EMPTY);
+    }
+}
