@@ -60,10 +60,10 @@ pub struct SolverArgs {
     /// paper model (faster, narrower), pixel with --tight (narrower there).
     #[arg(long, value_enum)]
     pub projection: Option<Projection>,
-    /// Linear programs in every contraction (on by default with --tight): each unknown bounded
-    /// by the best combination of the linearised constraints; narrower, about twice the time.
+    /// Switch off the linear programs of every contraction (each unknown bounded by the best
+    /// combination of the linearised constraints): wider sets, about as fast.
     #[arg(long)]
-    pub lp: bool,
+    pub no_lp: bool,
 }
 
 /// Form of the pinhole constraints.

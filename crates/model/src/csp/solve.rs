@@ -26,10 +26,11 @@ pub struct SolveOptions {
     /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
     pub centered: CenteredForm,
     /// Linear programs in the joint centred form: each variable bounded both ways by the row
-    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). `None` (default):
-    /// on in tight mode, where six variables share the image rows and it brings the hull
-    /// within 1.15× of the true set (0.050 → 0.023 in x), off in the paper model (there it
-    /// narrows the hull by a seventh, 0.076 → 0.065 in x, for twice the time).
+    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). `None` (default)
+    /// means on. On Codac's drone at eps 0.01 it narrows the paper model's hull from 0.076 /
+    /// 0.059 / 0.040 to 0.065 / 0.049 / 0.033 with 26 instead of 39 boxes (and 9 % fewer
+    /// instructions), and brings tight mode within 1.15× of the true set (0.050 → 0.023 in x);
+    /// on the four-drone scenario it costs 13 % more and narrows drones 0 and 1 by a third.
     pub lp: Option<bool>,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
@@ -82,7 +83,7 @@ impl SolveOptions {
                 ProjectionForm::Ray
             }),
             centered: self.centered,
-            joint_lp: self.lp.unwrap_or(tight),
+            joint_lp: self.lp.unwrap_or(true),
         }
     }
 

@@ -26,7 +26,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         method: Method::Contract,
         tight: false,
         projection: None,
-        lp: false,
+        no_lp: false,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)

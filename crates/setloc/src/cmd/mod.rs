@@ -50,7 +50,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
                 Projection::Ray => ProjectionForm::Ray,
                 Projection::Pixel => ProjectionForm::Pixel,
             }),
-            lp: s.lp.then_some(true),
+            lp: s.no_lp.then_some(false),
             ..Default::default()
         },
         cooperate,
