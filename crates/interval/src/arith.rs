@@ -386,6 +386,45 @@ impl Interval {
         }
         Interval::raw(self.lo.max(y.lo), self.hi.max(y.hi))
     }
+
+    /// `self × [−1, −1]` if `neg`, else `self × [1, 1]`: bit for bit what [`Interval::mul`]
+    /// returns (in either operand order), without its case analysis. Products by a unit are
+    /// exact, but `mul` still rounds them as it rounds any product (one ulp outward without an
+    /// FMA; tiny bounds stepped with one), so the same roundings are applied here.
+    ///
+    /// ```
+    /// # use setloc_interval::Interval;
+    /// let x = Interval::new(-1.0, 2.0);
+    /// assert_eq!(x.mul_sign(true), x * Interval::point(-1.0));
+    /// assert_eq!(x.mul_sign(false), Interval::point(1.0) * x);
+    /// ```
+    #[inline(always)]
+    pub fn mul_sign(self, neg: bool) -> Interval {
+        if self.is_empty() {
+            return Interval::EMPTY;
+        }
+        let (p, q) = if neg {
+            (-self.hi, -self.lo)
+        } else {
+            (self.lo, self.hi)
+        };
+        if !EXACT_ROUNDING {
+            // `mul_stepped` on the exact products: a nonzero bound steps, a zero one stays (a
+            // nonzero times ±1 cannot underflow to zero).
+            return Interval {
+                lo: if p == 0.0 { 0.0 } else { down_nz(p) },
+                hi: if q == 0.0 { 0.0 } else { up_nz(q) },
+            };
+        }
+        // The class table of `mul` picks these bound products for a unit of either sign.
+        let s = if neg { -1.0 } else { 1.0 };
+        let (a, b) = if neg {
+            (self.hi, self.lo)
+        } else {
+            (self.lo, self.hi)
+        };
+        Interval::raw(mul_down(a, s), mul_up(b, s))
+    }
 }
 
 /// The non-FMA product `[a, b] × [c, d]` from its four bound products (computed with the
@@ -528,5 +567,55 @@ impl Neg for Interval {
     #[inline(always)]
     fn neg(self) -> Interval {
         Interval::neg(self)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `mul_sign` is `mul` by `[±1, ±1]`, bit for bit, in both operand orders.
+    #[test]
+    fn mul_sign_is_mul_by_a_unit() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            -3.5e300,
+            f64::MAX,
+            -f64::MAX,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            1e-300,
+            -1e-300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut r: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..2000 {
+            r ^= r << 13;
+            r ^= r >> 7;
+            r ^= r << 17;
+            xs.push(f64::from_bits(r));
+        }
+        xs.retain(|x| !x.is_nan());
+        let bits = |i: Interval| (i.lo.to_bits(), i.hi.to_bits());
+        let check = |x: Interval| {
+            for (neg, u) in [(false, Interval::point(1.0)), (true, Interval::point(-1.0))] {
+                let m = x.mul_sign(neg);
+                assert_eq!(bits(m), bits(x * u), "{x:?} {neg}");
+                assert_eq!(bits(m), bits(u * x), "{x:?} {neg}");
+            }
+        };
+        check(Interval::EMPTY);
+        for w in xs.windows(2) {
+            check(Interval::new(w[0].min(w[1]), w[0].max(w[1])));
+            check(Interval::new(w[0], w[0]));
+            check(Interval::new(-w[0].abs(), w[1].abs()));
+        }
     }
 }
