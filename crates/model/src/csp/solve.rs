@@ -37,10 +37,10 @@ pub struct SolveOptions {
     /// Box budget of each paving.
     pub max_boxes: usize,
     /// Repeat each contraction while a component shrinks by more than this fraction of its
-    /// width (0: a single pass per box). Default 0.2: on Codac's drone at eps 0.01 (ray form,
-    /// joint centred form) it halves the boxes (63 → 39) and narrows the hull by a fifth
-    /// (0.094 / 0.093 / 0.055 → 0.076 / 0.059 / 0.040) for 1.5× the time; 0.05 and 0.1 were
-    /// slower and no tighter.
+    /// width (0: a single pass per box). Default 0.3: with the LP joint step, on Codac's drone
+    /// at eps 0.01, 0.2 and 0.3 give the same hull (0.065 / 0.048 / 0.033) and 0.3 costs 17 %
+    /// less; 0.5 is cheaper still but widens the three-landmark drone of the four-drone
+    /// scenario from 0.04 to 0.07 m; without the fixpoint y widens by 40 %.
     pub fixpoint_ratio: f64,
 }
 
@@ -55,7 +55,7 @@ impl Default for SolveOptions {
             lp: None,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
-            fixpoint_ratio: 0.2,
+            fixpoint_ratio: 0.3,
         }
     }
 }
