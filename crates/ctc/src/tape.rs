@@ -8,7 +8,52 @@
 
 use crate::expr::{BinaryOp, Expr, Node, UnaryOp};
 use setloc_interval::{self as iv, Interval, IntervalVec};
-use std::collections::HashMap;
+use std::collections::HashMap as StdHashMap;
+use std::hash::{BuildHasherDefault, Hasher};
+
+/// The compiler's maps, keyed by small integers and pointers that no adversary chooses: a
+/// multiply-rotate hash (FxHash's) instead of SipHash, which was most of the compile time, and
+/// a compile per solve is a tenth of a small solve. Nothing iterates the maps, so the tape does
+/// not depend on the hash.
+type HashMap<K, V> = StdHashMap<K, V, BuildHasherDefault<FxHasher>>;
+
+#[derive(Default)]
+struct FxHasher(u64);
+
+impl FxHasher {
+    #[inline]
+    fn add(&mut self, w: u64) {
+        self.0 = (self.0.rotate_left(5) ^ w).wrapping_mul(0x51_7cc1_b727_220a_95);
+    }
+}
+
+impl Hasher for FxHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut w = [0u8; 8];
+            w[..chunk.len()].copy_from_slice(chunk);
+            self.add(u64::from_le_bytes(w));
+        }
+    }
+    fn write_u8(&mut self, i: u8) {
+        self.add(i.into());
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.add(i.into());
+    }
+    fn write_u64(&mut self, i: u64) {
+        self.add(i);
+    }
+    fn write_usize(&mut self, i: usize) {
+        self.add(i as u64);
+    }
+    fn write_i32(&mut self, i: i32) {
+        self.add(i as u32 as u64);
+    }
+    fn finish(&self) -> u64 {
+        self.0
+    }
+}
 
 /// An operation of the tape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -260,8 +305,8 @@ impl Tape {
             leaf_is_param: Vec::new(),
             leaf_params: Vec::new(),
             instrs: Vec::new(),
-            keys: HashMap::new(),
-            seen: HashMap::new(),
+            keys: HashMap::default(),
+            seen: HashMap::default(),
         };
         let roots: Vec<u32> = exprs.iter().map(|e| c.slot(e)).collect();
         let first_leaf = n_vars;
@@ -701,8 +746,8 @@ impl GradPlan {
             row_start.push(row_vars.len() as u32);
         }
         // sin/cos partners: slot of `sin a` (resp. `cos a`) for each argument slot `a`.
-        let mut sin_of = HashMap::new();
-        let mut cos_of = HashMap::new();
+        let mut sin_of = HashMap::default();
+        let mut cos_of = HashMap::default();
         for ins in instrs {
             match ins.op {
                 Op::Unary(UnaryOp::Sin) => sin_of.insert(ins.a, ins.out),
