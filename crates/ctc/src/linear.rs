@@ -53,6 +53,9 @@ pub fn precond_gauss_seidel(
     if r == 0 || n == 0 {
         return true;
     }
+    if s.lp {
+        return lp_gauss_seidel(a, b, d, s);
+    }
     // M = W·mid(A) on the usable rows (r×n), N = MᵀM + δI (n×n). The weights W = 1/wid(bₖ)
     // make P = N⁻¹Mᵀ·W a weighted least-squares inverse: rows known precisely count more, so
     // the combined right-hand side λ·b is narrow (unweighted, one loose row — a ±5 cm range
@@ -143,23 +146,7 @@ pub fn precond_gauss_seidel(
             s.pinv[i * r + k] *= s.weights[k] / pv;
         }
     }
-    // For the linear programs: mid(A) and the row radii, `rad(bₖ)` plus what the width of A
-    // can cost over the box.
-    s.raw.clear();
-    s.rho.clear();
-    for &k in s.rows.iter().filter(|_| s.lp) {
-        let row = &a[k * n..(k + 1) * n];
-        s.raw.extend(row.iter().map(|x| x.mid()));
-        let slack: f64 = row
-            .iter()
-            .zip(d.iter())
-            .map(|(aj, dj)| aj.rad() * dj.mag())
-            .sum();
-        s.rho.push(b[k].rad() + slack);
-    }
-    // Gauss–Seidel on the preconditioned system, one variable at a time: with the weighted
-    // least-squares combination, then (optionally) with the combinations that bound it best
-    // from below and from above (each is valid on its own, so all are applied).
+    // Gauss–Seidel on the preconditioned system, one variable at a time.
     for i in 0..n {
         s.lam.clear();
         s.lam.extend_from_slice(&s.pinv[i * r..(i + 1) * r]);
@@ -169,21 +156,48 @@ pub fn precond_gauss_seidel(
         if !gs_step(i, a, b, d, &s.rows, &s.lam) {
             return false;
         }
-        if s.lp {
-            for sign in [1.0, -1.0] {
-                match lp_combination(i, sign, n, b, d, s) {
-                    Lp::Bound => {
-                        if !gs_step(i, a, b, d, &s.rows, &s.lam) {
-                            return false;
-                        }
+    }
+    true
+}
+
+/// The Gauss–Seidel steps with the combinations the linear programs find best: for each
+/// variable, the one bounding it from below and the one bounding it from above
+/// ([`lp_combination`]; each valid on its own, as any combination is). They supersede the
+/// least-squares one (same hulls on the drone problems, 6 % fewer instructions without it).
+fn lp_gauss_seidel(
+    a: &[Interval],
+    b: &[Interval],
+    d: &mut [Interval],
+    s: &mut LinearScratch,
+) -> bool {
+    let n = d.len();
+    // mid(A) and the row radii, `rad(bₖ)` plus what the width of A can cost over the box.
+    s.raw.clear();
+    s.rho.clear();
+    for &k in &s.rows {
+        let row = &a[k * n..(k + 1) * n];
+        s.raw.extend(row.iter().map(|x| x.mid()));
+        let slack: f64 = row
+            .iter()
+            .zip(d.iter())
+            .map(|(aj, dj)| aj.rad() * dj.mag())
+            .sum();
+        s.rho.push(b[k].rad() + slack);
+    }
+    for i in 0..n {
+        for sign in [1.0, -1.0] {
+            match lp_combination(i, sign, n, b, d, s) {
+                Lp::Bound => {
+                    if !gs_step(i, a, b, d, &s.rows, &s.lam) {
+                        return false;
                     }
-                    Lp::Infeasible => {
-                        if certifies_empty(a, b, d, &s.rows, &s.lam) {
-                            return false;
-                        }
-                    }
-                    Lp::Nothing => {}
                 }
+                Lp::Infeasible => {
+                    if certifies_empty(a, b, d, &s.rows, &s.lam) {
+                        return false;
+                    }
+                }
+                Lp::Nothing => {}
             }
         }
     }
