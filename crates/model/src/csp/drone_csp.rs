@@ -52,16 +52,14 @@ impl DroneCsp {
         let pose = PoseExprs::new(drone, form.attitude);
         let mut cs: Vec<(Expr, Interval)> = Vec::new();
         if which == Which::ImageAndBase {
-            for obs in &drone.image {
-                cs.extend(LandmarkObs::constraints_in(
-                    form.projection,
-                    &pose,
-                    drone,
-                    &scn.camera,
-                    &scn.landmarks[obs.landmark],
-                    obs,
-                ));
-            }
+            cs.extend(LandmarkObs::image_constraints(
+                form.projection,
+                &pose,
+                drone,
+                &scn.camera,
+                &scn.landmarks,
+                &drone.image,
+            ));
         }
         if let Some(d) = drone.base_dist {
             cs.push(RangeToBase::constraint(&pose, scn.base_station, d));

@@ -114,14 +114,15 @@ struct RayBounds {
     h: Option<[Interval; 2]>,
 }
 
-impl RayBounds {
-    fn new(
-        camera: &Camera,
-        drone: &DroneMeas,
-        l: &Landmark,
-        xn: Interval,
-        yn: Interval,
-    ) -> Option<Self> {
+/// The ray form's right-hand sides as one compiled tape over `(z, φ, θ, xn, yn, Lz)`: the same
+/// expressions for every landmark seen by a camera, so it is compiled once per drone and
+/// enclosed once per landmark.
+struct RayEnclosure {
+    tape: Tape,
+}
+
+impl RayEnclosure {
+    fn new(camera: &Camera) -> Self {
         let vars: Vec<Expr> = (0..6).map(Expr::var).collect();
         let (z, roll, pitch) = (&vars[0], &vars[1], &vars[2]);
         let (cr, sr, cp, sp) = (roll.cos(), roll.sin(), pitch.cos(), pitch.sin());
@@ -145,8 +146,20 @@ impl RayBounds {
             outs.push(h[0].clone());
             outs.push(h[1].clone());
         }
+        RayEnclosure {
+            tape: Tape::compile(&outs, 6),
+        }
+    }
+
+    fn bounds(
+        &self,
+        drone: &DroneMeas,
+        l: &Landmark,
+        xn: Interval,
+        yn: Interval,
+    ) -> Option<RayBounds> {
         let at = [drone.z, drone.roll, drone.pitch, xn, yn, l.pos[2]];
-        let r = Tape::compile(&outs, 6).enclose(&at);
+        let r = self.tape.enclose(&at);
         let t = r[0];
         let axis = if r[5].mag() >= r[6].mag() { 0 } else { 1 };
         let qa = r[5 + axis];
@@ -156,7 +169,7 @@ impl RayBounds {
         let front = t & Interval::POSITIVE;
         let extent = r[1 + axis] & (front * qa);
         let direction = r[3 + axis];
-        let h = ray.h.as_ref().map(|_| {
+        let h = (r.len() > 7).then(|| {
             if axis == 0 {
                 [r[7], r[8]]
             } else {
@@ -194,24 +207,40 @@ impl LandmarkObs {
         )
     }
 
-    /// The constraints of `obs` in `form` (the ray form falls back to the pixel form where it
-    /// does not apply, see [`ProjectionForm::Ray`]).
-    pub fn constraints_in(
+    /// The constraints of every observation in `image` (indices into `landmarks`) in `form`;
+    /// the ray form falls back to the pixel form where it does not apply, see
+    /// [`ProjectionForm::Ray`].
+    pub fn image_constraints(
         form: ProjectionForm,
         pose: &PoseExprs,
         drone: &DroneMeas,
         camera: &Camera,
-        landmark: &Landmark,
-        obs: &ImageObs,
+        landmarks: &[Landmark],
+        image: &[ImageObs],
     ) -> Vec<(Expr, Interval)> {
-        let (xn, yn) = Self::normalised(camera, obs);
-        let bounds = match form {
-            ProjectionForm::Pixel => None,
-            ProjectionForm::Ray => RayBounds::new(camera, drone, landmark, xn, yn),
-        };
-        let Some(rb) = bounds else {
-            return Self::constraints(pose, camera, landmark, obs).to_vec();
-        };
+        let ray =
+            (form == ProjectionForm::Ray && !image.is_empty()).then(|| RayEnclosure::new(camera));
+        let mut cs = Vec::new();
+        for obs in image {
+            let landmark = &landmarks[obs.landmark];
+            let (xn, yn) = Self::normalised(camera, obs);
+            match ray.as_ref().and_then(|r| r.bounds(drone, landmark, xn, yn)) {
+                Some(rb) => cs.extend(Self::ray_constraints(pose, camera, landmark, xn, yn, rb)),
+                None => cs.extend(Self::constraints(pose, camera, landmark, obs)),
+            }
+        }
+        cs
+    }
+
+    /// The ray-form constraints of one observation, given its enclosed right-hand sides.
+    fn ray_constraints(
+        pose: &PoseExprs,
+        camera: &Camera,
+        landmark: &Landmark,
+        xn: Interval,
+        yn: Interval,
+        rb: RayBounds,
+    ) -> Vec<(Expr, Interval)> {
         let e = pose.yaw_frame_offset(landmark.pos);
         let (a, o) = (rb.axis, 1 - rb.axis);
         match pose.attitude() {
