@@ -1,11 +1,13 @@
-//! [`IntervalBox`]: a vector of intervals (a box in ℝⁿ), stored inline up to 8 dimensions so
+//! [`IntervalBox`]: a vector of intervals (a box in ℝⁿ), stored inline up to 7 dimensions so
 //! that copying a box in a paver does not allocate.
 
 use crate::Interval;
 use std::ops::{Index, IndexMut};
 
-/// Dimensions stored inline.
-const INLINE: usize = 8;
+/// Dimensions stored inline: with 7 a box is 120 bytes, which the compiler copies with a few
+/// vector moves; at 8 (136 bytes) every copy became a `memcpy` call, a tenth of a small
+/// contraction. setloc's boxes have 3 or 6 dimensions.
+const INLINE: usize = 7;
 
 /// A box `[x₁] × … × [xₙ]`. It is empty as soon as one component is empty.
 #[derive(Clone)]
@@ -245,5 +247,39 @@ impl FromIterator<Interval> for IntervalBox {
             }
         }
         unreachable!("the loop returns by its last iteration")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Inline and heap boxes behave alike.
+    #[test]
+    fn inline_and_heap_boxes() {
+        for n in [0, 1, INLINE - 1, INLINE, INLINE + 1, 2 * INLINE + 3] {
+            let v: Vec<Interval> = (0..n)
+                .map(|i| Interval::new(i as f64, i as f64 + 1.0))
+                .collect();
+            let b = IntervalBox::new(&v);
+            assert_eq!(b.as_slice(), &v[..]);
+            assert_eq!(b, IntervalBox::from(v.clone()));
+            assert_eq!(b, v.iter().copied().collect::<IntervalBox>());
+            assert_eq!(b.clone(), b);
+            assert_eq!(
+                IntervalBox::entire(n).as_slice(),
+                &vec![Interval::ENTIRE; n][..]
+            );
+            let mut c = IntervalBox::default();
+            c.clone_from(&b);
+            assert_eq!(c, b);
+            if n > 0 {
+                let (l, r) = b.bisect(n - 1, 0.5);
+                assert_eq!(l.len(), n);
+                assert_eq!(l[n - 1].sup(), r[n - 1].inf());
+                c.set_empty();
+                assert!(c.is_empty() && c != b);
+            }
+        }
     }
 }
