@@ -22,6 +22,7 @@ pub struct LinearScratch {
     basis: Vec<usize>,
     xb: Vec<f64>,
     red: Vec<f64>,
+    cscale: Vec<f64>,
     mid: Vec<f64>,
     weights: Vec<f64>,
     rows: Vec<usize>,
@@ -274,6 +275,15 @@ fn lp_combination(
     }
     let scale = s.raw.iter().fold(1.0f64, |m, v| m.max(v.abs()));
     let tol = 1e-12 * scale;
+    // Pricing scale per column (relative reduced costs), 0 for a column that may not enter.
+    s.cscale.clear();
+    s.cscale.extend(s.cost.iter().map(|&c| {
+        if c == f64::NEG_INFINITY {
+            0.0
+        } else {
+            1.0 / (1.0 + c.abs())
+        }
+    }));
     // Reduced costs c − c_B·B⁻¹A, kept up to date by the pivots; basic columns are at 0.
     s.red.clear();
     s.red.extend_from_slice(&s.cost);
@@ -287,9 +297,9 @@ fn lp_combination(
         // Entering column: the largest scaled reduced cost (Dantzig).
         let mut enter = None;
         let mut best = 1e-12;
-        for (v, (&rc, &c)) in s.red.iter().zip(&s.cost).enumerate() {
-            let rel = rc / (1.0 + c.abs());
-            if rel > best && c != f64::NEG_INFINITY {
+        for (v, (&rc, &w)) in s.red.iter().zip(&s.cscale).enumerate() {
+            let rel = rc * w;
+            if rel > best {
                 best = rel;
                 enter = Some(v);
             }
