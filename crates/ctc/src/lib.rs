@@ -10,7 +10,10 @@
 //! * [`Expr`] → [`Tape`] → [`CtcTape`]: expressions built by operator overloading, compiled
 //!   **once** into a flat, topologically sorted tape where shared sub-expressions are evaluated
 //!   once; HC4-revise (forward then backward) over a preallocated workspace, so a contraction
-//!   allocates nothing; optional centred form ([`CenteredForm::On`]).
+//!   allocates nothing; optional centred form ([`CenteredForm::On`]) and joint step over all
+//!   linearisations ([`CenteredForm::Joint`], [`precond_gauss_seidel`]), with row combinations
+//!   chosen by small linear programs ([`CtcTape::with_joint_lp`]) and made rigorous by interval
+//!   Gauss–Seidel.
 //! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
 //! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
 //!   pluggable [`Bisector`], a box budget, and a multithreaded variant returning the same set.
