@@ -66,6 +66,44 @@ fn solve_codac_scenario_contains_truth() {
     assert!(summary.contains("rounds"), "{summary}");
 }
 
+/// Hull width in x of drone 0 of `scenario.json` solved with `flags`.
+fn hull_x(flags: &[&str], name: &str) -> f64 {
+    let dir = temp_dir(name);
+    let out = dir.join("result.json");
+    let mut args = vec!["solve", "--no-coop", "--out", s(&out)];
+    let scn = shared("scenario.json");
+    args.push(s(&scn));
+    args.extend_from_slice(flags);
+    let o = setloc(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let r = ResultFile::from_json_str(&text, "result.json").unwrap();
+    let xs = r.drones[0].boxes.iter().map(|b| b[0]);
+    let lo = xs.clone().map(|x| x[0]).fold(f64::INFINITY, f64::min);
+    let hi = xs.map(|x| x[1]).fold(f64::NEG_INFINITY, f64::max);
+    hi - lo
+}
+
+#[test]
+fn solver_flags_change_the_set_as_documented() {
+    // Codac fb_cf at eps 0.01: 0.0996 in x. Every form is no wider; the LP narrows the set,
+    // tight mode narrows it most (the true set is at least 0.0205 wide).
+    let default = hull_x(&[], "flags_default");
+    let no_lp = hull_x(&["--no-lp"], "flags_no_lp");
+    let pixel = hull_x(&["--projection", "pixel"], "flags_pixel");
+    let tight = hull_x(&["--tight"], "flags_tight");
+    for w in [default, no_lp, pixel, tight] {
+        assert!(
+            (0.0205..=0.0996).contains(&w),
+            "{default} {no_lp} {pixel} {tight}"
+        );
+    }
+    assert!(
+        default < no_lp && tight < default,
+        "{default} {no_lp} {tight}"
+    );
+}
+
 #[test]
 fn solve_coop_repeat_to_stdout() {
     let o = setloc(&[
