@@ -2,13 +2,22 @@
 //!
 //! The centred form gives, for every feasible `x`, `A·(x − m) ∈ b` with `A` the interval
 //! Jacobian over the box and `b = Y − f(m)`. Contracting each row alone cannot see that two
-//! constraints disagree about a shared variable; combining the rows with `λ = row i of
-//! pinv(mid A)` makes the combined coefficient of `d_i` ≈ 1 and the others ≈ 0, so `d_i` is
-//! narrowed to about the width of `λ·b` — the joint information of all constraints.
+//! constraints disagree about a shared variable; combining the rows with a vector `λ` such that
+//! the combined coefficient of `dᵢ` is ≈ 1 and the others ≈ 0 narrows `dᵢ` to about the width of
+//! `λ·b` — the joint information of all constraints. Two ways to choose `λ`:
 //!
-//! Validity does not depend on `λ` being exact: for any real `λ`, `Σₖ λₖ (A d)ₖ ∈ Σₖ λₖ bₖ`,
-//! and interval arithmetic encloses `Σⱼ (Σₖ λₖ Aₖⱼ) dⱼ`. The pseudo-inverse is computed in plain
-//! `f64` for that reason.
+//! * **weighted least squares** (default): one `λ` per variable, a row of the pseudo-inverse of
+//!   `W·mid(A)` with rows weighted by 1/wid(b) and the box as prior rows;
+//! * **linear programs** ([`LinearScratch::with_lp`]): per variable and direction, the `λ` that
+//!   the dual of `min / max dᵢ` over the linearisation finds optimal, i.e. the hull of the
+//!   (mid-point) polytope, which least squares cannot follow when different rows cut the set
+//!   on either side.
+//!
+//! Validity does not depend on `λ` at all: for any real `λ`, `Σₖ λₖ (A d)ₖ ∈ Σₖ λₖ bₖ`, and
+//! interval arithmetic encloses `Σⱼ (Σₖ λₖ Aₖⱼ) dⱼ`. So `λ` is computed in plain `f64` (and the
+//! LP by a plain simplex); only the final step ([`gs_step`]) is outward-rounded. Written by
+//! hand: the systems are tiny (3–6 unknowns, ~10 rows) and solved millions of times, where
+//! general LP crates allocate per problem and do not expose the dual solution.
 
 use setloc_interval::round::{down, up};
 use setloc_interval::{Interval, div_rev_hull};
