@@ -37,6 +37,7 @@ pub struct LinearScratch {
     rows: Vec<usize>,
     raw: Vec<f64>,
     rho: Vec<f64>,
+    sys: Compact,
     lam: Vec<f64>,
     normal: Vec<f64>,
     pinv: Vec<f64>,
@@ -157,13 +158,14 @@ pub fn precond_gauss_seidel(
         }
     }
     // Gauss–Seidel on the preconditioned system, one variable at a time.
+    s.sys.build(a, b, n, &s.rows);
     for i in 0..n {
         s.lam.clear();
         s.lam.extend_from_slice(&s.pinv[i * r..(i + 1) * r]);
         if s.lam.iter().any(|l| !l.is_finite()) {
             continue;
         }
-        if !gs_step(i, a, b, d, &s.rows, &s.lam) {
+        if !gs_step(i, &s.sys, d, &s.lam) {
             return false;
         }
     }
@@ -181,6 +183,7 @@ fn lp_gauss_seidel(
     s: &mut LinearScratch,
 ) -> bool {
     let n = d.len();
+    s.sys.build(a, b, n, &s.rows);
     // mid(A) and the row radii, `rad(bₖ)` plus what the width of A can cost over the box.
     s.raw.clear();
     s.rho.clear();
@@ -198,12 +201,12 @@ fn lp_gauss_seidel(
         for sign in [1.0, -1.0] {
             match lp_combination(i, sign, n, b, d, s) {
                 Lp::Bound => {
-                    if !gs_step(i, a, b, d, &s.rows, &s.lam) {
+                    if !gs_step(i, &s.sys, d, &s.lam) {
                         return false;
                     }
                 }
                 Lp::Infeasible => {
-                    if certifies_empty(a, b, d, &s.rows, &s.lam) {
+                    if certifies_empty(&s.sys, d, &s.lam) {
                         return false;
                     }
                 }
@@ -402,39 +405,69 @@ fn lp_combination(
     Lp::Nothing
 }
 
+/// The usable rows of `A·d ∈ b`, column by column, as plain bound arrays: column `j` of A is
+/// `lo[j·r..(j+1)·r]`, `hi[…]`, and b is column `n`. `mag` holds `max(|lo|, |hi|)` for the
+/// error bound of [`combine`]. Built once per joint step, read by every Gauss–Seidel step.
+#[derive(Clone, Debug, Default)]
+struct Compact {
+    r: usize,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
+    mag: Vec<f64>,
+}
+
+impl Compact {
+    fn build(&mut self, a: &[Interval], b: &[Interval], n: usize, rows: &[usize]) {
+        self.r = rows.len();
+        self.lo.clear();
+        self.hi.clear();
+        for j in 0..=n {
+            for &k in rows {
+                let x = if j < n { a[k * n + j] } else { b[k] };
+                self.lo.push(x.inf());
+                self.hi.push(x.sup());
+            }
+        }
+        self.mag.clear();
+        self.mag.extend(
+            self.lo
+                .iter()
+                .zip(&self.hi)
+                .map(|(l, h)| l.abs().max(h.abs())),
+        );
+    }
+
+    /// `Σₜ λₜ (column j)ₜ`, see [`combine`].
+    fn combine(&self, lam: &[f64], j: usize) -> Interval {
+        let span = j * self.r..(j + 1) * self.r;
+        combine(
+            lam,
+            &self.lo[span.clone()],
+            &self.hi[span.clone()],
+            &self.mag[span],
+        )
+    }
+}
+
 /// True if the combination `λ` proves `A·d ∈ b` has no solution in the box:
 /// `0 ∉ λ·b − Σⱼ (λA)ⱼ dⱼ` (for every solution, `Σⱼ (λA)ⱼ dⱼ = λ·(A d) ∈ λ·b`).
-fn certifies_empty(
-    a: &[Interval],
-    b: &[Interval],
-    d: &[Interval],
-    rows: &[usize],
-    lam: &[f64],
-) -> bool {
+fn certifies_empty(sys: &Compact, d: &[Interval], lam: &[f64]) -> bool {
     let n = d.len();
     let mut lhs = Interval::ZERO;
     for (j, dj) in d.iter().enumerate() {
-        lhs += combine(lam, rows.iter().map(|&k| a[k * n + j])) * *dj;
+        lhs += sys.combine(lam, j) * *dj;
     }
-    let rhs = combine(lam, rows.iter().map(|&k| b[k]));
-    (lhs & rhs).is_empty()
+    (lhs & sys.combine(lam, n)).is_empty()
 }
 
 /// One Gauss–Seidel step on `dᵢ` with the combination `λ` of the usable rows:
 /// `(λA)ᵢ dᵢ ∈ λb − Σ_{j≠i} (λA)ⱼ dⱼ`. False if `dᵢ` becomes empty.
-fn gs_step(
-    i: usize,
-    a: &[Interval],
-    b: &[Interval],
-    d: &mut [Interval],
-    rows: &[usize],
-    lam: &[f64],
-) -> bool {
+fn gs_step(i: usize, sys: &Compact, d: &mut [Interval], lam: &[f64]) -> bool {
     let n = d.len();
-    let mut rhs = combine(lam, rows.iter().map(|&k| b[k]));
+    let mut rhs = sys.combine(lam, n);
     let mut ci = Interval::ZERO;
     for j in 0..n {
-        let cj = combine(lam, rows.iter().map(|&k| a[k * n + j]));
+        let cj = sys.combine(lam, j);
         if j == i {
             ci = cj;
         } else {
@@ -462,39 +495,30 @@ impl LinearScratch {
     }
 }
 
-/// `Σₜ λₜ xₜ` for finite reals `λₜ` and bounded intervals `xₜ` (the usable rows), enclosed
-/// by two plain floating-point dot products and one error bound instead of an outward-rounded
-/// operation per term. Each bound is `Σₜ λₜ eₜ` with `eₜ` the end of `xₜ` that `λₜ`'s sign
-/// selects; recursive summation of `m` rounded products errs by at most
-/// `γₘ Σ |λₜ eₜ|`, `γₘ = m·u/(1 − m·u) < (m + 1)·2⁻⁵³` for `m·u < 1/2` (Higham, *Accuracy and
-/// Stability*, §3.1), plus at most `m` underflows of `2⁻¹⁰⁷⁴` each: the bound used,
-/// `(m + 1)·2⁻⁵² · Σ|…| + m·2⁻¹⁰²²`, doubles both, which also covers the rounding of the
-/// absolute sum itself and of the bound's own computation (then stepped up once more).
+/// `Σₜ λₜ xₜ` for finite reals `λₜ` and bounded intervals `xₜ = [loₜ, hiₜ]` (the usable
+/// rows; `magₜ = max(|loₜ|, |hiₜ|)`), enclosed by two plain floating-point dot products and one
+/// error bound instead of an outward-rounded operation per term. Each bound is `Σₜ λₜ eₜ` with
+/// `eₜ` the end of `xₜ` that `λₜ`'s sign selects; recursive summation of `m` rounded products
+/// errs by at most `γₘ Σ |λₜ eₜ|`, `γₘ = m·u/(1 − m·u) < (m + 1)·2⁻⁵³` for `m·u < 1/2` (Higham,
+/// *Accuracy and Stability*, §3.1), plus at most `m` underflows of `2⁻¹⁰⁷⁴` each. The bound
+/// used, `(m + 1)·2⁻⁵² · Σ |λₜ|·magₜ + m·2⁻¹⁰²²`, at least doubles both (`|λₜ eₜ| ≤ |λₜ|·magₜ`),
+/// which also covers the rounding of that sum and of the bound's own computation (then
+/// stepped up once more).
 #[inline]
-fn combine(lam: &[f64], xs: impl Iterator<Item = Interval>) -> Interval {
-    let (mut lo, mut hi, mut mag) = (0.0f64, 0.0f64, 0.0f64);
-    let mut m = 0usize;
-    for (&l, x) in lam.iter().zip(xs) {
-        if x.is_empty() {
-            return Interval::EMPTY;
-        }
-        let (a, b) = if l >= 0.0 {
-            (x.inf(), x.sup())
-        } else {
-            (x.sup(), x.inf())
-        };
-        let (pa, pb) = (l * a, l * b);
-        lo += pa;
-        hi += pb;
-        mag += pa.abs().max(pb.abs());
-        m += 1;
+fn combine(lam: &[f64], lo: &[f64], hi: &[f64], mag: &[f64]) -> Interval {
+    let (mut sl, mut sh, mut sm) = (0.0f64, 0.0f64, 0.0f64);
+    for (((&l, &a), &b), &m) in lam.iter().zip(lo).zip(hi).zip(mag) {
+        let (ea, eb) = if l >= 0.0 { (a, b) } else { (b, a) };
+        sl += l * ea;
+        sh += l * eb;
+        sm += l.abs() * m;
     }
-    let mf = m as f64;
-    let err = up((mf + 1.0) * f64::EPSILON * mag + mf * f64::MIN_POSITIVE);
+    let mf = lam.len().min(lo.len()) as f64;
+    let err = up((mf + 1.0) * f64::EPSILON * sm + mf * f64::MIN_POSITIVE);
     if !err.is_finite() {
         return Interval::ENTIRE; // overflow somewhere: give up tightness, keep validity
     }
-    Interval::new(down(lo - err), up(hi + err))
+    Interval::new(down(sl - err), up(sh + err))
 }
 
 #[cfg(test)]
@@ -646,7 +670,10 @@ mod tests {
                 lo_exact += p1.min(p2);
                 hi_exact += p1.max(p2);
             }
-            let c = combine(&lam, xs.iter().copied());
+            let lo_e: Vec<f64> = xs.iter().map(|x| x.inf()).collect();
+            let hi_e: Vec<f64> = xs.iter().map(|x| x.sup()).collect();
+            let mag: Vec<f64> = xs.iter().map(|x| x.mag()).collect();
+            let c = combine(&lam, &lo_e, &hi_e, &mag);
             let (lo, hi) = (c.inf(), c.sup());
             // Compare at scale 2⁻⁷⁰ where representable; otherwise compare as floats with the
             // exact value rounded outward (both sides are far from the bound then).
