@@ -466,12 +466,12 @@ fn gs_step(i: usize, sys: &Compact, d: &mut [Interval], lam: &[f64]) -> bool {
     let n = d.len();
     let mut rhs = sys.combine(lam, n);
     let mut ci = Interval::ZERO;
-    for j in 0..n {
+    for (j, dj) in d.iter().enumerate() {
         let cj = sys.combine(lam, j);
         if j == i {
             ci = cj;
         } else {
-            rhs -= cj * d[j];
+            rhs -= cj * *dj;
         }
     }
     if ci.contains(0.0) {
