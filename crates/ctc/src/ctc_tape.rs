@@ -50,6 +50,8 @@ pub struct CtcTape {
     joint_b: Vec<Interval>,
     joint_d: Vec<Interval>,
     lin: LinearScratch,
+    /// The joint step runs the linear programs (see [`CtcTape::with_joint_lp`]).
+    joint_lp: bool,
 }
 
 impl CtcTape {
@@ -70,6 +72,7 @@ impl CtcTape {
             joint_b: Vec::new(),
             joint_d: Vec::new(),
             lin: LinearScratch::default(),
+            joint_lp: false,
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
         }
@@ -93,8 +96,15 @@ impl CtcTape {
 
     /// With [`CenteredForm::Joint`], also bounds each variable with the row combinations that a
     /// small linear program finds best ([`LinearScratch::with_lp`]; default off).
+    ///
+    /// With the linear programs on, the per-constraint centred step is skipped for constraints
+    /// with a bounded target: the programs bound every variable by the best combination of
+    /// those rows, one row alone included (same hulls on the drone problems, 11 % fewer
+    /// instructions). Constraints with a half-line target (`Zc ≥ 0`) are not in the joint
+    /// system and keep their own step.
     pub fn with_joint_lp(mut self, on: bool) -> Self {
         self.lin = LinearScratch::default().with_lp(on);
+        self.joint_lp = on;
         self
     }
 
@@ -168,9 +178,15 @@ impl CtcTape {
         }
         self.tape.forward(&mut self.mid_vals);
         let m = &self.mids;
+        // (The joint step needs two outputs or more, see joint_step.)
+        let lp_covers =
+            self.joint_lp && self.centered == CenteredForm::Joint && self.tape.outputs().len() >= 2;
         for (k, &o) in self.tape.outputs().iter().enumerate() {
             let o = o as usize;
             let y = self.targets[k];
+            if lp_covers && y.is_bounded() {
+                continue; // the joint step's linear programs do better (see with_joint_lp)
+            }
             let fm = self.mid_vals.get(o);
             let (vars, p0) = self.tape.grad_row(o);
             let g = &self.grads[p0..p0 + vars.len()];
