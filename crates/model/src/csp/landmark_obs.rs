@@ -1,6 +1,7 @@
 //! [`LandmarkObs`]: one landmark seen in the image — projection and front constraints, in the
 //! pixel form or the (default, equivalent) ray form.
 
+use super::pose_exprs::sparse_dot;
 use super::{AttitudeModel, PoseExprs};
 use crate::{Camera, DroneMeas, ImageObs, Landmark};
 use setloc_ctc::{Expr, Tape};
@@ -72,22 +73,9 @@ impl RayExprs {
         let [cr, sr, cp, sp, z] = att;
         let rot = camera.body_to_camera.rot;
         let n = [xn.clone(), yn.clone(), Expr::constant(1.0)];
-        // Rᵀn, skipping the zero entries of the mounting rotation.
-        let v: [Expr; 3] = std::array::from_fn(|m| {
-            let mut acc: Option<Expr> = None;
-            for (k, nk) in n.iter().enumerate() {
-                let r = rot[k][m];
-                if r == 0.0 {
-                    continue;
-                }
-                let term = if r == 1.0 { nk.clone() } else { r * nk };
-                acc = Some(match acc {
-                    None => term,
-                    Some(a) => a + term,
-                });
-            }
-            acc.unwrap_or_else(|| Expr::constant(0.0))
-        });
+        // Rᵀn: column m of the mounting rotation against n.
+        let v: [Expr; 3] =
+            std::array::from_fn(|m| sparse_dot([rot[0][m], rot[1][m], rot[2][m]], &n));
         let q = tilt(cr, sr, cp, sp, &v);
         let trans = camera.body_to_camera.trans;
         let h = (trans != [0.0; 3]).then(|| {

@@ -108,36 +108,38 @@ impl PoseExprs {
     pub fn camera_coords(&self, camera: &Camera, l: [Interval; 3]) -> [Expr; 3] {
         let b = self.world_to_body(l);
         let t = camera.body_to_camera.trans;
-        let bt: Vec<Expr> = (0..3)
-            .map(|m| {
-                if t[m] == 0.0 {
-                    b[m].clone()
-                } else {
-                    &b[m] - t[m]
-                }
-            })
-            .collect();
-        let rot = camera.body_to_camera.rot;
-        std::array::from_fn(|k| {
-            let mut acc: Option<Expr> = None;
-            for (m, btm) in bt.iter().enumerate() {
-                let r = rot[k][m];
-                if r == 0.0 {
-                    continue;
-                }
-                let term = if r == 1.0 {
-                    btm.clone()
-                } else if r == -1.0 {
-                    -btm
-                } else {
-                    r * btm
-                };
-                acc = Some(match acc {
-                    None => term,
-                    Some(a) => a + term,
-                });
+        let bt: [Expr; 3] = std::array::from_fn(|m| {
+            if t[m] == 0.0 {
+                b[m].clone()
+            } else {
+                &b[m] - t[m]
             }
-            acc.unwrap_or_else(|| Expr::constant(0.0))
-        })
+        });
+        let rot = camera.body_to_camera.rot;
+        std::array::from_fn(|k| sparse_dot(rot[k], &bt))
     }
+}
+
+/// `Σₘ cₘ·vₘ` for a row of a fixed matrix (a mounting rotation), skipping zero coefficients and
+/// writing ±1 as the operand or its negation, so that a tilt-only camera costs no more than
+/// the formula in the spec.
+pub(crate) fn sparse_dot(c: [f64; 3], v: &[Expr; 3]) -> Expr {
+    let mut acc: Option<Expr> = None;
+    for (&r, vm) in c.iter().zip(v) {
+        if r == 0.0 {
+            continue;
+        }
+        let term = if r == 1.0 {
+            vm.clone()
+        } else if r == -1.0 {
+            -vm
+        } else {
+            r * vm
+        };
+        acc = Some(match acc {
+            None => term,
+            Some(a) => a + term,
+        });
+    }
+    acc.unwrap_or_else(|| Expr::constant(0.0))
 }
