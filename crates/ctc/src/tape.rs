@@ -655,14 +655,32 @@ impl Tape {
     }
 }
 
+/// `2·x`, exact in f64 except where a bound overflows: a lower bound past `MAX` becomes `MAX`
+/// (not `+∞`, which would make the interval empty), an upper bound below `−MAX` becomes `−MAX`.
+#[inline(always)]
+fn twice(x: Interval) -> Interval {
+    if x.is_empty() {
+        return x;
+    }
+    let (lo, hi) = (2.0 * x.inf(), 2.0 * x.sup());
+    Interval::new(
+        if lo == f64::INFINITY { f64::MAX } else { lo },
+        if hi == f64::NEG_INFINITY {
+            -f64::MAX
+        } else {
+            hi
+        },
+    )
+}
+
 /// `f'(a)` for a unary `z = f(a)` (`partner`: `cos a` for `sin`, `sin a` for `cos`, if the tape
 /// has it).
 #[inline(always)]
 fn unary_factor(u: UnaryOp, a: Interval, z: Interval, partner: Option<Interval>) -> Interval {
     match u {
         UnaryOp::Neg => Interval::point(-1.0),
-        UnaryOp::Sqr => Interval::new(2.0 * a.inf(), 2.0 * a.sup()),
-        UnaryOp::Sqrt => Interval::new(2.0 * z.inf(), 2.0 * z.sup()),
+        UnaryOp::Sqr => twice(a),
+        UnaryOp::Sqrt => twice(z),
         UnaryOp::Powi(n) => f64::from(n) * a.powi(n - 1),
         UnaryOp::Sin => partner.unwrap_or_else(|| a.cos()),
         UnaryOp::Cos => -partner.unwrap_or_else(|| a.sin()),

@@ -1,7 +1,9 @@
 //! The guarantee on random drones: random pose, landmarks in view, uniform noise within the
 //! bounds — the truth must always lie in the domain (both attitude models, with and without
-//! the image, pixel and ray forms, general camera mountings). Noise is drawn in 99.8 % of each bound so that the f64 rounding of the simulated
-//! "true" pixel (≈1e-13 px) can never push the real one outside its interval.
+//! the image, pixel and ray forms, general camera mountings). Noise goes up to 1 − 10⁻⁹ of each
+//! bound, a third of the draws exactly there (the truth 5·10⁻¹⁰ px from an edge): close enough to
+//! catch rounding-level losses, far enough that the f64 rounding of the simulated "true" pixel
+//! (≈1e-13 px) can never push the real one outside its interval.
 
 use proptest::prelude::*;
 use setloc_interval::Interval;
@@ -13,10 +15,12 @@ use setloc_model::{
 
 const PX: f64 = 0.5;
 const RANGE: f64 = 0.05;
+/// How close to a bound the truth may be drawn, as a fraction of the half-width.
+const EDGE: f64 = 1.0 - 1e-9;
 
 fn noisy(truth: f64, half: f64, u: f64) -> Interval {
-    // u ∈ [-1, 1]; the measurement is truth + 0.998·u·half, its interval ± half around it.
-    Interval::centered(truth + 0.998 * u * half, half)
+    // u ∈ [-1, 1]; the measurement is truth + (1 − 10⁻⁹)·u·half, its interval ± half around it.
+    Interval::centered(truth + EDGE * u * half, half)
 }
 
 fn scenario(
@@ -61,7 +65,7 @@ fn scenario(
         // Landmark boxes (uncertain positions) around the true point when lm_box > 0.
         landmarks.push(Landmark {
             id: k as i64,
-            pos: l.map(|c| Interval::centered(c + 0.9 * lm_box * noise[(k + 3) % 10], lm_box)),
+            pos: l.map(|c| Interval::centered(c + EDGE * lm_box * noise[(k + 3) % 10], lm_box)),
         });
         obs.push(ImageObs {
             landmark_id: k as i64,
@@ -148,7 +152,7 @@ proptest! {
         (x, y, z) in (-3.0f64..3.0, -3.0f64..3.0, 0.5f64..2.5),
         (roll, pitch, yaw) in (-0.1f64..0.1, -0.1f64..0.1, -3.1f64..3.1),
         cams in prop::collection::vec((-0.5f64..0.5, -0.3f64..0.3, 1.5f64..5.0), 1..=5),
-        noise in prop::collection::vec(-1.0f64..=1.0, 15),
+        noise in prop::collection::vec(prop_oneof![Just(-1.0), Just(1.0), -1.0f64..=1.0], 15),
         base in (-4.0f64..4.0, -4.0f64..4.0, 0.0f64..1.0),
         tight in any::<bool>(),
         image in prop::bool::weighted(0.85),

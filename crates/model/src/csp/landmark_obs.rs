@@ -62,6 +62,31 @@ fn tilt(cr: &Expr, sr: &Expr, cp: &Expr, sp: &Expr, b: &[Expr; 3]) -> [Expr; 3] 
     [cp * &b[0] + sp * &g3, g2, cp * &g3 - sp * &b[0]]
 }
 
+/// A bound `η ≥ ‖R⁻¹ − Rᵀ‖∞` for a stored rotation `R` (entries rounded to f64, so `RᵀR` is the
+/// identity only to ~1e-16), or `None` if `R` is not a rotation to within 1e-9 (then only the
+/// pixel form applies). With `E = RᵀR − I`, `R⁻¹ = (I + E)⁻¹Rᵀ` and
+/// `‖R⁻¹ − Rᵀ‖∞ ≤ ‖E‖∞/(1 − ‖E‖∞)·‖Rᵀ‖∞`; `‖E‖∞ ≤ 3·max|Eᵢⱼ|`, each `Eᵢⱼ` computed in f64
+/// with an error below 2⁻⁴⁸ for entries of magnitude ≤ 1 (three products and three sums).
+fn inverse_slack(rot: &[[f64; 3]; 3]) -> Option<f64> {
+    if rot.iter().flatten().any(|r| r.is_nan() || r.abs() > 1.0) {
+        return None;
+    }
+    let mut defect = 0.0f64;
+    for i in 0..3 {
+        for j in 0..3 {
+            let dot: f64 = (0..3).map(|k| rot[k][i] * rot[k][j]).sum();
+            let e = dot - if i == j { 1.0 } else { 0.0 };
+            defect = defect.max(e.abs());
+        }
+    }
+    let e_inf = 3.0 * (defect + 2f64.powi(-48));
+    if e_inf > 1e-9 {
+        return None;
+    }
+    // ‖Rᵀ‖∞ ≤ 3; the factor 1.01 covers the rounding of this bound itself.
+    Some(1.01 * e_inf / (1.0 - e_inf) * 3.0)
+}
+
 impl RayExprs {
     fn new(
         camera: &Camera,
@@ -73,9 +98,13 @@ impl RayExprs {
         let [cr, sr, cp, sp, z] = att;
         let rot = camera.body_to_camera.rot;
         let n = [xn.clone(), yn.clone(), Expr::constant(1.0)];
-        // Rᵀn: column m of the mounting rotation against n.
+        // R⁻¹n as Rᵀn (column m of the mounting rotation against n) plus the orthogonality
+        // defect of the stored f64 rotation, ‖(R⁻¹ − Rᵀ)n‖∞ ≤ η·(|xn| + |yn| + 1): the pixel
+        // form uses R itself, so the ray form must not assume more than R gives.
+        let eta = inverse_slack(&rot).expect("checked by RayEnclosure / ray_constraints");
+        let slack = Interval::new(-eta, eta) * (xn.abs() + yn.abs() + 1.0);
         let v: [Expr; 3] =
-            std::array::from_fn(|m| sparse_dot([rot[0][m], rot[1][m], rot[2][m]], &n));
+            std::array::from_fn(|m| sparse_dot([rot[0][m], rot[1][m], rot[2][m]], &n) + &slack);
         let q = tilt(cr, sr, cp, sp, &v);
         let trans = camera.body_to_camera.trans;
         let h = (trans != [0.0; 3]).then(|| {
@@ -206,8 +235,10 @@ impl LandmarkObs {
         landmarks: &[Landmark],
         image: &[ImageObs],
     ) -> Vec<(Expr, Interval)> {
-        let ray =
-            (form == ProjectionForm::Ray && !image.is_empty()).then(|| RayEnclosure::new(camera));
+        let ray = (form == ProjectionForm::Ray
+            && !image.is_empty()
+            && inverse_slack(&camera.body_to_camera.rot).is_some())
+        .then(|| RayEnclosure::new(camera));
         let mut cs = Vec::new();
         for obs in image {
             let landmark = &landmarks[obs.landmark];
