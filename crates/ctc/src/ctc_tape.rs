@@ -50,8 +50,6 @@ pub struct CtcTape {
     joint_b: Vec<Interval>,
     joint_d: Vec<Interval>,
     lin: LinearScratch,
-    /// The joint step runs the linear programs (see [`CtcTape::with_joint_lp`]).
-    joint_lp: bool,
 }
 
 impl CtcTape {
@@ -72,7 +70,6 @@ impl CtcTape {
             joint_b: Vec::new(),
             joint_d: Vec::new(),
             lin: LinearScratch::default(),
-            joint_lp: false,
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
         }
@@ -104,7 +101,6 @@ impl CtcTape {
     /// system and keep their own step.
     pub fn with_joint_lp(mut self, on: bool) -> Self {
         self.lin = LinearScratch::default().with_lp(on);
-        self.joint_lp = on;
         self
     }
 
@@ -180,7 +176,7 @@ impl CtcTape {
         let m = &self.mids;
         // (The joint step needs two outputs or more, see joint_step.)
         let lp_covers =
-            self.joint_lp && self.centered == CenteredForm::Joint && self.tape.outputs().len() >= 2;
+            self.lin.lp() && self.centered == CenteredForm::Joint && self.tape.outputs().len() >= 2;
         for (k, &o) in self.tape.outputs().iter().enumerate() {
             let o = o as usize;
             let y = self.targets[k];

@@ -36,7 +36,7 @@ pub struct LinearScratch {
     weights: Vec<f64>,
     rows: Vec<usize>,
     raw: Vec<f64>,
-    rho: Vec<f64>,
+    slack: Vec<f64>,
     sys: Compact,
     lam: Vec<f64>,
     normal: Vec<f64>,
@@ -160,12 +160,11 @@ pub fn precond_gauss_seidel(
     // Gauss–Seidel on the preconditioned system, one variable at a time.
     s.sys.build(a, b, n, &s.rows);
     for i in 0..n {
-        s.lam.clear();
-        s.lam.extend_from_slice(&s.pinv[i * r..(i + 1) * r]);
-        if s.lam.iter().any(|l| !l.is_finite()) {
+        let lam = &s.pinv[i * r..(i + 1) * r];
+        if lam.iter().any(|l| !l.is_finite()) {
             continue;
         }
-        if !gs_step(i, &s.sys, d, &s.lam) {
+        if !gs_step(i, &s.sys, d, lam) {
             return false;
         }
     }
@@ -184,9 +183,9 @@ fn lp_gauss_seidel(
 ) -> bool {
     let n = d.len();
     s.sys.build(a, b, n, &s.rows);
-    // mid(A) and the row radii, `rad(bₖ)` plus what the width of A can cost over the box.
+    // mid(A) and each row's slack: what the width of A can cost over the box.
     s.raw.clear();
-    s.rho.clear();
+    s.slack.clear();
     for &k in &s.rows {
         let row = &a[k * n..(k + 1) * n];
         s.raw.extend(row.iter().map(|x| x.mid()));
@@ -195,7 +194,7 @@ fn lp_gauss_seidel(
             .zip(d.iter())
             .map(|(aj, dj)| aj.rad() * dj.mag())
             .sum();
-        s.rho.push(b[k].rad() + slack);
+        s.slack.push(slack);
     }
     for i in 0..n {
         for sign in [1.0, -1.0] {
@@ -250,10 +249,7 @@ fn lp_combination(
     s.cost.resize(cols, f64::NEG_INFINITY);
     for t in 0..r {
         let k = s.rows[t];
-        let (lo, hi) = (
-            b[k].inf() - s.rho[t] + b[k].rad(),
-            b[k].sup() + s.rho[t] - b[k].rad(),
-        );
+        let (lo, hi) = (b[k].inf() - s.slack[t], b[k].sup() + s.slack[t]);
         s.cost[t] = lo;
         s.cost[r + t] = -hi;
         for j in 0..n {
@@ -321,11 +317,7 @@ fn lp_combination(
             s.lam.clear();
             s.lam.resize(r, 0.0);
             for (&c, &x) in s.basis.iter().zip(&s.xb) {
-                if c < r {
-                    s.lam[c] += x;
-                } else if c < 2 * r {
-                    s.lam[c - r] -= x;
-                }
+                add_multiplier(&mut s.lam, c, x);
             }
             return if s.lam.iter().all(|l| l.is_finite()) {
                 Lp::Bound
@@ -351,17 +343,9 @@ fn lp_combination(
             // along −B⁻¹a_v) is the certificate candidate.
             s.lam.clear();
             s.lam.resize(r, 0.0);
-            let add = |c: usize, w: f64, lam: &mut Vec<f64>| {
-                if c < r {
-                    lam[c] += w;
-                } else if c < 2 * r {
-                    lam[c - r] -= w;
-                }
-            };
-            add(v, 1.0, &mut s.lam);
+            add_multiplier(&mut s.lam, v, 1.0);
             for row in 0..n {
-                let w = -s.tab[row * cols + v];
-                add(s.basis[row], w, &mut s.lam);
+                add_multiplier(&mut s.lam, s.basis[row], -s.tab[row * cols + v]);
             }
             return if s.lam.iter().all(|l| l.is_finite()) {
                 Lp::Infeasible
@@ -449,6 +433,17 @@ impl Compact {
     }
 }
 
+/// Adds `w` units of dual column `c` to the row multipliers `λ` (`r = λ.len()`): column `c < r`
+/// is `pₖ` (+λₖ), `r ≤ c < 2r` is `qₖ` (−λₖ), the box columns `αⱼ, βⱼ` carry no row multiplier.
+fn add_multiplier(lam: &mut [f64], c: usize, w: f64) {
+    let r = lam.len();
+    if c < r {
+        lam[c] += w;
+    } else if c < 2 * r {
+        lam[c - r] -= w;
+    }
+}
+
 /// True if the combination `λ` proves `A·d ∈ b` has no solution in the box:
 /// `0 ∉ λ·b − Σⱼ (λA)ⱼ dⱼ` (for every solution, `Σⱼ (λA)ⱼ dⱼ = λ·(A d) ∈ λ·b`).
 fn certifies_empty(sys: &Compact, d: &[Interval], lam: &[f64]) -> bool {
@@ -492,6 +487,11 @@ impl LinearScratch {
     pub fn with_lp(mut self, on: bool) -> Self {
         self.lp = on;
         self
+    }
+
+    /// True if the linear programs are on.
+    pub fn lp(&self) -> bool {
+        self.lp
     }
 }
 
@@ -619,27 +619,6 @@ mod tests {
         ));
     }
 
-    /// `x = k·2^-s` exactly as an integer at scale 2^-s (None if `x` is not such a multiple
-    /// or does not fit).
-    fn at_scale(x: f64, s: i32) -> Option<i128> {
-        if x == 0.0 {
-            return Some(0);
-        }
-        let bits = x.to_bits();
-        let exp = ((bits >> 52) & 0x7ff) as i32;
-        let mant = (bits & ((1u64 << 52) - 1)) | if exp > 0 { 1u64 << 52 } else { 0 };
-        let e = if exp > 0 { exp - 1075 } else { -1074 }; // x = mant · 2^e
-        let shift = e + s;
-        let m = mant as i128 * if x < 0.0 { -1 } else { 1 };
-        if shift >= 0 {
-            if shift > 60 { None } else { Some(m << shift) }
-        } else if (-shift) < 127 && m % (1i128 << (-shift)) == 0 {
-            Some(m >> (-shift))
-        } else {
-            None
-        }
-    }
-
     #[test]
     fn combine_encloses_the_exact_sum() {
         // λₜ = aₜ·2⁻³⁰, xₜ = bₜ·2⁻⁴⁰ with |aₜ|, |bₜ| < 2⁵²: every product is an integer at scale
@@ -674,17 +653,13 @@ mod tests {
             let hi_e: Vec<f64> = xs.iter().map(|x| x.sup()).collect();
             let mag: Vec<f64> = xs.iter().map(|x| x.mag()).collect();
             let c = combine(&lam, &lo_e, &hi_e, &mag);
-            let (lo, hi) = (c.inf(), c.sup());
-            // Compare at scale 2⁻⁷⁰ where representable; otherwise compare as floats with the
-            // exact value rounded outward (both sides are far from the bound then).
-            match (at_scale(lo, 70), at_scale(hi, 70)) {
-                (Some(l), Some(h)) => assert!(l <= lo_exact && hi_exact <= h, "{c:?}"),
-                _ => {
-                    let scale = 2f64.powi(-70);
-                    assert!(lo <= lo_exact as f64 * scale * (1.0 + 1e-15) + 1e-300);
-                    assert!(hi >= hi_exact as f64 * scale * (1.0 - 1e-15) - 1e-300);
-                }
-            }
+            // Exact comparison at scale 2⁷⁰ (multiplying by a power of two is exact): for an
+            // integer E, L ≤ E ⟺ ⌊L⌋ ≤ E and H ≥ E ⟺ ⌈H⌉ ≥ E; both are integral f64 far
+            // below 2¹²⁷, so they convert to i128 exactly.
+            let scale = 2f64.powi(70);
+            let (lo, hi) = ((c.inf() * scale).floor(), (c.sup() * scale).ceil());
+            assert!(lo.is_finite() && hi.is_finite(), "{c:?}");
+            assert!(lo as i128 <= lo_exact && hi_exact <= hi as i128, "{c:?}");
         }
     }
 }
