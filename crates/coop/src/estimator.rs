@@ -212,11 +212,7 @@ impl Estimator {
                 )
             })
             .collect();
-        let which = if self.domain.status == DomainStatus::Ok {
-            Which::ImageAndBase
-        } else {
-            Which::BaseOnly
-        };
+        let which = self.which();
         let hull = self.domain.paving.hull().clone();
         let drone = &self.scn.drones[self.index];
         self.domain.paving = pave_which(&self.scn, drone, &self.opts, which, &extra, Some(&hull))?;

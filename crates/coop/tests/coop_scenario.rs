@@ -88,7 +88,16 @@ const CODAC_REPAVE: [[f64; 2]; 4] = [
 fn repave_method_keeps_truth_and_beats_codac_repave() {
     let scn = scenario();
     let r = solve_epoch(&scn, &opts(Refinement::Repave)).unwrap();
+    let contract = solve_epoch(&scn, &opts(Refinement::Contract)).unwrap();
     for (k, e) in r.drones.iter().enumerate() {
+        // Re-paving with the inter-distances is never wider than contracting the boxes.
+        let (h, c) = (e.domain.hull3(), contract.drones[k].domain.hull3());
+        assert!(
+            h[0].wid() <= c[0].wid() + 1e-9 && h[1].wid() <= c[1].wid() + 1e-9,
+            "drone {k}: repave {:?} wider than contract {:?}",
+            [h[0].wid(), h[1].wid()],
+            [c[0].wid(), c[1].wid()]
+        );
         assert!(truth_inside(e, &scn, k), "drone {k}: truth outside");
         let h = e.domain.hull3();
         eprintln!(

@@ -75,7 +75,6 @@ fn main() {
     }
 }
 
-#[allow(dead_code)]
 fn tape_size(scn: &Scenario) {
     use setloc_model::csp::{CspForm, DroneCsp, Which};
     let csp = DroneCsp::build(
@@ -108,7 +107,6 @@ fn tape_size(scn: &Scenario) {
 }
 
 /// Tight mode with bisected attitude: `one_drone FILE EPS ZEPS ANGEPS`.
-#[allow(dead_code)]
 pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
     let opts = SolveOptions {
         eps,
@@ -131,7 +129,6 @@ pub fn tight_bisected(scn: &Scenario, eps: f64, zeps: f64, aeps: f64) {
 }
 
 /// Prints the attitude part of tight-mode boxes (how much the shared variables are narrowed).
-#[allow(dead_code)]
 pub fn attitude_report(scn: &Scenario, eps: f64) {
     let opts = SolveOptions {
         eps,
@@ -167,7 +164,6 @@ pub fn attitude_report(scn: &Scenario, eps: f64) {
 }
 
 /// Contraction power on one small box around the truth, per centred-form variant.
-#[allow(dead_code)]
 pub fn small_box(scn: &Scenario, r: f64) {
     use setloc_ctc::Contractor;
     use setloc_interval::{Interval, IntervalBox};

@@ -1,6 +1,6 @@
 //! Deterministic workload for instruction-count profiling (`valgrind --tool=callgrind`):
-//! `perf_solve <scenario> <mode> <reps>` with mode `solve` (the default paper solve: Constants,
-//! centred form, fixpoint 0.05), `shared` (same in tight mode) or `ctc` (contractions of the
+//! `perf_solve <scenario> <mode> <reps>` with mode `solve` (the default paper solve:
+//! `SolveOptions::default()`), `shared` (same in tight mode) or `ctc` (contractions of the
 //! prior box, centred form, no fixpoint); `off` is the paper solve with HC4 only (no centred
 //! form, no fixpoint); `ring` is the engine benchmark's HC4 of `x² + y² ∈ [1, 1.01]` (the
 //! scenario is loaded but unused).

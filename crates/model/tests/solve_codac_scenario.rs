@@ -84,7 +84,13 @@ fn tight_model_contains_all_feasible_points() {
     }
     let ray = check(AttitudeModel::Shared, Some(ProjectionForm::Ray), 0.01);
     eprintln!("tight model, ray form: {ray:?}");
-    assert!((0..3).all(|k| ray[k] >= lower[k]), "{ray:?}");
+    // The ray form in tight mode is looser than the pixel form, yet narrower than the paper
+    // model's hull.
+    let paper = check(AttitudeModel::Constants, None, 0.01);
+    assert!(
+        (0..3).all(|k| ray[k] >= lower[k] && ray[k] < paper[k]),
+        "{ray:?} {paper:?}"
+    );
 }
 
 #[test]

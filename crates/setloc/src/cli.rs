@@ -69,7 +69,7 @@ pub struct SolverArgs {
 /// Form of the pinhole constraints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 pub enum Projection {
-    /// Direction and depth of the ray in the yaw frame (default).
+    /// Direction and depth of the ray in the yaw frame (default in the paper model).
     Ray,
     /// `Xc/Zc`, `Yc/Zc` and `Zc ≥ 0` in camera coordinates.
     Pixel,

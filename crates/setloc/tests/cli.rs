@@ -99,8 +99,8 @@ fn solver_flags_change_the_set_as_documented() {
         );
     }
     assert!(
-        default < no_lp && tight < default,
-        "{default} {no_lp} {tight}"
+        default < no_lp && default < pixel && tight < default,
+        "{default} {no_lp} {pixel} {tight}"
     );
 }
 

@@ -26,12 +26,12 @@ pub struct SolveOptions {
     /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
     pub centered: CenteredForm,
     /// Linear programs in the joint centred form: each variable bounded both ways by the row
-    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). `None` (default)
-    /// means on. On Codac's drone at eps 0.01 it narrows the paper model's hull from 0.076 /
-    /// 0.059 / 0.040 to 0.065 / 0.049 / 0.033 with 26 instead of 39 boxes (and 9 % fewer
-    /// instructions), and brings tight mode within 1.15× of the true set (0.050 → 0.023 in x);
-    /// on the four-drone scenario it costs 13 % more and narrows drones 0 and 1 by a third.
-    pub lp: Option<bool>,
+    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). Default on. On
+    /// Codac's drone at eps 0.01 it narrows the paper model's hull from 0.076 / 0.059 / 0.040 to
+    /// 0.065 / 0.048 / 0.033 with 25 instead of 39 boxes, and brings tight mode within 1.15× of
+    /// the true set (0.050 → 0.024 in x); on the four-drone scenario it narrows drones 0 and 1
+    /// by a third.
+    pub lp: bool,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
@@ -52,7 +52,7 @@ impl Default for SolveOptions {
             attitude: AttitudeModel::Constants,
             projection: None,
             centered: CenteredForm::Joint,
-            lp: None,
+            lp: true,
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.3,
@@ -83,7 +83,7 @@ impl SolveOptions {
                 ProjectionForm::Ray
             }),
             centered: self.centered,
-            joint_lp: self.lp.unwrap_or(true),
+            joint_lp: self.lp,
         }
     }
 

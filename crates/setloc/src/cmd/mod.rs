@@ -50,7 +50,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
                 Projection::Ray => ProjectionForm::Ray,
                 Projection::Pixel => ProjectionForm::Pixel,
             }),
-            lp: s.no_lp.then_some(false),
+            lp: !s.no_lp,
             ..Default::default()
         },
         cooperate,

@@ -16,17 +16,17 @@ pub fn run(a: &SolveArgs) -> Result<Outcome> {
     }
     let opts = coop_options(&a.solver, !a.no_coop)?;
     let scn = Arc::new(Scenario::from_path(&a.scenario)?);
-    let mut runs: Vec<EpochResult> = Vec::with_capacity(a.repeat as usize);
+    let mut runs: Vec<EpochResult> = Vec::new();
     for _ in 0..a.repeat {
         runs.push(solve_epoch(&scn, &opts).context("solving")?);
     }
-    let mut result = runs.last().expect("repeat >= 1").to_result(opts.solve.eps);
+    let last = runs.last().expect("repeat >= 1");
+    let mut result = last.to_result(opts.solve.eps);
     // Timings: medians over the runs (the domains are identical from run to run).
     result.total_ms = median(runs.iter().map(EpochResult::total_ms).collect());
     for (k, d) in result.drones.iter_mut().enumerate() {
         d.solve_ms = median(runs.iter().map(|r| r.drones[k].domain.solve_ms).collect());
     }
-    let last = runs.last().expect("repeat >= 1");
     let own_ms = median(runs.iter().map(|r| r.own_ms).collect());
     let coop_ms = median(runs.iter().map(|r| r.coop_ms).collect());
     let summary = table::solve_summary(&result, last, own_ms, coop_ms, a.repeat);
