@@ -83,7 +83,9 @@ impl CtcTape {
             let n = self.tape.n_vars();
             self.terms = vec![Interval::ZERO; n];
             self.suffix = vec![Interval::ZERO; n + 1];
-            let m = self.tape.outputs().len();
+        }
+        if cf == CenteredForm::Joint {
+            let (n, m) = (self.tape.n_vars(), self.tape.outputs().len());
             self.joint_a = vec![Interval::ZERO; m * n];
             self.joint_b = vec![Interval::ENTIRE; m];
             self.joint_d = vec![Interval::ZERO; n];

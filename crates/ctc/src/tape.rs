@@ -775,7 +775,6 @@ impl GradPlan {
         }
         // Per arena position: its value if it is the same on every box (see `GradPlan`).
         let mut konst: Vec<Option<Interval>> = init.iter().map(|&d| Some(d)).collect();
-        konst.resize(row_vars.len(), None);
         let unit = |d: Option<Interval>| {
             d.is_some_and(|d| d == Interval::point(1.0) || d == Interval::point(-1.0))
         };

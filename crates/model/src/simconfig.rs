@@ -161,6 +161,13 @@ impl SimConfig {
         }
         pos("duration_s", self.duration_s)?;
         pos("rate_hz", self.rate_hz)?;
+        if self.epochs() == 0 {
+            return Err(ctx.invalid(
+                "duration_s",
+                self.duration_s,
+                "shorter than one epoch at rate_hz: the flight would have no epoch",
+            ));
+        }
         pos("comm_range_m", self.comm_range_m)?;
         pos("max_view_m", self.max_view_m)?;
         pos("camera.px", self.camera.px)?;
