@@ -15,6 +15,12 @@ fn ring() -> CtcTape {
 fn bench(c: &mut Criterion) {
     let b0 = IntervalBox::new(&[Interval::new(0.5, 1.5), Interval::new(-0.2, 0.3)]);
     let mut r = ring();
+    let rounding = if r.hardware_rounding() {
+        "AVX-512"
+    } else {
+        "portable (no AVX-512 here)"
+    };
+    println!("HC4 rounding back-end: {rounding}");
     c.bench_function("hc4 ring x²+y²∈[1,1.01] (one contraction)", |b| {
         b.iter(|| {
             let mut x = b0.clone();
@@ -30,6 +36,18 @@ fn bench(c: &mut Criterion) {
             criterion::BatchSize::SmallInput,
         )
     });
+    // The same on the portable rounding back-end (what runs on CPUs without AVX-512).
+    let mut rp = ring().with_hardware_rounding(false);
+    c.bench_function(
+        "hc4 ring, portable rounding, box copy excluded (one contraction)",
+        |b| {
+            b.iter_batched_ref(
+                || b0.clone(),
+                |x| rp.contract(black_box(x)),
+                criterion::BatchSize::SmallInput,
+            )
+        },
+    );
     let mut rcf = ring().with_centered_form(CenteredForm::On);
     c.bench_function("hc4+centred ring (one contraction)", |b| {
         b.iter(|| {

@@ -1,7 +1,10 @@
 //! [`CtcTape`]: the HC4-revise contractor of a compiled tape, with an optional centred form.
 
 use crate::{Contractor, Expr, LinearScratch, Tape, precond_gauss_seidel};
-use setloc_interval::{Interval, IntervalBox, IntervalVec, div_rev_hull};
+use setloc_interval::rounding::run_fastest;
+use setloc_interval::{
+    Avx512, Interval, IntervalBox, IntervalVec, Rounding, RoundingTask, div_rev_hull,
+};
 use std::sync::Arc;
 
 /// Whether [`CtcTape`] adds a centred-form (mean-value) step after forward-backward.
@@ -58,6 +61,9 @@ pub struct CtcTape {
     joint_b: Vec<Interval>,
     joint_d: Vec<Interval>,
     lin: LinearScratch,
+    /// Hardware directed rounding for the forward-backward pass, where the CPU has it (see
+    /// [`CtcTape::with_hardware_rounding`]).
+    hw: Option<Avx512>,
 }
 
 impl CtcTape {
@@ -84,7 +90,24 @@ impl CtcTape {
             lin: LinearScratch::default(),
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
+            hw: Avx512::detect(),
         }
+    }
+
+    /// Whether the forward-backward pass rounds in hardware (AVX-512 embedded rounding,
+    /// [`setloc_interval::rounding`]) where the CPU supports it: on by default. Both ways are
+    /// rigorous; hardware rounding is exact (tightest) and about twice as fast on HC4 chains,
+    /// the portable way is at most one ulp wider per bound. The centred and joint steps always
+    /// round portably.
+    pub fn with_hardware_rounding(mut self, on: bool) -> Self {
+        self.hw = if on { Avx512::detect() } else { None };
+        self
+    }
+
+    /// True if the forward-backward pass rounds in hardware (see
+    /// [`CtcTape::with_hardware_rounding`]).
+    pub fn hardware_rounding(&self) -> bool {
+        self.hw.is_some()
     }
 
     /// Switches the centred-form step on or off.
@@ -142,15 +165,17 @@ impl CtcTape {
         self.vals.load(x.as_slice())
     }
 
-    /// HC4-revise on the box just loaded; returns false if the box is infeasible.
-    fn hc4<const CENTRED: bool>(&mut self, x: &mut IntervalBox) -> bool {
-        self.tape.forward_inline(&mut self.vals);
+    /// HC4-revise on the box just loaded, rounding with `r`; returns false if the box is
+    /// infeasible.
+    #[inline(always)] // into the back-end's entry point (see `Hc4`)
+    fn hc4<R: Rounding, const CENTRED: bool>(&mut self, r: R, x: &mut IntervalBox) -> bool {
+        self.tape.forward_inline(r, &mut self.vals);
         if CENTRED {
             self.fwd.clone_from(&self.vals); // for the centred step (see `narrowed`)
         }
         if !self
             .tape
-            .revise_but_vars(&mut self.vals, &self.targets, &mut self.dirty)
+            .revise_but_vars(r, &mut self.vals, &self.targets, &mut self.dirty)
         {
             return false;
         }
@@ -344,10 +369,11 @@ impl Contractor for CtcTape {
         if !self.load(x) {
             return; // an empty box stays as it is
         }
+        let hw = self.hw;
         let ok = if self.centered == CenteredForm::Off {
-            self.hc4::<false>(x)
+            run_fastest(hw, Hc4::<false> { ctc: self, x })
         } else {
-            self.hc4::<true>(x) && self.centered_step(x)
+            run_fastest(hw, Hc4::<true> { ctc: self, x }) && self.centered_step(x)
         };
         if !ok {
             x.set_empty();
@@ -356,5 +382,20 @@ impl Contractor for CtcTape {
 
     fn involves(&self, dim: usize) -> bool {
         self.tape.uses_var(dim)
+    }
+}
+
+/// [`CtcTape`]'s forward-backward pass as a job for [`run_fastest`] (compiled once per rounding
+/// back-end).
+struct Hc4<'a, const CENTRED: bool> {
+    ctc: &'a mut CtcTape,
+    x: &'a mut IntervalBox,
+}
+
+impl<const CENTRED: bool> RoundingTask for Hc4<'_, CENTRED> {
+    type Output = bool;
+    #[inline(always)]
+    fn run<R: Rounding>(self, r: R) -> bool {
+        self.ctc.hc4::<R, CENTRED>(r, self.x)
     }
 }

@@ -7,7 +7,7 @@
 //! slot (hash-consing), so nothing is evaluated twice.
 
 use crate::expr::{BinaryOp, Expr, Node, UnaryOp};
-use setloc_interval::{self as iv, Interval, IntervalSliceMasked, IntervalVec};
+use setloc_interval::{self as iv, Interval, IntervalSliceMasked, IntervalVec, Portable, Rounding};
 use std::collections::HashMap as StdHashMap;
 use std::hash::{BuildHasherDefault, Hasher};
 
@@ -459,13 +459,14 @@ impl Tape {
     /// the variables.
     #[inline]
     pub fn forward(&self, vals: &mut IntervalVec) {
-        self.forward_inline(vals);
+        self.forward_inline(Portable, vals);
     }
 
-    /// [`Tape::forward`], inlined always: into CtcTape's HC4, where it runs next to
-    /// [`Tape::backward`] (the call cost the ring benchmark 33 of its 653 instructions).
+    /// [`Tape::forward`] on rounding back-end `r`, inlined always: into CtcTape's HC4, where it
+    /// runs next to [`Tape::backward`] (the call cost the ring benchmark 33 of its 653
+    /// instructions). `+ − × ÷ sqr sqrt` round with `r`, the other operations portably.
     #[inline(always)]
-    pub(crate) fn forward_inline(&self, vals: &mut IntervalVec) {
+    pub(crate) fn forward_inline<R: Rounding>(&self, r: R, vals: &mut IntervalVec) {
         let mut vals = Ws::new(vals, self.init.len());
         for s in &self.steps {
             let a = vals.get(s.a);
@@ -473,18 +474,18 @@ impl Tape {
             let b = || vals.get(s.b);
             let r = match s.code {
                 Code::Neg => -a,
-                Code::Sqr => a.sqr(),
-                Code::Sqrt => a.sqrt(),
+                Code::Sqr => r.sqr(a),
+                Code::Sqrt => r.sqrt(a),
                 Code::Powi(n) => a.powi(n),
                 Code::Sin => a.sin(),
                 Code::Cos => a.cos(),
                 Code::Exp => a.exp(),
                 Code::Ln => a.ln(),
                 Code::Abs => a.abs(),
-                Code::Add => a + b(),
-                Code::Sub => a - b(),
-                Code::Mul => a * b(),
-                Code::Div => a / b(),
+                Code::Add => r.add(a, b()),
+                Code::Sub => r.sub(a, b()),
+                Code::Mul => r.mul(a, b()),
+                Code::Div => r.div(a, b()),
                 Code::Atan2 => a.atan2(b()),
                 Code::Min => a.min(b()),
                 Code::Max => a.max(b()),
@@ -508,17 +509,22 @@ impl Tape {
     /// an empty sink from an earlier call behind.
     #[inline(always)] // into CtcTape's HC4 (a call costs the ring benchmark ~4 %)
     pub fn backward(&self, vals: &mut IntervalVec, dirty: &mut [bool]) -> bool {
-        self.backward_but_vars(vals, dirty) && !vals.any_empty(0..self.n_vars)
+        self.backward_but_vars(Portable, vals, dirty) && !vals.any_empty(0..self.n_vars)
     }
 
     /// [`Tape::backward`] without the emptiness test of the variables (left to the caller, who
     /// reads them next anyway): `false` if a sink is empty; otherwise some slot became empty
     /// iff some variable is.
     #[inline(always)]
-    pub(crate) fn backward_but_vars(&self, vals: &mut IntervalVec, dirty: &mut [bool]) -> bool {
+    pub(crate) fn backward_but_vars<R: Rounding>(
+        &self,
+        r: R,
+        vals: &mut IntervalVec,
+        dirty: &mut [bool],
+    ) -> bool {
         let mut vals = Ws::new(vals, self.init.len());
         let dirty = &mut Flags::new(dirty, &vals);
-        self.backward_ws(&mut vals, dirty)
+        self.backward_ws(r, &mut vals, dirty)
     }
 
     /// HC4-revise after [`Tape::forward`]: intersects output `k` with `targets[k]` and sets its
@@ -526,8 +532,9 @@ impl Tape {
     /// of the workspace (one set of length checks, none per output). `false` if an output is
     /// empty, else as `backward_but_vars`.
     #[inline(always)]
-    pub(crate) fn revise_but_vars(
+    pub(crate) fn revise_but_vars<R: Rounding>(
         &self,
+        r: R,
         vals: &mut IntervalVec,
         targets: &[Interval],
         dirty: &mut [bool],
@@ -545,11 +552,11 @@ impl Tape {
             // makes the next call process a step for nothing.)
             dirty.put(o, v != f);
         }
-        self.backward_ws(&mut vals, dirty)
+        self.backward_ws(r, &mut vals, dirty)
     }
 
     #[inline(always)]
-    fn backward_ws(&self, vals: &mut Ws<'_>, dirty: &mut Flags<'_>) -> bool {
+    fn backward_ws<R: Rounding>(&self, r: R, vals: &mut Ws<'_>, dirty: &mut Flags<'_>) -> bool {
         for k in self.n_slots..self.n_ws {
             vals.set(k as u32, Interval::ENTIRE);
         }
@@ -567,8 +574,8 @@ impl Tape {
             // through memory and stalled store forwarding).
             match s.code {
                 Code::Neg => store(vals, dirty, wa, iv::neg_rev(z, a), a),
-                Code::Sqr => store(vals, dirty, wa, iv::sqr_rev(z, a), a),
-                Code::Sqrt => store(vals, dirty, wa, iv::sqrt_rev(z, a), a),
+                Code::Sqr => store(vals, dirty, wa, r.sqr_rev(z, a), a),
+                Code::Sqrt => store(vals, dirty, wa, r.sqrt_rev(z, a), a),
                 Code::Powi(n) => store(vals, dirty, wa, iv::powi_rev(z, a, n), a),
                 Code::Sin => store(vals, dirty, wa, iv::sin_rev(z, a), a),
                 Code::Cos => store(vals, dirty, wa, iv::cos_rev(z, a), a),
@@ -577,25 +584,25 @@ impl Tape {
                 Code::Abs => store(vals, dirty, wa, iv::abs_rev(z, a), a),
                 Code::Add => {
                     let bv = b();
-                    let (a2, b2) = iv::add_rev(z, a, bv);
+                    let (a2, b2) = r.add_rev(z, a, bv);
                     store(vals, dirty, wa, a2, a);
                     store(vals, dirty, wb, b2, bv);
                 }
                 Code::Sub => {
                     let bv = b();
-                    let (a2, b2) = iv::sub_rev(z, a, bv);
+                    let (a2, b2) = r.sub_rev(z, a, bv);
                     store(vals, dirty, wa, a2, a);
                     store(vals, dirty, wb, b2, bv);
                 }
                 Code::Mul => {
                     let bv = b();
-                    let (a2, b2) = iv::mul_rev(z, a, bv);
+                    let (a2, b2) = r.mul_rev(z, a, bv);
                     store(vals, dirty, wa, a2, a);
                     store(vals, dirty, wb, b2, bv);
                 }
                 Code::Div => {
                     let bv = b();
-                    let (a2, b2) = iv::div_rev(z, a, bv);
+                    let (a2, b2) = r.div_rev(z, a, bv);
                     store(vals, dirty, wa, a2, a);
                     store(vals, dirty, wb, b2, bv);
                 }

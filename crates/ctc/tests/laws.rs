@@ -76,6 +76,38 @@ proptest! {
         prop_assert!(x.is_subset(&b));
     }
 
+    /// Hardware rounding (where the CPU has it) keeps every feasible point, and on plain HC4
+    /// (inclusion-monotone, each operation at least as tight) gives a subset of the portable
+    /// result. Without AVX-512 both contractors round portably and the sets are equal.
+    #[test]
+    fn hardware_rounding_keeps_points_and_is_within_portable(
+        parts in prop::collection::vec(interval(), 3),
+        t in prop::collection::vec(0.0f64..=1.0, 3),
+        which in 0usize..9,
+        slack in 0.0f64..1.0,
+        centred in any::<bool>(),
+    ) {
+        let (e, f) = exprs().swap_remove(which);
+        let b = make_box(&parts);
+        let p = point_in(&b, &t);
+        let v = f(&p);
+        prop_assume!(v.is_finite());
+        let y = Interval::new(v - slack - 1e-6 * v.abs() - 1e-9, v + slack * 0.5 + 1e-6 * v.abs() + 1e-9);
+        let cf = if centred { CenteredForm::On } else { CenteredForm::Off };
+        let mut hw = CtcTape::new(&[(e.clone(), y)], 3).with_centered_form(cf);
+        let mut portable = CtcTape::new(&[(e, y)], 3)
+            .with_centered_form(cf)
+            .with_hardware_rounding(false);
+        prop_assert!(!portable.hardware_rounding());
+        let (mut xh, mut xp) = (b.clone(), b.clone());
+        hw.contract(&mut xh);
+        portable.contract(&mut xp);
+        prop_assert!(xh.contains(&p), "removed {:?} from {:?} -> {:?}", p, b, xh);
+        if !centred {
+            prop_assert!(xh.is_subset(&xp), "{:?} not within {:?}", xh, xp);
+        }
+    }
+
     #[test]
     fn joint_systems_keep_feasible_points(
         parts in prop::collection::vec(interval(), 3),

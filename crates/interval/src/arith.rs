@@ -9,10 +9,8 @@
 //! `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
 
 use crate::Interval;
-use crate::round::{
-    EXACT_ROUNDING, add_down, add_up, div_down, div_up, fmax, fmin, mul_down, mul_up, pred_b,
-    sqr_down0, sqrt_down, sqrt_up, sub_down, sub_up, succ_b,
-};
+use crate::round::{EXACT_ROUNDING, fmax, fmin, mul_down, mul_up, pred_b, succ_b};
+use crate::rounding::{Portable, Rounding};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 
 const NEG_INF: f64 = f64::NEG_INFINITY;
@@ -61,10 +59,7 @@ impl Interval {
     /// ```
     #[inline(always)]
     pub fn add(self, y: Interval) -> Interval {
-        // No emptiness test needed: an empty operand ([+∞, −∞]) makes the lower bound +∞ or NaN
-        // and the upper −∞ or NaN, which `raw` maps to the empty set. For non-empty operands
-        // lo + lo is never NaN: lower bounds are < +∞ (and upper bounds > −∞).
-        Interval::raw(add_down(self.lo, y.lo), add_up(self.hi, y.hi))
+        add_with(Portable, self, y)
     }
 
     /// `x − y`, tightest with a hardware FMA, else ≤ 1 ulp per bound. Empty if either operand is.
@@ -76,8 +71,7 @@ impl Interval {
     /// ```
     #[inline(always)]
     pub fn sub(self, y: Interval) -> Interval {
-        // Empty operands fall out of `raw` as in `add`.
-        Interval::raw(sub_down(self.lo, y.hi), sub_up(self.hi, y.lo))
+        sub_with(Portable, self, y)
     }
 
     /// `−x`, exact. Empty stays empty.
@@ -115,31 +109,17 @@ impl Interval {
                 return mul_stepped(a, b, c, d, a * c, a * d, b * c, b * d);
             }
         }
-        if self.is_empty() || y.is_empty() {
-            return Interval::EMPTY;
-        }
         if !EXACT_ROUNDING {
+            if self.is_empty() || y.is_empty() {
+                return Interval::EMPTY;
+            }
             // Four products, branch-free but for the `0 × ∞ = 0` convention. Each is within half
             // an ulp of the exact product, so stepping the min down and the max up encloses them
             // all.
             let (p1, p2, p3, p4) = (bmul(a, c), bmul(a, d), bmul(b, c), bmul(b, d));
             return mul_stepped(a, b, c, d, p1, p2, p3, p4);
         }
-        let (lo, hi) = match (class(self), class(y)) {
-            (Class::Pos, Class::Pos) => (mul_down(a, c), mul_up(b, d)),
-            (Class::Pos, Class::Neg) => (mul_down(b, c), mul_up(a, d)),
-            (Class::Pos, Class::Mixed) => (mul_down(b, c), mul_up(b, d)),
-            (Class::Neg, Class::Pos) => (mul_down(a, d), mul_up(b, c)),
-            (Class::Neg, Class::Neg) => (mul_down(b, d), mul_up(a, c)),
-            (Class::Neg, Class::Mixed) => (mul_down(a, d), mul_up(a, c)),
-            (Class::Mixed, Class::Pos) => (mul_down(a, d), mul_up(b, d)),
-            (Class::Mixed, Class::Neg) => (mul_down(b, c), mul_up(a, c)),
-            (Class::Mixed, Class::Mixed) => (
-                mul_down(a, d).min(mul_down(b, c)),
-                mul_up(a, c).max(mul_up(b, d)),
-            ),
-        };
-        Interval::raw(lo, hi)
+        mul_with(Portable, self, y)
     }
 
     /// `x ÷ y`, tightest with a hardware FMA, else ≤ 1 ulp per bound: the hull of `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
@@ -158,90 +138,7 @@ impl Interval {
     /// ```
     #[inline(always)]
     pub fn div(self, y: Interval) -> Interval {
-        if !EXACT_ROUNDING {
-            // Fast path: finite bounds (hence non-empty operands) and a divisor of constant
-            // sign. For y > 0 the quotient is increasing in the dividend and monotone in the
-            // divisor with the dividend's sign, so the lower bound is `a / (a ≥ 0 ? d : c)` and
-            // the upper `b / (b ≥ 0 ? c : d)`; y < 0 is `(−x) / (−y)`. A zero dividend bound
-            // gives an exact zero; every other quotient is stepped one ulp outward (an
-            // underflowing quotient too: `down(0) < 0`).
-            let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
-            let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
-            if m < POS_INF && (c > 0.0 || d < 0.0) {
-                let (a, b, c, d) = if c > 0.0 {
-                    (a, b, c, d)
-                } else {
-                    (-b, -a, -d, -c)
-                };
-                let lo = if a == 0.0 {
-                    0.0
-                } else {
-                    pred_b(a / if a >= 0.0 { d } else { c })
-                };
-                let hi = if b == 0.0 {
-                    0.0
-                } else {
-                    succ_b(b / if b >= 0.0 { c } else { d })
-                };
-                return Interval { lo, hi };
-            }
-        }
-        self.div_general(y)
-    }
-
-    /// [`Interval::div`] for all cases.
-    #[inline(never)]
-    fn div_general(self, y: Interval) -> Interval {
-        if self.is_empty() || y.is_empty() || (y.lo == 0.0 && y.hi == 0.0) {
-            return Interval::EMPTY;
-        }
-        let (a, b, c, d) = (self.lo, self.hi, y.lo, y.hi);
-        if a == 0.0 && b == 0.0 {
-            return Interval::ZERO;
-        }
-        let (lo, hi) = if c > 0.0 {
-            match class(self) {
-                Class::Pos => (div_down(a, d), div_up(b, c)),
-                Class::Neg => (div_down(a, c), div_up(b, d)),
-                Class::Mixed => (div_down(a, c), div_up(b, c)),
-            }
-        } else if d < 0.0 {
-            match class(self) {
-                Class::Pos => (div_down(b, d), div_up(a, c)),
-                Class::Neg => (div_down(b, c), div_up(a, d)),
-                Class::Mixed => (div_down(b, d), div_up(a, d)),
-            }
-        } else if c == 0.0 {
-            // y = [0, d], d > 0.
-            if b < 0.0 {
-                (NEG_INF, div_up(b, d))
-            } else if b == 0.0 {
-                (NEG_INF, 0.0)
-            } else if a > 0.0 {
-                (div_down(a, d), POS_INF)
-            } else if a == 0.0 {
-                (0.0, POS_INF)
-            } else {
-                return Interval::ENTIRE;
-            }
-        } else if d == 0.0 {
-            // y = [c, 0], c < 0.
-            if b < 0.0 {
-                (div_down(b, c), POS_INF)
-            } else if b == 0.0 {
-                (0.0, POS_INF)
-            } else if a > 0.0 {
-                (NEG_INF, div_up(a, c))
-            } else if a == 0.0 {
-                (NEG_INF, 0.0)
-            } else {
-                return Interval::ENTIRE;
-            }
-        } else {
-            // c < 0 < d and x ≠ [0, 0].
-            return Interval::ENTIRE;
-        };
-        Interval::raw(lo, hi)
+        div_with(Portable, self, y)
     }
 
     /// `1 / x`, tightest (same rules as [`Interval::div`]).
@@ -264,20 +161,7 @@ impl Interval {
     /// ```
     #[inline]
     pub fn sqr(self) -> Interval {
-        if self.is_empty() {
-            return Interval::EMPTY;
-        }
-        let (l, h) = (self.lo, self.hi);
-        // No NaN here (non-empty bounds; a product of a nonzero by itself), so the cheap
-        // min/max apply; `max(0)` repairs a lower bound stepped below an underflowed zero.
-        if l >= 0.0 {
-            Interval::raw(sqr_down0(l), mul_up(h, h))
-        } else if h <= 0.0 {
-            Interval::raw(sqr_down0(h), mul_up(l, l))
-        } else {
-            let m = fmax(-l, h);
-            Interval::raw(0.0, mul_up(m, m))
-        }
+        sqr_with(Portable, self)
     }
 
     /// `√x` over `x ∩ [0, +∞]`, tightest with a hardware FMA, else ≤ 1 ulp per bound. Empty if `x < 0` (no real square root).
@@ -290,11 +174,7 @@ impl Interval {
     /// ```
     #[inline]
     pub fn sqrt(self) -> Interval {
-        let x = self.intersection(Interval::POSITIVE);
-        if x.is_empty() {
-            return Interval::EMPTY;
-        }
-        Interval::raw(sqrt_down(x.lo).max(0.0), sqrt_up(x.hi))
+        sqrt_with(Portable, self)
     }
 
     /// `xⁿ` for an integer `n` (IEEE 1788 `pown`), valid: each bound is a product of `≤ 2·log₂|n|`
@@ -426,6 +306,159 @@ impl Interval {
         };
         Interval::raw(mul_down(a, s), mul_up(b, s))
     }
+}
+
+// The algorithms of `+ − × ÷ sqr sqrt`, generic over the rounding back-end (see
+// `crate::rounding`); the `Interval` methods are these on `Portable` (with its faster
+// products and quotients where the steps are in floating point).
+
+#[inline(always)]
+pub(crate) fn add_with<R: Rounding>(r: R, x: Interval, y: Interval) -> Interval {
+    // No emptiness test needed: an empty operand ([+∞, −∞]) makes the lower bound +∞ or NaN
+    // and the upper −∞ or NaN, which `raw` maps to the empty set. For non-empty operands
+    // lo + lo is never NaN: lower bounds are < +∞ (and upper bounds > −∞).
+    Interval::raw(r.add_down(x.lo, y.lo), r.add_up(x.hi, y.hi))
+}
+
+#[inline(always)]
+pub(crate) fn sub_with<R: Rounding>(r: R, x: Interval, y: Interval) -> Interval {
+    // Empty operands fall out of `raw` as in `add_with`.
+    Interval::raw(r.sub_down(x.lo, y.hi), r.sub_up(x.hi, y.lo))
+}
+
+/// The product by sign classes: one directed product per bound (two for mixed × mixed).
+#[inline(always)]
+pub(crate) fn mul_with<R: Rounding>(r: R, x: Interval, y: Interval) -> Interval {
+    if x.is_empty() || y.is_empty() {
+        return Interval::EMPTY;
+    }
+    let (a, b, c, d) = (x.lo, x.hi, y.lo, y.hi);
+    let (lo, hi) = match (class(x), class(y)) {
+        (Class::Pos, Class::Pos) => (r.mul_down(a, c), r.mul_up(b, d)),
+        (Class::Pos, Class::Neg) => (r.mul_down(b, c), r.mul_up(a, d)),
+        (Class::Pos, Class::Mixed) => (r.mul_down(b, c), r.mul_up(b, d)),
+        (Class::Neg, Class::Pos) => (r.mul_down(a, d), r.mul_up(b, c)),
+        (Class::Neg, Class::Neg) => (r.mul_down(b, d), r.mul_up(a, c)),
+        (Class::Neg, Class::Mixed) => (r.mul_down(a, d), r.mul_up(a, c)),
+        (Class::Mixed, Class::Pos) => (r.mul_down(a, d), r.mul_up(b, d)),
+        (Class::Mixed, Class::Neg) => (r.mul_down(b, c), r.mul_up(a, c)),
+        (Class::Mixed, Class::Mixed) => (
+            r.mul_down(a, d).min(r.mul_down(b, c)),
+            r.mul_up(a, c).max(r.mul_up(b, d)),
+        ),
+    };
+    Interval::raw(lo, hi)
+}
+
+#[inline(always)]
+pub(crate) fn div_with<R: Rounding>(r: R, x: Interval, y: Interval) -> Interval {
+    // Fast path: finite bounds (hence non-empty operands) and a divisor of constant sign. For
+    // y > 0 the quotient is increasing in the dividend and monotone in the divisor with the
+    // dividend's sign, so the lower bound is `a / (a ≥ 0 ? d : c)` and the upper
+    // `b / (b ≥ 0 ? c : d)`; y < 0 is `(−x) / (−y)`. A zero dividend bound gives an exact zero.
+    let (a, b, c, d) = (x.lo, x.hi, y.lo, y.hi);
+    let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
+    if m < POS_INF && (c > 0.0 || d < 0.0) {
+        let (a, b, c, d) = if c > 0.0 {
+            (a, b, c, d)
+        } else {
+            (-b, -a, -d, -c)
+        };
+        let lo = if a == 0.0 {
+            0.0
+        } else {
+            r.div_down(a, if a >= 0.0 { d } else { c })
+        };
+        let hi = if b == 0.0 {
+            0.0
+        } else {
+            r.div_up(b, if b >= 0.0 { c } else { d })
+        };
+        return Interval { lo, hi };
+    }
+    div_general(r, x, y)
+}
+
+/// [`Interval::div`] for all cases.
+#[inline(never)]
+fn div_general<R: Rounding>(r: R, x: Interval, y: Interval) -> Interval {
+    if x.is_empty() || y.is_empty() || (y.lo == 0.0 && y.hi == 0.0) {
+        return Interval::EMPTY;
+    }
+    let (a, b, c, d) = (x.lo, x.hi, y.lo, y.hi);
+    if a == 0.0 && b == 0.0 {
+        return Interval::ZERO;
+    }
+    let (lo, hi) = if c > 0.0 {
+        match class(x) {
+            Class::Pos => (r.div_down(a, d), r.div_up(b, c)),
+            Class::Neg => (r.div_down(a, c), r.div_up(b, d)),
+            Class::Mixed => (r.div_down(a, c), r.div_up(b, c)),
+        }
+    } else if d < 0.0 {
+        match class(x) {
+            Class::Pos => (r.div_down(b, d), r.div_up(a, c)),
+            Class::Neg => (r.div_down(b, c), r.div_up(a, d)),
+            Class::Mixed => (r.div_down(b, d), r.div_up(a, d)),
+        }
+    } else if c == 0.0 {
+        // y = [0, d], d > 0.
+        if b < 0.0 {
+            (NEG_INF, r.div_up(b, d))
+        } else if b == 0.0 {
+            (NEG_INF, 0.0)
+        } else if a > 0.0 {
+            (r.div_down(a, d), POS_INF)
+        } else if a == 0.0 {
+            (0.0, POS_INF)
+        } else {
+            return Interval::ENTIRE;
+        }
+    } else if d == 0.0 {
+        // y = [c, 0], c < 0.
+        if b < 0.0 {
+            (r.div_down(b, c), POS_INF)
+        } else if b == 0.0 {
+            (0.0, POS_INF)
+        } else if a > 0.0 {
+            (NEG_INF, r.div_up(a, c))
+        } else if a == 0.0 {
+            (NEG_INF, 0.0)
+        } else {
+            return Interval::ENTIRE;
+        }
+    } else {
+        // c < 0 < d and x ≠ [0, 0].
+        return Interval::ENTIRE;
+    };
+    Interval::raw(lo, hi)
+}
+
+#[inline(always)]
+pub(crate) fn sqr_with<R: Rounding>(r: R, x: Interval) -> Interval {
+    if x.is_empty() {
+        return Interval::EMPTY;
+    }
+    let (l, h) = (x.lo, x.hi);
+    // No NaN here (non-empty bounds; a product of a nonzero by itself), so the cheap
+    // min/max apply; `max(0)` repairs a lower bound stepped below an underflowed zero.
+    if l >= 0.0 {
+        Interval::raw(r.sqr_down0(l), r.mul_up(h, h))
+    } else if h <= 0.0 {
+        Interval::raw(r.sqr_down0(h), r.mul_up(l, l))
+    } else {
+        let m = fmax(-l, h);
+        Interval::raw(0.0, r.mul_up(m, m))
+    }
+}
+
+#[inline(always)]
+pub(crate) fn sqrt_with<R: Rounding>(r: R, x: Interval) -> Interval {
+    let x = x.intersection(Interval::POSITIVE);
+    if x.is_empty() {
+        return Interval::EMPTY;
+    }
+    Interval::raw(r.sqrt_down(x.lo).max(0.0), r.sqrt_up(x.hi))
 }
 
 /// The non-FMA product `[a, b] × [c, d]` from its four bound products (computed with the

@@ -91,9 +91,11 @@ mod interval;
 mod ivec;
 mod reverse;
 pub mod round;
+pub mod rounding;
 
 pub use ibox::IntervalBox;
 pub use interval::Interval;
 pub use ivec::{IntervalSliceMasked, IntervalVec};
 pub use reverse::*;
 pub use round::{down, up};
+pub use rounding::{Avx512, Portable, Rounding, RoundingTask};

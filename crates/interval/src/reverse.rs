@@ -6,7 +6,8 @@
 //! is feasible.
 
 use crate::Interval;
-use crate::round::{add_down, add_up, fmax, fmin, sub_down, sub_up};
+use crate::round::{fmax, fmin};
+use crate::rounding::{Portable, Rounding};
 
 /// Reverse of `z = x + y`: `(x ∩ (z − y), y ∩ (z − x'))`, tightest per step. Empty operands
 /// (both) when no point is feasible.
@@ -19,9 +20,19 @@ use crate::round::{add_down, add_up, fmax, fmin, sub_down, sub_up};
 /// ```
 #[inline(always)]
 pub fn add_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
+    add_rev_with(Portable, z, x, y)
+}
+
+#[inline(always)]
+pub(crate) fn add_rev_with<R: Rounding>(
+    r: R,
+    z: Interval,
+    x: Interval,
+    y: Interval,
+) -> (Interval, Interval) {
     // `x ∩ (z − y)` with the difference's bounds as they are (see `meet`).
-    let x2 = meet(x, sub_down(z.lo, y.hi), sub_up(z.hi, y.lo));
-    let y2 = meet(y, sub_down(z.lo, x2.hi), sub_up(z.hi, x2.lo));
+    let x2 = meet(x, r.sub_down(z.lo, y.hi), r.sub_up(z.hi, y.lo));
+    let y2 = meet(y, r.sub_down(z.lo, x2.hi), r.sub_up(z.hi, x2.lo));
     (x2, y2)
 }
 
@@ -45,9 +56,19 @@ fn meet(x: Interval, lo: f64, hi: f64) -> Interval {
 /// ```
 #[inline(always)]
 pub fn sub_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
+    sub_rev_with(Portable, z, x, y)
+}
+
+#[inline(always)]
+pub(crate) fn sub_rev_with<R: Rounding>(
+    r: R,
+    z: Interval,
+    x: Interval,
+    y: Interval,
+) -> (Interval, Interval) {
     // `x ∩ (z + y)`, `y ∩ (x' − z)` (see `meet`).
-    let x2 = meet(x, add_down(z.lo, y.lo), add_up(z.hi, y.hi));
-    let y2 = meet(y, sub_down(x2.lo, z.hi), sub_up(x2.hi, z.lo));
+    let x2 = meet(x, r.add_down(z.lo, y.lo), r.add_up(z.hi, y.hi));
+    let y2 = meet(y, r.sub_down(x2.lo, z.hi), r.sub_up(x2.hi, z.lo));
     (x2, y2)
 }
 
@@ -76,8 +97,18 @@ pub fn neg_rev(z: Interval, x: Interval) -> Interval {
 /// ```
 #[inline(always)]
 pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
-    let x2 = div_rev_hull(z, y, x);
-    let y2 = div_rev_hull(z, x2, y);
+    mul_rev_with(Portable, z, x, y)
+}
+
+#[inline(always)]
+pub(crate) fn mul_rev_with<R: Rounding>(
+    r: R,
+    z: Interval,
+    x: Interval,
+    y: Interval,
+) -> (Interval, Interval) {
+    let x2 = div_rev_hull_with(r, z, y, x);
+    let y2 = div_rev_hull_with(r, z, x2, y);
     (x2, y2)
 }
 
@@ -91,9 +122,19 @@ pub fn mul_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// ```
 #[inline(always)]
 pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
-    let x2 = x & (z * y);
+    div_rev_with(Portable, z, x, y)
+}
+
+#[inline(always)]
+pub(crate) fn div_rev_with<R: Rounding>(
+    r: R,
+    z: Interval,
+    x: Interval,
+    y: Interval,
+) -> (Interval, Interval) {
+    let x2 = x & r.mul(z, y);
     // a = z·b  ⇔  b ∈ a / z (for z ∌ 0), handled by the pair division.
-    let y2 = div_rev_hull(x2, z, y);
+    let y2 = div_rev_hull_with(r, x2, z, y);
     (x2, y2)
 }
 
@@ -111,15 +152,21 @@ pub fn div_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 /// ```
 #[inline(always)]
 pub fn div_rev_hull(c: Interval, b: Interval, r: Interval) -> Interval {
+    div_rev_hull_with(Portable, c, b, r)
+}
+
+#[inline(always)]
+fn div_rev_hull_with<R: Rounding>(rnd: R, c: Interval, b: Interval, r: Interval) -> Interval {
     // Common case first: a divisor of constant sign (not touching zero), where the result is
     // the plain `r ∩ c / b` (an empty operand gives an empty quotient or intersection).
     if b.inf() > 0.0 || b.sup() < 0.0 {
-        return r & (c / b);
+        return r & rnd.div(c, b);
     }
     div_rev_hull_general(c, b, r)
 }
 
-/// [`div_rev_hull`] for a divisor touching or containing zero (or empty).
+/// [`div_rev_hull`] for a divisor touching or containing zero (or empty); rare, so on the
+/// portable back-end whatever the caller's.
 #[inline(never)]
 fn div_rev_hull_general(c: Interval, b: Interval, r: Interval) -> Interval {
     if c.is_empty() || b.is_empty() || r.is_empty() {
@@ -157,7 +204,12 @@ fn div_rev_hull_general(c: Interval, b: Interval, r: Interval) -> Interval {
 /// ```
 #[inline(always)]
 pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
-    let r = z.sqrt(); // empty if z is (or z < 0); then so is every piece below
+    sqr_rev_with(Portable, z, x)
+}
+
+#[inline(always)]
+pub(crate) fn sqr_rev_with<R: Rounding>(rnd: R, z: Interval, x: Interval) -> Interval {
+    let r = rnd.sqrt(z); // empty if z is (or z < 0); then so is every piece below
     if x.lo > 0.0 {
         return x & r; // x ∩ −r ⊆ [−∞, 0] is empty (also when x is)
     }
@@ -187,11 +239,16 @@ pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
 /// ```
 #[inline(always)]
 pub fn sqrt_rev(z: Interval, x: Interval) -> Interval {
+    sqrt_rev_with(Portable, z, x)
+}
+
+#[inline(always)]
+pub(crate) fn sqrt_rev_with<R: Rounding>(r: R, z: Interval, x: Interval) -> Interval {
     let zp = z & Interval::POSITIVE;
     if zp.is_empty() {
         return Interval::EMPTY;
     }
-    x & zp.sqr()
+    x & r.sqr(zp)
 }
 
 /// Reverse of `z = eˣ`: `x ∩ ln(z)` (≤ 3 ulps). Empty if `z ≤ 0`.

@@ -349,6 +349,36 @@ fn eval(op: &str, args: &[Val], res: &[Val]) -> Outcome {
     }
 }
 
+/// Label of the hardware back-end's counts.
+const HW: &str = "avx512";
+
+/// [`eval`] for the operations of the hardware rounding back-end ([`Avx512`]); `None` for
+/// the others.
+fn eval_hw(hw: Avx512, op: &str, args: &[Val], res: &[Val]) -> Option<Outcome> {
+    let i = |k: usize| match &args[k] {
+        Val::I(x) => Some(*x),
+        _ => None,
+    };
+    let want = match &res[0] {
+        Val::I(x) => *x,
+        _ => return None,
+    };
+    let got = match op {
+        "add" => hw.add(i(0)?, i(1)?),
+        "sub" => hw.sub(i(0)?, i(1)?),
+        "mul" => hw.mul(i(0)?, i(1)?),
+        "div" => hw.div(i(0)?, i(1)?),
+        "sqr" => hw.sqr(i(0)?),
+        "sqrt" => hw.sqrt(i(0)?),
+        "sqrRev" => hw.sqr_rev(i(0)?, Interval::ENTIRE),
+        "sqrRevBin" => hw.sqr_rev(i(0)?, i(1)?),
+        "mulRev" => hw.mul_rev(i(1)?, Interval::ENTIRE, i(0)?).0,
+        "mulRevTen" => hw.mul_rev(i(1)?, i(2)?, i(0)?).0,
+        _ => return None,
+    };
+    Some(cmp_interval(got, want))
+}
+
 /// Some `pownRev` vectors are not the tightest (their bounds are a few ulps outside the exact
 /// preimage, which may contain no double at all). When setloc's result `[gl, gh]` misses part
 /// of the vector's `[wl, wh]`, prove with the oracle that the missed part is infeasible: on
@@ -422,6 +452,7 @@ fn itf1788_conformance() {
         dir.display()
     );
     let mut o = Oracle::new();
+    let hw = Avx512::detect();
     let mut counts: BTreeMap<String, Counts> = BTreeMap::new();
     let mut failures = Vec::new();
     let mut total = 0usize;
@@ -440,12 +471,11 @@ fn itf1788_conformance() {
             let rt = tokenize(rhs);
             let op = lt[0].0.clone();
             total += 1;
-            let c = counts.entry(op.clone()).or_default();
             let decorated = lt.iter().chain(rt.iter()).any(|t| t.1)
                 || rhs.contains("signal")
                 || rt.iter().any(|t| t.0.to_ascii_lowercase().contains("nai"));
             if decorated {
-                c.skipped += 1;
+                counts.entry(op.clone()).or_default().skipped += 1;
                 continue;
             }
             let args: Vec<Val> = lt[1..]
@@ -454,30 +484,39 @@ fn itf1788_conformance() {
                 .collect();
             let res: Vec<Val> = rt.iter().map(|t| parse_val(&mut o, &t.0, true)).collect();
             if args.iter().chain(res.iter()).any(|v| matches!(v, Val::S)) {
-                c.skipped += 1;
+                counts.entry(op.clone()).or_default().skipped += 1;
                 continue;
             }
-            match eval(&op, &args, &res) {
-                Outcome::Tight => c.tight += 1,
-                Outcome::Wider(u) => {
-                    c.wider += 1;
-                    if u > c.max_ulps || c.worst.is_empty() {
-                        c.worst = line.to_string();
+            // The portable operations, and those of the hardware back-end where it exists
+            // (counted as `op avx512`).
+            let mut outcomes = vec![(op.clone(), eval(&op, &args, &res))];
+            if let Some(o) = hw.and_then(|hw| eval_hw(hw, &op, &args, &res)) {
+                outcomes.push((format!("{op} {HW}"), o));
+            }
+            for (op, outcome) in outcomes {
+                let c = counts.entry(op.clone()).or_default();
+                match outcome {
+                    Outcome::Tight => c.tight += 1,
+                    Outcome::Wider(u) => {
+                        c.wider += 1;
+                        if u > c.max_ulps || c.worst.is_empty() {
+                            c.worst = line.to_string();
+                        }
+                        c.max_ulps = c.max_ulps.max(u);
                     }
-                    c.max_ulps = c.max_ulps.max(u);
+                    Outcome::Fail(_) if rescue_pown_rev(&mut o, &op, &args, &res) => c.tighter += 1,
+                    Outcome::Fail(msg) => {
+                        c.fail += 1;
+                        failures.push(format!(
+                            "{}:{}: {} -> {}",
+                            f.file_name().unwrap().to_string_lossy(),
+                            ln + 1,
+                            line,
+                            msg
+                        ));
+                    }
+                    Outcome::Skip => c.skipped += 1,
                 }
-                Outcome::Fail(_) if rescue_pown_rev(&mut o, &op, &args, &res) => c.tighter += 1,
-                Outcome::Fail(msg) => {
-                    c.fail += 1;
-                    failures.push(format!(
-                        "{}:{}: {} -> {}",
-                        f.file_name().unwrap().to_string_lossy(),
-                        ln + 1,
-                        line,
-                        msg
-                    ));
-                }
-                Outcome::Skip => c.skipped += 1,
             }
         }
     }
@@ -545,13 +584,32 @@ fn itf1788_conformance() {
         ("mulRev", 0.9),
         ("pown", 0.7),
     ];
+    // The hardware back-end rounds exactly: tightest everywhere but in the mulRev vectors
+    // that are themselves not tightest (as with an FMA).
+    let hw_min: Vec<(String, f64)> = [
+        "add", "sub", "mul", "div", "sqr", "sqrt", "sqrRev", "mulRev",
+    ]
+    .iter()
+    .filter(|_| hw.is_some())
+    .map(|op| {
+        (
+            format!("{op} {HW}"),
+            if *op == "mulRev" { 0.9 } else { 1.0 },
+        )
+    })
+    .collect();
+    let tight_min: Vec<(&str, f64)> = tight_min
+        .iter()
+        .copied()
+        .chain(hw_min.iter().map(|(op, m)| (op.as_str(), *m)))
+        .collect();
     let mut low = Vec::new();
     // Without a hardware FMA, × ÷ √ step one ulp outward (see `round::EXACT_ROUNDING`): valid,
     // not tightest, so only containment (and the ulp bound below) is required of them.
     let one_ulp_ops = [
         "add", "sub", "mul", "div", "sqrt", "sqr", "recip", "mulRev", "sqrRev", "pown",
     ];
-    for (op, min) in tight_min {
+    for (op, min) in &tight_min {
         let min = &if !setloc_interval::round::EXACT_ROUNDING && one_ulp_ops.contains(op) {
             0.0
         } else {
