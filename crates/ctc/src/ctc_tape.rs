@@ -169,14 +169,15 @@ impl CtcTape {
     /// infeasible.
     #[inline(always)] // into the back-end's entry point (see `Hc4`)
     fn hc4<R: Rounding, const CENTRED: bool>(&mut self, r: R, x: &mut IntervalBox) -> bool {
-        self.tape.forward_inline(r, &mut self.vals);
-        if CENTRED {
-            self.fwd.clone_from(&self.vals); // for the centred step (see `narrowed`)
-        }
-        if !self
-            .tape
-            .revise_but_vars(r, &mut self.vals, &self.targets, &mut self.dirty)
-        {
+        let (tape, vals, dirty) = (&self.tape, &mut self.vals, &mut self.dirty[..]);
+        let revised = if CENTRED {
+            tape.forward_inline(r, vals);
+            self.fwd.clone_from(vals); // for the centred step (see `narrowed`)
+            tape.revise_but_vars(r, vals, &self.targets, dirty)
+        } else {
+            tape.hc4_but_vars(r, vals, &self.targets, dirty)
+        };
+        if !revised {
             return false;
         }
         // Each variable's slot was loaded from the box and only ever intersected since, so it
@@ -184,7 +185,7 @@ impl CtcTape {
         // ties, signed zeros included). The copy tests the variables' emptiness, which
         // `revise_but_vars` leaves out (an infeasible box is then made empty anyway).
         if !CENTRED {
-            return self.vals.store(x.as_mut_slice());
+            return self.vals.store_nonempty(x.as_mut_slice());
         }
         let (mut narrowed, mut empty) = (false, false);
         for (i, xi) in x.as_mut_slice().iter_mut().enumerate() {
@@ -366,16 +367,12 @@ impl Contractor for CtcTape {
             self.tape.n_vars(),
             "box and tape dimensions differ"
         );
-        if !self.load(x) {
-            return; // an empty box stays as it is
-        }
+        // The whole forward-backward pass, load and store included, runs inside the rounding
+        // back-end's entry point (one call frame).
         let hw = self.hw;
-        let ok = if self.centered == CenteredForm::Off {
-            run_fastest(hw, Hc4::<false> { ctc: self, x })
-        } else {
-            run_fastest(hw, Hc4::<true> { ctc: self, x }) && self.centered_step(x)
-        };
-        if !ok {
+        if self.centered == CenteredForm::Off {
+            run_fastest(hw, Hc4::<false> { ctc: self, x });
+        } else if run_fastest(hw, Hc4::<true> { ctc: self, x }) && !self.centered_step(x) {
             x.set_empty();
         }
     }
@@ -394,8 +391,16 @@ struct Hc4<'a, const CENTRED: bool> {
 
 impl<const CENTRED: bool> RoundingTask for Hc4<'_, CENTRED> {
     type Output = bool;
+    /// False if the box is (or was made) empty.
     #[inline(always)]
     fn run<R: Rounding>(self, r: R) -> bool {
-        self.ctc.hc4::<R, CENTRED>(r, self.x)
+        if !self.ctc.vals.load_nonempty(self.x.as_slice()) {
+            return false; // an empty box stays as it is
+        }
+        let ok = self.ctc.hc4::<R, CENTRED>(r, self.x);
+        if !ok {
+            self.x.set_empty();
+        }
+        ok
     }
 }

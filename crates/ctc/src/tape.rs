@@ -467,7 +467,11 @@ impl Tape {
     /// instructions). `+ − × ÷ sqr sqrt` round with `r`, the other operations portably.
     #[inline(always)]
     pub(crate) fn forward_inline<R: Rounding>(&self, r: R, vals: &mut IntervalVec) {
-        let mut vals = Ws::new(vals, self.init.len());
+        self.forward_ws(r, &mut Ws::new(vals, self.init.len()));
+    }
+
+    #[inline(always)]
+    fn forward_ws<R: Rounding>(&self, r: R, vals: &mut Ws<'_>) {
         for s in &self.steps {
             let a = vals.get(s.a);
             // The second operand is loaded by the binary arms only.
@@ -541,6 +545,32 @@ impl Tape {
     ) -> bool {
         let mut vals = Ws::new(vals, self.init.len());
         let dirty = &mut Flags::new(dirty, &vals);
+        self.revise_ws(r, &mut vals, targets, dirty)
+    }
+
+    /// [`Tape::forward`] then [`Tape::revise_but_vars`], on one view of the workspace.
+    #[inline(always)]
+    pub(crate) fn hc4_but_vars<R: Rounding>(
+        &self,
+        r: R,
+        vals: &mut IntervalVec,
+        targets: &[Interval],
+        dirty: &mut [bool],
+    ) -> bool {
+        let mut vals = Ws::new(vals, self.init.len());
+        let dirty = &mut Flags::new(dirty, &vals);
+        self.forward_ws(r, &mut vals);
+        self.revise_ws(r, &mut vals, targets, dirty)
+    }
+
+    #[inline(always)]
+    fn revise_ws<R: Rounding>(
+        &self,
+        r: R,
+        vals: &mut Ws<'_>,
+        targets: &[Interval],
+        dirty: &mut Flags<'_>,
+    ) -> bool {
         for (&o, y) in self.outputs.iter().zip(targets) {
             let f = vals.get(o);
             let v = f & *y;
@@ -550,9 +580,9 @@ impl Tape {
             }
             // (Backward leaves every flag false; one left over by an early return here only
             // makes the next call process a step for nothing.)
-            dirty.put(o, v != f);
+            dirty.put(o, narrowed(v, f));
         }
-        self.backward_ws(r, &mut vals, dirty)
+        self.backward_ws(r, vals, dirty)
     }
 
     #[inline(always)]
@@ -992,7 +1022,16 @@ impl GradPlan {
 #[inline(always)]
 fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval) {
     vals.set(w, new);
-    dirty.mark(w, new.inf() != old.inf() || new.sup() != old.sup());
+    dirty.mark(w, narrowed(new, old));
+}
+
+/// Whether `new ⊆ old` is narrower. A non-empty `new` has bounds, not NaN, inside `old`'s, so
+/// it is narrower iff a bound moved inward; an empty `new` (`[+∞, −∞]`) counts as narrower
+/// unless `old` was empty too, when no step reads it anyway. (Two comparisons, no `!=` with
+/// its unordered case.)
+#[inline(always)]
+fn narrowed(new: Interval, old: Interval) -> bool {
+    new.inf() > old.inf() || new.sup() < old.sup()
 }
 
 /// A workspace as [`Tape::forward`] and [`Tape::backward`] index it: by the slot numbers of

@@ -458,7 +458,9 @@ pub(crate) fn sqrt_with<R: Rounding>(r: R, x: Interval) -> Interval {
     if x.is_empty() {
         return Interval::EMPTY;
     }
-    Interval::raw(r.sqrt_down(x.lo).max(0.0), r.sqrt_up(x.hi))
+    // `x.lo ≥ 0` (not NaN, not −0: `intersection` returns `+0` for `−0`), so its root
+    // rounded down is `≥ 0` on every back-end: no clamp needed.
+    Interval::raw(r.sqrt_down(x.lo), r.sqrt_up(x.hi))
 }
 
 /// The non-FMA product `[a, b] × [c, d]` from its four bound products (computed with the

@@ -97,6 +97,45 @@ impl IntervalVec {
         !empty
     }
 
+    /// [`IntervalVec::load`] for a hot loop that discards an empty box: stops at the first
+    /// empty interval and returns false (the copy is then incomplete). The early exit keeps
+    /// the few-element loop scalar (a vectorised copy's set-up cost more than the copy).
+    ///
+    /// # Panics
+    /// If `xs.len() > len()`.
+    #[inline(always)]
+    pub fn load_nonempty(&mut self, xs: &[Interval]) -> bool {
+        let n = xs.len();
+        let (lo, hi) = (&mut self.lo[..n], &mut self.hi[..n]);
+        for (i, x) in xs.iter().enumerate() {
+            if !(x.lo <= x.hi) {
+                return false;
+            }
+            lo[i] = x.lo;
+            hi[i] = x.hi;
+        }
+        true
+    }
+
+    /// [`IntervalVec::store`] for a hot loop that discards an empty box: stops at the first
+    /// empty interval and returns false (the copy is then incomplete).
+    ///
+    /// # Panics
+    /// If `xs.len() > len()`.
+    #[inline(always)]
+    pub fn store_nonempty(&self, xs: &mut [Interval]) -> bool {
+        let n = xs.len();
+        let (lo, hi) = (&self.lo[..n], &self.hi[..n]);
+        for (i, x) in xs.iter_mut().enumerate() {
+            let (l, h) = (lo[i], hi[i]);
+            if !(l <= h) {
+                return false;
+            }
+            *x = Interval { lo: l, hi: h };
+        }
+        true
+    }
+
     /// Copies the first `xs.len()` intervals into `xs` (the converse of [`IntervalVec::load`]);
     /// true if none of them is empty.
     ///
