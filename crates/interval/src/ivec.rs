@@ -108,7 +108,7 @@ impl IntervalVec {
         let n = xs.len();
         let (lo, hi) = (&mut self.lo[..n], &mut self.hi[..n]);
         for (i, x) in xs.iter().enumerate() {
-            if !(x.lo <= x.hi) {
+            if x.is_empty() {
                 return false;
             }
             lo[i] = x.lo;
@@ -127,11 +127,14 @@ impl IntervalVec {
         let n = xs.len();
         let (lo, hi) = (&self.lo[..n], &self.hi[..n]);
         for (i, x) in xs.iter_mut().enumerate() {
-            let (l, h) = (lo[i], hi[i]);
-            if !(l <= h) {
+            let v = Interval {
+                lo: lo[i],
+                hi: hi[i],
+            };
+            if v.is_empty() {
                 return false;
             }
-            *x = Interval { lo: l, hi: h };
+            *x = v;
         }
         true
     }
