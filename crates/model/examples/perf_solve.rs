@@ -3,7 +3,9 @@
 //! `SolveOptions::default()`), `shared` (same in tight mode) or `ctc` (contractions of the
 //! prior box, centred form, no fixpoint); `off` is the paper solve with HC4 only (no centred
 //! form, no fixpoint); `ring` is the engine benchmark's HC4 of `x² + y² ∈ [1, 1.01]` (the
-//! scenario is loaded but unused).
+//! scenario is loaded but unused), `ringport` the same on the portable rounding back-end.
+//! valgrind does not emulate AVX-512, so under callgrind both rings round portably (the
+//! hardware back-end's gain shows in wall time only: `bench/` and `cargo bench`).
 
 use setloc_ctc::{CenteredForm, Contractor};
 use setloc_model::Scenario;
@@ -15,11 +17,12 @@ fn main() {
     let mode = args.get(2).map(String::as_str).unwrap_or("solve");
     let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     match mode {
-        "ring" => {
+        "ring" | "ringport" => {
             use setloc_ctc::{CtcTape, Expr};
             use setloc_interval::{Interval, IntervalBox};
             let (x, y) = (Expr::var(0), Expr::var(1));
-            let mut r = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+            let mut r = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2)
+                .with_hardware_rounding(mode == "ring");
             let b0 = IntervalBox::new(&[Interval::new(0.5, 1.5), Interval::new(-0.2, 0.3)]);
             let mut w = 0.0;
             for _ in 0..reps {
