@@ -159,6 +159,15 @@ impl CtcTape {
         self.targets[i] = y;
     }
 
+    /// [`Contractor::contract`] with the centred step. Out of line, so that the plain HC4 path
+    /// needs no stack frame of its own (it is a tail call into the back-end's entry point).
+    #[inline(never)]
+    fn contract_centred(&mut self, x: &mut IntervalBox) {
+        if run_fastest(self.hw, Hc4::<true> { ctc: self, x }) && !self.centered_step(x) {
+            x.set_empty();
+        }
+    }
+
     /// Copies the box into the workspace; false if some component is empty.
     #[inline]
     fn load(&mut self, x: &IntervalBox) -> bool {
@@ -369,11 +378,10 @@ impl Contractor for CtcTape {
         );
         // The whole forward-backward pass, load and store included, runs inside the rounding
         // back-end's entry point (one call frame).
-        let hw = self.hw;
         if self.centered == CenteredForm::Off {
-            run_fastest(hw, Hc4::<false> { ctc: self, x });
-        } else if run_fastest(hw, Hc4::<true> { ctc: self, x }) && !self.centered_step(x) {
-            x.set_empty();
+            run_fastest(self.hw, Hc4::<false> { ctc: self, x });
+        } else {
+            self.contract_centred(x);
         }
     }
 

@@ -199,12 +199,17 @@ pub trait RoundingTask {
     fn run<R: Rounding>(self, r: R) -> Self::Output;
 }
 
-/// Runs `task` on [`Avx512`] if `hw` is `Some`, else on [`Portable`].
+/// Runs `task` on [`Avx512`] if `hw` is `Some`, else on [`Portable`]. Either way the task is
+/// compiled in a function of its own (so the caller stays small: often a tail call).
 #[inline(always)]
 pub fn run_fastest<T: RoundingTask>(hw: Option<Avx512>, task: T) -> T::Output {
+    #[inline(never)]
+    fn portable<T: RoundingTask>(task: T) -> T::Output {
+        task.run(Portable)
+    }
     match hw {
         Some(hw) => hw.run(task),
-        None => task.run(Portable),
+        None => portable(task),
     }
 }
 
