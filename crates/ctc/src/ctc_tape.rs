@@ -1,7 +1,7 @@
 //! [`CtcTape`]: the HC4-revise contractor of a compiled tape, with an optional centred form.
 
 use crate::{Contractor, Expr, LinearScratch, Tape, precond_gauss_seidel};
-use setloc_interval::rounding::run_fastest;
+use setloc_interval::rounding::{preferred, run_fastest};
 use setloc_interval::{
     Avx512, Interval, IntervalBox, IntervalVec, Rounding, RoundingTask, div_rev_hull,
 };
@@ -90,17 +90,18 @@ impl CtcTape {
             lin: LinearScratch::default(),
             tape: Arc::new(tape),
             centered: CenteredForm::Off,
-            hw: Avx512::detect(),
+            hw: preferred(),
         }
     }
 
     /// Whether the forward-backward pass rounds in hardware (AVX-512 embedded rounding,
-    /// [`setloc_interval::rounding`]) where the CPU supports it: on by default. Both ways are
-    /// rigorous; hardware rounding is exact (tightest) and about twice as fast on HC4 chains,
-    /// the portable way is at most one ulp wider per bound. The centred and joint steps always
-    /// round portably.
+    /// [`setloc_interval::rounding`]) where the CPU supports it: on by default, unless the
+    /// environment variable `SETLOC_PORTABLE_ROUNDING` is set. Both ways are rigorous;
+    /// hardware rounding is exact (tightest), the portable way at most one ulp wider per bound
+    /// (so results can differ in the last bits between machines; the variable makes them
+    /// reproducible). The centred and joint steps always round portably.
     pub fn with_hardware_rounding(mut self, on: bool) -> Self {
-        self.hw = if on { Avx512::detect() } else { None };
+        self.hw = if on { preferred() } else { None };
         self
     }
 

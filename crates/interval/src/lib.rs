@@ -28,6 +28,11 @@
 //!     `[2⁻¹⁰²², 2⁻¹⁰²⁰]` just above the underflow threshold (square roots: always one). Exact
 //!     zeros stay exact (a zero sum is exact; a zero product is exact when an operand is zero).
 //!     See [`round`].
+//! * **Hardware rounding** ([`rounding`]): on CPUs with AVX-512F (detected at run time; no
+//!   target flags), hot loops can run the same algorithms for `+ − × ÷ √ sqr` and their
+//!   reverses on [`Avx512`], whose instructions carry their own directed rounding mode: each
+//!   bound is then the exact directed rounding in one instruction (tightest, and about twice
+//!   as fast on an HC4 chain). [`Interval`]'s methods always round portably.
 //! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
 //!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
 //!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.
@@ -57,7 +62,7 @@
 //! ## Accuracy summary
 //! | operations | accuracy per bound |
 //! | --- | --- |
-//! | `+ − × ÷ recip sqr sqrt` | tightest with FMA, else ≤ 1 ulp (≤ 2 for `\|r\| ∈ [2⁻¹⁰²², 2⁻¹⁰²⁰]`) |
+//! | `+ − × ÷ recip sqr sqrt` | tightest with FMA or on [`Avx512`], else ≤ 1 ulp (≤ 2 for `\|r\| ∈ [2⁻¹⁰²², 2⁻¹⁰²⁰]`) |
 //! | `neg abs min max`, set ops | tightest |
 //! | `powi(n)` | tightest for `\|n\| ≤ 2`, else ≤ `2·log₂\|n\|` ulps |
 //! | `exp ln sin cos atan2` | ≤ 3 ulps (2 ulps padding around a faithful libm result) |

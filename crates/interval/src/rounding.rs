@@ -199,6 +199,25 @@ pub trait RoundingTask {
     fn run<R: Rounding>(self, r: R) -> Self::Output;
 }
 
+/// The environment variable that turns the hardware back-end off for the whole process
+/// (any value but empty or `0`): every result is then the same on every machine, bit for bit
+/// (the hardware roundings are tighter by up to an ulp per bound, so results can differ in
+/// the last bits between machines with and without AVX-512).
+pub const PORTABLE_ENV: &str = "SETLOC_PORTABLE_ROUNDING";
+
+/// The back-end hot loops should use: [`Avx512`] where the CPU has it, unless
+/// [`PORTABLE_ENV`] is set. Read once per process.
+pub fn preferred() -> Option<Avx512> {
+    static OFF: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    let off = *OFF.get_or_init(|| portable_forced(std::env::var_os(PORTABLE_ENV).as_deref()));
+    if off { None } else { Avx512::detect() }
+}
+
+/// Whether a value of [`PORTABLE_ENV`] turns the hardware back-end off.
+fn portable_forced(value: Option<&std::ffi::OsStr>) -> bool {
+    value.is_some_and(|v| !v.is_empty() && v != "0")
+}
+
 /// Runs `task` on [`Avx512`] if `hw` is `Some`, else on [`Portable`]. Either way the task is
 /// compiled in a function of its own (so the caller stays small: often a tail call).
 #[inline(always)]
@@ -552,6 +571,16 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn the_environment_variable_turns_the_hardware_off_unless_empty_or_zero() {
+        use std::ffi::OsStr;
+        assert!(!portable_forced(None));
+        assert!(!portable_forced(Some(OsStr::new(""))));
+        assert!(!portable_forced(Some(OsStr::new("0"))));
+        assert!(portable_forced(Some(OsStr::new("1"))));
+        assert!(portable_forced(Some(OsStr::new("yes"))));
     }
 
     #[test]
