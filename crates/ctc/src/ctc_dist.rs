@@ -4,12 +4,13 @@
 //! afresh for every neighbour box of every cooperation round, and a constructor that only
 //! stores its terms costs nothing where compiling a tape costs about as much as a hundred
 //! contractions. The unrolled forward-backward over `Δᵢ = aᵢ − bᵢ`, `sᵢ = Δᵢ²`, `S = Σ sᵢ`,
-//! `d = √S` with no slot indirection is also a little faster than the tape of the same
-//! constraint (`cargo bench -p setloc-ctc --bench engine`: about 140 against 155 ns in 2-D);
-//! since the tape learned to skip unchanged steps, that gap is small.
+//! `d = √S` runs, like the tape's HC4, on the fastest rounding back-end
+//! ([`setloc_interval::rounding`]); its speed is about that of the tape of the same constraint
+//! (`cargo bench -p setloc-ctc --bench engine`), so its point is the free construction.
 
 use crate::Contractor;
-use setloc_interval::{Interval, IntervalBox, sqr_rev};
+use setloc_interval::rounding::{preferred, run_fastest};
+use setloc_interval::{Avx512, Interval, IntervalBox, Rounding, RoundingTask};
 
 /// Where a quantity of [`CtcDist`] lives: a box dimension, or a constant interval.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,12 +56,25 @@ pub struct CtcDist<const N: usize> {
     a: [Term; N],
     b: [Term; N],
     d: Term,
+    hw: Option<Avx512>,
 }
 
 impl<const N: usize> CtcDist<N> {
     /// The constraint `‖a − b‖ ∈ d`.
     pub fn new(a: [Term; N], b: [Term; N], d: Term) -> Self {
-        CtcDist { a, b, d }
+        CtcDist {
+            a,
+            b,
+            d,
+            hw: preferred(),
+        }
+    }
+
+    /// Whether to round in hardware where the CPU can (default; see
+    /// [`crate::CtcTape::with_hardware_rounding`]).
+    pub fn with_hardware_rounding(mut self, on: bool) -> Self {
+        self.hw = if on { preferred() } else { None };
+        self
     }
 
     /// Replaces the second end point (e.g. a neighbour's new position box).
@@ -73,7 +87,8 @@ impl<const N: usize> CtcDist<N> {
         self.d = d;
     }
 
-    fn run(&self, x: &mut IntervalBox) -> bool {
+    #[inline(always)] // into the back-end's entry point (see `Dist`)
+    fn run<R: Rounding>(&self, r: R, x: &mut IntervalBox) -> bool {
         let mut a = [Interval::EMPTY; N];
         let mut b = [Interval::EMPTY; N];
         let mut delta = [Interval::EMPTY; N];
@@ -82,15 +97,15 @@ impl<const N: usize> CtcDist<N> {
         for i in 0..N {
             a[i] = self.a[i].get(x);
             b[i] = self.b[i].get(x);
-            delta[i] = a[i] - b[i];
-            sq[i] = delta[i].sqr();
-            s += sq[i];
+            delta[i] = r.sub(a[i], b[i]);
+            sq[i] = r.sqr(delta[i]);
+            s = r.add(s, sq[i]);
         }
-        let d = self.d.get(x) & s.sqrt();
+        let d = self.d.get(x) & r.sqrt(s);
         if d.is_empty() {
             return false;
         }
-        let s = s & d.sqr();
+        let s = s & r.sqr(d);
         if s.is_empty() {
             return false;
         }
@@ -98,13 +113,13 @@ impl<const N: usize> CtcDist<N> {
             let mut others = Interval::ZERO;
             for (j, sj) in sq.iter().enumerate() {
                 if j != i {
-                    others += *sj;
+                    others = r.add(others, *sj);
                 }
             }
-            sq[i] = sq[i] & (s - others);
-            delta[i] = sqr_rev(sq[i], delta[i]);
-            a[i] = a[i] & (delta[i] + b[i]);
-            b[i] = b[i] & (a[i] - delta[i]);
+            sq[i] = sq[i] & r.sub(s, others);
+            delta[i] = r.sqr_rev(sq[i], delta[i]);
+            a[i] = a[i] & r.add(delta[i], b[i]);
+            b[i] = b[i] & r.sub(a[i], delta[i]);
             if a[i].is_empty() || b[i].is_empty() {
                 return false;
             }
@@ -123,7 +138,7 @@ impl<const N: usize> Contractor for CtcDist<N> {
         if x.is_empty() {
             return;
         }
-        if !self.run(x) {
+        if !run_fastest(self.hw, Dist { ctc: self, x }) {
             x.set_empty();
         }
     }
@@ -131,5 +146,19 @@ impl<const N: usize> Contractor for CtcDist<N> {
     fn involves(&self, dim: usize) -> bool {
         let hit = |t: &Term| *t == Term::Dim(dim);
         self.a.iter().any(hit) || self.b.iter().any(hit) || hit(&self.d)
+    }
+}
+
+/// [`CtcDist::run`] as a job for [`run_fastest`].
+struct Dist<'a, const N: usize> {
+    ctc: &'a CtcDist<N>,
+    x: &'a mut IntervalBox,
+}
+
+impl<const N: usize> RoundingTask for Dist<'_, N> {
+    type Output = bool;
+    #[inline(always)]
+    fn run<R: Rounding>(self, r: R) -> bool {
+        self.ctc.run(r, self.x)
     }
 }

@@ -159,6 +159,13 @@ proptest! {
         let mut x = b.clone();
         c.contract(&mut x);
         prop_assert!(x.contains(&p), "removed {:?} -> {:?}", p, x);
+        // The portable back-end keeps the point too, and is never tighter (each operation of
+        // the hardware one is at least as tight, and this forward-backward is monotone).
+        let mut portable = c.clone().with_hardware_rounding(false);
+        let mut xp = b.clone();
+        portable.contract(&mut xp);
+        prop_assert!(xp.contains(&p), "portable removed {:?} -> {:?}", p, xp);
+        prop_assert!(x.is_subset(&xp), "{:?} not within {:?}", x, xp);
     }
 
     #[test]
