@@ -1046,7 +1046,9 @@ impl<'a> Ws<'a> {
     /// If `vals` does not have `len` intervals (a workspace of another tape).
     #[inline(always)]
     fn new(vals: &'a mut IntervalVec, len: usize) -> Self {
-        assert_eq!(vals.len(), len, "workspace of another tape");
+        // (`assert!`, not `assert_eq!`: formatting both lengths kept them alive in registers
+        // across the hot loops.)
+        assert!(vals.len() == len, "workspace of another tape");
         Ws(vals.as_masked_view())
     }
 

@@ -67,7 +67,8 @@ impl IntervalVec {
     #[inline(always)]
     pub fn as_masked_view(&mut self) -> IntervalSliceMasked<'_> {
         let n = self.lo.len();
-        assert!(n.is_power_of_two(), "masked view of {n} intervals");
+        // (A constant message: formatting `n` kept it alive in a register across hot loops.)
+        assert!(n.is_power_of_two(), "masked view of a length not a power of two");
         IntervalSliceMasked {
             lo: &mut self.lo[..],
             hi: &mut self.hi[..n],
