@@ -68,7 +68,10 @@ impl IntervalVec {
     pub fn as_masked_view(&mut self) -> IntervalSliceMasked<'_> {
         let n = self.lo.len();
         // (A constant message: formatting `n` kept it alive in a register across hot loops.)
-        assert!(n.is_power_of_two(), "masked view of a length not a power of two");
+        assert!(
+            n.is_power_of_two(),
+            "masked view of a length not a power of two"
+        );
         IntervalSliceMasked {
             lo: &mut self.lo[..],
             hi: &mut self.hi[..n],
