@@ -110,13 +110,12 @@ impl IntervalVec {
     #[inline(always)]
     pub fn load_nonempty(&mut self, xs: &[Interval]) -> bool {
         let n = xs.len();
-        let (lo, hi) = (&mut self.lo[..n], &mut self.hi[..n]);
-        for (i, x) in xs.iter().enumerate() {
+        for ((x, lo), hi) in xs.iter().zip(&mut self.lo[..n]).zip(&mut self.hi[..n]) {
             if x.is_empty() {
                 return false;
             }
-            lo[i] = x.lo;
-            hi[i] = x.hi;
+            *lo = x.lo;
+            *hi = x.hi;
         }
         true
     }
@@ -129,12 +128,8 @@ impl IntervalVec {
     #[inline(always)]
     pub fn store_nonempty(&self, xs: &mut [Interval]) -> bool {
         let n = xs.len();
-        let (lo, hi) = (&self.lo[..n], &self.hi[..n]);
-        for (i, x) in xs.iter_mut().enumerate() {
-            let v = Interval {
-                lo: lo[i],
-                hi: hi[i],
-            };
+        for ((x, &lo), &hi) in xs.iter_mut().zip(&self.lo[..n]).zip(&self.hi[..n]) {
+            let v = Interval { lo, hi };
             if v.is_empty() {
                 return false;
             }
