@@ -309,6 +309,50 @@ fn demo_writes_everything() {
     assert_eq!(ds.epochs.len(), 10);
 }
 
+/// The "interval rounding:" line of a short demo, run with `SETLOC_PORTABLE_ROUNDING` set to
+/// `value`, or unset.
+fn demo_rounding_line(value: Option<&str>) -> String {
+    let dir = temp_dir("demo_rounding");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_setloc"));
+    cmd.args([
+        "demo",
+        "--eps",
+        "0.05",
+        "--duration",
+        "1",
+        "--quiet",
+        "--out",
+    ])
+    .arg(&dir);
+    match value {
+        Some(v) => cmd.env("SETLOC_PORTABLE_ROUNDING", v),
+        None => cmd.env_remove("SETLOC_PORTABLE_ROUNDING"),
+    };
+    let o = cmd.output().expect("run setloc");
+    assert!(o.status.success(), "{}", stderr(&o));
+    String::from_utf8_lossy(&o.stdout)
+        .lines()
+        .find(|l| l.starts_with("interval rounding: "))
+        .map(str::to_string)
+        .expect("a rounding line")
+}
+
+/// The demo says which rounding back-end it uses: hardware exactly where the CPU has
+/// AVX-512F, and `SETLOC_PORTABLE_ROUNDING=1` turns it off on any CPU ("0" does not).
+#[test]
+fn demo_reports_the_rounding_back_end_and_the_variable_forces_portable() {
+    let hw = setloc_interval::Avx512::detect().is_some();
+    let default = demo_rounding_line(None);
+    assert_eq!(default.contains("hardware"), hw, "{default}");
+    let forced = demo_rounding_line(Some("1"));
+    assert!(
+        forced.starts_with("interval rounding: portable ("),
+        "{forced}"
+    );
+    let zero = demo_rounding_line(Some("0"));
+    assert_eq!(zero, default);
+}
+
 #[test]
 fn inconsistent_data_exit_1_with_result() {
     let dir = temp_dir("inconsistent");

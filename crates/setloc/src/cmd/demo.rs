@@ -10,6 +10,17 @@ use setloc_model::csp::SolveOptions;
 use setloc_model::{SimConfig, simulate};
 use std::time::Instant;
 
+/// Which rounding back-end the contractors use here (results can differ in the last bits
+/// between the two; see `setloc_interval::rounding`).
+fn rounding_label() -> String {
+    use setloc_interval::rounding::{Avx512, PORTABLE_ENV, preferred};
+    match (preferred(), Avx512::detect()) {
+        (Some(_), _) => format!("hardware (AVX-512F; {PORTABLE_ENV}=1 for portable)"),
+        (None, Some(_)) => format!("portable ({PORTABLE_ENV} is set)"),
+        (None, None) => "portable (this CPU has no AVX-512F)".to_string(),
+    }
+}
+
 /// Paver precision of the demo (m on x, y; rad on yaw): the solver default.
 pub const DEMO_EPS: f64 = 0.01;
 
@@ -37,14 +48,15 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
     ds.write(&dataset)?;
     println!(
         "simulated {} drones, {} landmarks, {} epochs over {} s (seed {}), eps {} m / {} rad, \
-         method contract\n",
+         method contract\ninterval rounding: {}\n",
         cfg.drones,
         cfg.landmarks,
         ds.epochs.len(),
         cfg.duration_s,
         cfg.seed,
         coop.solve.eps,
-        coop.solve.yaw_eps
+        coop.solve.yaw_eps,
+        rounding_label()
     );
     let settings = EvalSettings {
         fleet_sizes: None,
