@@ -92,6 +92,9 @@ pub struct Tape {
     /// Slots proper and sinks; the workspace is padded after them to a power of two.
     n_ws: usize,
     outputs: Vec<u32>,
+    /// The outputs whose target no step applies (a variable, constant or parameter output,
+    /// or a second output on the same slot): revised by a loop after the forward pass.
+    loose_outputs: Vec<u32>,
     /// Slot of parameter k, if the parameter is used.
     params: Vec<Option<u32>>,
     var_used: Vec<bool>,
@@ -145,7 +148,13 @@ struct Step {
     wa: u32,
     /// Unused for unary operations and [`Code::Same`].
     wb: u32,
+    /// The output (index into the targets) whose slot this step computes, intersected with
+    /// its target as soon as it is computed (HC4 only, see [`Tape::hc4_but_vars`]); `NO_TARGET`
+    /// if none, or if that output is revised by the loop over [`Tape::loose_outputs`].
+    target: u32,
 }
+
+const NO_TARGET: u32 = u32::MAX;
 
 /// Sparse forward-mode differentiation plan, fixed at compile time.
 ///
@@ -389,9 +398,19 @@ impl Tape {
                     b: ins.b,
                     wa,
                     wb,
+                    target: NO_TARGET,
                 }
             })
             .collect();
+        let mut steps = steps;
+        let mut loose_outputs = Vec::new();
+        for (k, &o) in outputs.iter().enumerate() {
+            let step = (o as usize).checked_sub(first_instr_slot);
+            match step.map(|i| &mut steps[i]) {
+                Some(s) if s.target == NO_TARGET => s.target = k as u32,
+                _ => loose_outputs.push(k as u32),
+            }
+        }
         // Slots and sinks, then padding (entire, never used) to a power of two: the hot loops
         // index the workspace modulo its length, which needs no bounds checks (see `Ws`).
         let n_ws = init.len();
@@ -413,6 +432,7 @@ impl Tape {
             n_slots,
             n_ws,
             outputs,
+            loose_outputs,
             params,
             var_used,
             grad,
@@ -472,11 +492,25 @@ impl Tape {
 
     #[inline(always)]
     fn forward_ws<R: Rounding>(&self, r: R, vals: &mut Ws<'_>) {
+        self.forward_revise_ws::<R, false>(r, vals, &[], &mut Flags::none());
+    }
+
+    /// The forward pass; with `REVISE`, each step computing an output intersects it with its
+    /// target at once (and sets its change flag, as [`Tape::revise_but_vars`] does); false if
+    /// one is then empty (the box is infeasible, the pass stops there).
+    #[inline(always)]
+    fn forward_revise_ws<R: Rounding, const REVISE: bool>(
+        &self,
+        r: R,
+        vals: &mut Ws<'_>,
+        targets: &[Interval],
+        dirty: &mut Flags<'_>,
+    ) -> bool {
         for s in &self.steps {
             let a = vals.get(s.a);
             // The second operand is loaded by the binary arms only.
             let b = || vals.get(s.b);
-            let r = match s.code {
+            let f = match s.code {
                 Code::Neg => -a,
                 Code::Sqr => r.sqr(a),
                 Code::Sqrt => r.sqrt(a),
@@ -495,8 +529,18 @@ impl Tape {
                 Code::Max => a.max(b()),
                 Code::Same(o) => eval(Op::Binary(o), a, a),
             };
-            vals.set(s.out, r);
+            if REVISE && s.target != NO_TARGET {
+                let v = f & targets[s.target as usize];
+                vals.set(s.out, v);
+                if v.is_empty() {
+                    return false;
+                }
+                dirty.put(s.out, narrowed(v, f));
+            } else {
+                vals.set(s.out, f);
+            }
         }
+        true
     }
 
     /// Backward (HC4-revise) propagation after the outputs were intersected with their targets
@@ -548,7 +592,10 @@ impl Tape {
         self.revise_ws(r, &mut vals, targets, dirty)
     }
 
-    /// [`Tape::forward`] then [`Tape::revise_but_vars`], on one view of the workspace.
+    /// [`Tape::forward`] then [`Tape::revise_but_vars`], on one view of the workspace, with
+    /// each output intersected with its target by the step that computes it (one loop fewer;
+    /// later steps reading that slot then see the narrower value, which is still an enclosure
+    /// of every feasible point).
     #[inline(always)]
     pub(crate) fn hc4_but_vars<R: Rounding>(
         &self,
@@ -559,8 +606,20 @@ impl Tape {
     ) -> bool {
         let mut vals = Ws::new(vals, self.init.len());
         let dirty = &mut Flags::new(dirty, &vals);
-        self.forward_ws(r, &mut vals);
-        self.revise_ws(r, &mut vals, targets, dirty)
+        if !self.forward_revise_ws::<R, true>(r, &mut vals, targets, dirty) {
+            return false;
+        }
+        for &k in &self.loose_outputs {
+            let (o, y) = (self.outputs[k as usize], targets[k as usize]);
+            let f = vals.get(o);
+            let v = f & y;
+            vals.set(o, v);
+            if v.is_empty() {
+                return false;
+            }
+            dirty.put(o, narrowed(v, f));
+        }
+        self.backward_ws(r, &mut vals, dirty)
     }
 
     #[inline(always)]
@@ -1069,6 +1128,17 @@ struct Flags<'a> {
     mask: usize,
 }
 
+impl Flags<'_> {
+    /// No flags (for a pass that sets none).
+    #[inline(always)]
+    fn none() -> Self {
+        Flags {
+            flags: &mut [],
+            mask: 0,
+        }
+    }
+}
+
 impl<'a> Flags<'a> {
     /// # Panics
     /// If `dirty` does not have one flag per workspace slot.
@@ -1234,6 +1304,48 @@ fn deriv2(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Outputs applied by their step and outputs revised by the loop (a bare variable, a
+    /// second target on a shared slot) together give the intersection of all the targets.
+    #[test]
+    fn every_target_is_applied_whether_by_its_step_or_by_the_loop() {
+        use crate::{Contractor, CtcTape};
+        use setloc_interval::IntervalBox;
+        let x = Expr::var(0);
+        let tape = Tape::compile(&[x.clone(), x.sqr(), x.sqr()], 1);
+        // x is a variable; the second x² shares the first one's slot.
+        assert_eq!(tape.loose_outputs, vec![0, 2]);
+        assert_eq!(
+            tape.steps.iter().filter(|s| s.target != NO_TARGET).count(),
+            1
+        );
+        let cases = [
+            ([0.5, 2.5], [0.0, 1.0], [0.25, 4.0], Some([0.5, 1.0])),
+            ([-3.0, 3.0], [0.0, 1.0], [0.25, 4.0], Some([-1.0, 1.0])),
+            ([-3.0, 3.0], [0.0, 1.0], [1.5, 4.0], None),
+            ([1.5, 2.5], [0.0, 9.0], [0.25, 4.0], Some([1.5, 2.0])),
+        ];
+        for (tx, tsq, tsq2, want) in cases {
+            let iv = |b: [f64; 2]| Interval::new(b[0], b[1]);
+            let mut c = CtcTape::new(
+                &[(x.clone(), iv(tx)), (x.sqr(), iv(tsq)), (x.sqr(), iv(tsq2))],
+                1,
+            );
+            let mut b = IntervalBox::new(&[Interval::new(-3.0, 3.0)]);
+            c.contract(&mut b);
+            match want {
+                None => assert!(b.is_empty(), "{b:?}"),
+                Some(w) => {
+                    let (got, w) = (b[0], iv(w));
+                    assert!(got.is_superset(w), "{got:?} misses {w:?}");
+                    assert!(
+                        got.inf() > w.inf() - 1e-9 && got.sup() < w.sup() + 1e-9,
+                        "{got:?}"
+                    );
+                }
+            }
+        }
+    }
 
     /// The sparse plan (constant entries computed once, entries grouped in runs, unit products
     /// by `mul_sign`) gives, bit for bit, what a dense forward-mode pass with the same
