@@ -122,6 +122,9 @@ enum Code {
     Max,
     /// A binary operation whose operands are one slot (`x · x`): both narrowings apply to it.
     Same(BinaryOp),
+    /// `a + b²`, two instructions in one step: the square, of slot `b`, is used by this sum
+    /// only, and is kept in slot `aux` (see [`Tape::compile`]'s fusion).
+    AddSqr,
 }
 
 /// One instruction as [`Tape::forward`] and [`Tape::backward`] run it.
@@ -152,6 +155,8 @@ struct Step {
     /// its target as soon as it is computed (HC4 only, see [`Tape::hc4_but_vars`]); `NO_TARGET`
     /// if none, or if that output is revised by the loop over [`Tape::loose_outputs`].
     target: u32,
+    /// [`Code::AddSqr`]: the slot of the square (unused otherwise).
+    aux: u32,
 }
 
 const NO_TARGET: u32 = u32::MAX;
@@ -399,6 +404,7 @@ impl Tape {
                     wa,
                     wb,
                     target: NO_TARGET,
+                    aux: NO_TARGET,
                 }
             })
             .collect();
@@ -411,6 +417,7 @@ impl Tape {
                 _ => loose_outputs.push(k as u32),
             }
         }
+        let steps = fuse_sums_of_squares(steps, &instrs, first_instr_slot, &outputs);
         // Slots and sinks, then padding (entire, never used) to a power of two: the hot loops
         // index the workspace modulo its length, which needs no bounds checks (see `Ws`).
         let n_ws = init.len();
@@ -528,6 +535,11 @@ impl Tape {
                 Code::Min => a.min(b()),
                 Code::Max => a.max(b()),
                 Code::Same(o) => eval(Op::Binary(o), a, a),
+                Code::AddSqr => {
+                    let sq = r.sqr(b());
+                    vals.set(s.aux, sq); // every slot keeps its forward value (gradients read it)
+                    r.add(a, sq)
+                }
             };
             if REVISE && s.target != NO_TARGET {
                 let v = f & targets[s.target as usize];
@@ -716,6 +728,17 @@ impl Tape {
                 Code::Same(o) => {
                     let (a2, b2) = rev(Op::Binary(o), z, a, a);
                     store(vals, dirty, wa, a2 & b2, a);
+                }
+                Code::AddSqr => {
+                    // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one
+                    // skipped, exactly, when the first left `t` as it was.
+                    let (bv, t) = (b(), vals.get(s.aux));
+                    let (a2, t2) = r.add_rev(z, a, t);
+                    store(vals, dirty, wa, a2, a);
+                    if narrowed(t2, t) {
+                        vals.set(s.aux, t2);
+                        store(vals, dirty, wb, r.sqr_rev(t2, bv), bv);
+                    }
                 }
             }
         }
@@ -1077,6 +1100,64 @@ impl GradPlan {
     }
 }
 
+/// Merges each square used only by one sum into that sum's step ([`Code::AddSqr`]): sums of
+/// squares are everywhere in localisation (every range constraint), and the merged step saves
+/// one dispatch and one round trip through the workspace on each pass. Only squares that are
+/// no output and are read by nothing else are merged; the sum's other operand must not be the
+/// squared slot itself (`x + x²`, whose two narrowings would then meet in one slot). The
+/// square still gets its slot (gradients read it), written by the merged step.
+fn fuse_sums_of_squares(
+    mut steps: Vec<Step>,
+    instrs: &[Instr],
+    first_instr_slot: usize,
+    outputs: &[u32],
+) -> Vec<Step> {
+    let n = first_instr_slot + instrs.len();
+    let mut uses = vec![0u32; n];
+    for ins in instrs {
+        uses[ins.a as usize] += 1;
+        if matches!(ins.op, Op::Binary(_)) {
+            uses[ins.b as usize] += 1;
+        }
+    }
+    for &o in outputs {
+        uses[o as usize] += 1; // an output is read by its target
+    }
+    let mut keep = vec![true; steps.len()];
+    for j in 0..steps.len() {
+        let sum = steps[j];
+        if !matches!(sum.code, Code::Add) {
+            continue;
+        }
+        for (t, p, wp) in [(sum.b, sum.a, sum.wa), (sum.a, sum.b, sum.wb)] {
+            let Some(k) = (t as usize).checked_sub(first_instr_slot) else {
+                continue;
+            };
+            let sq = steps[k];
+            if !matches!(sq.code, Code::Sqr) || !keep[k] || uses[t as usize] != 1 || sq.a == p {
+                continue;
+            }
+            steps[j] = Step {
+                code: Code::AddSqr,
+                a: p,
+                wa: wp,
+                b: sq.a,
+                wb: sq.wa,
+                aux: t,
+                ..sum
+            };
+            keep[k] = false;
+            break;
+        }
+    }
+    let mut k = 0;
+    steps.retain(|_| {
+        k += 1;
+        keep[k - 1]
+    });
+    steps
+}
+
 /// Stores a narrowed operand and marks its slot if it changed.
 #[inline(always)]
 fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval) {
@@ -1304,6 +1385,56 @@ fn deriv2(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A square read only by a sum is merged into the sum's step, and the merged step
+    /// contracts exactly as the two steps do (compared with the same constraint where the
+    /// square is also an output, with an entire target, so that it is not merged).
+    #[test]
+    fn merged_sums_of_squares_contract_as_the_two_steps() {
+        use crate::{Contractor, CtcTape, test_rng::uniform};
+        use setloc_interval::IntervalBox;
+        let (x, y, z) = (Expr::var(0), Expr::var(1), Expr::var(2));
+        let sum = x.sqr() + y.sqr() + (&z - 1.0).sqr();
+        let merged = Tape::compile(std::slice::from_ref(&sum), 3);
+        let fused = |t: &Tape| {
+            t.steps
+                .iter()
+                .filter(|s| matches!(s.code, Code::AddSqr))
+                .count()
+        };
+        assert_eq!(fused(&merged), 2);
+        let y_range = Interval::new(1.0, 1.3);
+        let mut a = CtcTape::new(&[(sum.clone(), y_range)], 3);
+        let mut b = CtcTape::new(
+            &[
+                (sum, y_range),
+                (x.sqr(), Interval::ENTIRE),
+                (y.sqr(), Interval::ENTIRE),
+                ((&z - 1.0).sqr(), Interval::ENTIRE),
+            ],
+            3,
+        );
+        assert_eq!(fused(b.tape()), 0);
+        let (mut centre, mut radius) = (uniform(7, -1.5, 1.5), uniform(11, 0.0, 1.0));
+        let mut narrowed = 0;
+        for _ in 0..2000 {
+            let bx: IntervalBox = (0..3)
+                .map(|_| {
+                    let c = centre();
+                    Interval::new(c - radius(), c + radius())
+                })
+                .collect();
+            let (mut xa, mut xb) = (bx.clone(), bx.clone());
+            a.contract(&mut xa);
+            b.contract(&mut xb);
+            assert!(
+                xa == xb || (xa.is_empty() && xb.is_empty()),
+                "{bx:?}: {xa:?} vs {xb:?}"
+            );
+            narrowed += usize::from(xa != bx);
+        }
+        assert!(narrowed > 500, "only {narrowed} boxes narrowed");
+    }
 
     /// Outputs applied by their step and outputs revised by the loop (a bare variable, a
     /// second target on a shared slot) together give the intersection of all the targets.
