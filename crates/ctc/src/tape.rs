@@ -123,8 +123,10 @@ enum Code {
     /// A binary operation whose operands are one slot (`x · x`): both narrowings apply to it.
     Same(BinaryOp),
     /// `a + b²`, two instructions in one step: the square, of slot `b`, is used by this sum
-    /// only, and is kept in slot `aux` (see [`Tape::compile`]'s fusion).
+    /// only, and is kept in slot `aux` (see [`fuse_sums_of_squares`]).
     AddSqr,
+    /// `a² + b²`, three instructions in one step, the squares kept in `aux2` and `aux`.
+    SqrAddSqr,
 }
 
 /// One instruction as [`Tape::forward`] and [`Tape::backward`] run it.
@@ -155,8 +157,10 @@ struct Step {
     /// its target as soon as it is computed (HC4 only, see [`Tape::hc4_but_vars`]); `NO_TARGET`
     /// if none, or if that output is revised by the loop over [`Tape::loose_outputs`].
     target: u32,
-    /// [`Code::AddSqr`]: the slot of the square (unused otherwise).
+    /// [`Code::AddSqr`], [`Code::SqrAddSqr`]: the slot of the square of `b` (unused otherwise).
     aux: u32,
+    /// [`Code::SqrAddSqr`]: the slot of the square of `a` (unused otherwise).
+    aux2: u32,
 }
 
 const NO_TARGET: u32 = u32::MAX;
@@ -405,6 +409,7 @@ impl Tape {
                     wb,
                     target: NO_TARGET,
                     aux: NO_TARGET,
+                    aux2: NO_TARGET,
                 }
             })
             .collect();
@@ -539,6 +544,12 @@ impl Tape {
                     let sq = r.sqr(b());
                     vals.set(s.aux, sq); // every slot keeps its forward value (gradients read it)
                     r.add(a, sq)
+                }
+                Code::SqrAddSqr => {
+                    let (sa, sb) = (r.sqr(a), r.sqr(b()));
+                    vals.set(s.aux2, sa);
+                    vals.set(s.aux, sb);
+                    r.add(sa, sb)
                 }
             };
             if REVISE && s.target != NO_TARGET {
@@ -738,6 +749,20 @@ impl Tape {
                     if narrowed(t2, t) {
                         vals.set(s.aux, t2);
                         store(vals, dirty, wb, r.sqr_rev(t2, bv), bv);
+                    }
+                }
+                Code::SqrAddSqr => {
+                    // As `AddSqr`, for both terms (their operands are distinct slots, so the
+                    // order of the two square steps does not matter).
+                    let (bv, ta, tb) = (b(), vals.get(s.aux2), vals.get(s.aux));
+                    let (ta2, tb2) = r.add_rev(z, ta, tb);
+                    if narrowed(ta2, ta) {
+                        vals.set(s.aux2, ta2);
+                        store(vals, dirty, wa, r.sqr_rev(ta2, a), a);
+                    }
+                    if narrowed(tb2, tb) {
+                        vals.set(s.aux, tb2);
+                        store(vals, dirty, wb, r.sqr_rev(tb2, bv), bv);
                     }
                 }
             }
@@ -1147,6 +1172,24 @@ fn fuse_sums_of_squares(
                 ..sum
             };
             keep[k] = false;
+            // The other term a square too (of another slot): `a² + b²`.
+            if let Some(k2) = (p as usize).checked_sub(first_instr_slot) {
+                let sq2 = steps[k2];
+                if matches!(sq2.code, Code::Sqr)
+                    && keep[k2]
+                    && uses[p as usize] == 1
+                    && sq2.a != sq.a
+                {
+                    steps[j] = Step {
+                        code: Code::SqrAddSqr,
+                        a: sq2.a,
+                        wa: sq2.wa,
+                        aux2: p,
+                        ..steps[j]
+                    };
+                    keep[k2] = false;
+                }
+            }
             break;
         }
     }
@@ -1386,8 +1429,8 @@ fn deriv2(
 mod tests {
     use super::*;
 
-    /// A square read only by a sum is merged into the sum's step, and the merged step
-    /// contracts exactly as the two steps do (compared with the same constraint where the
+    /// A square read only by a sum is merged into the sum's step (both terms, when both are
+    /// such squares), and the merged step contracts exactly as the separate steps do (compared with the same constraint where the
     /// square is also an output, with an entire target, so that it is not merged).
     #[test]
     fn merged_sums_of_squares_contract_as_the_two_steps() {
@@ -1396,13 +1439,14 @@ mod tests {
         let (x, y, z) = (Expr::var(0), Expr::var(1), Expr::var(2));
         let sum = x.sqr() + y.sqr() + (&z - 1.0).sqr();
         let merged = Tape::compile(std::slice::from_ref(&sum), 3);
-        let fused = |t: &Tape| {
-            t.steps
-                .iter()
-                .filter(|s| matches!(s.code, Code::AddSqr))
-                .count()
-        };
-        assert_eq!(fused(&merged), 2);
+        let count = |t: &Tape, c: fn(&Code) -> bool| t.steps.iter().filter(|s| c(&s.code)).count();
+        let add_sqr: fn(&Code) -> bool = |c| matches!(c, Code::AddSqr);
+        let sqr_add_sqr: fn(&Code) -> bool = |c| matches!(c, Code::SqrAddSqr);
+        // x² + y² in one step, then (…) + (z − 1)² in another.
+        assert_eq!(
+            (count(&merged, add_sqr), count(&merged, sqr_add_sqr)),
+            (1, 1)
+        );
         let y_range = Interval::new(1.0, 1.3);
         let mut a = CtcTape::new(&[(sum.clone(), y_range)], 3);
         let mut b = CtcTape::new(
@@ -1414,7 +1458,7 @@ mod tests {
             ],
             3,
         );
-        assert_eq!(fused(b.tape()), 0);
+        assert_eq!(count(b.tape(), add_sqr) + count(b.tape(), sqr_add_sqr), 0);
         let (mut centre, mut radius) = (uniform(7, -1.5, 1.5), uniform(11, 0.0, 1.0));
         let mut narrowed = 0;
         for _ in 0..2000 {
