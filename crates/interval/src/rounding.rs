@@ -7,11 +7,11 @@
 //! [`Avx512`] rounds each bound **in hardware**: AVX-512's scalar instructions carry their own
 //! rounding mode (`vaddsd {rd-sae}`: "embedded rounding", no change to the FPU control word),
 //! so `a + b` rounded down is one instruction, exact (the largest double `≤ a + b`), as fast as
-//! a plain add. The outward step of the portable path costs four dependent floating-point
-//! operations per bound; on an HC4 chain of a dozen roundings that latency is most of the
-//! time (the ring benchmark runs about twice as fast with this back-end). It exists only where
-//! the CPU has AVX-512F, found at run time ([`Avx512::detect`]); setloc is still built with no
-//! target-cpu flags.
+//! a plain add. The outward step of the portable path costs four more floating-point
+//! operations per bound, dependent on each other (measured: basic operations 1.5–2.3× faster
+//! here, the ring's HC4 1.3–1.5×; `cargo bench -p setloc-interval --bench ops`). It exists
+//! only where the CPU has AVX-512F, found at run time ([`Avx512::detect`]); setloc is still
+//! built with no target-cpu flags.
 //!
 //! Interval algorithms written once, generically over [`Rounding`], serve both: the provided
 //! methods (`add`, `mul`, `sqr_rev`, …) are the crate's own operations, instantiated with the
