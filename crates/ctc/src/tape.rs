@@ -553,12 +553,9 @@ impl Tape {
                 }
             };
             if REVISE && s.target != NO_TARGET {
-                let v = f & targets[s.target as usize];
-                vals.set(s.out, v);
-                if v.is_empty() {
+                if !revise_output(vals, dirty, s.out, f, targets[s.target as usize]) {
                     return false;
                 }
-                dirty.put(s.out, narrowed(v, f));
             } else {
                 vals.set(s.out, f);
             }
@@ -633,14 +630,12 @@ impl Tape {
             return false;
         }
         for &k in &self.loose_outputs {
-            let (o, y) = (self.outputs[k as usize], targets[k as usize]);
+            let k = k as usize;
+            let o = self.outputs[k];
             let f = vals.get(o);
-            let v = f & y;
-            vals.set(o, v);
-            if v.is_empty() {
+            if !revise_output(&mut vals, dirty, o, f, targets[k]) {
                 return false;
             }
-            dirty.put(o, narrowed(v, f));
         }
         self.backward_ws(r, &mut vals, dirty)
     }
@@ -653,16 +648,11 @@ impl Tape {
         targets: &[Interval],
         dirty: &mut Flags<'_>,
     ) -> bool {
-        for (&o, y) in self.outputs.iter().zip(targets) {
+        for (&o, &y) in self.outputs.iter().zip(targets) {
             let f = vals.get(o);
-            let v = f & *y;
-            vals.set(o, v);
-            if v.is_empty() {
+            if !revise_output(vals, dirty, o, f, y) {
                 return false;
             }
-            // (Backward leaves every flag false; one left over by an early return here only
-            // makes the next call process a step for nothing.)
-            dirty.put(o, narrowed(v, f));
         }
         self.backward_ws(r, vals, dirty)
     }
@@ -1199,6 +1189,17 @@ fn fuse_sums_of_squares(
         keep[k - 1]
     });
     steps
+}
+
+/// Stores the forward value `f` of output slot `o` intersected with its target `y`, and sets
+/// the slot's change flag; false if that is empty. (Backward leaves every flag false; one left
+/// over by an early return of the caller only makes the next call process a step for nothing.)
+#[inline(always)]
+fn revise_output(vals: &mut Ws, dirty: &mut Flags, o: u32, f: Interval, y: Interval) -> bool {
+    let v = f & y;
+    vals.set(o, v);
+    dirty.put(o, narrowed(v, f));
+    !v.is_empty()
 }
 
 /// Stores a narrowed operand and marks its slot if it changed.
