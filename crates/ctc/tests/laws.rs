@@ -50,6 +50,25 @@ fn exprs() -> Vec<Case> {
     ]
 }
 
+/// Expression `which`, a box from `parts`, a point `p` of it (fractions `t`) and a target that
+/// contains the expression's value at `p` (with a margin far above f64 error); `None` where
+/// that value is not finite.
+fn feasible_case(
+    parts: &[(f64, f64)],
+    t: &[f64],
+    which: usize,
+    slack: f64,
+) -> Option<(Expr, Interval, IntervalBox, Vec<f64>)> {
+    let (e, f) = exprs().swap_remove(which);
+    let b = make_box(parts);
+    let p = point_in(&b, t);
+    let v = f(&p);
+    v.is_finite().then(|| {
+        let m = 1e-6 * v.abs() + 1e-9;
+        (e, Interval::new(v - slack - m, v + slack * 0.5 + m), b, p)
+    })
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(2000))]
 
@@ -61,13 +80,9 @@ proptest! {
         slack in 0.0f64..1.0,
         cf in 0usize..3,
     ) {
-        let (e, f) = exprs().swap_remove(which);
-        let b = make_box(&parts);
-        let p = point_in(&b, &t);
-        let v = f(&p);
-        prop_assume!(v.is_finite());
-        // A target that contains f(p) (with a margin far above f64 error).
-        let y = Interval::new(v - slack - 1e-6 * v.abs() - 1e-9, v + slack * 0.5 + 1e-6 * v.abs() + 1e-9);
+        let case = feasible_case(&parts, &t, which, slack);
+        prop_assume!(case.is_some());
+        let (e, y, b, p) = case.unwrap();
         let mut c = CtcTape::new(&[(e, y)], 3)
             .with_centered_form([CenteredForm::Off, CenteredForm::On, CenteredForm::Joint][cf]);
         let mut x = b.clone();
@@ -87,12 +102,9 @@ proptest! {
         slack in 0.0f64..1.0,
         centred in any::<bool>(),
     ) {
-        let (e, f) = exprs().swap_remove(which);
-        let b = make_box(&parts);
-        let p = point_in(&b, &t);
-        let v = f(&p);
-        prop_assume!(v.is_finite());
-        let y = Interval::new(v - slack - 1e-6 * v.abs() - 1e-9, v + slack * 0.5 + 1e-6 * v.abs() + 1e-9);
+        let case = feasible_case(&parts, &t, which, slack);
+        prop_assume!(case.is_some());
+        let (e, y, b, p) = case.unwrap();
         let cf = if centred { CenteredForm::On } else { CenteredForm::Off };
         let mut hw = CtcTape::new(&[(e.clone(), y)], 3).with_centered_form(cf);
         let mut portable = CtcTape::new(&[(e, y)], 3)
