@@ -208,9 +208,14 @@ pub const PORTABLE_ENV: &str = "SETLOC_PORTABLE_ROUNDING";
 /// The back-end hot loops should use: [`Avx512`] where the CPU has it, unless
 /// [`PORTABLE_ENV`] is set. Read once per process.
 pub fn preferred() -> Option<Avx512> {
-    static OFF: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-    let off = *OFF.get_or_init(|| portable_forced(std::env::var_os(PORTABLE_ENV).as_deref()));
-    if off { None } else { Avx512::detect() }
+    static PREFERRED: std::sync::OnceLock<Option<Avx512>> = std::sync::OnceLock::new();
+    *PREFERRED.get_or_init(|| {
+        if portable_forced(std::env::var_os(PORTABLE_ENV).as_deref()) {
+            None
+        } else {
+            Avx512::detect()
+        }
+    })
 }
 
 /// Whether a value of [`PORTABLE_ENV`] turns the hardware back-end off.
