@@ -101,14 +101,25 @@ impl IntervalVec {
         !empty
     }
 
-    /// [`IntervalVec::load`] for a hot loop that discards an empty box: stops at the first
-    /// empty interval and returns false (the copy is then incomplete). The early exit keeps
-    /// the few-element loop scalar (a vectorised copy's set-up cost more than the copy).
+    /// [`IntervalVec::load`] for a hot loop that discards an empty box: false if some interval
+    /// is empty (the copy may then be incomplete). Boxes of up to 7 intervals (an
+    /// [`crate::IntervalBox`]'s inline capacity) are
+    /// copied by straight-line code chosen by their length (one jump): the loop's bounds
+    /// checks, counter and per-element branch were a sixth of a two-variable HC4 contraction.
     ///
     /// # Panics
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn load_nonempty(&mut self, xs: &[Interval]) -> bool {
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match xs.len() {
+                    $($n => return self.load_fixed::<$n>(xs),)*
+                    _ => {}
+                }
+            };
+        }
+        fixed!(1 2 3 4 5 6 7);
         let n = xs.len();
         for ((x, lo), hi) in xs.iter().zip(&mut self.lo[..n]).zip(&mut self.hi[..n]) {
             if x.is_empty() {
@@ -120,13 +131,37 @@ impl IntervalVec {
         true
     }
 
-    /// [`IntervalVec::store`] for a hot loop that discards an empty box: stops at the first
-    /// empty interval and returns false (the copy is then incomplete).
+    /// [`IntervalVec::load_nonempty`] of exactly `N` intervals, unrolled.
+    #[inline(always)]
+    fn load_fixed<const N: usize>(&mut self, xs: &[Interval]) -> bool {
+        let (lo, hi) = (&mut self.lo[..N], &mut self.hi[..N]);
+        let mut empty = false;
+        for i in 0..N {
+            let x = xs[i];
+            lo[i] = x.lo;
+            hi[i] = x.hi;
+            empty |= x.lo > x.hi;
+        }
+        !empty
+    }
+
+    /// [`IntervalVec::store`] for a hot loop that discards an empty box: false if some interval
+    /// is empty (the copy may then be incomplete). Unrolled by length as
+    /// [`IntervalVec::load_nonempty`].
     ///
     /// # Panics
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn store_nonempty(&self, xs: &mut [Interval]) -> bool {
+        macro_rules! fixed {
+            ($($n:literal)*) => {
+                match xs.len() {
+                    $($n => return self.store_fixed::<$n>(xs),)*
+                    _ => {}
+                }
+            };
+        }
+        fixed!(1 2 3 4 5 6 7);
         let n = xs.len();
         for ((x, &lo), &hi) in xs.iter_mut().zip(&self.lo[..n]).zip(&self.hi[..n]) {
             let v = Interval { lo, hi };
@@ -134,6 +169,25 @@ impl IntervalVec {
                 return false;
             }
             *x = v;
+        }
+        true
+    }
+
+    /// [`IntervalVec::store_nonempty`] of exactly `N` intervals, unrolled.
+    #[inline(always)]
+    fn store_fixed<const N: usize>(&self, xs: &mut [Interval]) -> bool {
+        let (lo, hi) = (&self.lo[..N], &self.hi[..N]);
+        for i in 0..N {
+            // A branch per interval: without it the copy is vectorised, and its 16-byte loads
+            // of two bounds just stored one by one stall (see the type's doc), 15 % of a ring
+            // contraction.
+            if lo[i] > hi[i] {
+                return false;
+            }
+            xs[i] = Interval {
+                lo: lo[i],
+                hi: hi[i],
+            };
         }
         true
     }
