@@ -95,6 +95,9 @@ pub struct Tape {
     /// The outputs whose target no step applies (a variable, constant or parameter output,
     /// or a second output on the same slot): revised by a loop after the forward pass.
     loose_outputs: Vec<u32>,
+    /// HC4 runs the last step's backward step right after its forward step (see
+    /// [`Tape::hc4_but_vars`]): that step applies a target and no output is loose.
+    fuse_last: bool,
     /// Slot of parameter k, if the parameter is used.
     params: Vec<Option<u32>>,
     var_used: Vec<bool>,
@@ -423,6 +426,8 @@ impl Tape {
             }
         }
         let steps = fuse_sums_of_squares(steps, &instrs, first_instr_slot, &outputs);
+        let fuse_last =
+            steps.last().is_some_and(|s| s.target != NO_TARGET) && loose_outputs.is_empty();
         // Slots and sinks, then padding (entire, never used) to a power of two: the hot loops
         // index the workspace modulo its length, which needs no bounds checks (see `Ws`).
         let n_ws = init.len();
@@ -444,6 +449,7 @@ impl Tape {
             n_slots,
             n_ws,
             outputs,
+            fuse_last,
             loose_outputs,
             params,
             var_used,
@@ -504,7 +510,7 @@ impl Tape {
 
     #[inline(always)]
     fn forward_ws<R: Rounding>(&self, r: R, vals: &mut Ws<'_>) {
-        self.forward_revise_ws::<R, false>(r, vals, &[], &mut Flags::none());
+        Self::forward_revise_ws::<R, false>(&self.steps, r, vals, &[], &mut Flags::none());
     }
 
     /// The forward pass; with `REVISE`, each step computing an output intersects it with its
@@ -512,46 +518,15 @@ impl Tape {
     /// one is then empty (the box is infeasible, the pass stops there).
     #[inline(always)]
     fn forward_revise_ws<R: Rounding, const REVISE: bool>(
-        &self,
+        steps: &[Step],
         r: R,
         vals: &mut Ws<'_>,
         targets: &[Interval],
         dirty: &mut Flags<'_>,
     ) -> bool {
-        for s in &self.steps {
+        for s in steps {
             let a = vals.get(s.a);
-            // The second operand is loaded by the binary arms only.
-            let b = || vals.get(s.b);
-            let f = match s.code {
-                Code::Neg => -a,
-                Code::Sqr => r.sqr(a),
-                Code::Sqrt => r.sqrt(a),
-                Code::Powi(n) => a.powi(n),
-                Code::Sin => a.sin(),
-                Code::Cos => a.cos(),
-                Code::Exp => a.exp(),
-                Code::Ln => a.ln(),
-                Code::Abs => a.abs(),
-                Code::Add => r.add(a, b()),
-                Code::Sub => r.sub(a, b()),
-                Code::Mul => r.mul(a, b()),
-                Code::Div => r.div(a, b()),
-                Code::Atan2 => a.atan2(b()),
-                Code::Min => a.min(b()),
-                Code::Max => a.max(b()),
-                Code::Same(o) => eval(Op::Binary(o), a, a),
-                Code::AddSqr => {
-                    let sq = r.sqr(b());
-                    vals.set(s.aux, sq); // every slot keeps its forward value (gradients read it)
-                    r.add(a, sq)
-                }
-                Code::SqrAddSqr => {
-                    let (sa, sb) = (r.sqr(a), r.sqr(b()));
-                    vals.set(s.aux2, sa);
-                    vals.set(s.aux, sb);
-                    r.add(sa, sb)
-                }
-            };
+            let f = forward_step(r, vals, s, a).0;
             if REVISE && s.target != NO_TARGET {
                 if !revise_output(vals, dirty, s.out, f, targets[s.target as usize]) {
                     return false;
@@ -626,7 +601,28 @@ impl Tape {
     ) -> bool {
         let mut vals = Ws::new(vals, self.init.len());
         let dirty = &mut Flags::new(dirty, &vals);
-        if !self.forward_revise_ws::<R, true>(r, &mut vals, targets, dirty) {
+        if let Some((last, rest)) = self.steps.split_last().filter(|_| self.fuse_last) {
+            // The last step's backward step follows its forward step at once: its result,
+            // operand and squares stay in registers (and its change flag is not used), where
+            // the two passes stored and reloaded them (two store-to-load round trips on the
+            // critical path, and a second dispatch).
+            if !Self::forward_revise_ws::<R, true>(rest, r, &mut vals, targets, dirty) {
+                return false;
+            }
+            let a = vals.get(last.a); // no step below writes it: not an output, not loose
+            let (f, t) = forward_step(r, &mut vals, last, a);
+            let z = f & targets[last.target as usize];
+            vals.set(last.out, z);
+            if z.is_empty() {
+                return false;
+            }
+            self.reset_sinks(&mut vals);
+            if narrowed(z, f) {
+                backward_step(r, &mut vals, dirty, last, z, a, |_| t);
+            }
+            return self.backward_steps(r, &mut vals, dirty, rest);
+        }
+        if !Self::forward_revise_ws::<R, true>(&self.steps, r, &mut vals, targets, dirty) {
             return false;
         }
         for &k in &self.loose_outputs {
@@ -659,10 +655,29 @@ impl Tape {
 
     #[inline(always)]
     fn backward_ws<R: Rounding>(&self, r: R, vals: &mut Ws<'_>, dirty: &mut Flags<'_>) -> bool {
+        self.reset_sinks(vals);
+        self.backward_steps(r, vals, dirty, &self.steps)
+    }
+
+    /// Sets the sinks entire (see [`Step`]), before a backward pass.
+    #[inline(always)]
+    fn reset_sinks(&self, vals: &mut Ws<'_>) {
         for k in self.n_slots..self.n_ws {
             vals.set(k as u32, Interval::ENTIRE);
         }
-        for s in self.steps.iter().rev() {
+    }
+
+    /// The backward pass over `steps` (a prefix of the tape's), in reverse order, and the
+    /// final emptiness test of the sinks (see [`Tape::backward_ws`]).
+    #[inline(always)]
+    fn backward_steps<R: Rounding>(
+        &self,
+        r: R,
+        vals: &mut Ws<'_>,
+        dirty: &mut Flags<'_>,
+        steps: &[Step],
+    ) -> bool {
+        for s in steps.iter().rev() {
             // Read and cleared: each instruction slot is the result of one step only, so the
             // flags are all false again at the end (the caller need not clear them).
             if !dirty.take(s.out) {
@@ -670,92 +685,9 @@ impl Tape {
             }
             let z = vals.get(s.out);
             let a = vals.get(s.a);
-            let b = || vals.get(s.b);
-            let (wa, wb) = (s.wa, s.wb);
-            // Each arm stores its results itself (no tuple merged after the match: that went
-            // through memory and stalled store forwarding).
-            match s.code {
-                Code::Neg => store(vals, dirty, wa, iv::neg_rev(z, a), a),
-                Code::Sqr => store(vals, dirty, wa, r.sqr_rev(z, a), a),
-                Code::Sqrt => store(vals, dirty, wa, r.sqrt_rev(z, a), a),
-                Code::Powi(n) => store(vals, dirty, wa, iv::powi_rev(z, a, n), a),
-                Code::Sin => store(vals, dirty, wa, iv::sin_rev(z, a), a),
-                Code::Cos => store(vals, dirty, wa, iv::cos_rev(z, a), a),
-                Code::Exp => store(vals, dirty, wa, iv::exp_rev(z, a), a),
-                Code::Ln => store(vals, dirty, wa, iv::ln_rev(z, a), a),
-                Code::Abs => store(vals, dirty, wa, iv::abs_rev(z, a), a),
-                Code::Add => {
-                    let bv = b();
-                    let (a2, b2) = r.add_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Sub => {
-                    let bv = b();
-                    let (a2, b2) = r.sub_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Mul => {
-                    let bv = b();
-                    let (a2, b2) = r.mul_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Div => {
-                    let bv = b();
-                    let (a2, b2) = r.div_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Atan2 => {
-                    let bv = b();
-                    let (a2, b2) = iv::atan2_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Min => {
-                    let bv = b();
-                    let (a2, b2) = iv::min_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Max => {
-                    let bv = b();
-                    let (a2, b2) = iv::max_rev(z, a, bv);
-                    store(vals, dirty, wa, a2, a);
-                    store(vals, dirty, wb, b2, bv);
-                }
-                Code::Same(o) => {
-                    let (a2, b2) = rev(Op::Binary(o), z, a, a);
-                    store(vals, dirty, wa, a2 & b2, a);
-                }
-                Code::AddSqr => {
-                    // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one
-                    // skipped, exactly, when the first left `t` as it was.
-                    let (bv, t) = (b(), vals.get(s.aux));
-                    let (a2, t2) = r.add_rev(z, a, t);
-                    store(vals, dirty, wa, a2, a);
-                    if narrowed(t2, t) {
-                        vals.set(s.aux, t2);
-                        store(vals, dirty, wb, r.sqr_rev(t2, bv), bv);
-                    }
-                }
-                Code::SqrAddSqr => {
-                    // As `AddSqr`, for both terms (their operands are distinct slots, so the
-                    // order of the two square steps does not matter).
-                    let (bv, ta, tb) = (b(), vals.get(s.aux2), vals.get(s.aux));
-                    let (ta2, tb2) = r.add_rev(z, ta, tb);
-                    if narrowed(ta2, ta) {
-                        vals.set(s.aux2, ta2);
-                        store(vals, dirty, wa, r.sqr_rev(ta2, a), a);
-                    }
-                    if narrowed(tb2, tb) {
-                        vals.set(s.aux, tb2);
-                        store(vals, dirty, wb, r.sqr_rev(tb2, bv), bv);
-                    }
-                }
-            }
+            backward_step(r, vals, dirty, s, z, a, |v: &Ws| {
+                (v.get(s.aux2), v.get(s.aux))
+            });
         }
         // See `Step`: an empty slot anywhere shows in a variable or a sink.
         !vals.0.any_empty(self.n_slots..self.n_ws)
@@ -1202,6 +1134,153 @@ fn revise_output(vals: &mut Ws, dirty: &mut Flags, o: u32, f: Interval, y: Inter
     !v.is_empty()
 }
 
+/// One step of the forward pass on its first operand `a` (the other operands are read from
+/// `vals`): the result, and for [`Code::AddSqr`] and [`Code::SqrAddSqr`] the squares stored in
+/// `aux2` and `aux` (entire otherwise), for a backward step that follows at once.
+#[inline(always)]
+fn forward_step<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    s: &Step,
+    a: Interval,
+) -> (Interval, (Interval, Interval)) {
+    // The second operand is loaded by the binary arms only.
+    let b = || vals.get(s.b);
+    let mut t = (Interval::ENTIRE, Interval::ENTIRE);
+    let f = match s.code {
+        Code::Neg => -a,
+        Code::Sqr => r.sqr(a),
+        Code::Sqrt => r.sqrt(a),
+        Code::Powi(n) => a.powi(n),
+        Code::Sin => a.sin(),
+        Code::Cos => a.cos(),
+        Code::Exp => a.exp(),
+        Code::Ln => a.ln(),
+        Code::Abs => a.abs(),
+        Code::Add => r.add(a, b()),
+        Code::Sub => r.sub(a, b()),
+        Code::Mul => r.mul(a, b()),
+        Code::Div => r.div(a, b()),
+        Code::Atan2 => a.atan2(b()),
+        Code::Min => a.min(b()),
+        Code::Max => a.max(b()),
+        Code::Same(o) => eval(Op::Binary(o), a, a),
+        Code::AddSqr => {
+            let sq = r.sqr(b());
+            vals.set(s.aux, sq); // every slot keeps its forward value (gradients read it)
+            t.1 = sq;
+            r.add(a, sq)
+        }
+        Code::SqrAddSqr => {
+            let (sa, sb) = (r.sqr(a), r.sqr(b()));
+            vals.set(s.aux2, sa);
+            vals.set(s.aux, sb);
+            t = (sa, sb);
+            r.add(sa, sb)
+        }
+    };
+    (f, t)
+}
+
+/// One step of the backward pass, on the step's narrowed result `z` and first operand `a`;
+/// `aux` reads the values of slots `aux2` and `aux` (a fused step's squares), called by those
+/// steps only. Stores the narrowed operands and marks those that changed.
+#[inline(always)]
+fn backward_step<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    dirty: &mut Flags<'_>,
+    s: &Step,
+    z: Interval,
+    a: Interval,
+    aux: impl FnOnce(&Ws<'_>) -> (Interval, Interval),
+) {
+    let b = || vals.get(s.b);
+    let (wa, wb) = (s.wa, s.wb);
+    match s.code {
+        Code::Neg => store(vals, dirty, wa, iv::neg_rev(z, a), a),
+        Code::Sqr => store(vals, dirty, wa, r.sqr_rev(z, a), a),
+        Code::Sqrt => store(vals, dirty, wa, r.sqrt_rev(z, a), a),
+        Code::Powi(n) => store(vals, dirty, wa, iv::powi_rev(z, a, n), a),
+        Code::Sin => store(vals, dirty, wa, iv::sin_rev(z, a), a),
+        Code::Cos => store(vals, dirty, wa, iv::cos_rev(z, a), a),
+        Code::Exp => store(vals, dirty, wa, iv::exp_rev(z, a), a),
+        Code::Ln => store(vals, dirty, wa, iv::ln_rev(z, a), a),
+        Code::Abs => store(vals, dirty, wa, iv::abs_rev(z, a), a),
+        Code::Add => {
+            let bv = b();
+            let (a2, b2) = r.add_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Sub => {
+            let bv = b();
+            let (a2, b2) = r.sub_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Mul => {
+            let bv = b();
+            let (a2, b2) = r.mul_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Div => {
+            let bv = b();
+            let (a2, b2) = r.div_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Atan2 => {
+            let bv = b();
+            let (a2, b2) = iv::atan2_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Min => {
+            let bv = b();
+            let (a2, b2) = iv::min_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Max => {
+            let bv = b();
+            let (a2, b2) = iv::max_rev(z, a, bv);
+            store(vals, dirty, wa, a2, a);
+            store(vals, dirty, wb, b2, bv);
+        }
+        Code::Same(o) => {
+            let (a2, b2) = rev(Op::Binary(o), z, a, a);
+            store(vals, dirty, wa, a2 & b2, a);
+        }
+        Code::AddSqr => {
+            // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one
+            // skipped, exactly, when the first left `t` as it was.
+            let (bv, t) = (b(), aux(vals).1);
+            let (a2, t2) = r.add_rev(z, a, t);
+            store(vals, dirty, wa, a2, a);
+            if narrowed(t2, t) {
+                vals.set(s.aux, t2);
+                store(vals, dirty, wb, r.sqr_rev(t2, bv), bv);
+            }
+        }
+        Code::SqrAddSqr => {
+            // As `AddSqr`, for both terms (their operands are distinct slots, so the
+            // order of the two square steps does not matter).
+            let (bv, (ta, tb)) = (b(), aux(vals));
+            let (ta2, tb2) = r.add_rev(z, ta, tb);
+            if narrowed(ta2, ta) {
+                vals.set(s.aux2, ta2);
+                store(vals, dirty, wa, r.sqr_rev(ta2, a), a);
+            }
+            if narrowed(tb2, tb) {
+                vals.set(s.aux, tb2);
+                store(vals, dirty, wb, r.sqr_rev(tb2, bv), bv);
+            }
+        }
+    }
+}
+
 /// Stores a narrowed operand and marks its slot if it changed.
 #[inline(always)]
 fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval) {
@@ -1483,6 +1562,77 @@ mod tests {
 
     /// Outputs applied by their step and outputs revised by the loop (a bare variable, a
     /// second target on a shared slot) together give the intersection of all the targets.
+    #[test]
+    fn the_fused_last_step_contracts_as_the_two_passes() {
+        use crate::test_rng::uniform;
+        let (x, y, w) = (Expr::var(0), Expr::var(1), Expr::var(2));
+        let c = |v: f64| Expr::constant(v);
+        // Each list's last step is a different operation (the fused one).
+        let cases: Vec<(Vec<Expr>, Vec<Interval>)> = vec![
+            (vec![x.sqr() + y.sqr()], vec![Interval::new(1.0, 1.01)]),
+            (vec![&x + y.sqr()], vec![Interval::new(0.5, 0.7)]),
+            (
+                vec![
+                    &x * &y - w.sin(),
+                    (&x - 1.0).sqr() + (&y + 0.5).sqr() + w.sqr(),
+                ],
+                vec![Interval::new(-0.2, 0.1), Interval::new(0.3, 0.9)],
+            ),
+            (
+                vec![(&x - &y) * (&w + 2.0)],
+                vec![Interval::new(-0.5, 0.25)],
+            ),
+            (vec![&x / (c(0.5) + w.sqr())], vec![Interval::new(0.1, 0.4)]),
+            (
+                vec![(x.sqr() + y.sqr()).sqrt()],
+                vec![Interval::new(0.2, 0.5)],
+            ),
+            (vec![w.cos() * &x + &y], vec![Interval::new(-0.1, 0.1)]),
+            (vec![&x * &x - &y], vec![Interval::new(0.0, 0.3)]),
+        ];
+        let (mut centre, mut radius) = (uniform(5, -1.5, 1.5), uniform(9, 0.0, 1.2));
+        let mut narrowed = 0;
+        for (exprs, targets) in &cases {
+            let tape = Tape::compile(exprs, 3);
+            assert!(tape.fuse_last, "{exprs:?}");
+            let (mut fused, mut split) = (tape.workspace(), tape.workspace());
+            let mut dirty = vec![false; fused.len()];
+            for _ in 0..1500 {
+                let b: Vec<Interval> = (0..3)
+                    .map(|_| {
+                        let m = centre();
+                        Interval::new(m - radius(), m + radius())
+                    })
+                    .collect();
+                fused.load(&b);
+                let ok_fused = tape.hc4_but_vars(Portable, &mut fused, targets, &mut dirty)
+                    && !fused.any_empty(0..3);
+                // The two passes one after the other (as the centred form runs them).
+                split.load(&b);
+                tape.forward(&mut split);
+                let ok_split = tape.revise_but_vars(Portable, &mut split, targets, &mut dirty)
+                    && !split.any_empty(0..3);
+                assert_eq!(ok_fused, ok_split, "{exprs:?} on {b:?}");
+                if !ok_fused {
+                    continue;
+                }
+                for (i, bi) in b.iter().enumerate() {
+                    let (p, q) = (fused.get(i), split.get(i));
+                    assert!(
+                        p.inf().to_bits() == q.inf().to_bits()
+                            && p.sup().to_bits() == q.sup().to_bits(),
+                        "{exprs:?} on {b:?}: {p} vs {q}"
+                    );
+                    narrowed += usize::from(p != *bi);
+                }
+            }
+        }
+        assert!(narrowed > 2000, "only {narrowed} variables narrowed");
+        // A loose output (here the variable x) keeps the two passes.
+        let loose = Tape::compile(&[x.clone(), x.sqr() + y.sqr()], 2);
+        assert!(!loose.fuse_last);
+    }
+
     #[test]
     fn every_target_is_applied_whether_by_its_step_or_by_the_loop() {
         use crate::{Contractor, CtcTape};
