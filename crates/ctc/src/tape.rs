@@ -1255,13 +1255,14 @@ fn backward_step<R: Rounding>(
         }
         Code::AddSqr => {
             // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one
-            // skipped, exactly, when the first left `t` as it was.
+            // skipped, exactly, when the first left `t` as it was. The narrowed `t ⊆ b²` has
+            // no negative point (or is empty), so the reverse square need not clamp it.
             let (bv, t) = (b(), aux(vals).1);
             let (a2, t2) = r.add_rev(z, a, t);
             store(vals, dirty, wa, a2, a);
             if narrowed(t2, t) {
                 vals.set(s.aux, t2);
-                store(vals, dirty, wb, r.sqr_rev(t2, bv), bv);
+                store(vals, dirty, wb, r.sqr_rev_nonneg(t2, bv), bv);
             }
         }
         Code::SqrAddSqr => {
@@ -1271,11 +1272,11 @@ fn backward_step<R: Rounding>(
             let (ta2, tb2) = r.add_rev(z, ta, tb);
             if narrowed(ta2, ta) {
                 vals.set(s.aux2, ta2);
-                store(vals, dirty, wa, r.sqr_rev(ta2, a), a);
+                store(vals, dirty, wa, r.sqr_rev_nonneg(ta2, a), a);
             }
             if narrowed(tb2, tb) {
                 vals.set(s.aux, tb2);
-                store(vals, dirty, wb, r.sqr_rev(tb2, bv), bv);
+                store(vals, dirty, wb, r.sqr_rev_nonneg(tb2, bv), bv);
             }
         }
     }

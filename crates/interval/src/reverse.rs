@@ -209,7 +209,28 @@ pub fn sqr_rev(z: Interval, x: Interval) -> Interval {
 
 #[inline(always)]
 pub(crate) fn sqr_rev_with<R: Rounding>(rnd: R, z: Interval, x: Interval) -> Interval {
-    let r = rnd.sqrt(z); // empty if z is (or z < 0); then so is every piece below
+    // Empty if z is (or z < 0); then so is every piece below.
+    sqr_rev_of_root(rnd.sqrt(z), x)
+}
+
+/// [`sqr_rev_with`] for a `z` that is empty or has no negative point (a narrowed square, in
+/// a tape): `√z` without intersecting `z` with `[0, +∞]` first, a `max` fewer on the
+/// critical path of every range constraint's backward step. The same set as `sqr_rev`; a
+/// bound may differ in the sign of a zero (`z.lo = −0` gives `√−0 = −0`).
+#[inline(always)]
+pub(crate) fn sqr_rev_nonneg_with<R: Rounding>(rnd: R, z: Interval, x: Interval) -> Interval {
+    debug_assert!(z.is_empty() || z.lo >= 0.0, "sqr_rev_nonneg of {z:?}");
+    let r = if z.is_empty() {
+        Interval::EMPTY
+    } else {
+        Interval::raw(rnd.sqrt_down(z.lo), rnd.sqrt_up(z.hi))
+    };
+    sqr_rev_of_root(r, x)
+}
+
+/// `x ∩ (−r ∪ r)` for `r = √z` (the end of [`sqr_rev_with`]).
+#[inline(always)]
+fn sqr_rev_of_root(r: Interval, x: Interval) -> Interval {
     if x.lo > 0.0 {
         return x & r; // x ∩ −r ⊆ [−∞, 0] is empty (also when x is)
     }
@@ -712,5 +733,52 @@ mod tests {
                 assert_eq!(bits(sqr_rev(z, x)), bits(want), "z={z} x={x}");
             }
         }
+    }
+
+    /// On a `z` with no negative point (or empty), `sqr_rev_nonneg` is `sqr_rev`, as a set,
+    /// on every back-end there is; its bounds differ at most in the sign of a zero.
+    #[test]
+    fn sqr_rev_nonneg_is_sqr_rev_where_it_applies() {
+        let pts = [
+            -4.0,
+            -1.0,
+            -0.0,
+            0.0,
+            1e-300,
+            0.25,
+            1.0,
+            2.0,
+            9.0,
+            f64::INFINITY,
+        ];
+        let mut ivs = vec![Interval::EMPTY];
+        for &a in &pts {
+            for &b in &pts {
+                if a <= b {
+                    ivs.push(Interval::new(a, b));
+                }
+            }
+        }
+        ivs.push(Interval::new(f64::NEG_INFINITY, 1.0));
+        let (mut checked, mut hw_checked) = (0, 0);
+        for &z in ivs.iter().filter(|z| z.is_empty() || z.inf() >= 0.0) {
+            for &x in &ivs {
+                let want = sqr_rev(z, x);
+                let got = sqr_rev_nonneg_with(Portable, z, x);
+                // `==` compares bounds as numbers (−0 = +0); empty equals empty.
+                assert!(got == want, "z={z} x={x}: {got} vs {want}");
+                checked += 1;
+                if let Some(hw) = crate::rounding::preferred() {
+                    let got = sqr_rev_nonneg_with(hw, z, x);
+                    assert!(
+                        got == sqr_rev_with(hw, z, x),
+                        "hardware, z={z} x={x}: {got}"
+                    );
+                    hw_checked += 1;
+                }
+            }
+        }
+        assert!(checked > 1000, "{checked}");
+        assert!(hw_checked == 0 || hw_checked == checked);
     }
 }

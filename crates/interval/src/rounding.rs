@@ -131,6 +131,13 @@ pub trait Rounding: Copy + Send + Sync + std::fmt::Debug + 'static {
     fn sqr_rev(self, z: Interval, x: Interval) -> Interval {
         reverse::sqr_rev_with(self, z, x)
     }
+    /// [`crate::sqr_rev`] for a `z` that is empty or has no negative point, such as a
+    /// narrowed square: the same set, one operation fewer (a bound may differ in the sign of
+    /// a zero).
+    #[inline(always)]
+    fn sqr_rev_nonneg(self, z: Interval, x: Interval) -> Interval {
+        reverse::sqr_rev_nonneg_with(self, z, x)
+    }
     /// [`crate::sqrt_rev`].
     #[inline(always)]
     fn sqrt_rev(self, z: Interval, x: Interval) -> Interval {
