@@ -443,12 +443,12 @@ pub(crate) fn sqr_with<R: Rounding>(r: R, x: Interval) -> Interval {
     // No NaN here (non-empty bounds; a product of a nonzero by itself), so the cheap
     // min/max apply; `max(0)` repairs a lower bound stepped below an underflowed zero.
     if l >= 0.0 {
-        Interval::raw(r.sqr_down0(l), r.mul_up(h, h))
+        Interval::raw(r.sqr_down0(l), r.sqr_up(h))
     } else if h <= 0.0 {
-        Interval::raw(r.sqr_down0(h), r.mul_up(l, l))
+        Interval::raw(r.sqr_down0(h), r.sqr_up(l))
     } else {
         let m = fmax(-l, h);
-        Interval::raw(0.0, r.mul_up(m, m))
+        Interval::raw(0.0, r.sqr_up(m))
     }
 }
 

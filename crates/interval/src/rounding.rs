@@ -75,6 +75,11 @@ pub trait Rounding: Copy + Send + Sync + std::fmt::Debug + 'static {
     fn sqr_down0(self, x: f64) -> f64 {
         round::fmax(self.mul_down(x, x), 0.0)
     }
+    /// `x·x` rounded towards +∞.
+    #[inline(always)]
+    fn sqr_up(self, x: f64) -> f64 {
+        self.mul_up(x, x)
+    }
 
     /// [`Interval::add`].
     #[inline(always)]
@@ -252,14 +257,6 @@ mod hw {
     use super::{Rounding, RoundingTask};
     use crate::Interval;
     use crate::round::{fmax, fmin};
-    use std::arch::x86_64::{
-        __m128d, _MM_FROUND_NO_EXC, _MM_FROUND_TO_NEG_INF, _MM_FROUND_TO_POS_INF, _mm_add_round_sd,
-        _mm_cvtsd_f64, _mm_div_round_sd, _mm_mul_round_sd, _mm_set_sd, _mm_sqrt_round_sd,
-    };
-
-    const DOWN: i32 = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
-    const UP: i32 = _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC;
-
     /// Hardware directed rounding (AVX-512 embedded rounding). A value exists only on a CPU
     /// with AVX-512F: see [`Avx512::detect`] and the module doc.
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -292,63 +289,90 @@ mod hw {
         }
     }
 
-    /// One scalar operation with embedded rounding on lane 0.
+    /// One scalar operation with embedded rounding, as one instruction of inline assembly.
+    ///
+    /// Not the `_mm_*_round_sd` intrinsics: they take vectors, and the compiler zeroed the
+    /// upper lane of each operand first (a `vmovq` per operand, on the critical path), though
+    /// only lane 0 is read.
     macro_rules! rounded {
-        ($op:ident, $mode:expr, $a:expr, $b:expr) => {{
+        ($insn:literal, $mode:literal, $a:expr, $b:expr) => {{
             let (a, b): (f64, f64) = ($a, $b);
+            let r: f64;
             // SAFETY: only used in methods of `Avx512`, whose receiver proves the feature
-            // (module doc); `_mm_set_sd`/`_mm_cvtsd_f64` are SSE2, part of x86-64.
+            // (module doc). The instruction reads two registers and writes one: no memory,
+            // no stack, no flags (`sae` suppresses every floating-point exception).
             unsafe {
-                let r: __m128d = $op::<{ $mode }>(_mm_set_sd(a), _mm_set_sd(b));
-                _mm_cvtsd_f64(r)
+                std::arch::asm!(
+                    concat!($insn, " {r}, {a}, {b}, {{", $mode, "}}"),
+                    r = lateout(xmm_reg) r,
+                    a = in(xmm_reg) a,
+                    b = in(xmm_reg) b,
+                    options(pure, nomem, nostack, preserves_flags),
+                );
             }
+            r
         }};
     }
 
     impl Rounding for Avx512 {
         #[inline(always)]
         fn add_down(self, a: f64, b: f64) -> f64 {
-            rounded!(_mm_add_round_sd, DOWN, a, b)
+            rounded!("vaddsd", "rd-sae", a, b)
         }
         #[inline(always)]
         fn add_up(self, a: f64, b: f64) -> f64 {
-            rounded!(_mm_add_round_sd, UP, a, b)
+            rounded!("vaddsd", "ru-sae", a, b)
+        }
+        // The subtraction itself, not `a + (−b)`: the same result (IEEE 754 defines them
+        // alike, signed zeros included), without the sign flip on the critical path.
+        #[inline(always)]
+        fn sub_down(self, a: f64, b: f64) -> f64 {
+            rounded!("vsubsd", "rd-sae", a, b)
+        }
+        #[inline(always)]
+        fn sub_up(self, a: f64, b: f64) -> f64 {
+            rounded!("vsubsd", "ru-sae", a, b)
         }
         #[inline(always)]
         fn mul_down(self, a: f64, b: f64) -> f64 {
             if a == 0.0 || b == 0.0 {
                 return 0.0;
             }
-            rounded!(_mm_mul_round_sd, DOWN, a, b)
+            rounded!("vmulsd", "rd-sae", a, b)
         }
         #[inline(always)]
         fn mul_up(self, a: f64, b: f64) -> f64 {
             if a == 0.0 || b == 0.0 {
                 return 0.0;
             }
-            rounded!(_mm_mul_round_sd, UP, a, b)
+            rounded!("vmulsd", "ru-sae", a, b)
         }
         #[inline(always)]
         fn div_down(self, a: f64, b: f64) -> f64 {
-            rounded!(_mm_div_round_sd, DOWN, a, b)
+            rounded!("vdivsd", "rd-sae", a, b)
         }
         #[inline(always)]
         fn div_up(self, a: f64, b: f64) -> f64 {
-            rounded!(_mm_div_round_sd, UP, a, b)
+            rounded!("vdivsd", "ru-sae", a, b)
         }
         #[inline(always)]
         fn sqrt_down(self, a: f64) -> f64 {
-            // `_mm_sqrt_round_sd(a, b)` takes the root of `b`'s lane 0.
-            rounded!(_mm_sqrt_round_sd, DOWN, a, a)
+            // `vsqrtsd r, a, b` takes the root of `b` (and the upper lane of `a`).
+            rounded!("vsqrtsd", "rd-sae", a, a)
         }
         #[inline(always)]
         fn sqrt_up(self, a: f64) -> f64 {
-            rounded!(_mm_sqrt_round_sd, UP, a, a)
+            rounded!("vsqrtsd", "ru-sae", a, a)
         }
         #[inline(always)]
         fn sqr_down0(self, x: f64) -> f64 {
             // x·x ≥ 0 rounded down is ≥ 0 (an underflow rounds to +0): no zero test needed.
-            rounded!(_mm_mul_round_sd, DOWN, x, x)
+            rounded!("vmulsd", "rd-sae", x, x)
+        }
+        #[inline(always)]
+        fn sqr_up(self, x: f64) -> f64 {
+            // No `0 × ∞` in a square: no zero test needed.
+            rounded!("vmulsd", "ru-sae", x, x)
         }
 
         #[inline(always)]
@@ -359,8 +383,8 @@ mod hw {
             // lies between the least rounded-down and the greatest rounded-up corner.
             let m = fmax(fmax(a.abs(), b.abs()), fmax(c.abs(), d.abs()));
             if m < f64::INFINITY {
-                let lo = |u: f64, v: f64| rounded!(_mm_mul_round_sd, DOWN, u, v);
-                let hi = |u: f64, v: f64| rounded!(_mm_mul_round_sd, UP, u, v);
+                let lo = |u: f64, v: f64| rounded!("vmulsd", "rd-sae", u, v);
+                let hi = |u: f64, v: f64| rounded!("vmulsd", "ru-sae", u, v);
                 return Interval {
                     lo: fmin(fmin(lo(a, c), lo(a, d)), fmin(lo(b, c), lo(b, d))),
                     hi: fmax(fmax(hi(a, c), hi(a, d)), fmax(hi(b, c), hi(b, d))),
@@ -491,6 +515,14 @@ mod tests {
                         (lo, hi),
                         "{a:e} + {b:e}"
                     );
+                    // The subtraction of −b, bit for bit (signed zeros included).
+                    let bits = |(x, y): (f64, f64)| (x.to_bits(), y.to_bits());
+                    assert_eq!(
+                        bits((hw.sub_down(a, -b), hw.sub_up(a, -b))),
+                        bits((hw.add_down(a, b), hw.add_up(a, b))),
+                        "{a:e} − {:e}",
+                        -b
+                    );
                     checked += 1;
                 }
                 // Product: the FMA residual (correctly rounded, in software if need be) has
@@ -518,6 +550,12 @@ mod tests {
                     checked += 1;
                 }
             }
+            // Square: as the product (no `0 × ∞` to special-case).
+            assert_eq!(
+                (hw.sqr_down0(a).max(0.0), hw.sqr_up(a)),
+                (hw.mul_down(a, a).max(0.0), hw.mul_up(a, a)),
+                "{a:e}²"
+            );
             // Square root: `a − s²` has the sign of `√a − s`.
             if a > TINY && a.is_finite() {
                 let s = a.sqrt();
