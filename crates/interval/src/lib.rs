@@ -32,7 +32,7 @@
 //!   target flags), hot loops can run the same algorithms for `+ − × ÷ √ sqr` and their
 //!   reverses on [`Avx512`], whose instructions carry their own directed rounding mode: each
 //!   bound is then the exact directed rounding in one instruction (tightest; basic operations
-//!   1.5–2.3× faster). [`Interval`]'s methods always round portably.
+//!   1.3–1.9× faster). [`Interval`]'s methods always round portably.
 //! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
 //!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
 //!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.

@@ -8,8 +8,9 @@
 //! rounding mode (`vaddsd {rd-sae}`: "embedded rounding", no change to the FPU control word),
 //! so `a + b` rounded down is one instruction, exact (the largest double `≤ a + b`), as fast as
 //! a plain add. The outward step of the portable path costs four more floating-point
-//! operations per bound, dependent on each other (measured: basic operations 1.5–2.3× faster
-//! here, the ring's HC4 1.3–1.5×; `cargo bench -p setloc-interval --bench ops`). It exists
+//! operations per bound, dependent on each other (measured: `+ × ÷ sqr add_rev` 1.3–1.9×
+//! faster here, the ring's HC4 1.7×; `cargo bench -p setloc-interval --bench ops`,
+//! `cargo bench -p setloc-ctc --bench engine`). It exists
 //! only where the CPU has AVX-512F, found at run time ([`Avx512::detect`]); setloc is still
 //! built with no target-cpu flags.
 //!
@@ -19,13 +20,17 @@
 //! [`Avx512::run`], which compiles the loop (a [`RoundingTask`]) with AVX-512 enabled.
 //!
 //! # Why `unsafe` here, and why it is sound
-//! This module is the crate's only `unsafe` code. The AVX-512 intrinsics are `unsafe` to call
-//! from code not compiled with the `avx512f` feature, because on a CPU without it they are
-//! illegal instructions. Every call is made through a value of type [`Avx512`], and that type
+//! This module is the crate's only `unsafe` code: the rounded operations are one AVX-512
+//! instruction each, written as inline assembly (`unsafe`) and run inside a
+//! `#[target_feature(enable = "avx512f")]` entry point (`unsafe` to call). Both obligations are
+//! the same two facts. First, on a CPU without AVX-512F these are illegal instructions: every
+//! one is reached through a value of type [`Avx512`], and that type
 //! has exactly one constructor, [`Avx512::detect`], which returns `Some` only after
 //! `is_x86_feature_detected!("avx512f")` (CPUID plus the OS's register-state check) said yes.
 //! A value is therefore a proof that the instructions exist; it is `Copy` but cannot be forged.
-//! On other targets the type is uninhabited.
+//! On other targets the type is uninhabited. Second, each assembly block tells the compiler
+//! exactly what its one instruction does: it reads two `xmm` registers and writes a third,
+//! touches no memory, stack or flags (`sae` suppresses the floating-point exception flags too).
 //!
 //! Embedded rounding obeys the IEEE 754 directed modes exactly, including overflow (rounded
 //! toward zero to `±MAX` on the inner side, as [`crate::round`] requires) and subnormals. It
