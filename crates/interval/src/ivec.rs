@@ -2,6 +2,23 @@
 
 use crate::Interval;
 
+/// `return $f::<N>(args)` for `N = $len` when that is 1 to 7 (a box's inline capacity, see
+/// [`IntervalVec::load_nonempty`]); nothing otherwise.
+macro_rules! return_unrolled {
+    ($len:expr, $f:ident($($arg:expr),*)) => {
+        match $len {
+            1 => return $f::<1>($($arg),*),
+            2 => return $f::<2>($($arg),*),
+            3 => return $f::<3>($($arg),*),
+            4 => return $f::<4>($($arg),*),
+            5 => return $f::<5>($($arg),*),
+            6 => return $f::<6>($($arg),*),
+            7 => return $f::<7>($($arg),*),
+            _ => {}
+        }
+    };
+}
+
 /// A vector of intervals stored as separate lower- and upper-bound arrays (struct of arrays).
 ///
 /// Meant for interpreters' workspaces where each step reads results the previous steps have
@@ -111,15 +128,7 @@ impl IntervalVec {
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn load_nonempty(&mut self, xs: &[Interval]) -> bool {
-        macro_rules! fixed {
-            ($($n:literal)*) => {
-                match xs.len() {
-                    $($n => return self.load_fixed::<$n>(xs),)*
-                    _ => {}
-                }
-            };
-        }
-        fixed!(1 2 3 4 5 6 7);
+        return_unrolled!(xs.len(), load_fixed(&mut self.lo, &mut self.hi, xs));
         let n = xs.len();
         for ((x, lo), hi) in xs.iter().zip(&mut self.lo[..n]).zip(&mut self.hi[..n]) {
             if x.is_empty() {
@@ -131,20 +140,6 @@ impl IntervalVec {
         true
     }
 
-    /// [`IntervalVec::load_nonempty`] of exactly `N` intervals, unrolled.
-    #[inline(always)]
-    fn load_fixed<const N: usize>(&mut self, xs: &[Interval]) -> bool {
-        let (lo, hi) = (&mut self.lo[..N], &mut self.hi[..N]);
-        let mut empty = false;
-        for i in 0..N {
-            let x = xs[i];
-            lo[i] = x.lo;
-            hi[i] = x.hi;
-            empty |= x.lo > x.hi;
-        }
-        !empty
-    }
-
     /// [`IntervalVec::store`] for a hot loop that discards an empty box: false if some interval
     /// is empty (the copy may then be incomplete). Unrolled by length as
     /// [`IntervalVec::load_nonempty`].
@@ -153,15 +148,7 @@ impl IntervalVec {
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn store_nonempty(&self, xs: &mut [Interval]) -> bool {
-        macro_rules! fixed {
-            ($($n:literal)*) => {
-                match xs.len() {
-                    $($n => return self.store_fixed::<$n>(xs),)*
-                    _ => {}
-                }
-            };
-        }
-        fixed!(1 2 3 4 5 6 7);
+        return_unrolled!(xs.len(), store_fixed(&self.lo, &self.hi, xs));
         let n = xs.len();
         for ((x, &lo), &hi) in xs.iter_mut().zip(&self.lo[..n]).zip(&self.hi[..n]) {
             let v = Interval { lo, hi };
@@ -169,25 +156,6 @@ impl IntervalVec {
                 return false;
             }
             *x = v;
-        }
-        true
-    }
-
-    /// [`IntervalVec::store_nonempty`] of exactly `N` intervals, unrolled.
-    #[inline(always)]
-    fn store_fixed<const N: usize>(&self, xs: &mut [Interval]) -> bool {
-        let (lo, hi) = (&self.lo[..N], &self.hi[..N]);
-        for i in 0..N {
-            // A branch per interval: without it the copy is vectorised, and its 16-byte loads
-            // of two bounds just stored one by one stall (see the type's doc), 15 % of a ring
-            // contraction.
-            if lo[i] > hi[i] {
-                return false;
-            }
-            xs[i] = Interval {
-                lo: lo[i],
-                hi: hi[i],
-            };
         }
         true
     }
@@ -224,6 +192,39 @@ impl IntervalVec {
             .zip(&self.hi)
             .map(|(&lo, &hi)| Interval { lo, hi })
     }
+}
+
+/// [`IntervalVec::load_nonempty`] of exactly `N` intervals, unrolled.
+#[inline(always)]
+fn load_fixed<const N: usize>(lo: &mut [f64], hi: &mut [f64], xs: &[Interval]) -> bool {
+    let (lo, hi) = (&mut lo[..N], &mut hi[..N]);
+    let mut empty = false;
+    for i in 0..N {
+        let x = xs[i];
+        lo[i] = x.lo;
+        hi[i] = x.hi;
+        empty |= x.lo > x.hi;
+    }
+    !empty
+}
+
+/// [`IntervalVec::store_nonempty`] of exactly `N` intervals, unrolled.
+#[inline(always)]
+fn store_fixed<const N: usize>(lo: &[f64], hi: &[f64], xs: &mut [Interval]) -> bool {
+    let (lo, hi) = (&lo[..N], &hi[..N]);
+    for i in 0..N {
+        // A branch per interval: without it the copy is vectorised, and its 16-byte loads
+        // of two bounds just stored one by one stall (see the type's doc), 15 % of a ring
+        // contraction.
+        if lo[i] > hi[i] {
+            return false;
+        }
+        xs[i] = Interval {
+            lo: lo[i],
+            hi: hi[i],
+        };
+    }
+    true
 }
 
 /// A mutable view of an [`IntervalVec`] of `2^k` intervals whose accesses take the index modulo
@@ -325,5 +326,30 @@ mod tests {
         assert!(m.len() == 4 && m.mask() == 3 && !m.is_empty());
         assert_eq!(m.get(1), Interval::ZERO);
         assert!(m.any_empty(0..1) && !m.any_empty(1..4));
+    }
+
+    /// Every length, unrolled (1 to 7) or not: the copy round-trips, and an empty interval
+    /// anywhere is reported, loading and storing.
+    #[test]
+    fn nonempty_copies_of_every_length() {
+        for n in 0..=9 {
+            let xs: Vec<Interval> = (0..n)
+                .map(|i| Interval::new(i as f64, i as f64 + 0.5))
+                .collect();
+            let mut v = IntervalVec::from_elem(Interval::ENTIRE, 12);
+            assert!(v.load_nonempty(&xs), "n = {n}");
+            assert_eq!(v.iter().take(n).collect::<Vec<_>>(), xs);
+            assert_eq!(v.get(n), Interval::ENTIRE, "n = {n}: wrote past the box");
+            let mut back = vec![Interval::ZERO; n];
+            assert!(v.store_nonempty(&mut back), "n = {n}");
+            assert_eq!(back, xs);
+            for k in 0..n {
+                let mut with_empty = xs.clone();
+                with_empty[k] = Interval::EMPTY;
+                assert!(!v.load_nonempty(&with_empty), "n = {n}, empty at {k}");
+                v.load(&with_empty);
+                assert!(!v.store_nonempty(&mut back), "n = {n}, empty at {k}");
+            }
+        }
     }
 }

@@ -699,6 +699,17 @@ pub fn max_rev(z: Interval, x: Interval, y: Interval) -> (Interval, Interval) {
 mod tests {
     use super::*;
 
+    /// The empty set and every `Interval::new(a, b)` of two points (crossed pairs are empty).
+    fn grid(pts: &[f64]) -> Vec<Interval> {
+        let mut ivs = vec![Interval::EMPTY];
+        for &a in pts {
+            for &b in pts {
+                ivs.push(Interval::new(a, b));
+            }
+        }
+        ivs
+    }
+
     /// `sqr_rev` by its definition, bit for bit (signed zeros included).
     #[test]
     fn sqr_rev_is_the_hull_of_both_pieces() {
@@ -715,12 +726,7 @@ mod tests {
             9.0,
             f64::INFINITY,
         ];
-        let mut ivs = vec![Interval::EMPTY];
-        for &a in &pts {
-            for &b in &pts {
-                ivs.push(Interval::new(a, b));
-            }
-        }
+        let ivs = grid(&pts);
         let bits = |i: Interval| (i.inf().to_bits(), i.sup().to_bits());
         for &z in &ivs {
             for &x in &ivs {
@@ -751,14 +757,7 @@ mod tests {
             9.0,
             f64::INFINITY,
         ];
-        let mut ivs = vec![Interval::EMPTY];
-        for &a in &pts {
-            for &b in &pts {
-                if a <= b {
-                    ivs.push(Interval::new(a, b));
-                }
-            }
-        }
+        let mut ivs = grid(&pts);
         ivs.push(Interval::new(f64::NEG_INFINITY, 1.0));
         let (mut checked, mut hw_checked) = (0, 0);
         for &z in ivs.iter().filter(|z| z.is_empty() || z.inf() >= 0.0) {
