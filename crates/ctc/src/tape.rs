@@ -609,7 +609,9 @@ impl Tape {
             if !Self::forward_revise_ws::<R, true>(rest, r, &mut vals, targets, dirty) {
                 return false;
             }
-            let a = vals.get(last.a); // no step below writes it: not an output, not loose
+            // As the backward pass would read it: forward steps write only results and squares,
+            // and no output is loose.
+            let a = vals.get(last.a);
             let (f, t) = forward_step(r, &mut vals, last, a);
             let z = f & targets[last.target as usize];
             vals.set(last.out, z);
