@@ -2,19 +2,20 @@
 
 use crate::Interval;
 
-/// `return $f::<N>(args)` for `N = $len` when that is 1 to 7 (a box's inline capacity, see
-/// [`IntervalVec::load_nonempty`]); nothing otherwise.
-macro_rules! return_unrolled {
-    ($len:expr, $f:ident($($arg:expr),*)) => {
+/// `$copy`, compiled once for each length 1 to 7 (a box's inline capacity) and once for the
+/// others: in each arm the compiler knows `$len`, so the copy loop there is unrolled into
+/// straight-line code, chosen by one jump.
+macro_rules! by_length {
+    ($len:expr, $copy:expr) => {
         match $len {
-            1 => return $f::<1>($($arg),*),
-            2 => return $f::<2>($($arg),*),
-            3 => return $f::<3>($($arg),*),
-            4 => return $f::<4>($($arg),*),
-            5 => return $f::<5>($($arg),*),
-            6 => return $f::<6>($($arg),*),
-            7 => return $f::<7>($($arg),*),
-            _ => {}
+            1 => $copy,
+            2 => $copy,
+            3 => $copy,
+            4 => $copy,
+            5 => $copy,
+            6 => $copy,
+            7 => $copy,
+            _ => $copy,
         }
     };
 }
@@ -106,7 +107,7 @@ impl IntervalVec {
     ///
     /// # Panics
     /// If `xs.len() > len()`.
-    #[inline]
+    #[inline(always)]
     pub fn load(&mut self, xs: &[Interval]) -> bool {
         let n = xs.len();
         let mut empty = false;
@@ -118,26 +119,16 @@ impl IntervalVec {
         !empty
     }
 
-    /// [`IntervalVec::load`] for a hot loop that discards an empty box: false if some interval
-    /// is empty (the copy may then be incomplete). Boxes of up to 7 intervals (an
-    /// [`crate::IntervalBox`]'s inline capacity) are
-    /// copied by straight-line code chosen by their length (one jump): the loop's bounds
-    /// checks, counter and per-element branch were a sixth of a two-variable HC4 contraction.
+    /// [`IntervalVec::load`] for a hot loop: boxes of up to 7 intervals (an
+    /// [`crate::IntervalBox`]'s inline capacity) are copied by straight-line code chosen by
+    /// their length (one jump); the loop's bounds checks, counter and per-element branch were
+    /// a sixth of a two-variable HC4 contraction.
     ///
     /// # Panics
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn load_nonempty(&mut self, xs: &[Interval]) -> bool {
-        return_unrolled!(xs.len(), load_fixed(&mut self.lo, &mut self.hi, xs));
-        let n = xs.len();
-        for ((x, lo), hi) in xs.iter().zip(&mut self.lo[..n]).zip(&mut self.hi[..n]) {
-            if x.is_empty() {
-                return false;
-            }
-            *lo = x.lo;
-            *hi = x.hi;
-        }
-        true
+        by_length!(xs.len(), self.load(xs))
     }
 
     /// [`IntervalVec::store`] for a hot loop that discards an empty box: false if some interval
@@ -148,16 +139,21 @@ impl IntervalVec {
     /// If `xs.len() > len()`.
     #[inline(always)]
     pub fn store_nonempty(&self, xs: &mut [Interval]) -> bool {
-        return_unrolled!(xs.len(), store_fixed(&self.lo, &self.hi, xs));
-        let n = xs.len();
-        for ((x, &lo), &hi) in xs.iter_mut().zip(&self.lo[..n]).zip(&self.hi[..n]) {
-            let v = Interval { lo, hi };
-            if v.is_empty() {
-                return false;
+        by_length!(xs.len(), {
+            let n = xs.len();
+            let mut ok = true;
+            for ((x, &lo), &hi) in xs.iter_mut().zip(&self.lo[..n]).zip(&self.hi[..n]) {
+                // A branch per interval: without it the unrolled copy is vectorised, and its
+                // 16-byte loads of two bounds just stored one by one stall (see the type's
+                // doc), 15 % of a ring contraction.
+                if lo > hi {
+                    ok = false;
+                    break;
+                }
+                *x = Interval { lo, hi };
             }
-            *x = v;
-        }
-        true
+            ok
+        })
     }
 
     /// Copies the first `xs.len()` intervals into `xs` (the converse of [`IntervalVec::load`]);
@@ -192,39 +188,6 @@ impl IntervalVec {
             .zip(&self.hi)
             .map(|(&lo, &hi)| Interval { lo, hi })
     }
-}
-
-/// [`IntervalVec::load_nonempty`] of exactly `N` intervals, unrolled.
-#[inline(always)]
-fn load_fixed<const N: usize>(lo: &mut [f64], hi: &mut [f64], xs: &[Interval]) -> bool {
-    let (lo, hi) = (&mut lo[..N], &mut hi[..N]);
-    let mut empty = false;
-    for i in 0..N {
-        let x = xs[i];
-        lo[i] = x.lo;
-        hi[i] = x.hi;
-        empty |= x.lo > x.hi;
-    }
-    !empty
-}
-
-/// [`IntervalVec::store_nonempty`] of exactly `N` intervals, unrolled.
-#[inline(always)]
-fn store_fixed<const N: usize>(lo: &[f64], hi: &[f64], xs: &mut [Interval]) -> bool {
-    let (lo, hi) = (&lo[..N], &hi[..N]);
-    for i in 0..N {
-        // A branch per interval: without it the copy is vectorised, and its 16-byte loads
-        // of two bounds just stored one by one stall (see the type's doc), 15 % of a ring
-        // contraction.
-        if lo[i] > hi[i] {
-            return false;
-        }
-        xs[i] = Interval {
-            lo: lo[i],
-            hi: hi[i],
-        };
-    }
-    true
 }
 
 /// A mutable view of an [`IntervalVec`] of `2^k` intervals whose accesses take the index modulo
