@@ -1117,12 +1117,11 @@ fn fuse_sums_of_squares(
             break;
         }
     }
-    let mut k = 0;
-    steps.retain(|_| {
-        k += 1;
-        keep[k - 1]
-    });
     steps
+        .into_iter()
+        .zip(keep)
+        .filter_map(|(s, kept)| kept.then_some(s))
+        .collect()
 }
 
 /// Stores the forward value `f` of output slot `o` intersected with its target `y`, and sets
@@ -1199,6 +1198,8 @@ fn backward_step<R: Rounding>(
 ) {
     let b = || vals.get(s.b);
     let (wa, wb) = (s.wa, s.wb);
+    // Each arm stores its results itself (no tuple merged after the match: that went through
+    // memory and stalled store forwarding).
     match s.code {
         Code::Neg => store(vals, dirty, wa, iv::neg_rev(z, a), a),
         Code::Sqr => store(vals, dirty, wa, r.sqr_rev(z, a), a),
@@ -1211,45 +1212,31 @@ fn backward_step<R: Rounding>(
         Code::Abs => store(vals, dirty, wa, iv::abs_rev(z, a), a),
         Code::Add => {
             let bv = b();
-            let (a2, b2) = r.add_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, r.add_rev(z, a, bv), (a, bv));
         }
         Code::Sub => {
             let bv = b();
-            let (a2, b2) = r.sub_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, r.sub_rev(z, a, bv), (a, bv));
         }
         Code::Mul => {
             let bv = b();
-            let (a2, b2) = r.mul_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, r.mul_rev(z, a, bv), (a, bv));
         }
         Code::Div => {
             let bv = b();
-            let (a2, b2) = r.div_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, r.div_rev(z, a, bv), (a, bv));
         }
         Code::Atan2 => {
             let bv = b();
-            let (a2, b2) = iv::atan2_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, iv::atan2_rev(z, a, bv), (a, bv));
         }
         Code::Min => {
             let bv = b();
-            let (a2, b2) = iv::min_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, iv::min_rev(z, a, bv), (a, bv));
         }
         Code::Max => {
             let bv = b();
-            let (a2, b2) = iv::max_rev(z, a, bv);
-            store(vals, dirty, wa, a2, a);
-            store(vals, dirty, wb, b2, bv);
+            store2(vals, dirty, s, iv::max_rev(z, a, bv), (a, bv));
         }
         Code::Same(o) => {
             let (a2, b2) = rev(Op::Binary(o), z, a, a);
@@ -1282,6 +1269,20 @@ fn backward_step<R: Rounding>(
             }
         }
     }
+}
+
+/// [`store`] of both narrowed operands `(a2, b2)` of a binary step, whose old values are
+/// `(a, b)`.
+#[inline(always)]
+fn store2(
+    vals: &mut Ws,
+    dirty: &mut Flags,
+    s: &Step,
+    (a2, b2): (Interval, Interval),
+    (a, b): (Interval, Interval),
+) {
+    store(vals, dirty, s.wa, a2, a);
+    store(vals, dirty, s.wb, b2, b);
 }
 
 /// Stores a narrowed operand and marks its slot if it changed.
@@ -1513,8 +1514,9 @@ mod tests {
     use super::*;
 
     /// A square read only by a sum is merged into the sum's step (both terms, when both are
-    /// such squares), and the merged step contracts exactly as the separate steps do (compared with the same constraint where the
-    /// square is also an output, with an entire target, so that it is not merged).
+    /// such squares), and the merged step contracts exactly as the separate steps do (compared
+    /// with the same constraint where the square is also an output, with an entire target, so
+    /// that it is not merged).
     #[test]
     fn merged_sums_of_squares_contract_as_the_two_steps() {
         use crate::{Contractor, CtcTape, test_rng::uniform};
@@ -1563,8 +1565,8 @@ mod tests {
         assert!(narrowed > 500, "only {narrowed} boxes narrowed");
     }
 
-    /// Outputs applied by their step and outputs revised by the loop (a bare variable, a
-    /// second target on a shared slot) together give the intersection of all the targets.
+    /// HC4 with the last step fused across the passes gives, bit for bit, what the forward
+    /// pass followed by the backward pass gives, whatever the last operation.
     #[test]
     fn the_fused_last_step_contracts_as_the_two_passes() {
         use crate::test_rng::uniform;
@@ -1636,6 +1638,8 @@ mod tests {
         assert!(!loose.fuse_last);
     }
 
+    /// Outputs applied by their step and outputs revised by the loop (a bare variable, a
+    /// second target on a shared slot) together give the intersection of all the targets.
     #[test]
     fn every_target_is_applied_whether_by_its_step_or_by_the_loop() {
         use crate::{Contractor, CtcTape};
