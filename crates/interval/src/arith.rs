@@ -631,12 +631,9 @@ mod tests {
             f64::INFINITY,
             f64::NEG_INFINITY,
         ];
-        let mut r: u64 = 0x2545_F491_4F6C_DD1D;
+        let mut next = crate::test_rng::xorshift(0x2545_F491_4F6C_DD1D);
         for _ in 0..2000 {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            xs.push(f64::from_bits(r));
+            xs.push(f64::from_bits(next()));
         }
         xs.retain(|x| !x.is_nan());
         let bits = |i: Interval| (i.lo.to_bits(), i.hi.to_bits());

@@ -97,6 +97,8 @@ mod ivec;
 mod reverse;
 pub mod round;
 pub mod rounding;
+#[cfg(test)]
+mod test_rng;
 
 pub use ibox::IntervalBox;
 pub use interval::Interval;

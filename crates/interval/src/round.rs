@@ -401,13 +401,7 @@ mod tests {
             0.1,
             3.5e300,
         ];
-        let mut r: u64 = 0x9E37_79B9_7F4A_7C15;
-        let mut next = || {
-            r ^= r << 13;
-            r ^= r >> 7;
-            r ^= r << 17;
-            r
-        };
+        let mut next = crate::test_rng::xorshift(0x9E37_79B9_7F4A_7C15);
         for _ in 0..100_000 {
             let x = f64::from_bits(next() & !(1 << 63));
             if !x.is_nan() {

@@ -472,11 +472,9 @@ mod tests {
             3.0,
             f64::INFINITY,
         ];
-        let mut s = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = crate::test_rng::xorshift(0x9e37_79b9_7f4a_7c15);
         for k in 0..600 {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
+            let s = next();
             xs.push(if k % 2 == 0 {
                 f64::from_bits(s >> 1) // any exponent, NaN patterns filtered below
             } else {
@@ -586,8 +584,9 @@ mod tests {
         assert_eq!(hw.sqrt_down(2.0).next_up(), hw.sqrt_up(2.0)); // one ulp apart
     }
 
-    /// The interval operations on the hardware back-end are within the portable ones (they
-    /// are tightest) and contain the exact results at the bounds.
+    /// The interval operations on the hardware back-end are within the portable ones (each
+    /// bound is the tightest). That they contain the exact results is the exactness test
+    /// above for the primitives, and the ITF1788 test for the operations.
     #[test]
     fn hardware_interval_operations_are_within_the_portable_ones() {
         let Some(hw) = Avx512::detect() else {
