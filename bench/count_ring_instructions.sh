@@ -17,15 +17,18 @@ scenario=../shared/bench/codac/scenario.json
 if grep -qw avx512f /proc/cpuinfo; then
     # The HC4 job's AVX-512 entry point: the one of the back-end's entry points that the ring
     # mode calls (the others are never hit, and leave an empty trace).
+    found=0
     for addr in $(nm "$bin" | grep 'Avx5123run5entry' | awk '{print $1}'); do
         out=$(mktemp)
         TRACE_FUNC=$addr TRACE_SKIP=3 TRACE_OUT=$out timeout 300 \
             gdb -batch -x bench/gdb_count.py --args "$bin" "$scenario" ring 10 >/dev/null 2>&1 || true
         if [ -s "$out" ]; then
             echo "hardware rounding: $(tail -1 "$out" | awk '{print $2}') instructions per contraction"
+            found=1
         fi
         rm -f "$out"
     done
+    [ "$found" = 1 ] || echo "hardware rounding: no AVX-512 entry point was hit (gdb failed, or the binary changed)" >&2
 else
     echo "hardware rounding: this CPU has no AVX-512F"
 fi

@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, black_box, criterion_main};
 use setloc_interval::Interval;
-use setloc_interval::rounding::{Avx512, Portable, Rounding, RoundingTask, run_fastest};
+use setloc_interval::rounding::{Avx512, Rounding, RoundingTask, run_fastest};
 use std::time::{Duration, Instant};
 
 /// A fixed set of operand intervals, cycled through so branch prediction sees a mix.
@@ -63,6 +63,7 @@ fn bench(c: &mut Criterion) {
     // The operations of the rounding back-ends, timed by a loop compiled inside each
     // back-end's entry point (so the hardware roundings inline as they do in HC4).
     let hw = Avx512::detect();
+    // (`None`: the portable back-end.)
     let backends: Vec<(&str, Option<Avx512>)> = if hw.is_some() {
         vec![("portable", None), ("avx512", hw)]
     } else {
@@ -93,7 +94,6 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
-    let _ = Portable; // (the portable back-end is `None` above)
 }
 
 #[derive(Clone, Copy, Debug)]
