@@ -1,12 +1,11 @@
 #!/usr/bin/env bash
 # setloc beside Codac 2.1.2 (the reference peer), in one run, on the same files and eps.
-# Installs Codac in ./codac-venv on first use (pip), runs its scripts from ../shared/bench/codac,
+# Installs Codac in ./codac-venv on first use (pip), runs the Codac scripts in bench/codac/,
 # runs setloc's cases (crates/coop/examples/bench_cases.rs), and prints times and the ratio.
 # Usage: bash bench/compare_codac.sh [REPEATS]     (from the repository root)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-SHARED=${SHARED:-../shared}
-S="$SHARED/bench/codac"
+S=bench/codac
 R=${1:-5}
 OUT=target/codac-compare
 mkdir -p "$OUT"
@@ -22,5 +21,5 @@ echo "== Codac: four drones (contract, eps 0.05)" >&2
 codac-venv/bin/python "$S/coop_drones.py" --eps 0.05 --method contract --scenario "$OUT/coop.json" \
   --json-out "$OUT/codac_coop.json" > "$OUT/codac_coop.log"
 echo "== setloc" >&2
-cargo run --release -q -p setloc-coop --example bench_cases -- "$SHARED" 21 > "$OUT/setloc.json"
+cargo run --release -q -p setloc-coop --example bench_cases -- testdata/codac 21 > "$OUT/setloc.json"
 python3 bench/ratio.py "$OUT/codac_single.json" "$OUT/codac_coop.json" "$OUT/setloc.json"

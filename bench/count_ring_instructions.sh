@@ -12,7 +12,7 @@ cargo build --release -q -p setloc-model --example perf_solve
 target="${CARGO_TARGET_DIR:-target}"
 bin="$target/release/examples/perf_solve"
 # (perf_solve loads a scenario first; the ring modes do not use it.)
-scenario=../shared/bench/codac/scenario.json
+scenario=testdata/codac/scenario.json
 [ -f "$scenario" ] || { echo "error: $scenario not found (perf_solve needs a scenario file)" >&2; exit 1; }
 if grep -qw avx512f /proc/cpuinfo; then
     # The HC4 job's AVX-512 entry point: the one of the back-end's entry points that the ring

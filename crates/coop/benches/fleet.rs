@@ -1,6 +1,6 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 //! Drone-level benchmarks on the Codac reference scenarios (same files, same eps as
-//! `shared/bench/codac/RESULTS.md`): one drone at eps 0.01 (paper and tight models), the
+//! `testdata/codac/RESULTS.md`): one drone at eps 0.01 (paper and tight models), the
 //! base-only arc at eps 0.05, and a 4-drone cooperative epoch at eps 0.05.
 //! Run: `cargo bench -p setloc-coop --bench fleet`.
 
@@ -16,7 +16,7 @@ use std::sync::Arc;
 
 fn scenario(name: &str) -> Arc<Scenario> {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/bench/codac")
+        .join("../../testdata/codac")
         .join(name);
     Arc::new(Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}")))
 }

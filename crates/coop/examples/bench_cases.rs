@@ -1,6 +1,6 @@
 //! The benchmark cases of `bench/compare_codac.sh`, timed as medians over repeated runs and
 //! printed as JSON (one object per case): the same files and eps as Codac's reference runs.
-//! Run: `cargo run --release -p setloc-coop --example bench_cases -- [SHARED_DIR] [REPEATS]`.
+//! Run: `cargo run --release -p setloc-coop --example bench_cases -- [CODAC_DIR] [REPEATS]` (CODAC_DIR: `testdata/codac`)`.
 
 use setloc_coop::{CoopOptions, solve_epoch};
 use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
@@ -15,10 +15,13 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let shared = args.get(1).cloned().unwrap_or_else(|| "../shared".into());
+    let dir = args
+        .get(1)
+        .cloned()
+        .unwrap_or_else(|| "testdata/codac".into());
     let repeats: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(21);
     let load = |f: &str| {
-        let p = format!("{shared}/bench/codac/{f}");
+        let p = format!("{dir}/{f}");
         Arc::new(Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}")))
     };
     let single = load("scenario.json");

@@ -8,10 +8,10 @@ use std::time::Duration;
 
 fn scenario() -> Arc<Scenario> {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/bench/codac/coop_scenario.json");
+        .join("../../testdata/codac/coop_scenario.json");
     assert!(
         p.is_file(),
-        "missing {} (the shared folder must sit beside the repository)",
+        "missing {} (testdata/codac is part of the repository)",
         p.display()
     );
     Arc::new(Scenario::from_path(p).unwrap())

@@ -17,7 +17,7 @@ use common::{Oracle, ge, le};
 use setloc_interval::*;
 use std::collections::BTreeMap;
 
-const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/data/itf1788");
+const DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../testdata/itf1788");
 
 #[derive(Clone, Debug)]
 enum Val {
@@ -436,8 +436,7 @@ fn itf1788_conformance() {
     let dir = std::path::Path::new(DIR);
     assert!(
         dir.is_dir(),
-        "ITF1788 test vectors not found at {} (expected shared/ as a sibling of the repository \
-         folder, with data/itf1788/*.itl)",
+        "ITF1788 test vectors not found at {} (part of the repository: testdata/itf1788/*.itl)",
         dir.display()
     );
     let mut files: Vec<_> = std::fs::read_dir(dir)

@@ -1,6 +1,6 @@
 //! Solve drone 0 of a scenario file and print box count, hull widths and time, for each
 //! attitude model and centred-form setting.
-//! Run: `cargo run --release -p setloc-model --example one_drone -- ../shared/bench/codac/scenario.json 0.01`
+//! Run: `cargo run --release -p setloc-model --example one_drone -- testdata/codac/scenario.json 0.01`
 
 use setloc_ctc::CenteredForm;
 use setloc_model::Scenario;
@@ -11,7 +11,7 @@ fn main() {
     let path = args
         .get(1)
         .map(String::as_str)
-        .unwrap_or("../shared/bench/codac/scenario.json");
+        .unwrap_or("testdata/codac/scenario.json");
     let eps: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(0.01);
     let scn = Scenario::from_path(path).expect("scenario");
     tape_size(&scn);

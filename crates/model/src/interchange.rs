@@ -1,4 +1,4 @@
-//! Raw serde types of the scenario format (`schema_version: 1`, `shared/spec/interchange.md`).
+//! Raw serde types of the scenario format (`schema_version: 1`, `docs/interchange.md`).
 //!
 //! These mirror the JSON one to one and carry no invariants; [`crate::Scenario`] is the
 //! validated native form. Unknown fields are ignored (a superset is allowed, e.g. the dataset's

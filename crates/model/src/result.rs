@@ -1,4 +1,4 @@
-//! The result format `setloc-result/1` (`shared/spec/interchange.md` §2).
+//! The result format `setloc-result/1` (`docs/interchange.md` §2).
 //!
 //! One epoch's outcome for every drone: status, hull before and after cooperation, the outer
 //! subpaving and timings. Coordinates follow `dims` (always `["x", "y", "yaw"]` here).

@@ -2,7 +2,7 @@
 //! [`setloc_interval::Interval`].
 //!
 //! Read from and written to the interchange format `schema_version: 1` (see
-//! [`crate::interchange`] and `shared/spec/interchange.md`). Measurement intervals are the file's
+//! [`crate::interchange`] and `docs/interchange.md`). Measurement intervals are the file's
 //! `lo`/`hi` doubles exactly (`Interval::new(lo, hi)`), never recomputed from `value ± bound`.
 
 use std::path::Path;

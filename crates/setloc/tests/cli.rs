@@ -17,11 +17,11 @@ fn stderr(o: &Output) -> String {
 
 fn shared(file: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../../shared/bench/codac")
+        .join("../../testdata/codac")
         .join(file);
     assert!(
         p.is_file(),
-        "missing {} (the shared folder must sit beside the repository)",
+        "missing {} (testdata/codac is part of the repository)",
         p.display()
     );
     p
