@@ -214,11 +214,33 @@ struct GradInstr {
     partner: u32,
 }
 
+/// What makes two nodes one slot. A point constant is a number: equal points are one value.
+/// A constant of positive width is an *unknown* quantity known to lie in it (a measured cos φ,
+/// say), and two such constants with equal bounds are in general two different quantities
+/// (cos φ and sin φ are both `[-1, 1]` for a wide φ): merging them would make every expression
+/// built on them one slot too, and HC4 would then narrow `cos φ · e` by the constraint on
+/// `sin φ · e` (losing feasible points). So a wide constant is one quantity per node (reuse the
+/// node to mean the same quantity), and a folded operation on constants is keyed by its
+/// operands' slots, like any other operation, unless its value is a point.
 #[derive(Hash, PartialEq, Eq)]
 enum Key {
-    Const(u64, u64),
+    Point(u64),
+    WideConst(*const Node),
     Param(usize),
     Op(Op, u32, u32),
+    Folded(Op, u32, u32),
+}
+
+impl Key {
+    /// The key of a constant leaf of value `c`: by value if `c` is a point, else `wide`.
+    fn constant(c: Interval, wide: Key) -> Key {
+        if c.inf() == c.sup() {
+            // -0.0 and +0.0 are the same number; they share a slot, as they compare equal.
+            Key::Point((c.inf() + 0.0).to_bits())
+        } else {
+            wide
+        }
+    }
 }
 
 struct Compiler {
@@ -253,7 +275,7 @@ impl Compiler {
                 *i as u32
             }
             Node::Const(c) => {
-                let key = Key::Const(c.inf().to_bits(), c.sup().to_bits());
+                let key = Key::constant(*c, Key::WideConst(ptr));
                 self.leaf(key, *c, None)
             }
             Node::Param(k) => self.leaf(Key::Param(*k), Interval::ENTIRE, Some(*k)),
@@ -307,7 +329,7 @@ impl Compiler {
         // forward pass would compute; it becomes a read-only constant leaf.
         if let (Some(va), Some(vb)) = (self.const_value(a), self.const_value(b)) {
             let v = eval(op, va, vb);
-            return self.leaf(Key::Const(v.inf().to_bits(), v.sup().to_bits()), v, None);
+            return self.leaf(Key::constant(v, Key::Folded(op, a, b)), v, None);
         }
         *self.keys.entry(Key::Op(op, a, b)).or_insert_with(|| {
             self.instrs.push((op, a, b));
