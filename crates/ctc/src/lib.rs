@@ -61,3 +61,8 @@ pub use linear::{LinearScratch, precond_gauss_seidel};
 pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
 pub use subpaving::{PaveStats, Subpaving};
 pub use tape::{Instr, Op, Tape};
+
+/// The README's library example, compiled and run as a doctest so that it stays true.
+#[doc = include_str!("../../../README.md")]
+#[cfg(doctest)]
+pub struct ReadmeDoctests;
