@@ -7,13 +7,12 @@
 //! * [`Estimator`]: one drone's pure logic — its domain, its measured ranges to neighbours,
 //!   [`Estimator::refine`] with a neighbour's box. No I/O, no clock.
 //! * [`cooperate`]: the synchronous, deterministic fixed point over a fleet (round `r` uses the
-//!   boxes of round `r − 1`), used by `setloc solve` and the evaluation.
+//!   boxes of round `r − 1`), used by `setloc solve` and the evaluation (`setloc-eval`).
 //! * [`Transport`] and [`run_actors`]: the same protocol with each drone an independent actor
 //!   (a thread) that only sees messages, over any transport. [`ChannelBus`] is the in-process
 //!   transport, with injectable loss, duplication, reordering and delay ([`Faults`]); messages
 //!   carry their round, so the actors reproduce [`cooperate`] exactly, whatever the faults.
 //! * [`solve_epoch`]: own solves (in parallel) then cooperation, for one scenario.
-//! * [`evaluate_dataset`]: the paper's fleet-size experiment (Table 1) over a dataset.
 //!
 //! Per-drone cost depends on the number of neighbours, never on the fleet size.
 
@@ -21,7 +20,6 @@ mod actor;
 mod bus;
 mod epoch;
 mod estimator;
-mod eval;
 mod fleet;
 mod message;
 mod transport;
@@ -30,9 +28,6 @@ pub use actor::{ActorError, run_actors};
 pub use bus::{ChannelBus, Faults};
 pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
-pub use eval::{
-    DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,
-};
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
 pub use message::PositionMsg;
 pub use transport::Transport;

@@ -10,7 +10,6 @@
 //!   format `schema_version: 1` with validated, path-naming errors ([`DataError`]);
 //!   raw serde mirror in [`interchange`];
 //! * [`result`]: the result format `setloc-result/1`;
-//! * [`eval`]: the evaluation metrics of the paper's Table 1 (widths, errors, containment);
 //! * [`sim`] ([`SimConfig`], [`Trajectory`](trajectory::Trajectory)) and [`Dataset`]: a seeded
 //!   fleet simulator of the paper's experiment and its multi-epoch file format
 //!   `setloc-dataset/1` (`docs/dataset.md`).
@@ -31,7 +30,6 @@ pub mod camera;
 pub mod csp;
 pub mod dataset;
 pub mod error;
-pub mod eval;
 pub mod export;
 pub mod frames;
 pub mod interchange;

@@ -34,6 +34,17 @@ pub enum DomainStatus {
     Empty,
 }
 
+impl DomainStatus {
+    /// The name written in files and tables (the JSON spelling): `ok`, `base_only`, `empty`.
+    pub fn name(self) -> &'static str {
+        match self {
+            DomainStatus::Ok => "ok",
+            DomainStatus::BaseOnly => "base_only",
+            DomainStatus::Empty => "empty",
+        }
+    }
+}
+
 /// One drone's entry in a result file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DroneResult {
@@ -222,10 +233,13 @@ mod tests {
         assert_eq!(v["drones"][0]["hull"][2], serde_json::json!([0.8, 0.9]));
         assert_eq!(v["dims"], serde_json::json!(["x", "y", "yaw"]));
         assert_eq!(ResultFile::from_json_str(&text, "r").unwrap(), r);
-        assert_eq!(
-            serde_json::to_value(DomainStatus::BaseOnly).unwrap(),
-            "base_only"
-        );
+        for st in [
+            DomainStatus::Ok,
+            DomainStatus::BaseOnly,
+            DomainStatus::Empty,
+        ] {
+            assert_eq!(serde_json::to_value(st).unwrap(), st.name());
+        }
     }
 
     #[test]

@@ -1,14 +1,15 @@
 //! `setloc` — guaranteed cooperative localization of drone fleets by interval analysis.
 //!
 //! The binary is thin: it parses arguments ([`cli`]), runs one command ([`cmd`]), prints
-//! summaries and tables ([`table`]) and draws pictures ([`figures`]). The algorithms live in
-//! the library crates (`setloc-model`, `setloc-coop`).
+//! the solve summary ([`table`]) and draws pictures ([`figures`], [`eval_figures`]). The
+//! algorithms live in the library crates (`setloc-model`, `setloc-coop`, `setloc-eval`).
 //!
 //! Exit codes: 0 solved, 1 inconsistent data (some drone's domain is empty), 2 bad input or
 //! any other error (message on stderr).
 
 mod cli;
 mod cmd;
+mod eval_figures;
 mod figures;
 mod table;
 

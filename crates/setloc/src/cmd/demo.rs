@@ -64,7 +64,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         quiet: a.quiet,
     };
     let mut files = vec![dataset];
-    files.extend(evaluate(&ds, &coop, Method::Contract, &settings, &a.out)?);
+    files.extend(evaluate(&ds, &coop, &settings, &a.out)?);
     print_files(&files);
     println!("demo done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(Outcome::Solved)

@@ -1,19 +1,20 @@
 //! [`evaluate_dataset`]: the fleet-size experiment of the paper's Section 4 (Table 1).
 //!
 //! For every epoch and every fleet size `k`, the first `k` drones cooperate
-//! ([`setloc_model::eval::sub_fleet`]: `drones[..k]` and the inter-distances among them). A
+//! ([`sub_fleet`]: `drones[..k]` and the inter-distances among them). A
 //! drone's own solve does not depend on the fleet, so each epoch solves every drone once and
 //! runs one cooperation per fleet size from copies of those domains — the same result as
-//! [`crate::solve_epoch`] on each sub-scenario, for a fraction of the cost.
+//! [`setloc_coop::solve_epoch`] on each sub-scenario, for a fraction of the cost.
 //!
 //! Epochs run in parallel (rayon); records come back in epoch order, so every statistic is
 //! independent of the thread count (timings aside).
 
-use crate::{CoopOptions, cooperate, estimators};
+use crate::record::{DomainEval, DroneEpoch};
+use crate::select::sub_fleet;
 use rayon::prelude::*;
+use setloc_coop::{CoopOptions, cooperate, estimators};
 use setloc_ctc::PaverError;
 use setloc_model::csp::{DroneDomain, solve_drone};
-use setloc_model::eval::{DomainEval, DroneEpoch, sub_fleet};
 use setloc_model::result::{Box3, box3};
 use setloc_model::{Dataset, DomainStatus, Epoch};
 use std::sync::Arc;
@@ -161,7 +162,7 @@ pub fn evaluate_dataset(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::solve_epoch;
+    use setloc_coop::solve_epoch;
     use setloc_model::csp::SolveOptions;
     use setloc_model::{SimConfig, simulate};
 

@@ -1,0 +1,146 @@
+//! The per-drone-epoch record of the evaluation: one domain against the truth
+//! ([`DomainEval::of`]), and one drone in one epoch for one fleet size, before and after
+//! cooperation ([`DroneEpoch`]).
+//!
+//! **Width** of a horizontal domain: the width of its bounding box in the sense of interval
+//! analysis, `max(w_x, w_y)` — the box width of the paper's SIVIA (Algorithm 1,
+//! `width([x]) > ε`). The means of `w_x` and `w_y` are kept beside it.
+//! **Error**: the horizontal distance between the centre of the `(x, y)` bounding box and the
+//! true position (the paper's point estimate).
+//! **Containment**: the truth `(x, y, yaw)` lies in some box of the domain.
+
+use serde::{Deserialize, Serialize};
+use setloc_interval::Interval;
+use setloc_model::{DomainStatus, Pose};
+
+/// Metrics of one horizontal domain against the truth.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DomainEval {
+    /// Number of boxes of the subpaving.
+    pub boxes: usize,
+    /// Width of the x-projection of the hull (m); `None` if the domain is empty.
+    pub wx: Option<f64>,
+    /// Width of the y-projection of the hull (m); `None` if empty.
+    pub wy: Option<f64>,
+    /// Horizontal distance from the hull centre to the truth (m); `None` if empty or no truth.
+    pub err: Option<f64>,
+    /// The truth `(x, y, yaw)` lies in a box (yaw also modulo 2π); `None` without truth.
+    pub contains_truth: Option<bool>,
+}
+
+impl DomainEval {
+    /// Evaluates the domain made of `boxes` (over `(x, y, yaw)`) against `truth`.
+    pub fn of<I: IntoIterator<Item = [Interval; 3]>>(boxes: I, truth: Option<&Pose>) -> Self {
+        let mut n = 0;
+        let mut hull = [Interval::EMPTY; 2];
+        let mut inside = false;
+        for b in boxes {
+            if b.iter().any(|i| i.is_empty()) {
+                continue;
+            }
+            n += 1;
+            hull[0] = hull[0].convex_hull(b[0]);
+            hull[1] = hull[1].convex_hull(b[1]);
+            if let Some(t) = truth {
+                let yaw = [
+                    t.yaw,
+                    t.yaw - std::f64::consts::TAU,
+                    t.yaw + std::f64::consts::TAU,
+                ];
+                inside |= b[0].contains(t.x)
+                    && b[1].contains(t.y)
+                    && yaw.iter().any(|&y| b[2].contains(y));
+            }
+        }
+        let (wx, wy, err) = if n == 0 {
+            (None, None, None)
+        } else {
+            let err = truth.map(|t| (hull[0].mid() - t.x).hypot(hull[1].mid() - t.y));
+            (Some(hull[0].wid()), Some(hull[1].wid()), err)
+        };
+        DomainEval {
+            boxes: n,
+            wx,
+            wy,
+            err,
+            contains_truth: truth.map(|_| inside),
+        }
+    }
+
+    /// `max(w_x, w_y)`, the bounding-box width of Table 1 (`None` if empty).
+    pub fn width(&self) -> Option<f64> {
+        Some(self.wx?.max(self.wy?))
+    }
+}
+
+/// One drone in one epoch, for one fleet size.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DroneEpoch {
+    /// Fleet size `k` (the first `k` drones cooperate).
+    pub fleet: usize,
+    /// Epoch index in the dataset.
+    pub epoch: usize,
+    /// Epoch time (s).
+    pub t: f64,
+    /// Drone index in the scenario (`0..k`).
+    pub index: usize,
+    /// Drone id.
+    pub id: u32,
+    /// Which CSP gave the own domain.
+    pub status: DomainStatus,
+    /// Ground truth: the image bounds of this drone are violated in this epoch.
+    pub tracking_failure: bool,
+    /// Ground truth: some drone of the fleet (this one included) has a tracking failure.
+    pub fleet_failure: bool,
+    /// No image point at all.
+    pub blind: bool,
+    /// The own domain (before cooperation).
+    pub own: DomainEval,
+    /// The domain after cooperation.
+    pub coop: DomainEval,
+    /// Wall time of the own solve (ms).
+    pub own_ms: f64,
+    /// This drone's share of the cooperation wall time (fleet time / k, ms).
+    pub coop_ms: f64,
+    /// Cooperation rounds of the fleet in this epoch.
+    pub rounds: u32,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn iv(lo: f64, hi: f64) -> Interval {
+        Interval::new(lo, hi)
+    }
+
+    fn pose(x: f64, y: f64, yaw: f64) -> Pose {
+        Pose {
+            x,
+            y,
+            z: 1.0,
+            roll: 0.0,
+            pitch: 0.0,
+            yaw,
+        }
+    }
+
+    #[test]
+    fn domain_metrics() {
+        let boxes = [
+            [iv(0.0, 1.0), iv(0.0, 0.5), iv(0.0, 0.1)],
+            [iv(1.0, 2.0), iv(0.0, 0.5), iv(0.0, 0.1)],
+        ];
+        let e = DomainEval::of(boxes, Some(&pose(1.5, 0.25, 0.05)));
+        assert_eq!(e.boxes, 2);
+        let close = |a: Option<f64>, b: f64| (a.unwrap() - b).abs() < 1e-12;
+        assert!(close(e.wx, 2.0) && close(e.wy, 0.5) && close(e.width(), 2.0));
+        assert!(close(e.err, 0.5));
+        assert_eq!(e.contains_truth, Some(true));
+        let e = DomainEval::of(boxes, Some(&pose(1.5, 0.25, 0.2)));
+        assert_eq!(e.contains_truth, Some(false));
+        let e = DomainEval::of([], Some(&pose(0.0, 0.0, 0.0)));
+        assert_eq!((e.boxes, e.width(), e.err), (0, None, None));
+        assert_eq!(e.contains_truth, Some(false));
+    }
+}

@@ -1,0 +1,225 @@
+//! The evaluation's outputs: Table 1 as text ([`table1_text`], printed by the CLI) and as files
+//! (`table1.csv`, `table1.json`: [`write_table1`]; one row per drone-epoch in `epochs.csv`:
+//! [`write_epochs_csv`]).
+
+use serde::Serialize;
+use setloc_coop::{CoopOptions, Refinement};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+
+use crate::EvalError;
+use crate::record::DroneEpoch;
+use crate::table1::{CellStats, Table1};
+
+/// The name of a refinement method in the tables (`contract`, `repave`).
+pub fn method_name(m: Refinement) -> &'static str {
+    match m {
+        Refinement::Contract => "contract",
+        Refinement::Repave => "repave",
+    }
+}
+
+/// How Table 1 reports the width of a domain (also written into `table1.json`).
+pub const WIDTH_DEFINITION: &str = "max(wx, wy): width of the (x, y) bounding box of the domain in \
+the interval-analysis sense (the box width of the paper's SIVIA), averaged over the epochs with a \
+non-empty domain; the means of wx and wy are in table1.csv";
+
+fn fleet_label(k: usize) -> String {
+    if k == 1 {
+        "1 UAV".to_string()
+    } else {
+        format!("{k} UAVs")
+    }
+}
+
+/// One block of Table 1: a row per fleet size, a column per drone.
+fn block(
+    s: &mut String,
+    t: &Table1,
+    title: &str,
+    width: usize,
+    cell: impl Fn(&CellStats) -> String,
+) {
+    let ids: Vec<u32> = t
+        .rows
+        .iter()
+        .max_by_key(|(_, v)| v.len())
+        .map(|(_, v)| v.iter().map(|c| c.id).collect())
+        .unwrap_or_default();
+    let _ = writeln!(s, "{title}");
+    let _ = write!(s, "{:<8}", "");
+    for id in &ids {
+        let _ = write!(s, " {:>width$}", format!("R{id}"));
+    }
+    let _ = writeln!(s);
+    for (k, cells) in &t.rows {
+        let _ = write!(s, "{:<8}", fleet_label(*k));
+        for c in cells {
+            let _ = write!(s, " {:>width$}", cell(c));
+        }
+        let _ = writeln!(s);
+    }
+    let _ = writeln!(s);
+}
+
+fn opt(x: Option<f64>, digits: usize) -> String {
+    x.map_or("-".to_string(), |v| format!("{v:.digits$}"))
+}
+
+/// Table 1 as text (printed by `eval` and `demo`): (a) widths, (b) errors as in the paper,
+/// then containment and cost; `epochs` evaluated with the options `coop`.
+pub fn table1_text(t: &Table1, epochs: usize, coop: &CoopOptions) -> String {
+    let (eps, method) = (coop.solve.eps, method_name(coop.method));
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Table 1: horizontal position statistics for groups of 1 to n drones, means over {epochs} \
+         epochs (eps {eps}, method {method})\n"
+    );
+    block(
+        &mut s,
+        t,
+        "(a) Mean width of the horizontal position domain bounding box, max(wx, wy) (m)",
+        6,
+        |c| opt(c.mean_width, 2),
+    );
+    block(
+        &mut s,
+        t,
+        "(b) Mean horizontal position error, centre of the bounding box (m)",
+        6,
+        |c| opt(c.mean_err, 2),
+    );
+    block(
+        &mut s,
+        t,
+        "(c) Truth inside the domain: epochs with no tracking failure in the fleet [epochs with one]",
+        17,
+        |c| {
+            format!(
+                "{}/{} [{}/{}]",
+                c.contained, c.checked, c.failure_contained, c.failure_epochs
+            )
+        },
+    );
+    block(
+        &mut s,
+        t,
+        "(d) Mean boxes / mean time per drone per epoch (own solve + share of cooperation, ms)",
+        13,
+        |c| format!("{:.0} / {:.1}", c.mean_boxes, c.mean_ms),
+    );
+    let empty: usize = t.rows.iter().flat_map(|(_, v)| v).map(|c| c.empty).sum();
+    if empty > 0 {
+        let _ = writeln!(
+            s,
+            "{empty} empty final domains (inconsistent data), left out of (a) and (b)\n"
+        );
+    }
+    s
+}
+
+/// Writes `table1.csv` and `table1.json` to `dir` (which must exist); returns their paths.
+pub fn write_table1(
+    dir: &Path,
+    t: &Table1,
+    epochs: usize,
+    coop: &CoopOptions,
+) -> Result<Vec<PathBuf>, EvalError> {
+    let csv_path = dir.join("table1.csv");
+    let csv_err = |source| EvalError::Csv {
+        path: csv_path.clone(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&csv_path).map_err(csv_err)?;
+    for (_, cells) in &t.rows {
+        for c in cells {
+            w.serialize(c).map_err(csv_err)?;
+        }
+    }
+    w.flush().map_err(|e| csv_err(e.into()))?;
+    let json_path = dir.join("table1.json");
+    let json = serde_json::json!({
+        "schema": "setloc-table1/1",
+        "epochs": epochs,
+        "eps": coop.solve.eps,
+        "yaw_eps": coop.solve.yaw_eps,
+        "method": method_name(coop.method),
+        "width": WIDTH_DEFINITION,
+        "error": "horizontal distance from the centre of the (x, y) bounding box to the truth",
+        "containment": "truth (x, y, yaw) inside a box; counted over the epochs where no drone of the fleet has a tracking failure (the others separately)",
+        "time": "own solve + cooperation wall time / fleet size, ms",
+        "rows": t.rows.iter().map(|(k, cells)| serde_json::json!({"fleet": k, "drones": cells})).collect::<Vec<_>>(),
+    });
+    // A `Value` of strings and finite numbers always serialises.
+    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises") + "\n";
+    std::fs::write(&json_path, text).map_err(|source| EvalError::Write {
+        path: json_path.clone(),
+        source,
+    })?;
+    Ok(vec![csv_path, json_path])
+}
+
+/// One row of `epochs.csv`.
+#[derive(Serialize)]
+struct EpochRow {
+    fleet: usize,
+    epoch: usize,
+    t: f64,
+    drone: u32,
+    status: &'static str,
+    tracking_failure: bool,
+    fleet_failure: bool,
+    blind: bool,
+    own_boxes: usize,
+    own_wx: Option<f64>,
+    own_wy: Option<f64>,
+    own_err: Option<f64>,
+    own_contains_truth: Option<bool>,
+    boxes: usize,
+    wx: Option<f64>,
+    wy: Option<f64>,
+    err: Option<f64>,
+    contains_truth: Option<bool>,
+    own_ms: f64,
+    coop_ms: f64,
+    rounds: u32,
+}
+
+/// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
+pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, EvalError> {
+    let path = dir.join("epochs.csv");
+    let err = |source| EvalError::Csv {
+        path: path.clone(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&path).map_err(err)?;
+    for r in records {
+        w.serialize(EpochRow {
+            fleet: r.fleet,
+            epoch: r.epoch,
+            t: r.t,
+            drone: r.id,
+            status: r.status.name(),
+            tracking_failure: r.tracking_failure,
+            fleet_failure: r.fleet_failure,
+            blind: r.blind,
+            own_boxes: r.own.boxes,
+            own_wx: r.own.wx,
+            own_wy: r.own.wy,
+            own_err: r.own.err,
+            own_contains_truth: r.own.contains_truth,
+            boxes: r.coop.boxes,
+            wx: r.coop.wx,
+            wy: r.coop.wy,
+            err: r.coop.err,
+            contains_truth: r.coop.contains_truth,
+            own_ms: r.own_ms,
+            coop_ms: r.coop_ms,
+            rounds: r.rounds,
+        })
+        .map_err(err)?;
+    }
+    w.flush().map_err(|e| err(e.into()))?;
+    Ok(path)
+}
