@@ -181,3 +181,60 @@ fn ranges_measured_by_both_ends_are_intersected() {
     assert_eq!(n[i].iter().find(|x| x.id == first.j).unwrap().d, want);
     assert_eq!(n[j].iter().find(|x| x.id == first.i).unwrap().d, want);
 }
+
+/// A range no two points of the room are apart (20 m in a 4 m × 4 m room) between drones 0
+/// and 1: each own solve holds, the cooperation empties both ends, and their results say
+/// `empty` (status, hull, boxes), synchronously and with actors.
+#[test]
+fn an_inconsistent_range_empties_both_ends_and_they_say_empty() {
+    let mut scn = (*scenario()).clone();
+    let m = scn
+        .inter_dist
+        .iter_mut()
+        .find(|m| (m.i, m.j) == (0, 1))
+        .unwrap();
+    m.d = setloc_interval::Interval::new(19.95, 20.05);
+    let scn = Arc::new(scn);
+    let o = opts(Refinement::Contract);
+    let r = solve_epoch(&scn, &o).unwrap();
+    let file = r.to_result(o.solve.eps);
+    for k in [0, 1] {
+        assert!(r.drones[k].hull_before.iter().all(|i| !i.is_empty()));
+        let d = &file.drones[k];
+        assert_eq!(d.status, DomainStatus::Empty, "drone {k}");
+        assert!(d.hull.is_none() && d.boxes.is_empty(), "drone {k}");
+        assert!(d.hull_before_coop.is_some(), "drone {k}");
+    }
+    let json: serde_json::Value = serde_json::from_str(&file.to_json().unwrap()).unwrap();
+    assert_eq!(json["drones"][0]["status"], "empty");
+    assert_eq!(json["drones"][1]["status"], "empty");
+    assert_ne!(json["drones"][2]["status"], "empty");
+
+    let own = solve_epoch(
+        &scn,
+        &CoopOptions {
+            cooperate: false,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    let mut fleet = own.drones;
+    let ids: Vec<u32> = fleet.iter().map(|e| e.id()).collect();
+    let nbrs: Vec<Vec<u32>> = fleet
+        .iter()
+        .map(|e| e.neighbours().iter().map(|n| n.id).collect())
+        .collect();
+    let bus = ChannelBus::fleet(&ids, &nbrs, Faults::NONE);
+    run_actors(
+        &mut fleet,
+        bus,
+        o.max_rounds,
+        ids.len() as u32,
+        Duration::from_secs(30),
+    )
+    .unwrap();
+    for k in [0, 1] {
+        assert_eq!(fleet[k].domain.status, DomainStatus::Empty, "actor {k}");
+        assert!(fleet[k].domain.paving.is_empty(), "actor {k}");
+    }
+}

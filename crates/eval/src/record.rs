@@ -86,7 +86,8 @@ pub struct DroneEpoch {
     pub index: usize,
     /// Drone id.
     pub id: u32,
-    /// Which CSP gave the own domain.
+    /// The final domain's status: `Empty` whenever it is empty (own solve or cooperation),
+    /// otherwise which CSP gave the own domain (`Ok` or `BaseOnly`).
     pub status: DomainStatus,
     /// Ground truth: the image bounds of this drone are violated in this epoch.
     pub tracking_failure: bool,

@@ -40,7 +40,7 @@ pub struct Snapshot {
     pub t: f64,
     /// Fleet size.
     pub fleet: usize,
-    /// Per drone of the fleet: (id, own status, boxes before cooperation, boxes after).
+    /// Per drone of the fleet: (id, status, boxes before cooperation, boxes after).
     pub drones: Vec<SnapshotDrone>,
 }
 
@@ -49,7 +49,7 @@ pub struct Snapshot {
 pub struct SnapshotDrone {
     /// Drone id.
     pub id: u32,
-    /// Which CSP gave the own domain.
+    /// The status of the final domain (as [`DroneEpoch::status`]).
     pub status: DomainStatus,
     /// The own subpaving (before cooperation).
     pub before: Vec<Box3>,
@@ -103,7 +103,7 @@ pub fn evaluate_epoch(
                 t: epoch.t,
                 index: i,
                 id: e.id(),
-                status: d.status,
+                status: e.domain.status,
                 tracking_failure: failed(i),
                 fleet_failure,
                 blind: sub.drones[i].image.is_empty(),
@@ -124,7 +124,7 @@ pub fn evaluate_epoch(
                     .zip(&own)
                     .map(|(e, d)| SnapshotDrone {
                         id: e.id(),
-                        status: d.status,
+                        status: e.domain.status,
                         before: boxes_of(d),
                         after: boxes_of(&e.domain),
                     })

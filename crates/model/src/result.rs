@@ -50,7 +50,8 @@ impl DomainStatus {
 pub struct DroneResult {
     /// Drone id, as in the scenario.
     pub id: u32,
-    /// Outcome of the drone's own solve.
+    /// `Empty` whenever the final domain is empty (own solve or cooperation), otherwise which
+    /// CSP gave the own domain.
     pub status: DomainStatus,
     /// Bounding box of the final domain (`None` ⇔ empty ⇔ `[]` in JSON).
     #[serde(with = "opt_box")]

@@ -17,18 +17,22 @@ fn blind_names(snap: &Snapshot, ds: &Dataset) -> String {
         .filter(|d| d.image.is_empty())
         .map(|d| format!("R{}", d.id))
         .collect();
-    let failed: Vec<String> = snap
-        .drones
-        .iter()
-        .filter(|d| d.status != DomainStatus::Ok)
-        .map(|d| format!("R{}", d.id))
-        .collect();
+    let with = |status: DomainStatus| -> Vec<String> {
+        snap.drones
+            .iter()
+            .filter(|d| d.status == status)
+            .map(|d| format!("R{}", d.id))
+            .collect()
+    };
     let mut s = String::new();
-    if !blind.is_empty() {
-        s += &format!(", blind: {}", blind.join(" "));
-    }
-    if !failed.is_empty() {
-        s += &format!(", base only: {}", failed.join(" "));
+    for (label, names) in [
+        ("blind", blind),
+        ("base only", with(DomainStatus::BaseOnly)),
+        ("empty", with(DomainStatus::Empty)),
+    ] {
+        if !names.is_empty() {
+            s += &format!(", {label}: {}", names.join(" "));
+        }
     }
     s
 }
