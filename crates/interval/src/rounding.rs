@@ -499,8 +499,10 @@ mod tests {
 
     #[test]
     fn hardware_roundings_are_the_exact_directed_roundings() {
-        let Some(hw) = Avx512::detect() else {
-            eprintln!("no AVX-512F on this CPU: the hardware back-end is never used here");
+        let Some(hw) = setloc_testkit::avx512_or_skip(
+            "hardware_roundings_are_the_exact_directed_roundings",
+            Avx512::detect(),
+        ) else {
             return;
         };
         let xs = samples();
@@ -589,8 +591,10 @@ mod tests {
     /// above for the primitives, and the ITF1788 test for the operations.
     #[test]
     fn hardware_interval_operations_are_within_the_portable_ones() {
-        let Some(hw) = Avx512::detect() else {
-            eprintln!("no AVX-512F on this CPU: the hardware back-end is never used here");
+        let Some(hw) = setloc_testkit::avx512_or_skip(
+            "hardware_interval_operations_are_within_the_portable_ones",
+            Avx512::detect(),
+        ) else {
             return;
         };
         let xs: Vec<f64> = samples()
@@ -648,7 +652,9 @@ mod tests {
             }
         }
         assert_eq!(run_fastest(None, Name), "Portable");
-        if let Some(hw) = Avx512::detect() {
+        if let Some(hw) =
+            setloc_testkit::avx512_or_skip("run_fastest (AVX-512 part)", Avx512::detect())
+        {
             assert!(run_fastest(Some(hw), Name).starts_with("Avx512"));
         }
     }

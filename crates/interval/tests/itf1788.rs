@@ -451,7 +451,7 @@ fn itf1788_conformance() {
         dir.display()
     );
     let mut o = Oracle::new();
-    let hw = Avx512::detect();
+    let hw = setloc_testkit::avx512_or_skip("itf1788 on the AVX-512 back-end", Avx512::detect());
     let mut counts: BTreeMap<String, Counts> = BTreeMap::new();
     let mut failures = Vec::new();
     let mut total = 0usize;
