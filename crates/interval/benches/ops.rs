@@ -10,11 +10,9 @@ use std::time::{Duration, Instant};
 /// A fixed set of operand intervals, cycled through so branch prediction sees a mix.
 fn operands() -> Vec<Interval> {
     let mut v = Vec::new();
-    let mut s: u64 = 0x9E37_79B9_7F4A_7C15;
+    let mut next = setloc_testkit::xorshift(0x9E37_79B9_7F4A_7C15);
     for _ in 0..64 {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
+        let s = next();
         let a = (s % 20_000) as f64 / 1000.0 - 10.0;
         let w = ((s >> 20) % 3000) as f64 / 1000.0;
         v.push(Interval::new(a, a + w));

@@ -10,17 +10,19 @@ mod common;
 
 use common::{Big, Oracle, encloses};
 use setloc_interval::Interval;
+use setloc_testkit::XorShift64;
 
-struct Rng(u64);
+/// Random operands of every scale, drawn from the shared seeded generator.
+struct Rng(XorShift64);
 impl Rng {
+    fn new(seed: u64) -> Self {
+        Rng(XorShift64::new(seed))
+    }
     fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
+        self.0.next_u64()
     }
     fn unit(&mut self) -> f64 {
-        (self.next() >> 11) as f64 / (1u64 << 53) as f64
+        self.0.unit()
     }
     /// A double of random sign and magnitude `10^[-320, 308]`, or a special value.
     fn num(&mut self) -> f64 {
@@ -96,7 +98,7 @@ fn check1(
 #[test]
 fn random_binary_ops_against_oracle() {
     let mut o = Oracle::new();
-    let mut rng = Rng(0x1234_5678_9abc_def1);
+    let mut rng = Rng::new(0x1234_5678_9abc_def1);
     for _ in 0..1500 {
         let x = rng.interval();
         let y = rng.interval();
@@ -143,7 +145,7 @@ fn random_binary_ops_against_oracle() {
 #[test]
 fn random_unary_ops_against_oracle() {
     let mut o = Oracle::new();
-    let mut rng = Rng(0xdead_beef_1234_5677);
+    let mut rng = Rng::new(0xdead_beef_1234_5677);
     for _ in 0..1500 {
         let x = rng.interval();
         let pts = rng.points(x);
@@ -186,7 +188,7 @@ fn random_unary_ops_against_oracle() {
 #[test]
 fn trig_huge_arguments() {
     let mut o = Oracle::new();
-    let mut rng = Rng(0x0bad_cafe_f00d_0001);
+    let mut rng = Rng::new(0x0bad_cafe_f00d_0001);
     for &c in &[
         1e6,
         1e10,
