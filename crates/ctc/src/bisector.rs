@@ -98,3 +98,61 @@ impl Bisector for LargestFirst {
             .map(|(d, _)| (d, self.ratio))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use setloc_interval::Interval;
+
+    fn boxed(widths: &[f64]) -> IntervalBox {
+        let c: Vec<Interval> = widths.iter().map(|&w| Interval::new(0.0, w)).collect();
+        IntervalBox::new(&c)
+    }
+
+    /// Metres against radians: the narrower dimension in absolute terms is the one furthest
+    /// from its precision, and it is the one cut.
+    #[test]
+    fn largest_scaled_cuts_the_widest_relative_to_its_eps() {
+        let b = LargestScaled::default();
+        let eps = [1.0, 0.01, 0.1];
+        // widths / eps = 4, 50, 20: dimension 1, although dimension 0 is eight times wider.
+        assert_eq!(b.choose(&boxed(&[4.0, 0.5, 2.0]), &eps), Some((1, 0.5)));
+        // 4, 10, 30: dimension 2.
+        assert_eq!(b.choose(&boxed(&[4.0, 0.1, 3.0]), &eps), Some((2, 0.5)));
+        // Only dimension 0 is wider than its eps.
+        assert_eq!(b.choose(&boxed(&[1.5, 0.009, 0.05]), &eps), Some((0, 0.5)));
+        // Small enough everywhere.
+        assert_eq!(b.choose(&boxed(&[0.9, 0.009, 0.05]), &eps), None);
+        // Infinite eps: never cut, however wide.
+        let eps = [f64::INFINITY, 0.01];
+        assert_eq!(b.choose(&boxed(&[1e6, 0.02]), &eps), Some((1, 0.5)));
+        assert_eq!(b.choose(&boxed(&[1e6, 0.009]), &eps), None);
+    }
+
+    /// Over seeded random boxes and precisions, the choice maximises `width / eps` among the
+    /// dimensions wider than their eps, and is `None` exactly when there is none.
+    #[test]
+    fn largest_scaled_maximises_the_scaled_width() {
+        let b = LargestScaled { ratio: 0.49 };
+        let mut rnd = setloc_testkit::XorShift64::new(0x5eed_b15e_c70d_0001);
+        for _ in 0..2000 {
+            let n = 1 + (rnd.next_u64() % 5) as usize;
+            let widths: Vec<f64> = (0..n).map(|_| 10f64.powf(rnd.uniform(-3.0, 1.0))).collect();
+            let eps: Vec<f64> = (0..n).map(|_| 10f64.powf(rnd.uniform(-3.0, 0.0))).collect();
+            let x = boxed(&widths);
+            let scaled = |d: usize| x[d].wid() / eps[d];
+            let wide: Vec<usize> = (0..n).filter(|&d| x[d].wid() > eps[d]).collect();
+            match b.choose(&x, &eps) {
+                None => assert!(wide.is_empty(), "{widths:?} / {eps:?}"),
+                Some((d, r)) => {
+                    assert_eq!(r, 0.49);
+                    assert!(wide.contains(&d), "{d}: {widths:?} / {eps:?}");
+                    assert!(
+                        wide.iter().all(|&k| scaled(k) <= scaled(d)),
+                        "{d} is not the widest relative to eps: {widths:?} / {eps:?}"
+                    );
+                }
+            }
+        }
+    }
+}
