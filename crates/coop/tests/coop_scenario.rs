@@ -2,7 +2,7 @@
 
 use setloc_coop::*;
 use setloc_model::csp::SolveOptions;
-use setloc_model::{DomainStatus, Scenario};
+use setloc_model::{DomainStatus, InterDist, Scenario};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -236,5 +236,129 @@ fn an_inconsistent_range_empties_both_ends_and_they_say_empty() {
     for k in [0, 1] {
         assert_eq!(fleet[k].domain.status, DomainStatus::Empty, "actor {k}");
         assert!(fleet[k].domain.paving.is_empty(), "actor {k}");
+    }
+}
+
+/// `scn` with inter-drone ranges on the links `(a, b)` (drone indices) only: the true distance
+/// ± 5 cm, so that the graph does not depend on which pairs the file or the simulator measured.
+fn with_links(scn: &Scenario, pairs: &[(usize, usize)]) -> Arc<Scenario> {
+    let mut out = scn.clone();
+    out.inter_dist = pairs
+        .iter()
+        .map(|&(a, b)| {
+            let (p, q) = (
+                scn.drones[a].true_pose.unwrap(),
+                scn.drones[b].true_pose.unwrap(),
+            );
+            let t = ((p.x - q.x).powi(2) + (p.y - q.y).powi(2) + (p.z - q.z).powi(2)).sqrt();
+            InterDist {
+                i: scn.drones[a].id,
+                j: scn.drones[b].id,
+                d: setloc_interval::Interval::new(t - 0.05, t + 0.05),
+                truth: Some(t),
+            }
+        })
+        .collect();
+    Arc::new(out)
+}
+
+/// Runs the actors over the communication graph of `scn`'s ranges, telling them `diameter`;
+/// returns their outcome and whether every drone ends with `sync`'s boxes.
+fn run_graph(
+    scn: &Arc<Scenario>,
+    sync: &EpochResult,
+    diameter: u32,
+    faults: Faults,
+) -> (FleetOutcome, bool) {
+    let o = opts(Refinement::Contract);
+    let mut own = solve_epoch(
+        scn,
+        &CoopOptions {
+            cooperate: false,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    let ids: Vec<u32> = own.drones.iter().map(|e| e.id()).collect();
+    let nbrs: Vec<Vec<u32>> = own
+        .drones
+        .iter()
+        .map(|e| e.neighbours().iter().map(|n| n.id).collect())
+        .collect();
+    let bus = ChannelBus::fleet(&ids, &nbrs, faults);
+    let out = run_actors(
+        &mut own.drones,
+        bus,
+        o.max_rounds,
+        diameter,
+        Duration::from_secs(30),
+    )
+    .unwrap();
+    let same = own
+        .drones
+        .iter()
+        .zip(&sync.drones)
+        .all(|(a, s)| a.domain.paving.boxes() == s.domain.paving.boxes());
+    (out, same)
+}
+
+/// The actors, told the graph's exact `diameter`, reach `cooperate`'s fixed point: the same
+/// boxes, the same number of rounds.
+fn actors_match_cooperate(scn: &Arc<Scenario>, diameter: u32, faults: Faults, what: &str) {
+    let sync = solve_epoch(scn, &opts(Refinement::Contract)).unwrap();
+    assert!(
+        sync.outcome.rounds >= 2,
+        "{what}: too easy ({} rounds)",
+        sync.outcome.rounds
+    );
+    let (out, same) = run_graph(scn, &sync, diameter, faults);
+    eprintln!(
+        "{what}: {} rounds synchronously, {} with actors",
+        sync.outcome.rounds, out.rounds
+    );
+    assert!(
+        same,
+        "{what}: the actors' boxes differ from cooperate's under {faults:?}"
+    );
+    assert_eq!(out.rounds, sync.outcome.rounds, "{what} under {faults:?}");
+}
+
+const LOSSY: Faults = Faults {
+    loss: 0.3,
+    duplicate: 0.3,
+    delay: 0.3,
+    seed: 11,
+};
+
+/// A chain 0 – 1 – 2 – 3 (diameter 3) and a ring 0 – 1 – 2 – 3 – 0 (diameter 2) over
+/// Codac's four drones: what the blind drone 3 learns must travel through the others.
+#[test]
+fn actors_reach_cooperates_fixed_point_on_a_chain_and_a_ring() {
+    let scn = scenario();
+    let chain = with_links(&scn, &[(0, 1), (1, 2), (2, 3)]);
+    let ring = with_links(&scn, &[(0, 1), (1, 2), (2, 3), (3, 0)]);
+    for faults in [Faults::NONE, LOSSY] {
+        actors_match_cooperate(&chain, 3, faults, "chain of 4");
+        actors_match_cooperate(&ring, 2, faults, "ring of 4");
+    }
+}
+
+/// Longer graphs from the simulator: a chain of 7 drones (diameter 6) and a ring of 7
+/// (diameter 3), where a change at one end takes many rounds to reach the other.
+#[test]
+fn actors_reach_cooperates_fixed_point_on_long_chains_and_rings() {
+    let ds = setloc_model::simulate(&setloc_model::SimConfig {
+        drones: 7,
+        duration_s: 0.2,
+        ..Default::default()
+    })
+    .unwrap();
+    let scn = &ds.epochs[0].scenario;
+    let chain: Vec<(usize, usize)> = (0..6).map(|k| (k, k + 1)).collect();
+    let mut ring = chain.clone();
+    ring.push((6, 0));
+    for faults in [Faults::NONE, LOSSY] {
+        actors_match_cooperate(&with_links(scn, &chain), 6, faults, "chain of 7");
+        actors_match_cooperate(&with_links(scn, &ring), 3, faults, "ring of 7");
     }
 }
