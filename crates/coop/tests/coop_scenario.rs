@@ -239,6 +239,50 @@ fn an_inconsistent_range_empties_both_ends_and_they_say_empty() {
     }
 }
 
+/// One refinement with given neighbour boxes goes (nearly) to its fixed point: refining again
+/// with the same boxes moves the position much less than the first time. With one box per
+/// drone (eps larger than the room), the blind drone's box is the hull of its base-station arc
+/// (metres wide) and each pass of the neighbour distances and its own constraints narrows what
+/// the previous pass left, so a contraction cut short leaves a second refinement much to do.
+#[test]
+fn a_refinement_with_the_same_boxes_is_near_its_fixed_point() {
+    let scn = scenario();
+    let coarse = CoopOptions {
+        solve: SolveOptions {
+            eps: 10.0,
+            yaw_eps: 10.0,
+            ..Default::default()
+        },
+        cooperate: false,
+        ..Default::default()
+    };
+    let own = solve_epoch(&scn, &coarse).unwrap();
+    let boxes: Vec<(u32, [setloc_interval::Interval; 3])> =
+        own.drones.iter().map(|e| (e.id(), e.position())).collect();
+    let mut e = own.drones[3].clone();
+    assert_eq!(e.domain.paving.len(), 1);
+    let p0 = e.position();
+    e.refine(&boxes).unwrap();
+    let p1 = e.position();
+    e.refine(&boxes).unwrap();
+    let p2 = e.position();
+    let moved = |a: &[setloc_interval::Interval; 3], b: &[setloc_interval::Interval; 3]| {
+        (0..2)
+            .map(|d| (b[d].inf() - a[d].inf()).max(a[d].sup() - b[d].sup()))
+            .fold(0.0, f64::max)
+    };
+    let (first, second) = (moved(&p0, &p1), moved(&p1, &p2));
+    eprintln!("first {first:e} second {second:e}: {p0:?} -> {p1:?} -> {p2:?}");
+    assert!(
+        first > 0.1,
+        "the neighbours should narrow the blind drone: {first}"
+    );
+    assert!(
+        second < first / 10.0,
+        "first refinement moved {first} m, the second {second} m"
+    );
+}
+
 /// `scn` with inter-drone ranges on the links `(a, b)` (drone indices) only: the true distance
 /// ± 5 cm, so that the graph does not depend on which pairs the file or the simulator measured.
 fn with_links(scn: &Scenario, pairs: &[(usize, usize)]) -> Arc<Scenario> {
@@ -361,4 +405,44 @@ fn actors_reach_cooperates_fixed_point_on_long_chains_and_rings() {
         actors_match_cooperate(&with_links(scn, &chain), 6, faults, "chain of 7");
         actors_match_cooperate(&with_links(scn, &ring), 3, faults, "ring of 7");
     }
+}
+
+/// Fully connected fleets told their exact diameter, 1: the actors stop exactly when no box
+/// can move any more. The margin of the stop rule is needed — on some of these epochs one
+/// round less (diameter 0) stops an actor before the fixed point — so a stop rule shortened
+/// by one round fails here.
+#[test]
+fn actors_told_the_exact_diameter_of_a_full_fleet_reach_the_fixed_point() {
+    let mut tight = 0;
+    for drones in [4, 5] {
+        let ds = setloc_model::simulate(&setloc_model::SimConfig {
+            drones,
+            duration_s: 1.0,
+            ..Default::default()
+        })
+        .unwrap();
+        for (k, e) in ds.epochs.iter().enumerate() {
+            let all: Vec<(usize, usize)> = (0..drones)
+                .flat_map(|a| (a + 1..drones).map(move |b| (a, b)))
+                .collect();
+            let scn = with_links(&e.scenario, &all);
+            let sync = solve_epoch(&scn, &opts(Refinement::Contract)).unwrap();
+            let (out, same) = run_graph(&scn, &sync, 1, Faults::NONE);
+            assert!(
+                same,
+                "{drones} drones, epoch {k}: boxes differ from cooperate"
+            );
+            assert_eq!(
+                out.rounds, sync.outcome.rounds,
+                "{drones} drones, epoch {k}"
+            );
+            let (_, same_one_less) = run_graph(&scn, &sync, 0, Faults::NONE);
+            tight += usize::from(!same_one_less);
+        }
+    }
+    eprintln!("{tight} epochs where one round less would stop too early");
+    assert!(
+        tight >= 1,
+        "no epoch needs the stop rule's last round: the test would not catch a shortened rule"
+    );
 }
