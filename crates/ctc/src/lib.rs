@@ -16,7 +16,7 @@
 //!   Gauss–Seidel.
 //! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
 //! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
-//!   pluggable [`Bisector`], a box budget, and a multithreaded variant returning the same set.
+//!   pluggable [`Bisector`], a budget on the boxes processed, an eps floor, and a multithreaded variant returning the same set.
 //!
 //! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
 //!
@@ -58,7 +58,7 @@ pub use ctc_tape::{CenteredForm, CtcTape};
 pub use ctc_union::CtcUnion;
 pub use expr::{BinaryOp, Expr, Node, UnaryOp};
 pub use linear::{LinearScratch, precond_gauss_seidel};
-pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
+pub use paver::{DEFAULT_MAX_BOXES, FLOOR_ULPS, Paver, PaverError, eps_floor, pave};
 pub use subpaving::{PaveStats, Subpaving};
 pub use tape::{Instr, Op, Tape};
 

@@ -9,18 +9,28 @@
 //! ```
 //! Dimensions that no constraint involves are never bisected. Leaves come out in left-first
 //! depth-first order, and the multithreaded variant returns exactly the same list.
+//!
+//! Work and memory are bounded: the budget counts the boxes *processed* (popped and
+//! contracted), so a paving that keeps discarding boxes stops as surely as one that keeps
+//! them, and the kept boxes and the depth-first stack are bounded by it too. An eps that
+//! bisection cannot reach — below a few ulps of the coordinates of the box being cut, where the
+//! midpoint is an endpoint and the halves stop shrinking — is an error, not an endless loop.
 
 use crate::{Bisector, Contractor, Eps, LargestScaled, PaveStats, Subpaving};
 use rayon::prelude::*;
-use setloc_interval::IntervalBox;
+use setloc_interval::{Interval, IntervalBox};
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 /// Why a paving was abandoned.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum PaverError {
-    /// The result would exceed the box budget.
-    #[error("paving needs more than {limit} boxes (raise the box budget or use a larger eps)")]
+    /// More boxes would have to be processed than the budget allows.
+    #[error(
+        "paving stopped after processing {limit} boxes (the box budget): the set is too large \
+         for this eps, or the measurements too wide"
+    )]
     BudgetExceeded {
-        /// The budget that was hit.
+        /// The budget that was hit (boxes processed).
         limit: usize,
     },
     /// eps has a non-positive or NaN entry.
@@ -31,6 +41,45 @@ pub enum PaverError {
         /// The offending value.
         value: f64,
     },
+    /// eps is below what bisection can reach on a box of this magnitude.
+    #[error(
+        "eps {} for dimension {dim} cannot be reached: it is below the floor {} ({FLOOR_ULPS} \
+         ulps of {}, the largest coordinate of a box to bisect there), where halving a box no \
+         longer makes it smaller",
+        short(*eps),
+        short(*floor),
+        short(*magnitude)
+    )]
+    EpsBelowFloor {
+        /// The dimension.
+        dim: usize,
+        /// Its eps.
+        eps: f64,
+        /// The smallest eps bisection can reach on that box: [`FLOOR_ULPS`] ulps of `magnitude`
+        /// (infinite on an unbounded box).
+        floor: f64,
+        /// The largest absolute coordinate of the box in that dimension.
+        magnitude: f64,
+    },
+}
+
+/// `x` for a message, to 4 significant digits: plain in [1e-4, 1e6), else in scientific
+/// notation (Rust would print 1e308 with all its 309 digits).
+fn short(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        format!("{x}")
+    } else if (1e-4..1e6).contains(&x.abs()) {
+        let digits = (3 - x.abs().log10().floor() as i32).max(0) as usize;
+        let s = format!("{x:.digits$}");
+        let s = if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.')
+        } else {
+            &s
+        };
+        s.to_string()
+    } else {
+        format!("{x:.3e}")
+    }
 }
 
 /// SIVIA paver configuration: precision, box budget and bisection strategy.
@@ -40,9 +89,30 @@ pub struct Paver {
     bisector: Box<dyn Bisector>,
 }
 
-/// Default box budget: large enough for every problem in this repository, small enough to fail
-/// fast (and with a clear error) on a runaway eps.
-pub const DEFAULT_MAX_BOXES: usize = 2_000_000;
+/// Default box budget (boxes processed per paving): 18 times what the largest paving of the
+/// demo and the Codac files needs (the one-drone base-only arc of the demo at eps 0.01: 27 000
+/// boxes processed, 13 000 kept), and a few seconds of work on a runaway input.
+pub const DEFAULT_MAX_BOXES: usize = 500_000;
+
+/// A dimension's eps must be at least this many ulps of the box's largest coordinate there:
+/// with fewer floats inside, the midpoint rounds onto an endpoint and a half equals the box.
+pub const FLOOR_ULPS: f64 = 4.0;
+
+/// The smallest eps bisection can reach on `i`: [`FLOOR_ULPS`] ulps of its magnitude
+/// (infinite if `i` is unbounded).
+pub fn eps_floor(i: Interval) -> f64 {
+    let m = i.mag();
+    if !m.is_finite() {
+        return f64::INFINITY;
+    }
+    // The ulp just below m when m is the largest double (above it is infinity).
+    let ulp = if m == f64::MAX {
+        m - m.next_down()
+    } else {
+        m.next_up() - m
+    };
+    FLOOR_ULPS * ulp
+}
 
 impl Paver {
     /// A paver with precision `eps`, the default budget and [`LargestScaled`] bisection.
@@ -54,10 +124,16 @@ impl Paver {
         }
     }
 
-    /// Sets the box budget (number of boxes in the result).
+    /// Sets the box budget: the number of boxes a paving may process (pop and contract). The
+    /// result has fewer boxes than that, and the depth-first stack too.
     pub fn max_boxes(mut self, n: usize) -> Self {
         self.max_boxes = n;
         self
+    }
+
+    /// The box budget.
+    pub fn budget(&self) -> usize {
+        self.max_boxes
     }
 
     /// Sets the bisection strategy.
@@ -92,8 +168,37 @@ impl Paver {
         let eps = self.effective_eps(ctc, x0.len())?;
         let mut stats = PaveStats::default();
         let mut out = Vec::new();
-        self.pave_into(x0.clone(), ctc, &eps, &mut stats, &mut out)?;
+        let processed = AtomicUsize::new(0);
+        self.pave_into(x0.clone(), ctc, &eps, &processed, &mut stats, &mut out)?;
         Ok(Subpaving::from_boxes(x0.len(), out, stats))
+    }
+
+    /// Counts one more processed box against the budget shared by all tasks of a paving.
+    fn count(&self, processed: &AtomicUsize) -> Result<(), PaverError> {
+        if processed.fetch_add(1, Ordering::Relaxed) >= self.max_boxes {
+            return Err(PaverError::BudgetExceeded {
+                limit: self.max_boxes,
+            });
+        }
+        Ok(())
+    }
+
+    /// Where to cut `x` (`None`: keep it), or an error if the dimension to cut is too close to
+    /// its floating-point resolution for its eps.
+    fn split(&self, x: &IntervalBox, eps: &[f64]) -> Result<Option<(usize, f64)>, PaverError> {
+        let Some((d, ratio)) = self.bisector.choose(x, eps) else {
+            return Ok(None);
+        };
+        let floor = eps_floor(x[d]);
+        if eps[d] < floor {
+            return Err(PaverError::EpsBelowFloor {
+                dim: d,
+                eps: eps[d],
+                floor,
+                magnitude: x[d].mag(),
+            });
+        }
+        Ok(Some((d, ratio)))
     }
 
     fn pave_into<C: Contractor>(
@@ -101,31 +206,26 @@ impl Paver {
         x0: IntervalBox,
         ctc: &mut C,
         eps: &[f64],
+        processed: &AtomicUsize,
         stats: &mut PaveStats,
         out: &mut Vec<IntervalBox>,
     ) -> Result<(), PaverError> {
         let mut stack = vec![x0];
         while let Some(mut x) = stack.pop() {
+            self.count(processed)?;
             stats.contractions += 1;
             ctc.contract(&mut x);
             if x.is_empty() {
                 continue;
             }
-            match self.bisector.choose(&x, eps) {
+            match self.split(&x, eps)? {
                 Some((d, ratio)) => {
                     stats.bisections += 1;
                     let (l, r) = x.bisect(d, ratio);
                     stack.push(r);
                     stack.push(l);
                 }
-                None => {
-                    if out.len() >= self.max_boxes {
-                        return Err(PaverError::BudgetExceeded {
-                            limit: self.max_boxes,
-                        });
-                    }
-                    out.push(x);
-                }
+                None => out.push(x),
             }
         }
         Ok(())
@@ -147,6 +247,7 @@ impl Paver {
             Done(IntervalBox),
         }
         let target = 8 * rayon::current_num_threads();
+        let processed = AtomicUsize::new(0);
         let mut first = ctc.clone();
         let mut frontier = vec![Item::Pending(x0.clone())];
         while frontier
@@ -161,12 +262,13 @@ impl Paver {
                 match item {
                     Item::Done(b) => next.push(Item::Done(b)),
                     Item::Pending(mut b) => {
+                        self.count(&processed)?;
                         stats.contractions += 1;
                         first.contract(&mut b);
                         if b.is_empty() {
                             continue;
                         }
-                        match self.bisector.choose(&b, &eps) {
+                        match self.split(&b, &eps)? {
                             Some((d, ratio)) => {
                                 stats.bisections += 1;
                                 let (l, r) = b.bisect(d, ratio);
@@ -189,7 +291,7 @@ impl Paver {
                     Item::Pending(b) => {
                         let mut s = PaveStats::default();
                         let mut out = Vec::new();
-                        self.pave_into(b, c, &eps, &mut s, &mut out)
+                        self.pave_into(b, c, &eps, &processed, &mut s, &mut out)
                             .map(|_| (out, s))
                     }
                 },
@@ -201,11 +303,6 @@ impl Paver {
             stats.contractions += s.contractions;
             stats.bisections += s.bisections;
             out.extend(boxes);
-            if out.len() > self.max_boxes {
-                return Err(PaverError::BudgetExceeded {
-                    limit: self.max_boxes,
-                });
-            }
         }
         Ok(Subpaving::from_boxes(x0.len(), out, stats))
     }

@@ -87,6 +87,102 @@ fn budget_is_a_clear_error() {
     assert!(matches!(err, PaverError::BadEps { dim: 1, .. }));
 }
 
+/// Empties every box narrower than `below` in dimension 0 and leaves wider ones alone: a
+/// paving under it keeps nothing, however long it runs.
+struct DiscardSmall {
+    below: f64,
+    calls: usize,
+}
+
+impl Contractor for DiscardSmall {
+    fn contract(&mut self, x: &mut IntervalBox) {
+        self.calls += 1;
+        if x[0].wid() < self.below {
+            x.set_empty();
+        }
+    }
+}
+
+#[test]
+fn budget_counts_processed_boxes_so_a_discarding_paving_stops() {
+    // 2^50 leaves, all discarded: with a budget on kept boxes this never ended.
+    let x0 = IntervalBox::new(&[Interval::new(-1e6, 1e6), Interval::new(-1e6, 1e6)]);
+    let mut c = DiscardSmall {
+        below: 1e-3,
+        calls: 0,
+    };
+    let paver = Paver::new(Eps::uniform(1e-4, 2)).max_boxes(10_000);
+    assert_eq!(paver.budget(), 10_000);
+    let err = paver.pave(&x0, &mut c).unwrap_err();
+    assert_eq!(err, PaverError::BudgetExceeded { limit: 10_000 });
+    assert_eq!(c.calls, 10_000, "exactly the budget was processed");
+    let err = paver.pave_par(&x0, &ring(1.0, 1.1)).unwrap_err();
+    assert_eq!(err, PaverError::BudgetExceeded { limit: 10_000 });
+    // A budget of exactly what a paving processes is enough; one less is not.
+    let sp = pave(&square(2.0), &mut ring(1.0, 1.1), &Eps::uniform(0.05, 2)).unwrap();
+    let n = sp.stats.contractions;
+    let eps = Eps::uniform(0.05, 2);
+    let exact = Paver::new(eps.clone()).max_boxes(n);
+    assert_eq!(exact.pave(&square(2.0), &mut ring(1.0, 1.1)).unwrap(), sp);
+    assert_eq!(exact.pave_par(&square(2.0), &ring(1.0, 1.1)).unwrap(), sp);
+    let short = Paver::new(eps).max_boxes(n - 1);
+    assert!(short.pave(&square(2.0), &mut ring(1.0, 1.1)).is_err());
+    assert!(short.pave_par(&square(2.0), &ring(1.0, 1.1)).is_err());
+}
+
+#[test]
+fn eps_below_the_floating_point_floor_is_an_error_naming_it() {
+    // [0, 4]: the ulp of 4 is 8.9e-16, so 1e-16 cannot be reached (it used to loop forever,
+    // keeping a degenerate half at each cut).
+    let err = pave(&square(4.0), &mut ring(1.0, 1.1), &Eps::uniform(1e-16, 2)).unwrap_err();
+    let PaverError::EpsBelowFloor {
+        dim,
+        eps,
+        floor,
+        magnitude,
+    } = err.clone()
+    else {
+        panic!("{err}")
+    };
+    assert!(dim < 2);
+    assert_eq!(eps, 1e-16);
+    assert!(floor > eps && floor == eps_floor(Interval::new(-magnitude, magnitude)));
+    assert!(magnitude <= 4.0 && magnitude >= 0.9, "{magnitude}");
+    let msg = err.to_string();
+    assert!(msg.contains("1.000e-16") && msg.contains("floor"), "{msg}");
+    // An unbounded box has no floor to reach.
+    let (x, y) = (Expr::var(0), Expr::var(1));
+    let mut half_plane = CtcTape::new(&[(&x + &y, Interval::new(0.0, f64::INFINITY))], 2);
+    let err = pave(
+        &IntervalBox::entire(2),
+        &mut half_plane,
+        &Eps::uniform(1.0, 2),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(err, PaverError::EpsBelowFloor { floor, .. } if floor == f64::INFINITY),
+        "{err}"
+    );
+}
+
+#[test]
+fn eps_at_the_floor_is_reached() {
+    // A box 64 ulps wide at 1, paved down to the floor (4 ulps): 16 boxes of 4 ulps (32 if
+    // the width, rounded upward, is seen as a hair above 4), covering the box.
+    let (lo, mut hi) = (1.0f64, 1.0f64);
+    for _ in 0..64 {
+        hi = hi.next_up();
+    }
+    let x0 = IntervalBox::new(&[Interval::new(lo, hi)]);
+    let floor = eps_floor(x0[0]);
+    assert_eq!(floor, 4.0 * f64::EPSILON);
+    let mut c = CtcTape::new(&[(Expr::var(0), Interval::new(0.0, 2.0))], 1);
+    let sp = pave(&x0, &mut c, &Eps::uniform(floor, 1)).unwrap();
+    assert!([16, 32].contains(&sp.len()), "{}", sp.len());
+    assert!(sp.boxes().iter().all(|b| b[0].wid() <= floor));
+    assert_eq!(sp.hull()[0], x0[0]);
+}
+
 #[test]
 fn projection_and_empty_results() {
     let sp = pave(&square(0.5), &mut ring(1.0, 1.1), &Eps::uniform(0.05, 2)).unwrap();

@@ -69,6 +69,11 @@ pub struct SolverArgs {
     /// of its width (0: one pass per box). Lower: narrower sets, slower.
     #[arg(long, value_name = "R", default_value_t = SolveOptions::default().fixpoint_ratio)]
     pub fixpoint: f64,
+    /// Box budget of each paving: the boxes it may process (bisect, keep or discard); a paving
+    /// that needs more stops with an error. It bounds time (about 10-40 µs per box) and memory
+    /// (a paving keeps fewer boxes than it processes, about 130 bytes each).
+    #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
+    pub max_boxes: usize,
 }
 
 /// Form of the pinhole constraints.
@@ -179,6 +184,9 @@ pub struct DemoArgs {
     /// Flight duration (s) [default: 20].
     #[arg(long, value_name = "T", hide = true)]
     pub duration: Option<f64>,
+    /// Box budget of each paving (boxes processed), as for `solve`.
+    #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
+    pub max_boxes: usize,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

@@ -26,8 +26,37 @@ fn run(args: cli::Args) -> ExitCode {
         Ok(cmd::Outcome::Inconsistent) => ExitCode::from(1),
         Err(e) => {
             eprintln!("error: {}", message(&e));
+            if let Some(h) = hint(&e) {
+                eprintln!("hint: {h}");
+            }
             ExitCode::from(2)
         }
+    }
+}
+
+/// How to get past a limit the error reports, in terms of this command line's flags (the
+/// libraries that raise these errors know nothing of flags).
+fn hint(e: &anyhow::Error) -> Option<String> {
+    use setloc_ctc::PaverError;
+    let paver = e.chain().find_map(|c| c.downcast_ref::<PaverError>());
+    match paver {
+        Some(PaverError::BudgetExceeded { limit }) => Some(format!(
+            "raise the budget with --max-boxes N (now {limit}; time and memory grow with it), \
+             or use a larger --eps or narrower measurement intervals"
+        )),
+        Some(PaverError::EpsBelowFloor { dim, floor, .. }) => {
+            let (name, flag) = match dim {
+                0 => ("x", "--eps"),
+                1 => ("y", "--eps"),
+                2 => ("yaw", "--yaw-eps (which defaults to --eps)"),
+                _ => return None,
+            };
+            Some(format!(
+                "dimension {dim} is {name}: use {flag} >= {floor:.3e}, or narrower intervals \
+                 (the floor grows with the magnitude of the coordinates)"
+            ))
+        }
+        _ => None,
     }
 }
 

@@ -40,6 +40,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         projection: None,
         no_lp: false,
         fixpoint: SolveOptions::default().fixpoint_ratio,
+        max_boxes: a.max_boxes,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)

@@ -40,6 +40,9 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
     if !(0.0..1.0).contains(&s.fixpoint) {
         bail!("--fixpoint = {}: must be in [0, 1)", s.fixpoint);
     }
+    if s.max_boxes == 0 {
+        bail!("--max-boxes = 0: must be at least 1");
+    }
     Ok(CoopOptions {
         solve: SolveOptions {
             eps: s.eps,
@@ -55,6 +58,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             }),
             lp: !s.no_lp,
             fixpoint_ratio: s.fixpoint,
+            max_boxes: s.max_boxes,
             ..Default::default()
         },
         cooperate,

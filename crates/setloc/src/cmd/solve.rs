@@ -16,20 +16,33 @@ pub fn run(a: &SolveArgs) -> Result<Outcome> {
     }
     let opts = coop_options(&a.solver, !a.no_coop)?;
     let scn = Arc::new(Scenario::from_path(&a.scenario)?);
-    let mut runs: Vec<EpochResult> = Vec::new();
+    // Only the timings of each run are kept, and the last run's result: a paving per run
+    // would grow without bound with --repeat (1.4 GB for 1000 runs of the four-drone file).
+    let mut total_ms = Vec::new();
+    let mut solve_ms: Vec<Vec<f64>> = vec![Vec::new(); scn.drones.len()];
+    let mut own_ms = Vec::new();
+    let mut coop_ms = Vec::new();
+    let mut last: Option<EpochResult> = None;
     for _ in 0..a.repeat {
-        runs.push(solve_epoch(&scn, &opts).context("solving")?);
+        let run = solve_epoch(&scn, &opts).context("solving")?;
+        total_ms.push(run.total_ms());
+        for (ms, d) in solve_ms.iter_mut().zip(&run.drones) {
+            ms.push(d.domain.solve_ms);
+        }
+        own_ms.push(run.own_ms);
+        coop_ms.push(run.coop_ms);
+        last = Some(run);
     }
-    let last = runs.last().expect("repeat >= 1");
+    let last = last.expect("repeat >= 1");
     let mut result = last.to_result(opts.solve.eps);
     // Timings: medians over the runs (the domains are identical from run to run).
-    result.total_ms = median(runs.iter().map(EpochResult::total_ms).collect());
-    for (k, d) in result.drones.iter_mut().enumerate() {
-        d.solve_ms = median(runs.iter().map(|r| r.drones[k].domain.solve_ms).collect());
+    result.total_ms = median(total_ms);
+    for (d, ms) in result.drones.iter_mut().zip(solve_ms) {
+        d.solve_ms = median(ms);
     }
-    let own_ms = median(runs.iter().map(|r| r.own_ms).collect());
-    let coop_ms = median(runs.iter().map(|r| r.coop_ms).collect());
-    let summary = table::solve_summary(&result, last, own_ms, coop_ms, a.repeat);
+    let own_ms = median(own_ms);
+    let coop_ms = median(coop_ms);
+    let summary = table::solve_summary(&result, &last, own_ms, coop_ms, a.repeat);
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     match &a.out {
         Some(_) if to_stdout => {
