@@ -109,10 +109,11 @@ impl Dataset {
 
     /// Pretty JSON in the format `setloc-dataset/1`.
     pub fn to_json(&self) -> Result<String, DataError> {
-        self.to_json_named("<dataset>")
+        let raw = self.to_raw("<dataset>")?;
+        Ok(serde_json::to_string_pretty(&raw).expect("dataset serializes") + "\n")
     }
 
-    fn to_json_named(&self, file: &str) -> Result<String, DataError> {
+    fn to_raw(&self, file: &str) -> Result<RawDataset, DataError> {
         let mut epochs = Vec::with_capacity(self.epochs.len());
         for (k, e) in self.epochs.iter().enumerate() {
             let ctx = Ctx::new(file);
@@ -131,19 +132,26 @@ impl Dataset {
             }
             epochs.push(RawEpoch { t: e.t, scenario });
         }
-        let raw = RawDataset {
+        Ok(RawDataset {
             schema: DATASET_SCHEMA.to_string(),
             config: self.config.clone(),
             epochs,
-        };
-        Ok(serde_json::to_string_pretty(&raw).expect("dataset serializes") + "\n")
+        })
     }
 
-    /// Writes [`Dataset::to_json`] to `path`.
+    /// Writes [`Dataset::to_json`] to `path`, streamed (the text is never whole in memory).
     pub fn write(&self, path: impl AsRef<Path>) -> Result<(), DataError> {
+        use std::io::Write;
         let file = path.as_ref().display().to_string();
-        let text = self.to_json_named(&file)?;
-        std::fs::write(path, text).map_err(|source| DataError::Io { file, source })
+        let raw = self.to_raw(&file)?;
+        let io = |source| DataError::Io {
+            file: file.clone(),
+            source,
+        };
+        let mut w = std::io::BufWriter::new(std::fs::File::create(path.as_ref()).map_err(io)?);
+        serde_json::to_writer_pretty(&mut w, &raw).map_err(|e| io(e.into()))?;
+        w.write_all(b"\n").map_err(io)?;
+        w.flush().map_err(io)
     }
 }
 

@@ -18,6 +18,26 @@ pub enum DataError {
         #[source]
         source: std::io::Error,
     },
+    /// The file is not UTF-8 text (JSON is UTF-8).
+    #[error("{file}: invalid UTF-8 at byte {offset}")]
+    Utf8 {
+        /// File path.
+        file: String,
+        /// Offset of the first byte that is not part of a valid UTF-8 sequence.
+        offset: usize,
+    },
+    /// What would be produced exceeds a size limit (checked before allocating anything).
+    #[error("{file}: {what} would take about {} MB, over the limit of {} MB", mb(*estimate), mb(*limit))]
+    TooLarge {
+        /// File path or origin name.
+        file: String,
+        /// What was estimated.
+        what: String,
+        /// Estimated size (bytes).
+        estimate: u64,
+        /// The limit (bytes).
+        limit: u64,
+    },
     /// Not JSON, or JSON of the wrong shape (missing field, wrong type, `NaN` token, ...).
     #[error("{file}:{line}:{column}: at `{path}`: {message}")]
     Syntax {
@@ -48,19 +68,27 @@ pub enum DataError {
 
 impl DataError {
     /// Reads a whole text file: `(name for error messages, contents)`, or an `Io` error naming
-    /// the file.
+    /// the file, or a `Utf8` error naming the first byte that is not UTF-8 (the standard
+    /// library's message gives no position).
     pub(crate) fn read_file(path: &std::path::Path) -> Result<(String, String), DataError> {
         let file = path.display().to_string();
-        match std::fs::read_to_string(path) {
+        let bytes = std::fs::read(path).map_err(|source| DataError::Io {
+            file: file.clone(),
+            source,
+        })?;
+        match String::from_utf8(bytes) {
             Ok(text) => Ok((file, text)),
-            Err(source) => Err(DataError::Io { file, source }),
+            Err(e) => Err(DataError::Utf8 {
+                file,
+                offset: e.utf8_error().valid_up_to(),
+            }),
         }
     }
 
     /// The JSON path of the offending field, if the error has one.
     pub fn path(&self) -> Option<&str> {
         match self {
-            DataError::Io { .. } => None,
+            DataError::Io { .. } | DataError::Utf8 { .. } | DataError::TooLarge { .. } => None,
             DataError::Syntax { path, .. } | DataError::Invalid { path, .. } => Some(path),
         }
     }
@@ -78,6 +106,16 @@ impl DataError {
         })?;
         de.end().map_err(|e| syntax(file, ".".into(), &e))?;
         Ok(value)
+    }
+}
+
+/// Bytes in MB (10^6), to one decimal below 10 MB.
+fn mb(bytes: u64) -> String {
+    let m = bytes as f64 / 1e6;
+    if m < 10.0 {
+        format!("{m:.1}")
+    } else {
+        format!("{m:.0}")
     }
 }
 
@@ -145,6 +183,22 @@ mod tests {
         let s = e.to_string();
         assert!(s.starts_with("f.json:3:"), "{s}");
         assert_eq!(e.path(), Some("a[1]"));
+    }
+
+    #[test]
+    fn invalid_utf8_names_the_byte_offset() {
+        let dir = std::env::temp_dir().join(format!("setloc-utf8-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("bad.json");
+        std::fs::write(&path, b"{\"a\": [1.0, \xff]}").unwrap();
+        let e = DataError::read_file(&path).unwrap_err();
+        assert!(matches!(e, DataError::Utf8 { offset: 12, .. }), "{e:?}");
+        assert!(
+            e.to_string()
+                .ends_with("bad.json: invalid UTF-8 at byte 12"),
+            "{e}"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

@@ -46,5 +46,5 @@ pub use error::DataError;
 pub use frames::{Pose, RigidTransform, rot_wb};
 pub use result::{Box3, DomainStatus, DroneResult, ResultFile};
 pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
-pub use sim::simulate;
+pub use sim::{SimLimits, simulate, simulate_within};
 pub use simconfig::{FailureEpisode, FailureKind, RandomFailures, SimConfig};

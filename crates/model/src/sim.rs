@@ -12,6 +12,12 @@
 //! intervals are clamped to `lo >= 0`. Yaw prior: compass `m = yaw + U(−b/2, b/2)`, prior
 //! `[m − b, m + b]` with `b = yaw_prior`. Prior x, y: the room. One ChaCha8 stream drives
 //! everything, in a fixed order: same config ⇒ byte-identical dataset.
+//!
+//! Bounded: the configuration is checked ([`SimConfig::check`]) and the size of the dataset
+//! estimated (an upper bound, [`estimated_bytes`]) before any epoch is allocated; a dataset
+//! over [`SimLimits::max_bytes`] is an error. Inter-drone ranges exist only between drones
+//! within radio range ([`SimConfig::comm_range_m`]), searched among the pairs whose flights can
+//! come that close.
 
 use std::f64::consts::TAU;
 
@@ -30,10 +36,74 @@ use crate::trajectory::{Trajectory, uniform};
 /// The `generator` name written into simulated scenarios.
 pub const GENERATOR: &str = "setloc-model sim";
 
-/// Runs the simulator. Errors: an invalid config, or landmarks that cannot be placed visibly.
+/// Limits on what the simulator may produce.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct SimLimits {
+    /// Largest dataset to produce, in bytes of the pretty JSON file (the dataset in memory is
+    /// smaller). Default [`DEFAULT_MAX_DATASET_BYTES`].
+    pub max_bytes: u64,
+}
+
+/// Default dataset size limit: 256 MB, 150 times the demo's dataset (1.7 MB).
+pub const DEFAULT_MAX_DATASET_BYTES: u64 = 256_000_000;
+
+impl Default for SimLimits {
+    fn default() -> Self {
+        SimLimits {
+            max_bytes: DEFAULT_MAX_DATASET_BYTES,
+        }
+    }
+}
+
+/// Upper bounds on the bytes of each part of a dataset file (pretty JSON with 17-digit
+/// numbers; the demo's largest are 1232, 125, 1339, 475 and 203 bytes, and the config 1195).
+mod part_bytes {
+    /// The config without its failure episodes and drone lists.
+    pub const CONFIG: f64 = 1600.0;
+    /// One failure episode or list entry of the config.
+    pub const CONFIG_ITEM: f64 = 160.0;
+    /// An epoch without landmarks, drones or ranges (time, camera, room, bounds, ...).
+    pub const EPOCH: f64 = 1500.0;
+    /// A landmark.
+    pub const LANDMARK: f64 = 160.0;
+    /// A drone without image points (truth, z, roll, pitch, base range, prior, flag).
+    pub const DRONE: f64 = 1600.0;
+    /// An image point.
+    pub const IMAGE_POINT: f64 = 560.0;
+    /// An inter-drone range.
+    pub const RANGE: f64 = 260.0;
+}
+
+/// An upper bound on the size (bytes) of the dataset file of `cfg`, with at most
+/// `ranges_per_epoch` inter-drone ranges per epoch (every landmark counted as seen by every
+/// drone). In `f64`: absurd configurations must not overflow the estimate.
+pub fn estimated_bytes(cfg: &SimConfig, ranges_per_epoch: usize) -> f64 {
+    use part_bytes::*;
+    let epochs = (cfg.duration_s * cfg.rate_hz).round();
+    let (n, m) = (cfg.drones as f64, cfg.landmarks as f64);
+    let items = (cfg.failures.len() + cfg.no_base_dist.len()) as f64;
+    CONFIG
+        + CONFIG_ITEM * items
+        + epochs
+            * (EPOCH
+                + LANDMARK * m
+                + n * (DRONE + IMAGE_POINT * m)
+                + RANGE * ranges_per_epoch as f64)
+}
+
+/// Runs the simulator within the default [`SimLimits`]. Errors: an invalid config, a dataset
+/// over the size limit, or landmarks that cannot be placed visibly.
 pub fn simulate(cfg: &SimConfig) -> Result<Dataset, DataError> {
+    simulate_within(cfg, &SimLimits::default())
+}
+
+/// Runs the simulator; errors as [`simulate`], with `limits`.
+pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, DataError> {
     let ctx = Ctx::new("<sim config>");
     cfg.check_in(&ctx)?;
+    // Before the rest of the config is allocated: a fleet too large for the limit is
+    // reported without counting its pairs.
+    check_size(cfg, limits, None, &ctx)?;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let c = &cfg.camera;
     let camera = Camera::tilted_down(c.px, c.py, c.u0, c.v0, c.width, c.height, c.tilt_down_rad);
@@ -53,6 +123,9 @@ pub fn simulate(cfg: &SimConfig) -> Result<Dataset, DataError> {
             Trajectory::random(&mut rng, home, centre)
         })
         .collect();
+    let ranges = count_pairs_in_reach(&trajectories, cfg.comm_range_m);
+    check_size(cfg, limits, Some(ranges), &ctx)?;
+    let pairs = pairs_in_reach(&trajectories, cfg.comm_range_m, ranges);
     let homes: Vec<Pose> = trajectories.iter().map(|t| t.pose(0.0)).collect();
     let mut landmarks = Vec::with_capacity(cfg.landmarks);
     for _ in 0..cfg.landmarks {
@@ -80,13 +153,17 @@ pub fn simulate(cfg: &SimConfig) -> Result<Dataset, DataError> {
         })?;
         landmarks.push(p);
     }
-    let episodes = failure_episodes(&mut rng, cfg);
+    let mut episodes = vec![Vec::new(); n];
+    for e in failure_episodes(&mut rng, cfg) {
+        episodes[e.drone].push(e);
+    }
     let world = World {
         cfg,
         camera,
         landmarks,
         trajectories,
         episodes,
+        pairs,
     };
     let epochs = (0..cfg.epochs())
         .map(|k| world.epoch(&mut rng, k as f64 / cfg.rate_hz))
@@ -95,6 +172,68 @@ pub fn simulate(cfg: &SimConfig) -> Result<Dataset, DataError> {
         config: cfg.clone(),
         epochs,
     })
+}
+
+/// The error if the dataset of `cfg`, with `ranges` inter-drone ranges per epoch (`None`: not
+/// counted yet, taken as 0), could exceed the size limit.
+fn check_size(
+    cfg: &SimConfig,
+    limits: &SimLimits,
+    ranges: Option<usize>,
+    ctx: &Ctx,
+) -> Result<(), DataError> {
+    let estimate = estimated_bytes(cfg, ranges.unwrap_or(0));
+    if estimate <= limits.max_bytes as f64 {
+        return Ok(());
+    }
+    let epochs = (cfg.duration_s * cfg.rate_hz).round();
+    let ranges = match ranges {
+        Some(r) => format!(", up to {r} inter-drone ranges per epoch"),
+        None => String::new(),
+    };
+    Err(DataError::TooLarge {
+        file: ctx.file.to_string(),
+        what: format!(
+            "the dataset ({epochs} epochs of {} drones and {} landmarks{ranges})",
+            cfg.drones, cfg.landmarks
+        ),
+        estimate: estimate.min(u64::MAX as f64) as u64,
+        limit: limits.max_bytes,
+    })
+}
+
+/// True if drones flying `a` and `b` can ever be within `range` of each other: their homes
+/// are closer than the range plus both excursions (with a margin for rounding).
+fn in_reach(a: &Trajectory, b: &Trajectory, range: f64) -> bool {
+    let reach = range + a.max_excursion() + b.max_excursion();
+    dist3(a.home, b.home) <= reach * (1.0 + 1e-9) + 1e-9
+}
+
+/// The number of pairs of drones that can ever be in radio range (one pass over all pairs,
+/// without allocating: it decides whether the list may be built).
+fn count_pairs_in_reach(trajectories: &[Trajectory], range: f64) -> usize {
+    let mut count = 0;
+    for (i, a) in trajectories.iter().enumerate() {
+        count += trajectories[i + 1..]
+            .iter()
+            .filter(|b| in_reach(a, b, range))
+            .count();
+    }
+    count
+}
+
+/// The pairs `(i, j)`, `i < j`, of drones that can ever be in radio range, in lexicographic
+/// order: the only pairs an epoch has to measure (the others are never in range).
+fn pairs_in_reach(trajectories: &[Trajectory], range: f64, count: usize) -> Vec<(usize, usize)> {
+    let mut pairs = Vec::with_capacity(count);
+    for (i, a) in trajectories.iter().enumerate() {
+        for (j, b) in trajectories.iter().enumerate().skip(i + 1) {
+            if in_reach(a, b, range) {
+                pairs.push((i, j));
+            }
+        }
+    }
+    pairs
 }
 
 /// Pixel of `l` if `pose` observes it (in front, in range, inside the image).
@@ -153,7 +292,10 @@ struct World<'a> {
     camera: Camera,
     landmarks: Vec<[f64; 3]>,
     trajectories: Vec<Trajectory>,
-    episodes: Vec<FailureEpisode>,
+    /// Failure episodes of each drone, in the order they were drawn.
+    episodes: Vec<Vec<FailureEpisode>>,
+    /// The pairs of drones that can be in radio range ([`pairs_in_reach`]).
+    pairs: Vec<(usize, usize)>,
 }
 
 impl World<'_> {
@@ -163,27 +305,24 @@ impl World<'_> {
         let mut drones = Vec::with_capacity(poses.len());
         let mut tracking_failure = Vec::with_capacity(poses.len());
         for (k, pose) in poses.iter().enumerate() {
-            let fail = self
-                .episodes
+            let fail = self.episodes[k]
                 .iter()
-                .find(|e| e.drone == k && e.start_s <= t && t < e.end_s);
+                .find(|e| e.start_s <= t && t < e.end_s);
             let (d, failed) = self.drone(rng, k, pose, fail.map(|e| e.kind));
             drones.push(d);
             tracking_failure.push(failed);
         }
         let mut inter_dist = Vec::new();
-        for i in 0..poses.len() {
-            for j in i + 1..poses.len() {
-                let truth = dist3(poses[i].position(), poses[j].position());
-                if truth <= cfg.comm_range_m {
-                    let d = distance(rng, truth, cfg.bounds.inter_dist);
-                    inter_dist.push(InterDist {
-                        i: drones[i].id,
-                        j: drones[j].id,
-                        d,
-                        truth: Some(truth),
-                    });
-                }
+        for &(i, j) in &self.pairs {
+            let truth = dist3(poses[i].position(), poses[j].position());
+            if truth <= cfg.comm_range_m {
+                let d = distance(rng, truth, cfg.bounds.inter_dist);
+                inter_dist.push(InterDist {
+                    i: drones[i].id,
+                    j: drones[j].id,
+                    d,
+                    truth: Some(truth),
+                });
             }
         }
         let scenario = Scenario {

@@ -11,6 +11,16 @@ use crate::error::{Ctx, DataError};
 use crate::interchange::RawCamera;
 use crate::scenario::Bounds;
 
+/// Largest fleet: neighbours in radio range are searched among all pairs of drones.
+pub const MAX_DRONES: usize = 10_000;
+/// Most landmarks: each is placed by up to 1000 trials against every drone's home.
+pub const MAX_LANDMARKS: usize = 1_000;
+/// Most random failure episodes per drone.
+pub const MAX_RANDOM_FAILURES: usize = 1_000;
+/// Largest coordinate of the room and the base station (m): far beyond any room, and small
+/// enough that every sum and difference of coordinates is exact to the millimetre.
+pub const MAX_COORD_M: f64 = 1e6;
+
 /// The simulator's configuration (written as `config` in a dataset file).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimConfig {
@@ -143,7 +153,9 @@ impl SimConfig {
         (self.duration_s * self.rate_hz).round() as usize
     }
 
-    /// Checks the configuration; errors name the field (`origin` names the source).
+    /// Checks the configuration: every number finite and in its range, every count below the
+    /// simulator's limits ([`MAX_DRONES`], ...), every drone index known; errors name the field
+    /// (`origin` names the source). The size of the dataset is checked by the simulator.
     pub fn check(&self, origin: &str) -> Result<(), DataError> {
         self.check_in(&Ctx::new(origin))
     }
@@ -156,9 +168,39 @@ impl SimConfig {
                 Err(ctx.invalid(path, x, "must be finite and > 0"))
             }
         };
+        let at_most = |path: &str, x: usize, max: usize, why: &str| {
+            if x <= max {
+                Ok(())
+            } else {
+                Err(ctx.invalid(path, x, format!("at most {max} ({why})")))
+            }
+        };
+        let coord = |path: String, x: f64| {
+            if x.is_finite() && x.abs() <= MAX_COORD_M {
+                Ok(())
+            } else {
+                Err(ctx.invalid(
+                    path,
+                    x,
+                    format!("must be finite and within ±{MAX_COORD_M} m"),
+                ))
+            }
+        };
         if self.drones == 0 {
             return Err(ctx.invalid("drones", 0, "at least one drone"));
         }
+        at_most(
+            "drones",
+            self.drones,
+            MAX_DRONES,
+            "the simulator searches radio neighbours among all pairs",
+        )?;
+        at_most(
+            "landmarks",
+            self.landmarks,
+            MAX_LANDMARKS,
+            "each is placed by trial against every drone",
+        )?;
         pos("duration_s", self.duration_s)?;
         pos("rate_hz", self.rate_hz)?;
         if self.epochs() == 0 {
@@ -170,8 +212,25 @@ impl SimConfig {
         }
         pos("comm_range_m", self.comm_range_m)?;
         pos("max_view_m", self.max_view_m)?;
+        if !(self.min_depth_m.is_finite() && self.min_depth_m >= 0.0) {
+            return Err(ctx.invalid("min_depth_m", self.min_depth_m, "must be finite and >= 0"));
+        }
         pos("camera.px", self.camera.px)?;
         pos("camera.py", self.camera.py)?;
+        for (name, v) in [
+            ("u0", self.camera.u0),
+            ("v0", self.camera.v0),
+            ("tilt_down_rad", self.camera.tilt_down_rad),
+        ] {
+            if !v.is_finite() {
+                return Err(ctx.invalid(format!("camera.{name}"), v, "must be finite"));
+            }
+        }
+        for (name, v) in [("width", self.camera.width), ("height", self.camera.height)] {
+            if v == 0 {
+                return Err(ctx.invalid(format!("camera.{name}"), v, "must be > 0"));
+            }
+        }
         for (a, [lo, hi]) in self.room.iter().enumerate() {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
                 return Err(ctx.invalid(
@@ -180,6 +239,8 @@ impl SimConfig {
                     "need finite lo < hi",
                 ));
             }
+            coord(format!("room[{a}][0]"), *lo)?;
+            coord(format!("room[{a}][1]"), *hi)?;
             let min = if a < 2 { 1.2 } else { 0.6 };
             if hi - lo < min {
                 return Err(ctx.invalid(
@@ -189,9 +250,21 @@ impl SimConfig {
                 ));
             }
         }
+        for (a, &x) in self.base_station.iter().enumerate() {
+            coord(format!("base_station[{a}]"), x)?;
+        }
         for (name, b) in self.bounds.named() {
             if !(b.is_finite() && b >= 0.0) {
                 return Err(ctx.invalid(format!("bounds.{name}"), b, "must be finite and >= 0"));
+            }
+        }
+        for (k, &d) in self.no_base_dist.iter().enumerate() {
+            if d >= self.drones {
+                return Err(ctx.invalid(
+                    format!("no_base_dist[{k}]"),
+                    d,
+                    "no drone has this index",
+                ));
             }
         }
         let [s0, s1] = self.shift_px;
@@ -206,8 +279,21 @@ impl SimConfig {
                     "no drone has this index",
                 ));
             }
+            if !(f.start_s.is_finite() && f.end_s.is_finite() && f.start_s <= f.end_s) {
+                return Err(ctx.invalid(
+                    format!("failures[{k}]"),
+                    format!("[{}, {}]", f.start_s, f.end_s),
+                    "need finite start_s <= end_s",
+                ));
+            }
         }
         let r = &self.random_failures;
+        at_most(
+            "random_failures.per_drone",
+            r.per_drone,
+            MAX_RANDOM_FAILURES,
+            "episodes per drone",
+        )?;
         if !(r.min_s.is_finite() && r.max_s.is_finite() && 0.0 <= r.min_s && r.min_s <= r.max_s) {
             return Err(ctx.invalid(
                 "random_failures",

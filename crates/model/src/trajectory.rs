@@ -81,6 +81,12 @@ impl Trajectory {
         }
     }
 
+    /// The largest distance from `home` the flight ever reaches (m): the norm of the three
+    /// amplitudes.
+    pub fn max_excursion(&self) -> f64 {
+        self.pos.iter().map(|w| w.amp * w.amp).sum::<f64>().sqrt()
+    }
+
     /// The pose at time `t` (yaw in `(−π, π]` before the oscillation is added).
     pub fn pose(&self, t: f64) -> Pose {
         let [x, y, z] = std::array::from_fn(|a| self.home[a] + self.pos[a].at(t));
@@ -111,6 +117,8 @@ mod tests {
                 (p.x - 1.0).abs() <= 0.5 && (p.y - 1.0).abs() <= 0.5 && (p.z - 1.5).abs() <= 0.1
             );
             assert!(p.roll.abs() <= 4f64.to_radians() && p.pitch.abs() <= 4f64.to_radians());
+            let off = [p.x - 1.0, p.y - 1.0, p.z - 1.5];
+            assert!(off.iter().map(|o| o * o).sum::<f64>().sqrt() <= tr.max_excursion());
             let face = (2.0 - p.y).atan2(2.0 - p.x);
             assert!((p.yaw - face).abs() <= 10f64.to_radians() + 1e-12);
         }

@@ -1,6 +1,7 @@
 //! The simulator: reproducible, truthful where it claims to be, visibility and range consistent.
 
-use setloc_model::{Dataset, FailureKind, SimConfig, sim, simulate};
+use setloc_model::sim::{SimLimits, estimated_bytes, simulate_within};
+use setloc_model::{DataError, Dataset, FailureKind, SimConfig, sim, simulate};
 
 fn small() -> SimConfig {
     SimConfig {
@@ -179,4 +180,191 @@ fn bad_config_is_rejected() {
     cfg.failures[1].drone = 9;
     let err = simulate(&cfg).unwrap_err();
     assert_eq!(err.path(), Some("failures[1].drone"), "{err}");
+}
+
+#[test]
+fn every_config_field_is_checked_for_nan_negative_zero_and_absurd_values() {
+    type Edit = fn(&mut SimConfig);
+    let cases: &[(&str, Edit)] = &[
+        ("drones", |c| c.drones = 0),
+        ("drones", |c| c.drones = 10_001),
+        ("landmarks", |c| c.landmarks = usize::MAX),
+        ("duration_s", |c| c.duration_s = f64::NAN),
+        ("duration_s", |c| c.duration_s = -1.0),
+        ("duration_s", |c| c.duration_s = f64::INFINITY),
+        ("duration_s", |c| c.duration_s = 1e-9),
+        ("rate_hz", |c| c.rate_hz = f64::NAN),
+        ("rate_hz", |c| c.rate_hz = 0.0),
+        ("comm_range_m", |c| c.comm_range_m = -2.0),
+        ("comm_range_m", |c| c.comm_range_m = f64::NAN),
+        ("max_view_m", |c| c.max_view_m = 0.0),
+        ("min_depth_m", |c| c.min_depth_m = -0.1),
+        ("min_depth_m", |c| c.min_depth_m = f64::NAN),
+        ("camera.px", |c| c.camera.px = 0.0),
+        ("camera.py", |c| c.camera.py = f64::INFINITY),
+        ("camera.u0", |c| c.camera.u0 = f64::NAN),
+        ("camera.v0", |c| c.camera.v0 = f64::NEG_INFINITY),
+        ("camera.tilt_down_rad", |c| {
+            c.camera.tilt_down_rad = f64::NAN
+        }),
+        ("camera.width", |c| c.camera.width = 0),
+        ("camera.height", |c| c.camera.height = 0),
+        ("room[0]", |c| c.room[0] = [f64::NAN, 4.0]),
+        ("room[1]", |c| c.room[1] = [4.0, 0.0]),
+        ("room[2]", |c| c.room[2] = [0.0, 0.1]),
+        ("room[0][1]", |c| c.room[0] = [0.0, 1e300]),
+        ("base_station[1]", |c| c.base_station[1] = f64::NAN),
+        ("base_station[2]", |c| c.base_station[2] = -1e9),
+        ("bounds.pixel", |c| c.bounds.pixel = -0.5),
+        ("bounds.yaw_prior", |c| c.bounds.yaw_prior = f64::NAN),
+        ("no_base_dist[0]", |c| c.no_base_dist = vec![4]),
+        ("shift_px", |c| c.shift_px = [40.0, 15.0]),
+        ("failures[0]", |c| c.failures[0].end_s = f64::NAN),
+        ("failures[1]", |c| c.failures[1].start_s = 16.0),
+        ("failures[0].drone", |c| c.failures[0].drone = 4),
+        ("random_failures", |c| c.random_failures.min_s = -1.0),
+        ("random_failures.per_drone", |c| {
+            c.random_failures.per_drone = usize::MAX
+        }),
+    ];
+    for (path, edit) in cases {
+        let mut cfg = SimConfig::default();
+        edit(&mut cfg);
+        let err = simulate(&cfg).unwrap_err();
+        assert_eq!(err.path(), Some(*path), "{err}");
+        assert!(err.to_string().starts_with("<sim config>: "), "{err}");
+        // The same rules hold for the config of a dataset file.
+        assert_eq!(cfg.check("f.json").unwrap_err().path(), Some(*path));
+    }
+    SimConfig::default().check("default").unwrap();
+}
+
+#[test]
+fn a_dataset_over_the_size_limit_is_refused_before_it_is_simulated() {
+    // 5e9 epochs (an allocation of 2 TB) and 10 000 drones (5e7 ranges per epoch, 7.6 GB):
+    // refused at once, with the estimate and the limit.
+    for (cfg, what) in [
+        (
+            SimConfig {
+                duration_s: 1e9,
+                ..SimConfig::default()
+            },
+            "5000000000 epochs of 4 drones",
+        ),
+        (
+            SimConfig {
+                rate_hz: 1e9,
+                duration_s: 1.0,
+                ..SimConfig::default()
+            },
+            "1000000000 epochs",
+        ),
+        (
+            SimConfig {
+                drones: 10_000,
+                duration_s: 0.2,
+                failures: Vec::new(),
+                ..SimConfig::default()
+            },
+            "up to 49995000 inter-drone ranges",
+        ),
+    ] {
+        let err = simulate(&cfg).unwrap_err();
+        let DataError::TooLarge {
+            estimate, limit, ..
+        } = err
+        else {
+            panic!("{err}")
+        };
+        assert_eq!(limit, sim::DEFAULT_MAX_DATASET_BYTES);
+        assert!(estimate > limit);
+        let msg = err.to_string();
+        assert!(
+            msg.contains(what) && msg.contains("over the limit of 256 MB"),
+            "{msg}"
+        );
+    }
+    // A raised limit lets a large fleet through.
+    let cfg = SimConfig {
+        drones: 300,
+        duration_s: 0.2,
+        failures: Vec::new(),
+        ..SimConfig::default()
+    };
+    assert!(
+        simulate_within(
+            &cfg,
+            &SimLimits {
+                max_bytes: 1_000_000
+            }
+        )
+        .is_err()
+    );
+    let ds = simulate_within(
+        &cfg,
+        &SimLimits {
+            max_bytes: 100_000_000,
+        },
+    )
+    .unwrap();
+    assert_eq!(ds.epochs[0].scenario.inter_dist.len(), 300 * 299 / 2);
+}
+
+#[test]
+fn the_size_estimate_bounds_the_file_closely() {
+    for cfg in [
+        SimConfig::default(),
+        SimConfig {
+            drones: 12,
+            landmarks: 9,
+            comm_range_m: 2.0,
+            ..small()
+        },
+    ] {
+        let ds = simulate(&cfg).unwrap();
+        let bytes = ds.to_json().unwrap().len() as f64;
+        let ranges = ds.epochs.iter().map(|e| e.scenario.inter_dist.len()).max();
+        let estimate = estimated_bytes(&cfg, ranges.unwrap());
+        assert!(
+            bytes <= estimate && estimate < 2.0 * bytes,
+            "{bytes} vs {estimate}"
+        );
+    }
+}
+
+#[test]
+fn ranges_are_measured_between_exactly_the_drones_in_radio_range() {
+    // A 20 m room, 30 drones, 6 m of radio range: most pairs out of range, some in.
+    let cfg = SimConfig {
+        drones: 30,
+        room: [[0.0, 20.0], [0.0, 20.0], [0.0, 2.5]],
+        base_station: [19.0, 1.0, 0.4],
+        comm_range_m: 6.0,
+        max_view_m: 30.0,
+        duration_s: 4.0,
+        ..small()
+    };
+    let ds = simulate(&cfg).unwrap();
+    let mut seen = 0;
+    for e in &ds.epochs {
+        let s = &e.scenario;
+        let mut expected = Vec::new();
+        for (a, da) in s.drones.iter().enumerate() {
+            for db in &s.drones[a + 1..] {
+                let (p, q) = (da.true_pose.unwrap(), db.true_pose.unwrap());
+                let d = (0..3)
+                    .map(|k| (p.position()[k] - q.position()[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                if d <= cfg.comm_range_m {
+                    expected.push((da.id, db.id));
+                }
+            }
+        }
+        let got: Vec<(u32, u32)> = s.inter_dist.iter().map(|m| (m.i, m.j)).collect();
+        assert_eq!(got, expected, "t = {}", e.t);
+        seen += got.len();
+    }
+    let all = 30 * 29 / 2 * ds.epochs.len();
+    assert!(seen > 0 && seen < all / 2, "{seen} of {all}");
 }

@@ -131,6 +131,10 @@ pub struct SimSettings {
     /// Measurement rate (Hz) [default: 5].
     #[arg(long, value_name = "HZ")]
     pub rate: Option<f64>,
+    /// Radio range (m): inter-drone ranges are measured only between drones this close
+    /// [default: 10, every pair in the 4 x 4 m room].
+    #[arg(long, value_name = "M")]
+    pub radio_range: Option<f64>,
 }
 
 /// `setloc sim`.
@@ -141,6 +145,10 @@ pub struct SimArgs {
     /// Output dataset file.
     #[arg(long, value_name = "DATASET.json")]
     pub out: PathBuf,
+    /// Largest dataset to write (MB). The size is estimated before anything is simulated; a
+    /// larger flight is an error.
+    #[arg(long, value_name = "MB", default_value_t = setloc_model::sim::DEFAULT_MAX_DATASET_BYTES as f64 / 1e6)]
+    pub max_output_mb: f64,
 }
 
 /// Evaluation settings shared by `eval` and `demo`.

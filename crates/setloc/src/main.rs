@@ -56,6 +56,19 @@ fn hint(e: &anyhow::Error) -> Option<String> {
                  (the floor grows with the magnitude of the coordinates)"
             ))
         }
+        _ if e.chain().any(|c| {
+            matches!(
+                c.downcast_ref::<setloc_model::DataError>(),
+                Some(setloc_model::DataError::TooLarge { .. })
+            )
+        }) =>
+        {
+            Some(
+                "raise the limit with --max-output-mb MB, or simulate fewer drones, a shorter \
+                 --duration, a lower --rate or a smaller --radio-range"
+                    .into(),
+            )
+        }
         _ => None,
     }
 }
