@@ -16,7 +16,8 @@
 //!   Gauss–Seidel.
 //! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
 //! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
-//!   pluggable [`Bisector`], a budget on the boxes processed, an eps floor, and a multithreaded variant returning the same set.
+//!   pluggable [`Bisector`], a budget on the boxes processed, an eps floor ([`eps_floor`]),
+//!   and a multithreaded variant returning the same set.
 //!
 //! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
 //!

@@ -210,8 +210,14 @@ fn sim_refuses_a_dataset_over_the_size_limit_before_allocating_it() {
     let dir = temp_dir("sim_size");
     let out = dir.join("flight.json");
     for (args, what) in [
-        (&["--drones", "4", "--duration", "1e9"][..], "5000000000 epochs"),
-        (&["--rate", "1e9", "--duration", "1"][..], "1000000000 epochs"),
+        (
+            &["--drones", "4", "--duration", "1e9"][..],
+            "5000000000 epochs",
+        ),
+        (
+            &["--rate", "1e9", "--duration", "1"][..],
+            "1000000000 epochs",
+        ),
         (
             &["--drones", "10000", "--duration", "0.2"][..],
             "up to 49995000 inter-drone ranges",
@@ -251,7 +257,10 @@ fn sim_refuses_a_dataset_over_the_size_limit_before_allocating_it() {
 fn sim_arguments_are_checked() {
     let out = temp_dir("sim_args").join("flight.json");
     for (args, expect) in [
-        (&["--duration", "NaN"][..], "--duration = NaN: must be finite and > 0"),
+        (
+            &["--duration", "NaN"][..],
+            "--duration = NaN: must be finite and > 0",
+        ),
         (&["--duration=-1"][..], "--duration = -1"),
         (&["--duration", "0"][..], "--duration = 0"),
         (&["--duration", "inf"][..], "--duration = inf"),
@@ -260,8 +269,14 @@ fn sim_arguments_are_checked() {
         (&["--rate", "NaN"][..], "--rate = NaN"),
         (&["--radio-range", "0"][..], "--radio-range = 0"),
         (&["--drones", "0"][..], "`drones` = 0"),
-        (&["--drones", "20000"][..], "`drones` = 20000: at most 10000"),
-        (&["--landmarks", "5000"][..], "`landmarks` = 5000: at most 1000"),
+        (
+            &["--drones", "20000"][..],
+            "`drones` = 20000: at most 10000",
+        ),
+        (
+            &["--landmarks", "5000"][..],
+            "`landmarks` = 5000: at most 1000",
+        ),
         (&["--max-output-mb", "NaN"][..], "--max-output-mb = NaN"),
     ] {
         let mut a = vec!["sim", "--out", s(&out)];
