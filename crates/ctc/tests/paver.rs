@@ -147,7 +147,7 @@ fn eps_below_the_floating_point_floor_is_an_error_naming_it() {
     assert!(dim < 2);
     assert_eq!(eps, 1e-16);
     assert!(floor > eps && floor == eps_floor(Interval::new(-magnitude, magnitude)));
-    assert!(magnitude <= 4.0 && magnitude >= 0.9, "{magnitude}");
+    assert!((0.9..=4.0).contains(&magnitude), "{magnitude}");
     let msg = err.to_string();
     assert!(msg.contains("1.000e-16") && msg.contains("floor"), "{msg}");
     // An unbounded box has no floor to reach.
