@@ -31,7 +31,7 @@ use std::sync::{Arc, OnceLock};
 const BUDGET: usize = 5_000;
 
 /// Default cases of each property (`PROPTEST_CASES` overrides): 3 × 1000 cases in about 10 s
-/// in release; of the 2000 mutated files about 200 parse, hold the truth and solve, and are
+/// in release; of the 2000 mutated files about 350 parse, hold the truth and solve, and are
 /// checked for containment.
 const CASES: u32 = 1000;
 
@@ -530,17 +530,6 @@ fn solve_and_check(
     form: &Form,
 ) -> Result<(), TestCaseError> {
     let truth = truth_holds(&scn, landmarks).is_ok();
-    // TODO(issue 11 §1): wide attitude intervals lose the truth (being fixed in the CSP /
-    // enclosures); drop this exclusion once that fix is merged. The issue names widths >= 6
-    // rad; this suite also found roll [-1.735, 4.191] (width 5.93) and [-1.6, 3.2] (4.8)
-    // losing it on scenario.json: every failure so far has an attitude over which both sine
-    // and cosine take every value in [-1, 1], which widths >= 6 have too.
-    let full = Interval::new(-1.0, 1.0);
-    let full_turn = |i: Interval| i.wid() >= 6.0 || (i.sin() == full && i.cos() == full);
-    let wide_attitude = scn
-        .drones
-        .iter()
-        .any(|d| full_turn(d.roll) || full_turn(d.pitch));
     let opts = CoopOptions {
         solve: SolveOptions {
             eps: form.eps,
@@ -570,12 +559,8 @@ fn solve_and_check(
             return Ok(());
         }
     };
-    stat(if truth && !wide_attitude {
-        "checked"
-    } else {
-        "solved"
-    });
-    if truth && !wide_attitude {
+    stat(if truth { "checked" } else { "solved" });
+    if truth {
         for (est, d) in result.drones.iter().zip(&scn.drones) {
             let t = d.true_pose.unwrap();
             let inside = est
