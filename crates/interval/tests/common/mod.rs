@@ -4,6 +4,8 @@
 
 #![allow(dead_code)]
 
+pub mod widths;
+
 use astro_float::{BigFloat, Consts, Radix, RoundingMode};
 use setloc_interval::Interval;
 
@@ -13,6 +15,8 @@ pub const P: usize = 320;
 /// The oracle: a constants cache plus helpers. Not `Sync`; make one per test.
 pub struct Oracle {
     pub cc: Consts,
+    /// Working precision in bits ([`P`] unless made [`Oracle::with_precision`]).
+    pub p: usize,
 }
 
 /// An enclosure `[lo, hi]` of an exact real value, as two big floats (or a NaN marker).
@@ -29,8 +33,16 @@ impl Default for Oracle {
 
 impl Oracle {
     pub fn new() -> Self {
+        Self::with_precision(P)
+    }
+
+    /// An oracle computing at `p` bits: every result is still a rigorous enclosure (directed
+    /// roundings), only wider; 128 bits are ample against `f64` bounds and several times
+    /// faster for the transcendental functions.
+    pub fn with_precision(p: usize) -> Self {
         Oracle {
             cc: Consts::new().expect("astro-float constants cache"),
+            p,
         }
     }
 
@@ -46,70 +58,79 @@ impl Oracle {
     }
 
     pub fn add(&mut self, a: f64, b: f64) -> Big {
+        let p = self.p;
         let (a, b) = (Self::exact(a), Self::exact(b));
-        self.both(|rm, _| a.add(&b, P, rm))
+        self.both(|rm, _| a.add(&b, p, rm))
     }
     pub fn sub(&mut self, a: f64, b: f64) -> Big {
+        let p = self.p;
         let (a, b) = (Self::exact(a), Self::exact(b));
-        self.both(|rm, _| a.sub(&b, P, rm))
+        self.both(|rm, _| a.sub(&b, p, rm))
     }
     pub fn mul(&mut self, a: f64, b: f64) -> Big {
+        let p = self.p;
         let (a, b) = (Self::exact(a), Self::exact(b));
-        self.both(|rm, _| a.mul(&b, P, rm))
+        self.both(|rm, _| a.mul(&b, p, rm))
     }
     pub fn div(&mut self, a: f64, b: f64) -> Big {
+        let p = self.p;
         let (a, b) = (Self::exact(a), Self::exact(b));
-        self.both(|rm, _| a.div(&b, P, rm))
+        self.both(|rm, _| a.div(&b, p, rm))
     }
     pub fn sqrt(&mut self, a: f64) -> Big {
+        let p = self.p;
         let a = Self::exact(a);
-        self.both(|rm, _| a.sqrt(P, rm))
+        self.both(|rm, _| a.sqrt(p, rm))
     }
     pub fn powi(&mut self, a: f64, n: i32) -> Big {
+        let p = self.p;
         let x = Self::exact(a);
         let m = n.unsigned_abs() as usize;
         // Precision high enough that x^m is exact for small m; else correctly rounded.
-        let pos = self.both(|rm, _| x.powi(m, 4 * P, rm));
+        let pos = self.both(|rm, _| x.powi(m, 4 * p, rm));
         if n >= 0 {
             return pos;
         }
         let one = BigFloat::from_f64(1.0, P);
         // 1 / s is decreasing in s on each sign, and t^m ∈ [pos.lo, pos.hi] has one sign.
         Big {
-            lo: one.div(&pos.hi, P, RoundingMode::Down),
-            hi: one.div(&pos.lo, P, RoundingMode::Up),
+            lo: one.div(&pos.hi, p, RoundingMode::Down),
+            hi: one.div(&pos.lo, p, RoundingMode::Up),
         }
     }
     pub fn exp(&mut self, a: f64) -> Big {
+        let p = self.p;
         let a = Self::exact(a);
-        self.both(|rm, cc| a.exp(P, rm, cc))
+        self.both(|rm, cc| a.exp(p, rm, cc))
     }
     pub fn ln(&mut self, a: f64) -> Big {
+        let p = self.p;
         let a = Self::exact(a);
-        self.both(|rm, cc| a.ln(P, rm, cc))
+        self.both(|rm, cc| a.ln(p, rm, cc))
     }
     /// sin with enough precision for huge arguments (astro-float reduces exactly given precision
     /// covering the exponent; we add the binary exponent to the precision).
     pub fn sin(&mut self, a: f64) -> Big {
-        let p = trig_prec(a);
+        let p = trig_prec(a, self.p);
         let a = big(a, p);
         self.both(|rm, cc| a.sin(p, rm, cc))
     }
     pub fn cos(&mut self, a: f64) -> Big {
-        let p = trig_prec(a);
+        let p = trig_prec(a, self.p);
         let a = big(a, p);
         self.both(|rm, cc| a.cos(p, rm, cc))
     }
     /// atan2(y, x) from atan and π (enclosures combined with directed roundings).
     pub fn atan2(&mut self, y: f64, x: f64) -> Big {
+        let p = self.p;
         let pi_lo = self.pi(RoundingMode::Down);
         let pi_hi = self.pi(RoundingMode::Up);
         let zero = BigFloat::from_f64(0.0, P);
         if x == 0.0 {
             let half = BigFloat::from_f64(0.5, P);
             let (l, h) = (
-                pi_lo.mul(&half, P, RoundingMode::Down),
-                pi_hi.mul(&half, P, RoundingMode::Up),
+                pi_lo.mul(&half, p, RoundingMode::Down),
+                pi_hi.mul(&half, p, RoundingMode::Up),
             );
             return if y > 0.0 {
                 Big { lo: l, hi: h }
@@ -135,32 +156,34 @@ impl Oracle {
         }
         // q = y / x enclosed; atan increasing.
         let (yb, xb) = (Self::exact(y), Self::exact(x));
-        let ql = yb.div(&xb, P, RoundingMode::Down);
-        let qh = yb.div(&xb, P, RoundingMode::Up);
-        let al = ql.atan(P, RoundingMode::Down, &mut self.cc);
-        let ah = qh.atan(P, RoundingMode::Up, &mut self.cc);
+        let ql = yb.div(&xb, p, RoundingMode::Down);
+        let qh = yb.div(&xb, p, RoundingMode::Up);
+        let al = ql.atan(p, RoundingMode::Down, &mut self.cc);
+        let ah = qh.atan(p, RoundingMode::Up, &mut self.cc);
         if x > 0.0 {
             Big { lo: al, hi: ah }
         } else if y > 0.0 {
             Big {
-                lo: al.add(&pi_lo, P, RoundingMode::Down),
-                hi: ah.add(&pi_hi, P, RoundingMode::Up),
+                lo: al.add(&pi_lo, p, RoundingMode::Down),
+                hi: ah.add(&pi_hi, p, RoundingMode::Up),
             }
         } else {
             Big {
-                lo: al.sub(&pi_hi, P, RoundingMode::Down),
-                hi: ah.sub(&pi_lo, P, RoundingMode::Up),
+                lo: al.sub(&pi_hi, p, RoundingMode::Down),
+                hi: ah.sub(&pi_lo, p, RoundingMode::Up),
             }
         }
     }
     pub fn pi(&mut self, rm: RoundingMode) -> BigFloat {
-        self.cc.pi(P, rm)
+        let p = self.p;
+        self.cc.pi(p, rm)
     }
 
     /// Parse a decimal literal to an enclosure `[round_down, round_up]` at high precision.
     pub fn parse_dec(&mut self, s: &str) -> Big {
-        let lo = BigFloat::parse(s, Radix::Dec, 4 * P, RoundingMode::Down, &mut self.cc);
-        let hi = BigFloat::parse(s, Radix::Dec, 4 * P, RoundingMode::Up, &mut self.cc);
+        let p = self.p;
+        let lo = BigFloat::parse(s, Radix::Dec, 4 * p, RoundingMode::Down, &mut self.cc);
+        let hi = BigFloat::parse(s, Radix::Dec, 4 * p, RoundingMode::Up, &mut self.cc);
         Big { lo, hi }
     }
 }
@@ -177,13 +200,13 @@ pub fn big(x: f64, p: usize) -> BigFloat {
     }
 }
 
-fn trig_prec(a: f64) -> usize {
+fn trig_prec(a: f64, p: usize) -> usize {
     let e = if a == 0.0 || !a.is_finite() {
         0
     } else {
         a.abs().log2().max(0.0) as usize
     };
-    P + e + 64
+    p + e + 64
 }
 
 /// `x ≤ b` as reals (`x` a double).
