@@ -115,7 +115,17 @@ fn sin_cos_contain_the_exact_values_on_wide_intervals() {
     for _ in 0..1500 {
         let w = rng.pick(&classes);
         let x = common::widths::interval(&mut rng, w);
-        cov.case(format!("{w:?}"));
+        // The wide class by the thresholds of the trigonometric code (3: piece cuts beyond
+        // 2²⁰; 6: [-1, 1]; 2π: a whole period).
+        let d = x.sup() - x.inf();
+        let band = match d {
+            _ if w != Width::Wide => "",
+            _ if d < 3.0 => " (width < 3)",
+            _ if d < 6.0 => " (width 3 … 6)",
+            _ if d < std::f64::consts::TAU => " (width 6 … 2π)",
+            _ => " (width ≥ 2π)",
+        };
+        cov.case(format!("{w:?}{band}"));
         let (s, c) = (x.sin(), x.cos());
         for a in points(&mut rng, x) {
             let at = format!("{a:e} in {x:?} (width {:e})", x.sup() - x.inf());
@@ -155,7 +165,13 @@ fn binary_operations_contain_the_exact_values_at_every_width() {
                 check("mul", p, &at, Some(o.mul(a, b)), &mut cov);
                 check("div", q, &at, (b != 0.0).then(|| o.div(a, b)), &mut cov);
                 let defined = !(a == 0.0 && b == 0.0);
-                check("atan2(y, x)", t, &at, defined.then(|| o.atan2(b, a)), &mut cov);
+                check(
+                    "atan2(y, x)",
+                    t,
+                    &at,
+                    defined.then(|| o.atan2(b, a)),
+                    &mut cov,
+                );
                 check("min", mn, &at, Some(exact(a.min(b))), &mut cov);
                 check("max", mx, &at, Some(exact(a.max(b))), &mut cov);
             }
@@ -170,7 +186,11 @@ fn pi_constants_enclose_pi() {
     let mut o = Oracle::with_precision(128);
     let lo = o.pi(astro_float::RoundingMode::Down);
     let hi = o.pi(astro_float::RoundingMode::Up);
-    assert!(encloses(Interval::PI, &Big { lo, hi }), "{:?}", Interval::PI);
+    assert!(
+        encloses(Interval::PI, &Big { lo, hi }),
+        "{:?}",
+        Interval::PI
+    );
     let half = BigFloat::from_f64(0.5, P);
     let rm = astro_float::RoundingMode::None; // halving is exact
     let lo = o.pi(astro_float::RoundingMode::Down).mul(&half, P, rm);

@@ -20,6 +20,7 @@ pub struct Oracle {
 }
 
 /// An enclosure `[lo, hi]` of an exact real value, as two big floats (or a NaN marker).
+#[derive(Clone)]
 pub struct Big {
     pub lo: BigFloat,
     pub hi: BigFloat,

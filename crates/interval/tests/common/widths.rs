@@ -211,6 +211,7 @@ pub fn points(rng: &mut Rng, x: Interval) -> Vec<f64> {
 #[derive(Default)]
 pub struct Coverage {
     cases: BTreeMap<String, usize>,
+    targets: BTreeMap<String, usize>,
     checks: usize,
 }
 
@@ -219,9 +220,17 @@ impl Coverage {
     pub fn case(&mut self, label: impl Into<String>) {
         *self.cases.entry(label.into()).or_default() += 1;
     }
+    /// One target (of a reverse operation) of class `w`.
+    pub fn target(&mut self, w: Width) {
+        *self.targets.entry(format!("{w:?}")).or_default() += 1;
+    }
     /// One containment checked.
     pub fn check(&mut self) {
         self.checks += 1;
+    }
+    /// `n` containments checked.
+    pub fn checked(&mut self, n: usize) {
+        self.checks += n;
     }
     pub fn checks(&self) -> usize {
         self.checks
@@ -230,11 +239,17 @@ impl Coverage {
     pub fn report(&self, test: &str, required: &[Width]) {
         let total: usize = self.cases.values().sum();
         eprintln!(
-            "{test}: {total} cases, {} containments checked; by width class:",
-            self.checks
+            "{test}: {total} cases, {} containments checked; cases by width class: {:?}",
+            self.checks, self.cases
         );
-        for (k, n) in &self.cases {
-            eprintln!("  {k}: {n}");
+        if !self.targets.is_empty() {
+            eprintln!("  targets z by width class: {:?}", self.targets);
+            for w in required {
+                assert!(
+                    self.targets.contains_key(&format!("{w:?}")),
+                    "{test}: no target of width class {w:?}"
+                );
+            }
         }
         for w in required {
             let name = format!("{w:?}");
