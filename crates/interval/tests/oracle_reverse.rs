@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::widths::{ALL_WIDTHS, Coverage, Rng, Width, any_interval, points};
+use common::widths::{ALL_WIDTHS, Coverage, Rng, Width, any_interval, points, widen};
 use common::{Big, Oracle, P, big, encloses};
 use setloc_interval::*;
 
@@ -20,28 +20,6 @@ fn few(rng: &mut Rng, x: Interval, n: usize) -> Vec<f64> {
         p.swap_remove(i);
     }
     p
-}
-
-/// `z0` (a target containing the exact value) widened to width class `w`.
-fn widen(rng: &mut Rng, z0: Interval, w: Width) -> Interval {
-    let d = match w {
-        Width::Point => return z0,
-        Width::Narrow => 10f64.powf(-15.0 + 12.0 * rng.unit()) * z0.mag().clamp(1.0, f64::MAX),
-        Width::Unit => 10f64.powf(-2.0 + 2.0 * rng.unit()),
-        Width::Wide => 1.0 + 9.0 * rng.unit(),
-        Width::Huge => 10f64.powf(6.0 + 302.0 * rng.unit()),
-        Width::HalfLine => {
-            return if rng.next().is_multiple_of(2) {
-                Interval::new(z0.inf(), f64::INFINITY)
-            } else {
-                Interval::new(f64::NEG_INFINITY, z0.sup())
-            };
-        }
-        Width::Entire => return Interval::ENTIRE,
-    };
-    // The extra width split at random below and above (rounded outward: still ⊇ z0).
-    let t = rng.unit();
-    z0 | Interval::new(down(z0.inf() - d * t), up(z0.sup() + d * (1.0 - t)))
 }
 
 /// The exact value `a`.

@@ -207,6 +207,31 @@ pub fn points(rng: &mut Rng, x: Interval) -> Vec<f64> {
     v
 }
 
+/// `z0` (a target containing the exact value) widened to width class `w`.
+pub fn widen(rng: &mut Rng, z0: Interval, w: Width) -> Interval {
+    let d = match w {
+        Width::Point => return z0,
+        Width::Narrow => 10f64.powf(-15.0 + 12.0 * rng.unit()) * z0.mag().clamp(1.0, f64::MAX),
+        Width::Unit => 10f64.powf(-2.0 + 2.0 * rng.unit()),
+        Width::Wide => 1.0 + 9.0 * rng.unit(),
+        Width::Huge => 10f64.powf(6.0 + 302.0 * rng.unit()),
+        Width::HalfLine => {
+            return if rng.next().is_multiple_of(2) {
+                Interval::new(z0.inf(), f64::INFINITY)
+            } else {
+                Interval::new(f64::NEG_INFINITY, z0.sup())
+            };
+        }
+        Width::Entire => return Interval::ENTIRE,
+    };
+    // The extra width split at random below and above (rounded outward: still ⊇ z0).
+    let t = rng.unit();
+    z0 | Interval::new(
+        setloc_interval::down(z0.inf() - d * t),
+        setloc_interval::up(z0.sup() + d * (1.0 - t)),
+    )
+}
+
 /// Cases drawn per width class, printed at the end of a test.
 #[derive(Default)]
 pub struct Coverage {
