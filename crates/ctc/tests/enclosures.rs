@@ -49,7 +49,9 @@ impl Gen<'_> {
                     u,
                 ]))
             }
-            // An unknown quantity in an interval (one per node).
+            // An unknown quantity in an interval (one per node); half of them [-1, 1], so that
+            // distinct nodes with equal bounds are common (as cos φ, sin φ of a wide φ).
+            _ if r.next().is_multiple_of(2) => Expr::constant(Interval::new(-1.0, 1.0)),
             _ => {
                 let w = r.pick(&[Width::Unit, Width::Wide, Width::Wide, Width::Huge]);
                 Expr::constant(widths::interval(r, w))
@@ -63,7 +65,16 @@ impl Gen<'_> {
         let g = self.expr(2);
         let v = Expr::var(self.rng.below(self.n as u64) as usize);
         let c = Expr::constant(self.rng.unit() * 4.0 - 2.0);
-        match self.rng.below(6) {
+        let k = Expr::constant(self.rng.unit() * 2.0 - 1.0); // not dyadic: inexact products
+        match self.rng.below(8) {
+            // Linear with a cancelling term: the mean-value form is exact up to rounding, the
+            // natural extension pays for the cancelled term's width, and the exact values at
+            // the corners are not doubles (so a bound rounded to nearest would show).
+            6 | 7 => {
+                let u = Expr::var(self.rng.below(self.n as u64) as usize);
+                let c2 = Expr::constant(self.rng.pick(&[0.5, 2.0, 4.0, -8.0]));
+                (&u * &c2 + &v * &k) - &u * &c2
+            }
             0 => &g * (&c - &g),
             1 => &g * &g - &g + &v,
             2 => g.sin() * g.cos() + &g,
@@ -359,4 +370,57 @@ fn tape_contractors_keep_every_feasible_point_in_every_centred_form() {
         }
     }
     cov.report("tape contractors", &ALL_WIDTHS);
+}
+
+/// Where the mean-value form alone decides [`Tape::enclose`]'s bounds: `(u·c + v·k) − u·c`
+/// over a wide `u` centred on 0 (the natural extension pays twice its width, the mean-value
+/// form sees through the cancellation) and a `v` centred near 0, with `k` not dyadic (the exact
+/// values at the corners `v = ±r` are not doubles): the corner values must be inside. (A term
+/// `gᵢ·(Xᵢ − mᵢ)` rounded to nearest instead of outward is still covered here by the outward
+/// rounding of the gradient itself, one ulp of `k` times `r`: that plant passes, see the
+/// commit message.)
+#[test]
+fn the_mean_value_form_alone_contains_the_corner_values() {
+    let mut o = Eval::default();
+    let mut rng = Rng(0xe9c1_05e5_0000_0003);
+    let (mut checked, mut undecided) = (0, 0);
+    for _ in 0..3000 {
+        let (u, v) = (Expr::var(0), Expr::var(1));
+        let c = Expr::constant(rng.pick(&[0.5, 2.0, 4.0, -8.0]));
+        let k = Expr::constant(rng.unit() * 2.0 - 1.0);
+        let f = (&u * &c + &v * &k) - &u * &c;
+        let r = 10f64.powf(rng.unit() * 20.0 - 10.0);
+        let skew = 1.0 + rng.unit() * 1e-6;
+        let wu = rng_pick_wide(&mut rng);
+        let w = widths::interval(&mut rng, wu).mag().min(1e300);
+        let ub = Interval::new(-w, w); // u's midpoint is 0: f(m) is tiny
+        let x = [ub, Interval::new(-r, r * skew)];
+        let tape = Tape::compile(std::slice::from_ref(&f), 2);
+        let enc = tape.enclose(&x)[0];
+        for vv in [-r, r * skew] {
+            let pus = points(&mut rng, ub);
+            let pu = rng.pick(&pus);
+            let p = [pu, vv];
+            let Some(val) = exact_at(&mut o, &mut rng, std::slice::from_ref(&f), &p).remove(0)
+            else {
+                continue;
+            };
+            match judge(enc, &val) {
+                Verdict::Inside => checked += 1,
+                Verdict::Outside => panic!(
+                    "Tape::enclose of {f:?} over {x:?} = {enc:?} misses the exact value at \
+                     {p:?}, in [{}, {}]",
+                    val.lo, val.hi
+                ),
+                Verdict::Undecided => undecided += 1,
+            }
+        }
+    }
+    eprintln!("mean-value form's rounding: {checked} corner values checked, {undecided} undecided");
+    assert!(checked > 5000 && undecided * 20 < checked);
+}
+
+/// A wide class for `u` (the natural extension must be the looser enclosure).
+fn rng_pick_wide(rng: &mut Rng) -> Width {
+    rng.pick(&[Width::Unit, Width::Wide, Width::Huge])
 }

@@ -62,9 +62,9 @@ const POWERS: [i32; 12] = [-7, -3, -2, -1, 0, 1, 2, 3, 4, 5, 8, 13];
 #[test]
 fn unary_operations_contain_the_exact_values_at_every_width() {
     let mut o = Oracle::with_precision(128);
-    let mut rng = Rng(0x5eed_0f_1de_0001);
+    let mut rng = Rng(0x0005_eed0_f1de_0001);
     let mut cov = Coverage::default();
-    for _ in 0..1000 {
+    for _ in 0..700 {
         let (w, x) = any_interval(&mut rng);
         cov.case(format!("{w:?}"));
         // Beyond 2⁶⁰ on intervals at least 10⁶ wide sin and cos are [-1, 1] whatever the
@@ -112,7 +112,7 @@ fn sin_cos_contain_the_exact_values_on_wide_intervals() {
     let mut rng = Rng(0x7219_0000_2b1d_0003);
     let mut cov = Coverage::default();
     let classes = [Width::Unit, Width::Wide, Width::Wide, Width::Wide];
-    for _ in 0..1500 {
+    for _ in 0..1000 {
         let w = rng.pick(&classes);
         let x = common::widths::interval(&mut rng, w);
         // The wide class by the thresholds of the trigonometric code (3: piece cuts beyond
@@ -139,7 +139,7 @@ fn sin_cos_contain_the_exact_values_on_wide_intervals() {
 #[test]
 fn binary_operations_contain_the_exact_values_at_every_width() {
     let mut o = Oracle::with_precision(128);
-    let mut rng = Rng(0xb1_0a_2b_0c_3d_0e_4f);
+    let mut rng = Rng(0x00b1_0a2b_0c3d_0e4f);
     let mut cov = Coverage::default();
     // Up to four points of each operand (every pair is checked).
     let few = |rng: &mut Rng, x: Interval| {

@@ -224,8 +224,13 @@ pub fn widen(rng: &mut Rng, z0: Interval, w: Width) -> Interval {
         }
         Width::Entire => return Interval::ENTIRE,
     };
-    // The extra width split at random below and above (rounded outward: still ⊇ z0).
-    let t = rng.unit();
+    // The extra width below and above (rounded outward: still ⊇ z0): all on one side a
+    // third of the time each, so that the other bound stays as tight as z0's.
+    let t = match rng.below(3) {
+        0 => 0.0,
+        1 => 1.0,
+        _ => rng.unit(),
+    };
     z0 | Interval::new(
         setloc_interval::down(z0.inf() - d * t),
         setloc_interval::up(z0.sup() + d * (1.0 - t)),
