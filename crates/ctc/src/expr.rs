@@ -3,52 +3,13 @@
 //! An `Expr` is a cheap handle (`Rc`) to a DAG node. Building `let s = x.sqr(); s + s` shares the
 //! node `s`; [`crate::Tape::compile`] also merges structurally equal sub-expressions, so each
 //! distinct sub-expression is evaluated once, however often it is used.
+//!
+//! The operations (`sqr`, `sin`, `+`, `atan2`, …) and their builder methods and operator
+//! overloads are generated from the table of operators in `tape/ops.rs`.
 
+use crate::tape::{BinaryOp, UnaryOp};
 use setloc_interval::Interval;
-use std::ops::{Add, Div, Mul, Neg, Sub};
 use std::rc::Rc;
-
-/// Unary operations of the expression language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum UnaryOp {
-    /// `−a`
-    Neg,
-    /// `a²`
-    Sqr,
-    /// `√a`
-    Sqrt,
-    /// `aⁿ`
-    Powi(i32),
-    /// `sin a`
-    Sin,
-    /// `cos a`
-    Cos,
-    /// `eᵃ`
-    Exp,
-    /// `ln a`
-    Ln,
-    /// `|a|`
-    Abs,
-}
-
-/// Binary operations of the expression language.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
-pub enum BinaryOp {
-    /// `a + b`
-    Add,
-    /// `a − b`
-    Sub,
-    /// `a · b`
-    Mul,
-    /// `a / b`
-    Div,
-    /// `atan2(a, b)` (a = y, b = x)
-    Atan2,
-    /// `min(a, b)`
-    Min,
-    /// `max(a, b)`
-    Max,
-}
 
 /// A node of the expression DAG.
 #[derive(Debug)]
@@ -98,57 +59,12 @@ impl Expr {
         &self.0
     }
 
-    fn unary(&self, op: UnaryOp) -> Expr {
+    pub(crate) fn unary(&self, op: UnaryOp) -> Expr {
         Expr(Rc::new(Node::Unary(op, self.clone())))
     }
 
-    fn binary(&self, op: BinaryOp, b: &Expr) -> Expr {
+    pub(crate) fn binary(&self, op: BinaryOp, b: &Expr) -> Expr {
         Expr(Rc::new(Node::Binary(op, self.clone(), b.clone())))
-    }
-
-    /// `self²`
-    pub fn sqr(&self) -> Expr {
-        self.unary(UnaryOp::Sqr)
-    }
-    /// `√self`
-    pub fn sqrt(&self) -> Expr {
-        self.unary(UnaryOp::Sqrt)
-    }
-    /// `selfⁿ`
-    pub fn powi(&self, n: i32) -> Expr {
-        self.unary(UnaryOp::Powi(n))
-    }
-    /// `sin self`
-    pub fn sin(&self) -> Expr {
-        self.unary(UnaryOp::Sin)
-    }
-    /// `cos self`
-    pub fn cos(&self) -> Expr {
-        self.unary(UnaryOp::Cos)
-    }
-    /// `e^self`
-    pub fn exp(&self) -> Expr {
-        self.unary(UnaryOp::Exp)
-    }
-    /// `ln self`
-    pub fn ln(&self) -> Expr {
-        self.unary(UnaryOp::Ln)
-    }
-    /// `|self|`
-    pub fn abs(&self) -> Expr {
-        self.unary(UnaryOp::Abs)
-    }
-    /// `atan2(self, x)` (self is the ordinate).
-    pub fn atan2(&self, x: &Expr) -> Expr {
-        self.binary(BinaryOp::Atan2, x)
-    }
-    /// `min(self, b)`
-    pub fn min(&self, b: &Expr) -> Expr {
-        self.binary(BinaryOp::Min, b)
-    }
-    /// `max(self, b)`
-    pub fn max(&self, b: &Expr) -> Expr {
-        self.binary(BinaryOp::Max, b)
     }
 
     /// Largest variable index used, if any.
@@ -177,65 +93,5 @@ impl From<Interval> for Expr {
 impl From<&Expr> for Expr {
     fn from(e: &Expr) -> Expr {
         e.clone()
-    }
-}
-
-macro_rules! expr_binop {
-    ($tr:ident, $m:ident, $op:expr) => {
-        impl<R: Into<Expr>> $tr<R> for Expr {
-            type Output = Expr;
-            fn $m(self, rhs: R) -> Expr {
-                self.binary($op, &rhs.into())
-            }
-        }
-        impl<R: Into<Expr>> $tr<R> for &Expr {
-            type Output = Expr;
-            fn $m(self, rhs: R) -> Expr {
-                self.binary($op, &rhs.into())
-            }
-        }
-        impl $tr<Expr> for f64 {
-            type Output = Expr;
-            fn $m(self, rhs: Expr) -> Expr {
-                Expr::constant(self).binary($op, &rhs)
-            }
-        }
-        impl $tr<&Expr> for f64 {
-            type Output = Expr;
-            fn $m(self, rhs: &Expr) -> Expr {
-                Expr::constant(self).binary($op, rhs)
-            }
-        }
-        impl $tr<Expr> for Interval {
-            type Output = Expr;
-            fn $m(self, rhs: Expr) -> Expr {
-                Expr::constant(self).binary($op, &rhs)
-            }
-        }
-        impl $tr<&Expr> for Interval {
-            type Output = Expr;
-            fn $m(self, rhs: &Expr) -> Expr {
-                Expr::constant(self).binary($op, rhs)
-            }
-        }
-    };
-}
-
-expr_binop!(Add, add, BinaryOp::Add);
-expr_binop!(Sub, sub, BinaryOp::Sub);
-expr_binop!(Mul, mul, BinaryOp::Mul);
-expr_binop!(Div, div, BinaryOp::Div);
-
-impl Neg for Expr {
-    type Output = Expr;
-    fn neg(self) -> Expr {
-        self.unary(UnaryOp::Neg)
-    }
-}
-
-impl Neg for &Expr {
-    type Output = Expr;
-    fn neg(self) -> Expr {
-        self.unary(UnaryOp::Neg)
     }
 }

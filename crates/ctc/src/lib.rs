@@ -57,11 +57,11 @@ pub use ctc_qinter::{CtcQInter, MaxOutliers};
 pub use ctc_subset::CtcSubset;
 pub use ctc_tape::{CenteredForm, CtcTape};
 pub use ctc_union::CtcUnion;
-pub use expr::{BinaryOp, Expr, Node, UnaryOp};
+pub use expr::{Expr, Node};
 pub use linear::{LinearScratch, precond_gauss_seidel};
 pub use paver::{DEFAULT_MAX_BOXES, FLOOR_ULPS, Paver, PaverError, eps_floor, pave};
 pub use subpaving::{PaveStats, Subpaving};
-pub use tape::{Instr, Op, Tape};
+pub use tape::{BinaryOp, Instr, Op, Tape, UnaryOp};
 
 /// The README's library example, compiled and run as a doctest so that it stays true.
 #[doc = include_str!("../../../README.md")]

@@ -6,7 +6,7 @@ use super::hasher::HashMap;
 use super::lower::{Lowered, lower};
 use super::ops::{Op, eval};
 use super::{Instr, Tape};
-use crate::expr::{BinaryOp, Expr, Node};
+use crate::expr::{Expr, Node};
 use setloc_interval::{Interval, IntervalVec};
 
 /// What makes two nodes one slot. A point constant is a number: equal points are one value.
@@ -80,11 +80,7 @@ impl Compiler {
             }
             Node::Binary(op, a, b) => {
                 let (mut a, mut b) = (self.slot(a), self.slot(b));
-                if matches!(
-                    op,
-                    BinaryOp::Add | BinaryOp::Mul | BinaryOp::Min | BinaryOp::Max
-                ) && b < a
-                {
+                if op.commutative() && b < a {
                     std::mem::swap(&mut a, &mut b); // commutative: one canonical order
                 }
                 self.instr(Op::Binary(*op), a, b)

@@ -1,9 +1,8 @@
 //! The sparse forward-mode gradient: the plan fixed at compile time and its evaluation.
 
 use super::hasher::HashMap;
-use super::ops::Op;
+use super::ops::{BinaryOp, Op, binary_grad_runs, deriv1, deriv2};
 use super::{Instr, Tape};
-use crate::expr::{BinaryOp, UnaryOp};
 use setloc_interval::{Interval, IntervalVec};
 
 /// Sparse forward-mode differentiation plan, fixed at compile time.
@@ -95,7 +94,7 @@ impl Tape {
                 Op::Unary(u) => {
                     // dz = f'(a) · da (the factor computed once for all variables).
                     let partner = (gi.partner != NONE).then(|| vals.get(gi.partner as usize));
-                    let factor = unary_factor(u, a, z, partner);
+                    let factor = u.factor(a, z, partner);
                     for &[o, pa, _] in runs[1] {
                         grads[o as usize] = deriv1(u, factor, grads[pa as usize]);
                     }
@@ -104,16 +103,7 @@ impl Tape {
                         grads[o as usize] = factor.mul_sign(grads[pa as usize].inf() < 0.0);
                     }
                 }
-                Op::Binary(o) => match o {
-                    // One arm per operation, so that each loop is specialised to it.
-                    BinaryOp::Add => binary_runs(BinaryOp::Add, z, a, b, runs, grads),
-                    BinaryOp::Sub => binary_runs(BinaryOp::Sub, z, a, b, runs, grads),
-                    BinaryOp::Mul => binary_runs(BinaryOp::Mul, z, a, b, runs, grads),
-                    BinaryOp::Div => binary_runs(BinaryOp::Div, z, a, b, runs, grads),
-                    BinaryOp::Atan2 => binary_runs(BinaryOp::Atan2, z, a, b, runs, grads),
-                    BinaryOp::Min => binary_runs(BinaryOp::Min, z, a, b, runs, grads),
-                    BinaryOp::Max => binary_runs(BinaryOp::Max, z, a, b, runs, grads),
-                },
+                Op::Binary(o) => binary_grad_runs(o, z, a, b, runs, grads),
             }
         }
     }
@@ -122,7 +112,7 @@ impl Tape {
 /// `2·x`, exact in f64 except where a bound overflows: a lower bound past `MAX` becomes `MAX`
 /// (not `+∞`, which would make the interval empty), an upper bound below `−MAX` becomes `−MAX`.
 #[inline(always)]
-fn twice(x: Interval) -> Interval {
+pub(super) fn twice(x: Interval) -> Interval {
     if x.is_empty() {
         return x;
     }
@@ -137,54 +127,9 @@ fn twice(x: Interval) -> Interval {
     )
 }
 
-/// `f'(a)` for a unary `z = f(a)` (`partner`: `cos a` for `sin`, `sin a` for `cos`, if the tape
-/// has it).
-#[inline(always)]
-fn unary_factor(u: UnaryOp, a: Interval, z: Interval, partner: Option<Interval>) -> Interval {
-    match u {
-        UnaryOp::Neg => Interval::point(-1.0),
-        UnaryOp::Sqr => twice(a),
-        UnaryOp::Sqrt => twice(z),
-        UnaryOp::Powi(n) => f64::from(n) * a.powi(n - 1),
-        UnaryOp::Sin => partner.unwrap_or_else(|| a.cos()),
-        UnaryOp::Cos => -partner.unwrap_or_else(|| a.sin()),
-        UnaryOp::Exp => z,
-        UnaryOp::Ln => a,
-        UnaryOp::Abs => {
-            if a.inf() >= 0.0 {
-                Interval::point(1.0)
-            } else if a.sup() <= 0.0 {
-                Interval::point(-1.0)
-            } else {
-                Interval::new(-1.0, 1.0)
-            }
-        }
-    }
-}
-
-/// Derivative of a unary operation from its factor ([`unary_factor`]) and the operand's.
-#[inline(always)]
-fn deriv1(u: UnaryOp, factor: Interval, da: Interval) -> Interval {
-    if da == Interval::ZERO {
-        return Interval::ZERO;
-    }
-    match u {
-        UnaryOp::Neg => -da,
-        UnaryOp::Sqrt | UnaryOp::Ln => da / factor,
-        UnaryOp::Abs if factor.inf() == factor.sup() => {
-            if factor.inf() > 0.0 {
-                da
-            } else {
-                -da
-            }
-        }
-        _ => factor * da,
-    }
-}
-
 /// The entries of one binary instruction (see [`GradInstr`]).
 #[inline(always)]
-fn binary_runs(
+pub(super) fn binary_runs(
     o: BinaryOp,
     z: Interval,
     a: Interval,
@@ -227,15 +172,15 @@ impl GradPlan {
         for _ in n_vars..first_instr {
             row_start.push(row_vars.len() as u32);
         }
-        // sin/cos partners: slot of `sin a` (resp. `cos a`) for each argument slot `a`.
-        let mut sin_of = HashMap::default();
-        let mut cos_of = HashMap::default();
+        // Partners (`cos a` for `sin a`, see `UnaryOp::partner`): the slot of each operation
+        // that is some operation's partner, by operation and argument slot.
+        let mut value_of = HashMap::default();
         for ins in instrs {
-            match ins.op {
-                Op::Unary(UnaryOp::Sin) => sin_of.insert(ins.a, ins.out),
-                Op::Unary(UnaryOp::Cos) => cos_of.insert(ins.a, ins.out),
-                _ => None,
-            };
+            if let Op::Unary(u) = ins.op
+                && u.partner().is_some()
+            {
+                value_of.insert((u, ins.a), ins.out);
+            }
         }
         // Per arena position: its value if it is the same on every box (see `GradPlan`).
         let mut konst: Vec<Option<Interval>> = init.iter().map(|&d| Some(d)).collect();
@@ -252,10 +197,8 @@ impl GradPlan {
             let unary = matches!(ins.op, Op::Unary(_));
             // Whether `f'(a) · d_a` (resp. `d_a · b`, `a · d_b`) is a product computed by `mul`.
             let unit_mul = match ins.op {
-                Op::Unary(u) => {
-                    !matches!(u, UnaryOp::Neg | UnaryOp::Sqrt | UnaryOp::Ln | UnaryOp::Abs)
-                }
-                Op::Binary(o) => o == BinaryOp::Mul,
+                Op::Unary(u) => u.chain_is_product(),
+                Op::Binary(o) => o.is_product(),
             };
             // The entries by run (see `GradInstr`).
             let mut runs: [Vec<[u32; 3]>; 5] = Default::default();
@@ -281,16 +224,17 @@ impl GradPlan {
                 row_vars.push(v);
                 let ka = (da != NONE).then(|| konst[da as usize]);
                 let kb = (db != NONE).then(|| konst[db as usize]);
-                // Constant entries: negations, sums and differences of constants, computed as
-                // `forward_grad_sparse` would.
+                // Constant entries (negations, sums and differences of constants): operations
+                // whose derivative reads no operand value, on constant operand derivatives,
+                // computed as `forward_grad_sparse` would.
+                let z = Interval::ENTIRE; // not read (see `constant_derivative`)
                 let value = match (ins.op, ka, kb) {
-                    (Op::Unary(UnaryOp::Neg), Some(Some(d)), _) => {
-                        Some(deriv1(UnaryOp::Neg, Interval::point(-1.0), d))
+                    (Op::Unary(u), Some(Some(d)), _) if u.constant_derivative() => {
+                        Some(deriv1(u, u.factor(z, z, None), d))
                     }
-                    (Op::Binary(o @ (BinaryOp::Add | BinaryOp::Sub)), ka, kb)
-                        if ka != Some(None) && kb != Some(None) =>
+                    (Op::Binary(o), ka, kb)
+                        if o.constant_derivative() && ka != Some(None) && kb != Some(None) =>
                     {
-                        let z = Interval::ENTIRE; // unused by sums and differences
                         Some(deriv2(o, z, z, z, ka.flatten(), kb.flatten()))
                     }
                     _ => None,
@@ -329,10 +273,10 @@ impl GradPlan {
             }
             if ends[4] > first {
                 let partner = match ins.op {
-                    Op::Unary(UnaryOp::Sin) => cos_of.get(&ins.a).copied().unwrap_or(NONE),
-                    Op::Unary(UnaryOp::Cos) => sin_of.get(&ins.a).copied().unwrap_or(NONE),
-                    _ => NONE,
-                };
+                    Op::Unary(u) => u.partner().and_then(|p| value_of.get(&(p, ins.a)).copied()),
+                    Op::Binary(_) => None,
+                }
+                .unwrap_or(NONE);
                 plan_instrs.push(GradInstr {
                     op: ins.op,
                     a: ins.a,
@@ -356,80 +300,6 @@ impl GradPlan {
     /// Variables slot `s` depends on, in increasing order.
     pub(super) fn row(&self, s: usize) -> &[u32] {
         &self.row_vars[self.row_start[s] as usize..self.row_start[s + 1] as usize]
-    }
-}
-
-/// Derivative of a binary operation (chain rule) as an enclosure over the box; `None` is a
-/// structurally zero operand derivative (at least one is present).
-#[inline(always)]
-fn deriv2(
-    o: BinaryOp,
-    z: Interval,
-    a: Interval,
-    b: Interval,
-    da: Option<Interval>,
-    db: Option<Interval>,
-) -> Interval {
-    match o {
-        BinaryOp::Add => match (da, db) {
-            (Some(da), Some(db)) => da + db,
-            (Some(d), None) | (None, Some(d)) => d,
-            (None, None) => Interval::ZERO,
-        },
-        BinaryOp::Sub => match (da, db) {
-            (Some(da), Some(db)) => da - db,
-            (Some(da), None) => da,
-            (None, Some(db)) => -db,
-            (None, None) => Interval::ZERO,
-        },
-        BinaryOp::Mul => match (da, db) {
-            (Some(da), Some(db)) => da * b + a * db,
-            (Some(da), None) => da * b,
-            (None, Some(db)) => a * db,
-            (None, None) => Interval::ZERO,
-        },
-        BinaryOp::Div => match (da, db) {
-            (Some(da), Some(db)) => (da - z * db) / b,
-            (Some(da), None) => da / b,
-            (None, Some(db)) => -(z * db) / b,
-            (None, None) => Interval::ZERO,
-        },
-        BinaryOp::Atan2 => {
-            // atan2(y = a, x = b) jumps by 2π across the negative x axis: no mean-value form
-            // holds on a box meeting it (nor at the origin), so the derivative is reported
-            // unbounded and the centred form skips the constraint.
-            if b.inf() <= 0.0 && a.contains(0.0) {
-                return Interval::ENTIRE;
-            }
-            let num = match (da, db) {
-                (Some(da), Some(db)) => b * da - a * db,
-                (Some(da), None) => b * da,
-                (None, Some(db)) => -(a * db),
-                (None, None) => Interval::ZERO,
-            };
-            num / (a.sqr() + b.sqr())
-        }
-        BinaryOp::Min | BinaryOp::Max => {
-            let (da, db) = (da.unwrap_or(Interval::ZERO), db.unwrap_or(Interval::ZERO));
-            // Where the choice of operand is ambiguous, the derivative is in their hull.
-            let pick_a = if o == BinaryOp::Min {
-                a.sup() < b.inf()
-            } else {
-                a.inf() > b.sup()
-            };
-            let pick_b = if o == BinaryOp::Min {
-                b.sup() < a.inf()
-            } else {
-                b.inf() > a.sup()
-            };
-            if pick_a {
-                da
-            } else if pick_b {
-                db
-            } else {
-                da | db
-            }
-        }
     }
 }
 
@@ -494,7 +364,7 @@ mod tests {
                 for v in 0..n {
                     let (da, db) = (dense[sa][v], dense[sb][v]);
                     dense[so][v] = match ins.op {
-                        Op::Unary(u) => da.map(|da| deriv1(u, unary_factor(u, a, z, None), da)),
+                        Op::Unary(u) => da.map(|da| deriv1(u, u.factor(a, z, None), da)),
                         Op::Binary(_) if da.is_none() && db.is_none() => None,
                         Op::Binary(o) => Some(deriv2(o, z, a, b, da, db)),
                     };

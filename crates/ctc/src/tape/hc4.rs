@@ -1,10 +1,10 @@
 //! The HC4-revise passes over a lowered tape: forward, backward, and both fused.
 
 use super::Tape;
-use super::lower::{Code, NO_TARGET, Step};
-use super::ops::{Op, eval, rev};
+use super::lower::{NO_TARGET, Step};
+use super::ops::{backward_step, forward_step};
 use super::workspace::{Flags, Ws};
-use setloc_interval::{self as iv, Interval, IntervalVec, Portable, Rounding};
+use setloc_interval::{Interval, IntervalVec, Portable, Rounding};
 
 impl Tape {
     /// Forward (natural) evaluation: `vals` is a workspace whose first `n_vars` intervals hold
@@ -221,146 +221,10 @@ fn revise_output(vals: &mut Ws, dirty: &mut Flags, o: u32, f: Interval, y: Inter
     !v.is_empty()
 }
 
-/// One step of the forward pass on its first operand `a` (the other operands are read from
-/// `vals`): the result, and for [`Code::AddSqr`] and [`Code::SqrAddSqr`] the squares stored in
-/// `aux2` and `aux` (entire otherwise), for a backward step that follows at once.
-#[inline(always)]
-fn forward_step<R: Rounding>(
-    r: R,
-    vals: &mut Ws<'_>,
-    s: &Step,
-    a: Interval,
-) -> (Interval, (Interval, Interval)) {
-    // The second operand is loaded by the binary arms only.
-    let b = || vals.get(s.b);
-    let mut t = (Interval::ENTIRE, Interval::ENTIRE);
-    let f = match s.code {
-        Code::Neg => -a,
-        Code::Sqr => r.sqr(a),
-        Code::Sqrt => r.sqrt(a),
-        Code::Powi(n) => a.powi(n),
-        Code::Sin => a.sin(),
-        Code::Cos => a.cos(),
-        Code::Exp => a.exp(),
-        Code::Ln => a.ln(),
-        Code::Abs => a.abs(),
-        Code::Add => r.add(a, b()),
-        Code::Sub => r.sub(a, b()),
-        Code::Mul => r.mul(a, b()),
-        Code::Div => r.div(a, b()),
-        Code::Atan2 => a.atan2(b()),
-        Code::Min => a.min(b()),
-        Code::Max => a.max(b()),
-        Code::Same(o) => eval(Op::Binary(o), a, a),
-        Code::AddSqr => {
-            let sq = r.sqr(b());
-            vals.set(s.aux, sq); // every slot keeps its forward value (gradients read it)
-            t.1 = sq;
-            r.add(a, sq)
-        }
-        Code::SqrAddSqr => {
-            let (sa, sb) = (r.sqr(a), r.sqr(b()));
-            vals.set(s.aux2, sa);
-            vals.set(s.aux, sb);
-            t = (sa, sb);
-            r.add(sa, sb)
-        }
-    };
-    (f, t)
-}
-
-/// One step of the backward pass, on the step's narrowed result `z` and first operand `a`;
-/// `aux` reads the values of slots `aux2` and `aux` (a fused step's squares), called by those
-/// steps only. Stores the narrowed operands and marks those that changed.
-#[inline(always)]
-fn backward_step<R: Rounding>(
-    r: R,
-    vals: &mut Ws<'_>,
-    dirty: &mut Flags<'_>,
-    s: &Step,
-    z: Interval,
-    a: Interval,
-    aux: impl FnOnce(&Ws<'_>) -> (Interval, Interval),
-) {
-    let b = || vals.get(s.b);
-    let (wa, wb) = (s.wa, s.wb);
-    // Each arm stores its results itself (no tuple merged after the match: that went through
-    // memory and stalled store forwarding).
-    match s.code {
-        Code::Neg => store(vals, dirty, wa, iv::neg_rev(z, a), a),
-        Code::Sqr => store(vals, dirty, wa, r.sqr_rev(z, a), a),
-        Code::Sqrt => store(vals, dirty, wa, r.sqrt_rev(z, a), a),
-        Code::Powi(n) => store(vals, dirty, wa, iv::powi_rev(z, a, n), a),
-        Code::Sin => store(vals, dirty, wa, iv::sin_rev(z, a), a),
-        Code::Cos => store(vals, dirty, wa, iv::cos_rev(z, a), a),
-        Code::Exp => store(vals, dirty, wa, iv::exp_rev(z, a), a),
-        Code::Ln => store(vals, dirty, wa, iv::ln_rev(z, a), a),
-        Code::Abs => store(vals, dirty, wa, iv::abs_rev(z, a), a),
-        Code::Add => {
-            let bv = b();
-            store2(vals, dirty, s, r.add_rev(z, a, bv), (a, bv));
-        }
-        Code::Sub => {
-            let bv = b();
-            store2(vals, dirty, s, r.sub_rev(z, a, bv), (a, bv));
-        }
-        Code::Mul => {
-            let bv = b();
-            store2(vals, dirty, s, r.mul_rev(z, a, bv), (a, bv));
-        }
-        Code::Div => {
-            let bv = b();
-            store2(vals, dirty, s, r.div_rev(z, a, bv), (a, bv));
-        }
-        Code::Atan2 => {
-            let bv = b();
-            store2(vals, dirty, s, iv::atan2_rev(z, a, bv), (a, bv));
-        }
-        Code::Min => {
-            let bv = b();
-            store2(vals, dirty, s, iv::min_rev(z, a, bv), (a, bv));
-        }
-        Code::Max => {
-            let bv = b();
-            store2(vals, dirty, s, iv::max_rev(z, a, bv), (a, bv));
-        }
-        Code::Same(o) => {
-            let (a2, b2) = rev(Op::Binary(o), z, a, a);
-            store(vals, dirty, wa, a2 & b2, a);
-        }
-        Code::AddSqr => {
-            // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one
-            // skipped, exactly, when the first left `t` as it was. The narrowed `t ⊆ b²` has
-            // no negative point (or is empty), so the reverse square need not clamp it.
-            let (bv, t) = (b(), aux(vals).1);
-            let (a2, t2) = r.add_rev(z, a, t);
-            store(vals, dirty, wa, a2, a);
-            if narrowed(t2, t) {
-                vals.set(s.aux, t2);
-                store(vals, dirty, wb, r.sqr_rev_nonneg(t2, bv), bv);
-            }
-        }
-        Code::SqrAddSqr => {
-            // As `AddSqr`, for both terms (their operands are distinct slots, so the
-            // order of the two square steps does not matter).
-            let (bv, (ta, tb)) = (b(), aux(vals));
-            let (ta2, tb2) = r.add_rev(z, ta, tb);
-            if narrowed(ta2, ta) {
-                vals.set(s.aux2, ta2);
-                store(vals, dirty, wa, r.sqr_rev_nonneg(ta2, a), a);
-            }
-            if narrowed(tb2, tb) {
-                vals.set(s.aux, tb2);
-                store(vals, dirty, wb, r.sqr_rev_nonneg(tb2, bv), bv);
-            }
-        }
-    }
-}
-
 /// [`store`] of both narrowed operands `(a2, b2)` of a binary step, whose old values are
 /// `(a, b)`.
 #[inline(always)]
-fn store2(
+pub(super) fn store2(
     vals: &mut Ws,
     dirty: &mut Flags,
     s: &Step,
@@ -373,7 +237,7 @@ fn store2(
 
 /// Stores a narrowed operand and marks its slot if it changed.
 #[inline(always)]
-fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval) {
+pub(super) fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval) {
     vals.set(w, new);
     dirty.mark(w, narrowed(new, old));
 }
@@ -383,7 +247,7 @@ fn store(vals: &mut Ws, dirty: &mut Flags, w: u32, new: Interval, old: Interval)
 /// unless `old` was empty too, when no step reads it anyway. (Two comparisons, no `!=` with
 /// its unordered case.)
 #[inline(always)]
-fn narrowed(new: Interval, old: Interval) -> bool {
+pub(super) fn narrowed(new: Interval, old: Interval) -> bool {
     new.inf() > old.inf() || new.sup() < old.sup()
 }
 

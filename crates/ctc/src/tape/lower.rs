@@ -1,38 +1,10 @@
 //! Lowering: the instructions as the hot loops run them ([`Step`]s), with the write slots of
 //! read-only operands (sinks), the targets applied by the steps, and the workspace padding.
 
+use super::Instr;
+use super::ops::{Code, Op, code};
 use super::peephole::fuse_sums_of_squares;
-use super::{Instr, ops::Op};
-use crate::expr::{BinaryOp, UnaryOp};
 use setloc_interval::{Interval, IntervalVec};
-
-/// An operation of the tape, flattened so that dispatch is one jump table.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Code {
-    Neg,
-    Sqr,
-    Sqrt,
-    Powi(i32),
-    Sin,
-    Cos,
-    Exp,
-    Ln,
-    Abs,
-    Add,
-    Sub,
-    Mul,
-    Div,
-    Atan2,
-    Min,
-    Max,
-    /// A binary operation whose operands are one slot (`x · x`): both narrowings apply to it.
-    Same(BinaryOp),
-    /// `a + b²`, two instructions in one step: the square, of slot `b`, is used by this sum
-    /// only, and is kept in slot `aux` (see [`fuse_sums_of_squares`]).
-    AddSqr,
-    /// `a² + b²`, three instructions in one step, the squares kept in `aux2` and `aux`.
-    SqrAddSqr,
-}
 
 /// One instruction as [`Tape::forward`] and [`Tape::backward`] run it.
 ///
@@ -99,29 +71,7 @@ pub(super) fn lower(
     let steps: Vec<Step> = instrs
         .iter()
         .map(|ins| {
-            let code = match ins.op {
-                Op::Unary(u) => match u {
-                    UnaryOp::Neg => Code::Neg,
-                    UnaryOp::Sqr => Code::Sqr,
-                    UnaryOp::Sqrt => Code::Sqrt,
-                    UnaryOp::Powi(n) => Code::Powi(n),
-                    UnaryOp::Sin => Code::Sin,
-                    UnaryOp::Cos => Code::Cos,
-                    UnaryOp::Exp => Code::Exp,
-                    UnaryOp::Ln => Code::Ln,
-                    UnaryOp::Abs => Code::Abs,
-                },
-                Op::Binary(o) if ins.a == ins.b => Code::Same(o),
-                Op::Binary(o) => match o {
-                    BinaryOp::Add => Code::Add,
-                    BinaryOp::Sub => Code::Sub,
-                    BinaryOp::Mul => Code::Mul,
-                    BinaryOp::Div => Code::Div,
-                    BinaryOp::Atan2 => Code::Atan2,
-                    BinaryOp::Min => Code::Min,
-                    BinaryOp::Max => Code::Max,
-                },
-            };
+            let code = code(ins.op, ins.a == ins.b);
             let wa = sink(ins.a);
             let two = matches!(ins.op, Op::Binary(_)) && ins.a != ins.b;
             let wb = if two { sink(ins.b) } else { wa };

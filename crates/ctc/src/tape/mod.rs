@@ -6,10 +6,20 @@
 //! all of its parents come after it in the order. Structurally equal sub-expressions share one
 //! slot (hash-consing), so nothing is evaluated twice.
 //!
-//! One job a file: [`compile`](self) (expressions → instructions: hash-consing, constant
-//! folding), `lower` (instructions → the steps the hot loops run), `peephole` (fused steps),
-//! `hc4` (the forward and backward passes), `workspace` (the views they index), `gradient`
-//! (the sparse gradient plan), `mean_value` ([`Tape::enclose`]), `ops` (the operations).
+//! One job a file:
+//!
+//! * `ops`: **the table of operators** (forward, reverse, derivative of each), from which
+//!   `generate` (the `operators!` macro) writes the expression language, the lowered codes,
+//!   the step dispatch and the derivatives; its doc says how to add an operator;
+//! * `compile`: expressions → instructions (hash-consing, constant folding), `hasher` its maps;
+//! * `lower`: instructions → the steps the hot loops run (sinks, targets, padding);
+//! * `peephole`: steps fused into one (sums of squares) and how they run;
+//! * `hc4`: the forward and backward passes, `workspace` the views they index;
+//! * `gradient`: the sparse forward-mode gradient plan and its evaluation;
+//! * `mean_value`: [`Tape::enclose`], natural extension ∩ mean-value form.
+
+// First: the macro is used by `ops`.
+mod generate;
 
 mod compile;
 mod gradient;
@@ -21,7 +31,7 @@ mod ops;
 mod peephole;
 mod workspace;
 
-pub use ops::{Instr, Op};
+pub use ops::{BinaryOp, Instr, Op, UnaryOp};
 
 use gradient::GradPlan;
 use lower::Step;

@@ -1,8 +1,12 @@
-//! Peephole fusion of the lowered steps: sums of squares in one step.
+//! Peephole fusion of the lowered steps: sums of squares in one step ([`Code::AddSqr`],
+//! [`Code::SqrAddSqr`]), and how the fused steps run forward and backward.
 
 use super::Instr;
-use super::lower::{Code, Step};
-use super::ops::Op;
+use super::hc4::{narrowed, store};
+use super::lower::Step;
+use super::ops::{Code, Op};
+use super::workspace::{Flags, Ws};
+use setloc_interval::{Interval, Rounding};
 
 /// Merges each square used only by one sum into that sum's step ([`Code::AddSqr`]): sums of
 /// squares are everywhere in localisation (every range constraint), and the merged step saves
@@ -77,6 +81,93 @@ pub(super) fn fuse_sums_of_squares(
         .zip(keep)
         .filter_map(|(s, kept)| kept.then_some(s))
         .collect()
+}
+
+/// Forward step of [`Code::AddSqr`], `a + b²` (`b` the value of slot `b`): the square is
+/// stored in its slot `aux` (every slot keeps its forward value: gradients read it) and in
+/// `t.1`, for a backward step that follows at once.
+#[inline(always)]
+pub(super) fn add_sqr_forward<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    s: &Step,
+    a: Interval,
+    b: Interval,
+    t: &mut (Interval, Interval),
+) -> Interval {
+    let sq = r.sqr(b);
+    vals.set(s.aux, sq);
+    t.1 = sq;
+    r.add(a, sq)
+}
+
+/// Forward step of [`Code::SqrAddSqr`], `a² + b²` (`b` read from its slot): the squares
+/// stored in `aux2`, `aux` and `t`.
+#[inline(always)]
+pub(super) fn sqr_add_sqr_forward<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    s: &Step,
+    a: Interval,
+    t: &mut (Interval, Interval),
+) -> Interval {
+    let (sa, sb) = (r.sqr(a), r.sqr(vals.get(s.b)));
+    vals.set(s.aux2, sa);
+    vals.set(s.aux, sb);
+    *t = (sa, sb);
+    r.add(sa, sb)
+}
+
+/// Backward step of [`Code::AddSqr`] on its narrowed result `z`, operands `a`, `b` and
+/// square `t = b²`.
+#[allow(clippy::too_many_arguments)] // the step's values, all in registers
+#[inline(always)]
+pub(super) fn add_sqr_backward<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    dirty: &mut Flags<'_>,
+    s: &Step,
+    z: Interval,
+    a: Interval,
+    b: Interval,
+    t: Interval,
+) {
+    // `z = a + t`, `t = b²`: the two reverse steps in a row, the second one skipped,
+    // exactly, when the first left `t` as it was. The narrowed `t ⊆ b²` has no negative
+    // point (or is empty), so the reverse square need not clamp it.
+    let (a2, t2) = r.add_rev(z, a, t);
+    store(vals, dirty, s.wa, a2, a);
+    if narrowed(t2, t) {
+        vals.set(s.aux, t2);
+        store(vals, dirty, s.wb, r.sqr_rev_nonneg(t2, b), b);
+    }
+}
+
+/// Backward step of [`Code::SqrAddSqr`] on its narrowed result `z`, operands `a`, `b` and
+/// squares `(ta, tb)`.
+#[allow(clippy::too_many_arguments)] // the step's values, all in registers
+#[inline(always)]
+pub(super) fn sqr_add_sqr_backward<R: Rounding>(
+    r: R,
+    vals: &mut Ws<'_>,
+    dirty: &mut Flags<'_>,
+    s: &Step,
+    z: Interval,
+    a: Interval,
+    b: Interval,
+    (ta, tb): (Interval, Interval),
+) {
+    // As `AddSqr`, for both terms (their operands are distinct slots, so the order of the
+    // two square steps does not matter).
+    let (ta2, tb2) = r.add_rev(z, ta, tb);
+    if narrowed(ta2, ta) {
+        vals.set(s.aux2, ta2);
+        store(vals, dirty, s.wa, r.sqr_rev_nonneg(ta2, a), a);
+    }
+    if narrowed(tb2, tb) {
+        vals.set(s.aux, tb2);
+        store(vals, dirty, s.wb, r.sqr_rev_nonneg(tb2, b), b);
+    }
 }
 
 #[cfg(test)]
