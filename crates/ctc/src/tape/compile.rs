@@ -1,12 +1,17 @@
 //! [`Tape::compile`]: expressions to a flat instruction list, with hash-consing of equal
 //! sub-expressions and constant folding.
+//!
+//! The compiler's maps are keyed by small integers and pointers that no adversary chooses:
+//! FxHash (`rustc-hash`) instead of SipHash, which was most of the compile time (and a compile
+//! per solve is a tenth of a small solve). Nothing iterates the maps, so the tape does not
+//! depend on the hash.
 
 use super::gradient::GradPlan;
-use super::hasher::HashMap;
 use super::lower::{Lowered, lower};
 use super::ops::{Op, eval};
 use super::{Instr, Tape};
 use crate::expr::{Expr, Node};
+use rustc_hash::FxHashMap as HashMap;
 use setloc_interval::{Interval, IntervalVec};
 
 /// What makes two nodes one slot. A point constant is a number: equal points are one value.

@@ -1,8 +1,8 @@
 //! The sparse forward-mode gradient: the plan fixed at compile time and its evaluation.
 
-use super::hasher::HashMap;
 use super::ops::{BinaryOp, Op, binary_grad_runs, deriv1, deriv2};
 use super::{Instr, Tape};
+use rustc_hash::FxHashMap as HashMap;
 use setloc_interval::{Interval, IntervalVec};
 
 /// Sparse forward-mode differentiation plan, fixed at compile time.

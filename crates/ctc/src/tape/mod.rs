@@ -11,7 +11,7 @@
 //! * `ops`: **the table of operators** (forward, reverse, derivative of each), from which
 //!   `generate` (the `operators!` macro) writes the expression language, the lowered codes,
 //!   the step dispatch and the derivatives; its doc says how to add an operator;
-//! * `compile`: expressions → instructions (hash-consing, constant folding), `hasher` its maps;
+//! * `compile`: expressions → instructions (hash-consing, constant folding);
 //! * `lower`: instructions → the steps the hot loops run (sinks, targets, padding);
 //! * `peephole`: steps fused into one (sums of squares) and how they run;
 //! * `hc4`: the forward and backward passes, `workspace` the views they index;
@@ -23,7 +23,6 @@ mod generate;
 
 mod compile;
 mod gradient;
-mod hasher;
 mod hc4;
 mod lower;
 mod mean_value;
