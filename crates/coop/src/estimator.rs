@@ -1,9 +1,10 @@
 //! [`Estimator`]: one drone's cooperative refinement, as pure logic.
 
-use setloc_ctc::{CenteredForm, Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
+use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
-    AttitudeModel, CspForm, DroneCsp, DroneDomain, SolveOptions, Which, dims, pave_which,
+    AttitudeModel, Contraction, CspForm, DroneCsp, DroneDomain, SolveOptions, Which, dims,
+    pave_which,
 };
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
@@ -157,8 +158,7 @@ impl Estimator {
                 CspForm {
                     // Forward-backward only: cheap per box; the centred form already ran at
                     // paving.
-                    centered: CenteredForm::Off,
-                    joint_lp: false,
+                    contraction: Contraction::Hc4,
                     ..self.opts.csp_form()
                 },
                 &[],

@@ -7,9 +7,9 @@ use criterion::{Criterion, black_box, criterion_group, criterion_main};
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 
-fn ring() -> CtcTape {
+fn ring() -> CtcHc4 {
     let (x, y) = (Expr::var(0), Expr::var(1));
-    CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2)
+    CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2)
 }
 
 fn bench(c: &mut Criterion) {
@@ -37,7 +37,7 @@ fn bench(c: &mut Criterion) {
         )
     });
     // The same on the portable rounding back-end (what runs on CPUs without AVX-512).
-    let mut rp = ring().with_hardware_rounding(false);
+    let mut rp = ring().portable();
     c.bench_function(
         "hc4 ring, portable rounding, box copy excluded (one contraction)",
         |b| {
@@ -48,7 +48,7 @@ fn bench(c: &mut Criterion) {
             )
         },
     );
-    let mut rcf = ring().with_centered_form(CenteredForm::On);
+    let mut rcf = ring() & CtcCentred::new();
     c.bench_function("hc4+centred ring (one contraction)", |b| {
         b.iter(|| {
             let mut x = b0.clone();
@@ -71,7 +71,7 @@ fn bench(c: &mut Criterion) {
         })
     });
     // The same constraint as a tape, for comparison: ‖(x, y) − (0, 0)‖ ∈ [1, 1.01].
-    let mut dt = CtcTape::new(
+    let mut dt = CtcHc4::new(
         &[(
             ((&x0 - Expr::constant(0.0)).sqr() + (&x1 - Expr::constant(0.0)).sqr()).sqrt(),
             Interval::new(1.0, 1.01),

@@ -70,10 +70,10 @@ impl<const N: usize> CtcDist<N> {
         }
     }
 
-    /// Whether to round in hardware where the CPU can (default; see
-    /// [`crate::CtcTape::with_hardware_rounding`]).
-    pub fn with_hardware_rounding(mut self, on: bool) -> Self {
-        self.hw = if on { preferred() } else { None };
+    /// Rounds portably, even where the CPU has hardware directed rounding (by default it
+    /// rounds in hardware where it can; see [`crate::CtcHc4::portable`]).
+    pub fn portable(mut self) -> Self {
+        self.hw = None;
         self
     }
 

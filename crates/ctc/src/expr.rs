@@ -19,7 +19,7 @@ pub enum Node {
     /// A constant interval (known at build time).
     Const(Interval),
     /// A named parameter whose value can be changed after compilation
-    /// ([`crate::CtcTape::set_param`]), e.g. a neighbour's position.
+    /// ([`crate::CtcHc4::set_param`], [`crate::CtcTape::set_param`]), e.g. a neighbour's position.
     Param(usize),
     /// `op(a)`
     Unary(UnaryOp, Expr),

@@ -7,25 +7,26 @@
 //!   [`Contractor::and`] ([`CtcInter`]), [`Contractor::or`] ([`CtcUnion`]),
 //!   [`Contractor::fixpoint`] ([`CtcFixpoint`]), [`CtcSubset`] (act on some dimensions),
 //!   [`CtcQInter`] (q-relaxed intersection, for outliers).
-//! * [`Expr`] → [`Tape`] → [`CtcTape`]: expressions built by operator overloading, compiled
-//!   **once** into a flat, topologically sorted tape where shared sub-expressions are evaluated
-//!   once; HC4-revise (forward then backward) over a preallocated workspace, so a contraction
-//!   allocates nothing; optional centred form ([`CenteredForm::On`]) and joint step over all
-//!   linearisations ([`CenteredForm::Joint`], [`precond_gauss_seidel`]), with row combinations
-//!   chosen by small linear programs ([`CtcTape::with_joint_lp`]) and made rigorous by interval
-//!   Gauss–Seidel.
+//! * [`Expr`] → [`CtcHc4`]: expressions built by operator overloading, compiled **once** into
+//!   a flat, topologically sorted tape where shared sub-expressions are evaluated once;
+//!   HC4-revise (forward then backward) over a preallocated workspace, so a contraction
+//!   allocates nothing.
+//! * On the same compiled tape, composed after HC4 with `&` into a [`CtcTape`]: [`CtcCentred`]
+//!   (the mean-value form of each constraint) and [`CtcJoint`] (all linearisations together by
+//!   preconditioned interval Gauss–Seidel, with row combinations by least squares or by small
+//!   linear programs, [`Combination`]), e.g.
+//!   `CtcHc4::new(&cs, n) & CtcCentred::new() & CtcJoint::new(Combination::LinearPrograms)`.
 //! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
 //! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
-//!   pluggable [`Bisector`], a budget on the boxes processed, an eps floor ([`eps_floor`]),
-//!   and a multithreaded variant returning the same set.
+//!   pluggable [`Bisector`], a box budget, and a multithreaded variant returning the same set.
 //!
 //! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
 //!
 //! ```
-//! use setloc_ctc::{pave, CtcTape, Eps, Expr};
+//! use setloc_ctc::{pave, CtcHc4, Eps, Expr};
 //! use setloc_interval::{Interval, IntervalBox};
 //! let (x, y) = (Expr::var(0), Expr::var(1));
-//! let mut ring = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+//! let mut ring = CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
 //! let x0 = IntervalBox::new(&[Interval::new(-2.0, 2.0), Interval::new(-2.0, 2.0)]);
 //! let sp = pave(&x0, &mut ring, &Eps::uniform(0.01, 2)).unwrap();
 //! assert!(sp.hull()[0].sup() < 1.02);
@@ -33,9 +34,12 @@
 
 mod bisector;
 mod contractor;
+mod ctc_centred;
 mod ctc_dist;
 mod ctc_fixpoint;
+mod ctc_hc4;
 mod ctc_inter;
+mod ctc_joint;
 mod ctc_qinter;
 mod ctc_subset;
 mod ctc_tape;
@@ -50,16 +54,19 @@ mod test_rng;
 
 pub use bisector::{Bisector, Eps, LargestFirst, LargestScaled};
 pub use contractor::Contractor;
+pub use ctc_centred::CtcCentred;
 pub use ctc_dist::{CtcDist, Term};
 pub use ctc_fixpoint::CtcFixpoint;
+pub use ctc_hc4::CtcHc4;
 pub use ctc_inter::CtcInter;
+pub use ctc_joint::CtcJoint;
 pub use ctc_qinter::{CtcQInter, MaxOutliers};
 pub use ctc_subset::CtcSubset;
-pub use ctc_tape::{CenteredForm, CtcTape};
+pub use ctc_tape::CtcTape;
 pub use ctc_union::CtcUnion;
 pub use expr::{Expr, Node};
-pub use linear::{LinearScratch, precond_gauss_seidel};
-pub use paver::{DEFAULT_MAX_BOXES, FLOOR_ULPS, Paver, PaverError, eps_floor, pave};
+pub use linear::{Combination, LinearScratch, precond_gauss_seidel};
+pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
 pub use subpaving::{PaveStats, Subpaving};
 pub use tape::{BinaryOp, Instr, Op, Tape, UnaryOp};
 

@@ -8,7 +8,7 @@
 //!
 //! * **weighted least squares** (default): one `λ` per variable, a row of the pseudo-inverse of
 //!   `W·mid(A)` with rows weighted by 1/wid(b) and the box as prior rows;
-//! * **linear programs** ([`LinearScratch::with_lp`]): per variable and direction, the `λ` that
+//! * **linear programs** ([`Combination::LinearPrograms`]): per variable and direction, the `λ` that
 //!   the dual of `min / max dᵢ` over the linearisation finds optimal, i.e. the hull of the
 //!   (mid-point) polytope, which least squares cannot follow when different rows cut the set
 //!   on either side.
@@ -22,10 +22,22 @@
 use setloc_interval::round::{down, up};
 use setloc_interval::{Interval, div_rev_hull};
 
+/// How [`precond_gauss_seidel`] chooses its row combinations (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Combination {
+    /// One combination per variable: a row of the weighted least-squares inverse of `mid(A)`.
+    #[default]
+    LeastSquares,
+    /// Per variable and direction, the combination a small linear program finds optimal (the
+    /// hull of the mid-point polytope, which least squares cannot follow when different rows
+    /// cut the set on either side).
+    LinearPrograms,
+}
+
 /// Reusable scratch for [`precond_gauss_seidel`] (no allocation once sized).
 #[derive(Clone, Debug, Default)]
 pub struct LinearScratch {
-    use_lp: bool,
+    combination: Combination,
     lp: Simplex,
     mid: Vec<f64>,
     weights: Vec<f64>,
@@ -61,7 +73,7 @@ pub fn precond_gauss_seidel(
     if r == 0 || n == 0 {
         return true;
     }
-    if s.use_lp {
+    if s.combination == Combination::LinearPrograms {
         return lp_gauss_seidel(a, b, d, s);
     }
     // M = W·mid(A) on the usable rows (r×n), N = MᵀM + δI (n×n). The weights W = 1/wid(bₖ)
@@ -580,21 +592,12 @@ fn gs_step(i: usize, sys: &System, d: &mut [Interval], terms: &[(usize, f64)]) -
 }
 
 impl LinearScratch {
-    /// Scratch whose Gauss–Seidel step also bounds each variable, both ways, with the
-    /// combination a small linear program finds optimal (see `Simplex`).
-    ///
-    /// On Codac's drone in tight mode (six variables, ten image rows) it takes the hull from
-    /// 0.050 / 0.053 / 0.029 to 0.023 / 0.021 / 0.013, within 1.15× of the true set's lower
-    /// bound: least squares, one combination per variable, cannot follow a set whose faces are
-    /// cut by different rows on either side.
-    pub fn with_lp(mut self, on: bool) -> Self {
-        self.use_lp = on;
-        self
-    }
-
-    /// True if the linear programs are on.
-    pub fn lp(&self) -> bool {
-        self.use_lp
+    /// Scratch for steps whose row combinations are chosen by `combination`.
+    pub fn new(combination: Combination) -> Self {
+        LinearScratch {
+            combination,
+            ..Default::default()
+        }
     }
 }
 
@@ -670,16 +673,16 @@ mod tests {
                     row + 1e-9 + rnd().abs() * 0.05,
                 ));
             }
-            for lp in [false, true] {
+            for lp in [Combination::LeastSquares, Combination::LinearPrograms] {
                 let mut d = [Interval::new(-1.0, 1.0); 3];
                 assert!(precond_gauss_seidel(
                     &a,
                     &b,
                     &mut d,
-                    &mut LinearScratch::default().with_lp(lp)
+                    &mut LinearScratch::new(lp)
                 ));
                 for (di, s) in d.iter().zip(sol) {
-                    assert!(di.contains(s), "{d:?} lost {sol:?} (lp {lp})");
+                    assert!(di.contains(s), "{d:?} lost {sol:?} ({lp:?})");
                 }
             }
         }
@@ -736,7 +739,7 @@ mod tests {
                 }
             }
             let mut d = [Interval::new(-1.0, 1.0); 2];
-            let mut s = LinearScratch::default().with_lp(true);
+            let mut s = LinearScratch::new(Combination::LinearPrograms);
             assert!(precond_gauss_seidel(&a, &b, &mut d, &mut s), "{a:?} {b:?}");
             for (di, hi) in d.iter().zip(&hull) {
                 // Valid (the hull is inside) and tight (nothing more than rounding outside).
@@ -767,7 +770,7 @@ mod tests {
             &a,
             &b,
             &mut d,
-            &mut LinearScratch::default().with_lp(true)
+            &mut LinearScratch::new(Combination::LinearPrograms)
         ));
         assert!(d[0].inf() > -1e-9 && d[0].sup() < 0.1 + 1e-9, "{d:?}");
         assert!(
@@ -783,7 +786,7 @@ mod tests {
             &a,
             &b,
             &mut d,
-            &mut LinearScratch::default().with_lp(true)
+            &mut LinearScratch::new(Combination::LinearPrograms)
         ));
     }
 

@@ -311,10 +311,10 @@ impl Paver {
 /// `pave(x0, ctc, eps)`: SIVIA with the default budget and bisector.
 ///
 /// ```
-/// use setloc_ctc::{pave, CtcTape, Eps, Expr};
+/// use setloc_ctc::{pave, CtcHc4, Eps, Expr};
 /// use setloc_interval::{Interval, IntervalBox};
 /// let (x, y) = (Expr::var(0), Expr::var(1));
-/// let mut ring = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.1))], 2);
+/// let mut ring = CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.1))], 2);
 /// let x0 = IntervalBox::new(&[Interval::new(-2.0, 2.0), Interval::new(-2.0, 2.0)]);
 /// let sp = pave(&x0, &mut ring, &Eps::uniform(0.05, 2)).unwrap();
 /// assert!(sp.contains(&[1.02, 0.0]) && !sp.contains(&[0.0, 0.0]));

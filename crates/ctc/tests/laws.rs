@@ -5,6 +5,15 @@ use proptest::prelude::*;
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 
+/// `hc4` alone (`cf` 0), with the centred step (1), or also the joint step by least squares (2).
+fn composed(hc4: CtcHc4, cf: usize) -> CtcTape {
+    match cf {
+        0 => hc4.into(),
+        1 => hc4 & CtcCentred::new(),
+        _ => hc4 & CtcCentred::new() & CtcJoint::new(Combination::LeastSquares),
+    }
+}
+
 /// A random interval around a random centre.
 fn interval() -> impl Strategy<Value = (f64, f64)> {
     (-10.0f64..10.0, 0.0f64..5.0)
@@ -83,8 +92,7 @@ proptest! {
         let case = feasible_case(&parts, &t, which, slack);
         prop_assume!(case.is_some());
         let (e, y, b, p) = case.unwrap();
-        let mut c = CtcTape::new(&[(e, y)], 3)
-            .with_centered_form([CenteredForm::Off, CenteredForm::On, CenteredForm::Joint][cf]);
+        let mut c = composed(CtcHc4::new(&[(e, y)], 3), cf);
         let mut x = b.clone();
         c.contract(&mut x);
         prop_assert!(x.contains(&p), "removed {:?} from {:?} -> {:?}", p, b, x);
@@ -105,12 +113,10 @@ proptest! {
         let case = feasible_case(&parts, &t, which, slack);
         prop_assume!(case.is_some());
         let (e, y, b, p) = case.unwrap();
-        let cf = if centred { CenteredForm::On } else { CenteredForm::Off };
-        let mut hw = CtcTape::new(&[(e.clone(), y)], 3).with_centered_form(cf);
-        let mut portable = CtcTape::new(&[(e, y)], 3)
-            .with_centered_form(cf)
-            .with_hardware_rounding(false);
-        prop_assert!(!portable.hardware_rounding());
+        let cf = usize::from(centred);
+        let mut hw = composed(CtcHc4::new(&[(e.clone(), y)], 3), cf);
+        let mut portable = composed(CtcHc4::new(&[(e, y)], 3).portable(), cf);
+        prop_assert!(!portable.hc4().hardware_rounding());
         let (mut xh, mut xp) = (b.clone(), b.clone());
         hw.contract(&mut xh);
         portable.contract(&mut xp);
@@ -141,9 +147,8 @@ proptest! {
             let m = slack[k] + 1e-6 * v.abs() + 1e-9;
             cs.push((e, Interval::new(v - m, v + 0.5 * m)));
         }
-        let mut c = CtcTape::new(&cs, 3)
-            .with_centered_form(CenteredForm::Joint)
-            .with_joint_lp(lp);
+        let combination = if lp { Combination::LinearPrograms } else { Combination::LeastSquares };
+        let mut c = CtcHc4::new(&cs, 3) & CtcCentred::new() & CtcJoint::new(combination);
         let mut x = b.clone();
         c.contract(&mut x);
         prop_assert!(x.contains(&p), "removed {:?} from {:?} -> {:?}", p, b, x);
@@ -173,7 +178,7 @@ proptest! {
         prop_assert!(x.contains(&p), "removed {:?} -> {:?}", p, x);
         // The portable back-end keeps the point too, and is never tighter (each operation of
         // the hardware one is at least as tight, and this forward-backward is monotone).
-        let mut portable = c.clone().with_hardware_rounding(false);
+        let mut portable = c.clone().portable();
         let mut xp = b.clone();
         portable.contract(&mut xp);
         prop_assert!(xp.contains(&p), "portable removed {:?} -> {:?}", p, xp);
@@ -190,8 +195,8 @@ proptest! {
         let p = point_in(&b, &t);
         let (x, y) = (Expr::var(0), Expr::var(1));
         let n2 = p[0] * p[0] + p[1] * p[1];
-        let ring = |lo: f64, hi: f64| CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(lo, hi))], 2);
-        let line = CtcTape::new(&[(&x - &y, Interval::centered(p[0] - p[1], 1e-9))], 2);
+        let ring = |lo: f64, hi: f64| CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(lo, hi))], 2);
+        let line = CtcHc4::new(&[(&x - &y, Interval::centered(p[0] - p[1], 1e-9))], 2);
         // p satisfies ring(n2 ± r) and line, maybe not the far ring.
         let far = ring(n2 + 10.0 + r, n2 + 11.0 + r);
         let mut inter = ring(n2 - r, n2 + r).and(line.clone()).fixpoint(0.001);
@@ -213,7 +218,7 @@ proptest! {
 #[test]
 fn empty_box_is_a_state_not_an_error() {
     let x = Expr::var(0);
-    let mut c = CtcTape::new(&[(x.sqr(), Interval::new(-2.0, -1.0))], 1);
+    let mut c = CtcHc4::new(&[(x.sqr(), Interval::new(-2.0, -1.0))], 1);
     let mut b = IntervalBox::new(&[Interval::new(-1.0, 1.0)]);
     c.contract(&mut b);
     assert!(b.is_empty());
@@ -240,7 +245,7 @@ fn shared_subexpressions_are_evaluated_once() {
 #[test]
 fn params_can_change_between_calls() {
     let x = Expr::var(0);
-    let mut c = CtcTape::new(&[(&x - Expr::param(0), Interval::ZERO)], 1);
+    let mut c = CtcHc4::new(&[(&x - Expr::param(0), Interval::ZERO)], 1);
     c.set_param(0, Interval::new(1.0, 2.0));
     let mut b = IntervalBox::new(&[Interval::new(0.0, 10.0)]);
     c.contract(&mut b);
@@ -258,8 +263,8 @@ fn centered_form_tightens_near_linear_constraints() {
     let e = &x + &y - &x * y.sqr() + x.sqr() - 2.0 * &x * &y;
     let target = Interval::new(0.700, 0.705);
     let b0 = IntervalBox::new(&[Interval::new(0.5, 0.6), Interval::new(0.3, 0.4)]);
-    let mut plain = CtcTape::new(&[(e.clone(), target)], 2);
-    let mut cf = CtcTape::new(&[(e, target)], 2).with_centered_form(CenteredForm::On);
+    let mut plain = CtcHc4::new(&[(e.clone(), target)], 2);
+    let mut cf = CtcHc4::new(&[(e, target)], 2) & CtcCentred::new();
     let (mut a, mut b) = (b0.clone(), b0.clone());
     plain.contract(&mut a);
     cf.contract(&mut b);

@@ -3,9 +3,9 @@
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 
-fn ring(lo: f64, hi: f64) -> CtcTape {
+fn ring(lo: f64, hi: f64) -> CtcHc4 {
     let (x, y) = (Expr::var(0), Expr::var(1));
-    CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(lo, hi))], 2)
+    CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(lo, hi))], 2)
 }
 
 fn square(r: f64) -> IntervalBox {
@@ -39,7 +39,7 @@ fn ring_paving_contains_every_ring_point_and_no_far_point() {
 fn thin_sliver_is_kept() {
     // |x − y| ≤ 1e-6 and x ∈ [0, 1]: a sliver much thinner than eps.
     let (x, y) = (Expr::var(0), Expr::var(1));
-    let mut c = CtcTape::new(&[(&x - &y, Interval::new(-1e-6, 1e-6))], 2);
+    let mut c = CtcHc4::new(&[(&x - &y, Interval::new(-1e-6, 1e-6))], 2);
     let sp = pave(&square(1.0), &mut c, &Eps::uniform(0.05, 2)).unwrap();
     for k in 0..=1000 {
         let t = -0.999 + 1.998 * k as f64 / 1000.0;
@@ -51,7 +51,7 @@ fn thin_sliver_is_kept() {
 fn unconstrained_dimensions_are_never_bisected() {
     // 3-D box, the constraint only on (x, y): z must stay whole in every box.
     let (x, y) = (Expr::var(0), Expr::var(1));
-    let mut c = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.1))], 3);
+    let mut c = CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.1))], 3);
     let x0 = IntervalBox::new(&[
         Interval::new(-2.0, 2.0),
         Interval::new(-2.0, 2.0),

@@ -7,6 +7,19 @@ use proptest::prelude::*;
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 
+/// The contractors of `constraints` compared: HC4 alone, with the centred step, and also with
+/// the joint step (least squares).
+const FORMS: [&str; 3] = ["HC4", "HC4 & centred", "HC4 & centred & joint"];
+
+fn composed(constraints: &[(Expr, Interval)], cf: usize) -> CtcTape {
+    let hc4 = CtcHc4::new(constraints, 2);
+    match cf {
+        0 => hc4.into(),
+        1 => hc4 & CtcCentred::new(),
+        _ => hc4 & CtcCentred::new() & CtcJoint::new(Combination::LeastSquares),
+    }
+}
+
 /// The paper model's rotation pattern in miniature: `c·x + s·y` and `c·y − s·x` with `c`, `s`
 /// two *different* unknowns that share the bounds `[-1, 1]`. At the feasible point
 /// `(x, y) = (1, 0.5)`, `(c, s) = (0.9, -0.2)` all constraints hold; merged into one slot,
@@ -32,13 +45,13 @@ fn equal_wide_constants_stay_two_quantities() {
         (f4, at(ps * px)),
         (f5, at(pc * ps * py)),
     ];
-    for cf in [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint] {
-        let mut ctc = CtcTape::new(&constraints, 2).with_centered_form(cf);
+    for (cf, form) in FORMS.iter().enumerate() {
+        let mut ctc = composed(&constraints, cf);
         let mut b = IntervalBox::new(&[Interval::new(0.5, 2.0), Interval::new(0.0, 1.0)]);
         ctc.contract(&mut b);
         assert!(
             b.contains(&[px, py]),
-            "{cf:?}: the feasible point (1, 0.5) was removed: {b:?}"
+            "{form}: the feasible point (1, 0.5) was removed: {b:?}"
         );
     }
 }
@@ -134,11 +147,10 @@ proptest! {
                 (e(&v, &k), Interval::new(y - m, y + m))
             })
             .collect();
-        let cf = [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint][cf];
-        let mut ctc = CtcTape::new(&constraints, 2).with_centered_form(cf);
+        let mut ctc = composed(&constraints, cf);
         let b = IntervalBox::new(&[Interval::new(-2.0, 2.0), Interval::new(-2.0, 2.0)]);
         let mut x = b.clone();
         ctc.contract(&mut x);
-        prop_assert!(x.contains(&p), "{cf:?} removed {p:?}: {b:?} -> {x:?} (k = {kv:?})");
+        prop_assert!(x.contains(&p), "{} removed {p:?}: {b:?} -> {x:?} (k = {kv:?})", FORMS[cf]);
     }
 }

@@ -2,9 +2,8 @@
 //! attitude model and centred-form setting.
 //! Run: `cargo run --release -p setloc-model --example one_drone -- testdata/codac/scenario.json 0.01`
 
-use setloc_ctc::CenteredForm;
 use setloc_model::Scenario;
-use setloc_model::csp::{AttitudeModel, SolveOptions, solve_drone};
+use setloc_model::csp::{AttitudeModel, Combination, Contraction, SolveOptions, solve_drone};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -31,22 +30,23 @@ fn main() {
         return;
     }
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
-        for (centered, fixpoint_ratio) in [
-            (CenteredForm::Off, 0.0),
-            (CenteredForm::On, 0.0),
-            (CenteredForm::On, 0.05),
-            (CenteredForm::On, 0.1),
-            (CenteredForm::On, 0.2),
-            (CenteredForm::Joint, 0.0),
-            (CenteredForm::Joint, 0.05),
-            (CenteredForm::Joint, 0.1),
-            (CenteredForm::Joint, 0.2),
+        let joint = Contraction::Joint(Combination::LinearPrograms);
+        for (contraction, fixpoint_ratio) in [
+            (Contraction::Hc4, 0.0),
+            (Contraction::Centred, 0.0),
+            (Contraction::Centred, 0.05),
+            (Contraction::Centred, 0.1),
+            (Contraction::Centred, 0.2),
+            (joint, 0.0),
+            (joint, 0.05),
+            (joint, 0.1),
+            (joint, 0.2),
         ] {
             let opts = SolveOptions {
                 eps,
                 yaw_eps: eps,
                 attitude,
-                centered,
+                contraction,
                 fixpoint_ratio,
                 projection: Some(projection()),
                 ..Default::default()
@@ -62,7 +62,7 @@ fn main() {
             let d = last.unwrap();
             let h = d.hull3();
             println!(
-                "{attitude:?} {centered:?} fix {fixpoint_ratio}: {:?} {} boxes, {} contractions, widths {:.4} {:.4} {:.4}, median {:.3} ms",
+                "{attitude:?} {contraction:?} fix {fixpoint_ratio}: {:?} {} boxes, {} contractions, widths {:.4} {:.4} {:.4}, median {:.3} ms",
                 d.status,
                 d.paving.len(),
                 d.paving.stats.contractions,
@@ -83,7 +83,7 @@ fn tape_size(scn: &Scenario) {
         Which::ImageAndBase,
         CspForm {
             attitude: AttitudeModel::Constants,
-            centered: CenteredForm::On,
+            contraction: Contraction::Centred,
             ..Default::default()
         },
         &[],
@@ -171,14 +171,18 @@ pub fn small_box(scn: &Scenario, r: f64) {
     let d = &scn.drones[drone_index()];
     let t = d.true_pose.unwrap();
     for attitude in [AttitudeModel::Constants, AttitudeModel::Shared] {
-        for cf in [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint] {
+        for cf in [
+            Contraction::Hc4,
+            Contraction::Centred,
+            Contraction::Joint(Combination::LeastSquares),
+        ] {
             let mut csp = DroneCsp::build(
                 scn,
                 d,
                 Which::ImageAndBase,
                 CspForm {
                     attitude,
-                    centered: cf,
+                    contraction: cf,
                     ..Default::default()
                 },
                 &[],

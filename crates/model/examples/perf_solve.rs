@@ -7,9 +7,11 @@
 //! valgrind does not emulate AVX-512, so under callgrind both rings round portably (the
 //! hardware back-end's gain shows in wall time only: `bench/` and `cargo bench`).
 
-use setloc_ctc::{CenteredForm, Contractor};
+use setloc_ctc::Contractor;
 use setloc_model::Scenario;
-use setloc_model::csp::{AttitudeModel, CspForm, DroneCsp, SolveOptions, Which, solve_drone};
+use setloc_model::csp::{
+    AttitudeModel, Contraction, CspForm, DroneCsp, SolveOptions, Which, solve_drone,
+};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -18,11 +20,13 @@ fn main() {
     let reps: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
     match mode {
         "ring" | "ringport" => {
-            use setloc_ctc::{CtcTape, Expr};
+            use setloc_ctc::{CtcHc4, Expr};
             use setloc_interval::{Interval, IntervalBox};
             let (x, y) = (Expr::var(0), Expr::var(1));
-            let mut r = CtcTape::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2)
-                .with_hardware_rounding(mode == "ring");
+            let mut r = CtcHc4::new(&[(x.sqr() + y.sqr(), Interval::new(1.0, 1.01))], 2);
+            if mode == "ringport" {
+                r = r.portable();
+            }
             let b0 = IntervalBox::new(&[Interval::new(0.5, 1.5), Interval::new(-0.2, 0.3)]);
             let mut w = 0.0;
             for _ in 0..reps {
@@ -39,7 +43,7 @@ fn main() {
                 Which::ImageAndBase,
                 CspForm {
                     attitude: AttitudeModel::Constants,
-                    centered: CenteredForm::On,
+                    contraction: Contraction::Centred,
                     ..Default::default()
                 },
                 &[],
@@ -68,7 +72,7 @@ fn main() {
                 opts.fixpoint_ratio = r; // measuring other fixpoint ratios
             }
             if mode == "off" {
-                opts.centered = CenteredForm::Off;
+                opts.contraction = Contraction::Hc4;
                 opts.fixpoint_ratio = 0.0;
             }
             for _ in 0..reps {

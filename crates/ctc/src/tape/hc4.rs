@@ -14,7 +14,7 @@ impl Tape {
         self.forward_inline(Portable, vals);
     }
 
-    /// [`Tape::forward`] on rounding back-end `r`, inlined always: into CtcTape's HC4, where it
+    /// [`Tape::forward`] on rounding back-end `r`, inlined always: into CtcHc4's contraction, where it
     /// runs next to [`Tape::backward`] (the call cost the ring benchmark 33 of its 653
     /// instructions). `+ − × ÷ sqr sqrt` round with `r`, the other operations portably.
     #[inline(always)]
@@ -64,7 +64,7 @@ impl Tape {
     /// step. The flags of the instruction slots are cleared on the way (those of variables and
     /// sinks are never read). The sinks are reset first, so that a skipped step cannot leave
     /// an empty sink from an earlier call behind.
-    #[inline(always)] // into CtcTape's HC4 (a call costs the ring benchmark ~4 %)
+    #[inline(always)] // into CtcHc4's contraction (a call costs the ring benchmark ~4 %)
     pub fn backward(&self, vals: &mut IntervalVec, dirty: &mut [bool]) -> bool {
         self.backward_but_vars(Portable, vals, dirty) && !vals.any_empty(0..self.n_vars)
     }

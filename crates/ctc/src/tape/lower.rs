@@ -123,7 +123,7 @@ mod tests {
     /// second target on a shared slot) together give the intersection of all the targets.
     #[test]
     fn every_target_is_applied_whether_by_its_step_or_by_the_loop() {
-        use crate::{Contractor, CtcTape};
+        use crate::{Contractor, CtcHc4};
         use setloc_interval::IntervalBox;
         let x = Expr::var(0);
         let tape = Tape::compile(&[x.clone(), x.sqr(), x.sqr()], 1);
@@ -141,7 +141,7 @@ mod tests {
         ];
         for (tx, tsq, tsq2, want) in cases {
             let iv = |b: [f64; 2]| Interval::new(b[0], b[1]);
-            let mut c = CtcTape::new(
+            let mut c = CtcHc4::new(
                 &[(x.clone(), iv(tx)), (x.sqr(), iv(tsq)), (x.sqr(), iv(tsq2))],
                 1,
             );

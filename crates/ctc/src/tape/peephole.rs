@@ -183,7 +183,7 @@ mod tests {
     /// that it is not merged).
     #[test]
     fn merged_sums_of_squares_contract_as_the_two_steps() {
-        use crate::{Contractor, CtcTape, test_rng::uniform};
+        use crate::{Contractor, CtcHc4, test_rng::uniform};
         use setloc_interval::IntervalBox;
         let (x, y, z) = (Expr::var(0), Expr::var(1), Expr::var(2));
         let sum = x.sqr() + y.sqr() + (&z - 1.0).sqr();
@@ -197,8 +197,8 @@ mod tests {
             (1, 1)
         );
         let y_range = Interval::new(1.0, 1.3);
-        let mut a = CtcTape::new(&[(sum.clone(), y_range)], 3);
-        let mut b = CtcTape::new(
+        let mut a = CtcHc4::new(&[(sum.clone(), y_range)], 3);
+        let mut b = CtcHc4::new(
             &[
                 (sum, y_range),
                 (x.sqr(), Interval::ENTIRE),

@@ -2,7 +2,7 @@
 
 use super::{AttitudeModel, LandmarkObs, PoseExprs, ProjectionForm, RangeToBase};
 use crate::{DroneMeas, Scenario};
-use setloc_ctc::{CenteredForm, CtcTape, Expr};
+use setloc_ctc::{Combination, CtcCentred, CtcHc4, CtcJoint, CtcTape, Expr};
 use setloc_interval::{Interval, IntervalBox};
 
 /// Which measurements enter the CSP.
@@ -21,16 +21,43 @@ pub struct CspForm {
     pub attitude: AttitudeModel,
     /// Pixel or ray form of the image constraints.
     pub projection: ProjectionForm,
-    /// Centred-form step of the tape contractor.
-    pub centered: CenteredForm,
-    /// Linear programs in the joint centred form ([`CtcTape::with_joint_lp`]).
-    pub joint_lp: bool,
+    /// The contractors of the compiled constraints.
+    pub contraction: Contraction,
+}
+
+/// The contractors a drone's compiled constraints are contracted with, composed in
+/// [`Contraction::contractor`]: HC4 first, then optionally the centred form of each
+/// constraint, then optionally all linearisations together.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum Contraction {
+    /// Forward-backward only ([`CtcHc4`]).
+    #[default]
+    Hc4,
+    /// HC4, then the mean-value form of each constraint (`CtcHc4 & CtcCentred`): tighter on
+    /// small boxes, about twice the cost.
+    Centred,
+    /// HC4, the centred step, then all linearisations together by preconditioned
+    /// Gauss–Seidel with the given row combinations (`CtcHc4 & CtcCentred & CtcJoint`): sees
+    /// how the constraints agree on shared variables.
+    Joint(Combination),
+}
+
+impl Contraction {
+    /// The composed contractor of `constraints` over `n_vars` dimensions.
+    pub fn contractor(self, constraints: &[(Expr, Interval)], n_vars: usize) -> CtcTape {
+        let hc4 = CtcHc4::new(constraints, n_vars);
+        match self {
+            Contraction::Hc4 => hc4.into(),
+            Contraction::Centred => hc4 & CtcCentred::new(),
+            Contraction::Joint(combination) => hc4 & CtcCentred::new() & CtcJoint::new(combination),
+        }
+    }
 }
 
 /// A drone's CSP ready to pave: the contractor and the initial box.
 #[derive(Clone, Debug)]
 pub struct DroneCsp {
-    /// Forward-backward contractor of all constraints.
+    /// The contractor of all constraints (composed as [`CspForm::contraction`] says).
     pub ctc: CtcTape,
     /// Initial box: the prior on `(x, y, yaw)` (+ measured z, roll, pitch in tight mode).
     pub x0: IntervalBox,
@@ -71,9 +98,7 @@ impl DroneCsp {
         let x0 = Self::initial_box(drone, form.attitude);
         let n = x0.len();
         Some(DroneCsp {
-            ctc: CtcTape::new(&cs, n)
-                .with_centered_form(form.centered)
-                .with_joint_lp(form.joint_lp),
+            ctc: form.contraction.contractor(&cs, n),
             x0,
             n_constraints: cs.len(),
         })

@@ -14,10 +14,12 @@ mod pose_exprs;
 mod range_to_base;
 mod solve;
 
-pub use drone_csp::{CspForm, DroneCsp, Which};
+pub use drone_csp::{Contraction, CspForm, DroneCsp, Which};
 pub use landmark_obs::{LandmarkObs, ProjectionForm};
 pub use pose_exprs::PoseExprs;
 pub use range_to_base::RangeToBase;
+/// How [`Contraction::Joint`] chooses its row combinations (from `setloc-ctc`).
+pub use setloc_ctc::Combination;
 pub use solve::{DroneDomain, SolveOptions, pave_which, solve_drone};
 
 /// Indices of the pose components in the solver's box.

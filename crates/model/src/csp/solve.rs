@@ -1,8 +1,8 @@
 //! [`solve_drone`]: pave one drone's CSP, with the paper's inconsistency management.
 
-use super::{AttitudeModel, CspForm, DroneCsp, ProjectionForm, Which, dims};
+use super::{AttitudeModel, Contraction, CspForm, DroneCsp, ProjectionForm, Which, dims};
 use crate::{DomainStatus, DroneMeas, Scenario};
-use setloc_ctc::{CenteredForm, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
+use setloc_ctc::{Combination, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
 use setloc_interval::{Interval, IntervalBox};
 use std::time::Instant;
 
@@ -21,17 +21,11 @@ pub struct SolveOptions {
     /// linear programs it is the tighter of the two: 0.023 / 0.021 / 0.013 against 0.029 /
     /// 0.029 / 0.017 on Codac's drone).
     pub projection: Option<ProjectionForm>,
-    /// Centred-form refinement in every contraction. Default `Joint`: the per-constraint mean
-    /// value forms and their preconditioned combination — on the Codac four-drone scenario the
-    /// drone seeing 3 landmarks shrinks from 0.16 × 0.12 m (`On`) to 0.07 × 0.04 m.
-    pub centered: CenteredForm,
-    /// Linear programs in the joint centred form: each variable bounded both ways by the row
-    /// combination an LP finds best ([`setloc_ctc::LinearScratch::with_lp`]). Default on. On
-    /// Codac's drone at eps 0.01 it narrows the paper model's hull from 0.076 / 0.059 / 0.040 to
-    /// 0.065 / 0.048 / 0.033 with 25 instead of 39 boxes, and brings tight mode within 1.15× of
-    /// the true set (0.050 → 0.024 in x); on the four-drone scenario it narrows drones 0 and 1
-    /// by a third.
-    pub lp: bool,
+    /// The contractors of every contraction. Default
+    /// `Joint(Combination::LinearPrograms)`: HC4, the per-constraint mean-value forms, then
+    /// all of them together, each variable bounded both ways by the row combination a linear
+    /// program finds best (the tightest of the choices; `bench/RESULTS.md` has the figures).
+    pub contraction: Contraction,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
@@ -52,8 +46,7 @@ impl Default for SolveOptions {
             yaw_eps: 0.01,
             attitude: AttitudeModel::Constants,
             projection: None,
-            centered: CenteredForm::Joint,
-            lp: true,
+            contraction: Contraction::Joint(Combination::LinearPrograms),
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.3,
@@ -83,8 +76,7 @@ impl SolveOptions {
             } else {
                 ProjectionForm::Ray
             }),
-            centered: self.centered,
-            joint_lp: self.lp,
+            contraction: self.contraction,
         }
     }
 
@@ -196,13 +188,13 @@ pub fn pave_which(
     // The arc alone is a thin 2-D set paved by many small boxes: there the centred form and the
     // fixpoint cost more than they save (same boxes, twice the time), so plain HC4 is used.
     let arc_only = which == Which::BaseOnly && extra.is_empty();
-    let (centered, fixpoint_ratio) = if arc_only {
-        (CenteredForm::Off, 0.0)
+    let (contraction, fixpoint_ratio) = if arc_only {
+        (Contraction::Hc4, 0.0)
     } else {
-        (opts.centered, opts.fixpoint_ratio)
+        (opts.contraction, opts.fixpoint_ratio)
     };
     let form = CspForm {
-        centered,
+        contraction,
         ..opts.csp_form()
     };
     match DroneCsp::build(scn, drone, which, form, extra) {

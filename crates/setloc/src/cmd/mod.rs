@@ -8,7 +8,7 @@ mod solve;
 use crate::cli::{Args, Command, Method, Projection, SolverArgs};
 use anyhow::{Result, bail};
 use setloc_coop::{CoopOptions, Refinement};
-use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions};
+use setloc_model::csp::{AttitudeModel, Combination, Contraction, ProjectionForm, SolveOptions};
 
 /// What a successful command found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -56,7 +56,11 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
                 Projection::Ray => ProjectionForm::Ray,
                 Projection::Pixel => ProjectionForm::Pixel,
             }),
-            lp: !s.no_lp,
+            contraction: Contraction::Joint(if s.no_lp {
+                Combination::LeastSquares
+            } else {
+                Combination::LinearPrograms
+            }),
             fixpoint_ratio: s.fixpoint,
             max_boxes: s.max_boxes,
             ..Default::default()
