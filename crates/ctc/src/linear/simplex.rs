@@ -1,184 +1,9 @@
-//! Preconditioned interval Gauss–Seidel on a linearisation `A·d ∈ b` (`A` m×n, `m ≥ n` typical).
-//!
-//! The centred form gives, for every feasible `x`, `A·(x − m) ∈ b` with `A` the interval
-//! Jacobian over the box and `b = Y − f(m)`. Contracting each row alone cannot see that two
-//! constraints disagree about a shared variable; combining the rows with a vector `λ` such that
-//! the combined coefficient of `dᵢ` is ≈ 1 and the others ≈ 0 narrows `dᵢ` to about the width of
-//! `λ·b` — the joint information of all constraints. Two ways to choose `λ`:
-//!
-//! * **weighted least squares** (default): one `λ` per variable, a row of the pseudo-inverse of
-//!   `W·mid(A)` with rows weighted by 1/wid(b) and the box as prior rows;
-//! * **linear programs** ([`Combination::LinearPrograms`]): per variable and direction, the `λ` that
-//!   the dual of `min / max dᵢ` over the linearisation finds optimal, i.e. the hull of the
-//!   (mid-point) polytope, which least squares cannot follow when different rows cut the set
-//!   on either side.
-//!
-//! Validity does not depend on `λ` at all: for any real `λ`, `Σₖ λₖ (A d)ₖ ∈ Σₖ λₖ bₖ`, and
-//! interval arithmetic encloses `Σⱼ (Σₖ λₖ Aₖⱼ) dⱼ`. So `λ` is computed in plain `f64` (and the
-//! LP by a plain simplex); only the final step ([`gs_step`]) is outward-rounded. Written by
-//! hand: the systems are tiny (3–6 unknowns, ~10 rows) and solved millions of times, where
-//! general LP crates allocate per problem and do not expose the dual solution.
+//! Linear programs: per variable and direction, the row combination the dual of `min / max dᵢ`
+//! over the linearisation finds optimal, by a dense dual simplex warm-started between them.
 
-use setloc_interval::round::{down, up};
-use setloc_interval::{Interval, div_rev_hull};
-
-/// How [`precond_gauss_seidel`] chooses its row combinations (see the module doc).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum Combination {
-    /// One combination per variable: a row of the weighted least-squares inverse of `mid(A)`.
-    #[default]
-    LeastSquares,
-    /// Per variable and direction, the combination a small linear program finds optimal (the
-    /// hull of the mid-point polytope, which least squares cannot follow when different rows
-    /// cut the set on either side).
-    LinearPrograms,
-}
-
-/// Reusable scratch for [`precond_gauss_seidel`] (no allocation once sized).
-#[derive(Clone, Debug, Default)]
-pub struct LinearScratch {
-    combination: Combination,
-    lp: Simplex,
-    mid: Vec<f64>,
-    weights: Vec<f64>,
-    rows: Vec<usize>,
-    raw: Vec<f64>,
-    slack: Vec<f64>,
-    lam: Vec<f64>,
-    /// The combination as `(row of A, λ)` over the rows where `lam` is nonzero (an LP basis
-    /// has at most n of them).
-    terms: Vec<(usize, f64)>,
-    normal: Vec<f64>,
-    pinv: Vec<f64>,
-}
-
-/// Contracts `d` (length n) with `A·d ∈ b`, `A` row-major m×n. Rows with an unbounded entry are
-/// ignored. Returns false if the system has no solution in `d`.
-pub fn precond_gauss_seidel(
-    a: &[Interval],
-    b: &[Interval],
-    d: &mut [Interval],
-    s: &mut LinearScratch,
-) -> bool {
-    let n = d.len();
-    let m = b.len();
-    debug_assert_eq!(a.len(), m * n);
-    s.rows.clear();
-    for k in 0..m {
-        if b[k].is_bounded() && a[k * n..(k + 1) * n].iter().all(|x| x.is_bounded()) {
-            s.rows.push(k);
-        }
-    }
-    let r = s.rows.len();
-    if r == 0 || n == 0 {
-        return true;
-    }
-    if s.combination == Combination::LinearPrograms {
-        return lp_gauss_seidel(a, b, d, s);
-    }
-    // M = W·mid(A) on the usable rows (r×n), N = MᵀM + δI (n×n). The weights W = 1/wid(bₖ)
-    // make P = N⁻¹Mᵀ·W a weighted least-squares inverse: rows known precisely count more, so
-    // the combined right-hand side λ·b is narrow (unweighted, one loose row — a ±5 cm range
-    // among sub-pixel image rows — widens every combination).
-    s.weights.clear();
-    let wmax = s.rows.iter().map(|&k| b[k].wid()).fold(0.0, f64::max);
-    for &k in &s.rows {
-        let w = b[k].wid().max(1e-9 * wmax);
-        s.weights.push(if w > 0.0 { 1.0 / w } else { 1.0 });
-    }
-    s.mid.clear();
-    for (t, &k) in s.rows.iter().enumerate() {
-        let w = s.weights[t];
-        s.mid
-            .extend(a[k * n..(k + 1) * n].iter().map(|x| w * x.mid()));
-    }
-    s.normal.clear();
-    s.normal.resize(n * n, 0.0);
-    for i in 0..n {
-        for j in 0..n {
-            s.normal[i * n + j] = (0..r).map(|k| s.mid[k * n + i] * s.mid[k * n + j]).sum();
-        }
-    }
-    let trace: f64 = (0..n).map(|i| s.normal[i * n + i]).sum();
-    if !(trace > 0.0 && trace.is_finite()) {
-        return true;
-    }
-    // The box is information too: `dⱼ ∈ [dⱼ]` as a row of weight 1/wid(dⱼ). In the normal
-    // matrix it adds 1/wid(dⱼ)² to the diagonal; the combination λ then no longer cancels
-    // every other coefficient exactly, but leaves small multiples of the narrow variables (a
-    // measured attitude) that the Gauss–Seidel step below bounds by their widths.
-    for (i, di) in d.iter().enumerate() {
-        let w = di.wid();
-        let prior = if w > 0.0 && w.is_finite() {
-            1.0 / (w * w)
-        } else {
-            0.0
-        };
-        s.normal[i * n + i] += 1e-12 * trace + prior.min(1e12 * trace);
-    }
-    // P = N⁻¹ Mᵀ (n×r) by Gauss–Jordan with partial pivoting on [N | Mᵀ].
-    s.pinv.clear();
-    s.pinv.resize(n * r, 0.0);
-    for i in 0..n {
-        for k in 0..r {
-            s.pinv[i * r + k] = s.mid[k * n + i];
-        }
-    }
-    for col in 0..n {
-        let piv = (col..n)
-            .max_by(|&p, &q| {
-                s.normal[p * n + col]
-                    .abs()
-                    .total_cmp(&s.normal[q * n + col].abs())
-            })
-            .unwrap();
-        let pv = s.normal[piv * n + col];
-        if pv.abs() <= 1e-300 {
-            return true; // numerically singular: no preconditioner, nothing lost
-        }
-        if piv != col {
-            for j in 0..n {
-                s.normal.swap(piv * n + j, col * n + j);
-            }
-            for k in 0..r {
-                s.pinv.swap(piv * r + k, col * r + k);
-            }
-        }
-        for row in 0..n {
-            if row == col {
-                continue;
-            }
-            let f = s.normal[row * n + col] / pv;
-            if f == 0.0 {
-                continue;
-            }
-            for j in 0..n {
-                s.normal[row * n + j] -= f * s.normal[col * n + j];
-            }
-            for k in 0..r {
-                s.pinv[row * r + k] -= f * s.pinv[col * r + k];
-            }
-        }
-    }
-    for i in 0..n {
-        let pv = s.normal[i * n + i];
-        for k in 0..r {
-            s.pinv[i * r + k] *= s.weights[k] / pv;
-        }
-    }
-    // Gauss–Seidel on the preconditioned system, one variable at a time.
-    let sys = System { a, b, n };
-    for i in 0..n {
-        let lam = &s.pinv[i * r..(i + 1) * r];
-        if !support(lam, &s.rows, &mut s.terms) {
-            continue;
-        }
-        if !gs_step(i, &sys, d, &s.terms) {
-            return false;
-        }
-    }
-    true
-}
+use super::LinearScratch;
+use super::gauss_seidel::{System, certifies_empty, gs_step, support};
+use setloc_interval::Interval;
 
 /// The Gauss–Seidel steps with the combinations the linear programs find best: for each
 /// variable, the one bounding it from below and the one bounding it from above (each valid on
@@ -191,7 +16,8 @@ pub fn precond_gauss_seidel(
 /// again. The box costs are those at entry: narrowing `dᵢ` after its step would change the
 /// reduced costs and void that warm start, and the stale box only makes a later combination
 /// possibly less than optimal, never invalid ([`gs_step`] uses the current box).
-fn lp_gauss_seidel(
+#[inline]
+pub(super) fn gauss_seidel(
     a: &[Interval],
     b: &[Interval],
     d: &mut [Interval],
@@ -289,7 +115,7 @@ enum Lp {
 /// negated at the start, which cancels in `B⁻¹`), `xb` the basic values, `red` the reduced
 /// costs `c − c_B·B⁻¹A` (0 on basic columns), kept up to date by every pivot.
 #[derive(Clone, Debug, Default)]
-struct Simplex {
+pub(super) struct Simplex {
     n: usize,
     r: usize,
     cols: usize,
@@ -511,28 +337,6 @@ impl Simplex {
     }
 }
 
-/// The system `A·d ∈ b` (`A` row-major m×n) as the Gauss–Seidel steps read it.
-struct System<'a> {
-    a: &'a [Interval],
-    b: &'a [Interval],
-    n: usize,
-}
-
-impl System<'_> {
-    /// `Σ λₖ (column j)ₖ` over the terms `(k, λₖ)` (column `n` is b), see [`combine`].
-    fn combine(&self, terms: &[(usize, f64)], j: usize) -> Interval {
-        combine(terms.iter().map(|&(k, l)| {
-            let x = if j < self.n {
-                self.a[k * self.n + j]
-            } else {
-                self.b[k]
-            };
-            let (lo, hi) = (x.inf(), x.sup());
-            (l, lo, hi, lo.abs().max(hi.abs()))
-        }))
-    }
-}
-
 /// Adds `w` units of dual column `c` to the row multipliers `λ` (`r = λ.len()`): column `c < r`
 /// is `pₖ` (+λₖ), `r ≤ c < 2r` is `qₖ` (−λₖ), the box columns `αⱼ, βⱼ` carry no row multiplier.
 fn add_multiplier(lam: &mut [f64], c: usize, w: f64) {
@@ -544,149 +348,10 @@ fn add_multiplier(lam: &mut [f64], c: usize, w: f64) {
     }
 }
 
-/// True if the combination `λ` proves `A·d ∈ b` has no solution in the box:
-/// `0 ∉ λ·b − Σⱼ (λA)ⱼ dⱼ` (for every solution, `Σⱼ (λA)ⱼ dⱼ = λ·(A d) ∈ λ·b`).
-fn certifies_empty(sys: &System, d: &[Interval], terms: &[(usize, f64)]) -> bool {
-    let n = d.len();
-    let mut lhs = Interval::ZERO;
-    for (j, dj) in d.iter().enumerate() {
-        lhs += sys.combine(terms, j) * *dj;
-    }
-    (lhs & sys.combine(terms, n)).is_empty()
-}
-
-/// The combination `λ` of the usable `rows` as terms `(row of A, λₜ)`, zeros left out; false
-/// if some `λₜ` is not finite.
-fn support(lam: &[f64], rows: &[usize], terms: &mut Vec<(usize, f64)>) -> bool {
-    terms.clear();
-    for (&l, &k) in lam.iter().zip(rows) {
-        if !l.is_finite() {
-            return false;
-        }
-        if l != 0.0 {
-            terms.push((k, l));
-        }
-    }
-    true
-}
-
-/// One Gauss–Seidel step on `dᵢ` with the combination `λ` of the usable rows:
-/// `(λA)ᵢ dᵢ ∈ λb − Σ_{j≠i} (λA)ⱼ dⱼ`. False if `dᵢ` becomes empty.
-fn gs_step(i: usize, sys: &System, d: &mut [Interval], terms: &[(usize, f64)]) -> bool {
-    let n = d.len();
-    let mut rhs = sys.combine(terms, n);
-    let mut ci = Interval::ZERO;
-    for (j, dj) in d.iter().enumerate() {
-        let cj = sys.combine(terms, j);
-        if j == i {
-            ci = cj;
-        } else {
-            rhs -= cj * *dj;
-        }
-    }
-    if ci.contains(0.0) {
-        return true;
-    }
-    d[i] = div_rev_hull(rhs, ci, d[i]);
-    !d[i].is_empty()
-}
-
-impl LinearScratch {
-    /// Scratch for steps whose row combinations are chosen by `combination`.
-    pub fn new(combination: Combination) -> Self {
-        LinearScratch {
-            combination,
-            ..Default::default()
-        }
-    }
-}
-
-/// `Σₜ λₜ xₜ` for finite reals `λₜ` and bounded intervals `xₜ = [loₜ, hiₜ]`, given as terms
-/// `(λₜ, loₜ, hiₜ, magₜ)` with `magₜ = max(|loₜ|, |hiₜ|)`, enclosed by two plain floating-point dot products and one
-/// error bound instead of an outward-rounded operation per term. Each bound is `Σₜ λₜ eₜ` with
-/// `eₜ` the end of `xₜ` that `λₜ`'s sign selects; recursive summation of `m` rounded products
-/// errs by at most `γₘ Σ |λₜ eₜ|`, `γₘ = m·u/(1 − m·u) < (m + 1)·2⁻⁵³` for `m·u < 1/2` (Higham,
-/// *Accuracy and Stability*, §3.1), plus at most `m` underflows of `2⁻¹⁰⁷⁴` each. The bound
-/// used, `(m + 1)·2⁻⁵² · Σ |λₜ|·magₜ + m·2⁻¹⁰²²`, at least doubles both (`|λₜ eₜ| ≤ |λₜ|·magₜ`),
-/// which also covers the rounding of that sum and of the bound's own computation (then
-/// stepped up once more).
-#[inline]
-fn combine(terms: impl Iterator<Item = (f64, f64, f64, f64)>) -> Interval {
-    let (mut sl, mut sh, mut sm) = (0.0f64, 0.0f64, 0.0f64);
-    let mut count = 0usize;
-    for (l, a, b, m) in terms {
-        let (ea, eb) = if l >= 0.0 { (a, b) } else { (b, a) };
-        sl += l * ea;
-        sh += l * eb;
-        sm += l.abs() * m;
-        count += 1;
-    }
-    let mf = count as f64;
-    let err = up((mf + 1.0) * f64::EPSILON * sm + mf * f64::MIN_POSITIVE);
-    if !err.is_finite() {
-        return Interval::ENTIRE; // overflow somewhere: give up tightness, keep validity
-    }
-    Interval::new(down(sl - err), up(sh + err))
-}
-
 #[cfg(test)]
 mod tests {
+    use super::super::{Combination, precond_gauss_seidel};
     use super::*;
-
-    #[test]
-    fn joint_rows_pin_a_point_that_single_rows_cannot() {
-        // d1 + d2 ∈ [-0.01, 0.01], d1 − d2 ∈ [-0.01, 0.01] on d ∈ [-1, 1]²: each row alone
-        // leaves d1, d2 ∈ [-1, 1]; together they pin |d1|, |d2| ≤ 0.01.
-        let one = Interval::point(1.0);
-        let a = [one, one, one, -one];
-        let b = [Interval::new(-0.01, 0.01); 2];
-        let mut d = [Interval::new(-1.0, 1.0); 2];
-        assert!(precond_gauss_seidel(
-            &a,
-            &b,
-            &mut d,
-            &mut LinearScratch::default()
-        ));
-        assert!(d[0].mag() <= 0.0101 && d[1].mag() <= 0.0101, "{d:?}");
-        assert!(d[0].contains(0.0) && d[1].contains(0.0));
-    }
-
-    #[test]
-    fn keeps_every_solution_of_random_systems() {
-        // Random 5×3 interval systems built around a known solution.
-        let mut rnd = crate::test_rng::uniform(12345, -1.0, 1.0);
-        for _ in 0..2000 {
-            let sol = [rnd(), rnd(), rnd()];
-            let mut a = Vec::new();
-            let mut b = Vec::new();
-            for _ in 0..5 {
-                let mut row = 0.0;
-                for s in sol {
-                    let c = rnd();
-                    let w = rnd().abs() * 0.1;
-                    // The true coefficient c lies in the interval entry.
-                    a.push(Interval::new(c - w, c + w));
-                    row += c * s;
-                }
-                b.push(Interval::new(
-                    row - 1e-9 - rnd().abs() * 0.05,
-                    row + 1e-9 + rnd().abs() * 0.05,
-                ));
-            }
-            for lp in [Combination::LeastSquares, Combination::LinearPrograms] {
-                let mut d = [Interval::new(-1.0, 1.0); 3];
-                assert!(precond_gauss_seidel(
-                    &a,
-                    &b,
-                    &mut d,
-                    &mut LinearScratch::new(lp)
-                ));
-                for (di, s) in d.iter().zip(sol) {
-                    assert!(di.contains(s), "{d:?} lost {sol:?} ({lp:?})");
-                }
-            }
-        }
-    }
 
     /// The warm-started programs reach the hull of random 2-D polytopes: with point rows
     /// (no linearisation slack) the steps must give the exact hull, found here by enumerating
@@ -788,43 +453,5 @@ mod tests {
             &mut d,
             &mut LinearScratch::new(Combination::LinearPrograms)
         ));
-    }
-
-    #[test]
-    fn combine_encloses_the_exact_sum() {
-        // λₜ = aₜ·2⁻³⁰, xₜ = bₜ·2⁻⁴⁰ with |aₜ|, |bₜ| < 2⁵²: every product is an integer at scale
-        // 2⁻⁷⁰ and the exact sum fits in an i128; the enclosure must contain it.
-        let mut rnd = crate::test_rng::xorshift(987654321);
-        for _ in 0..20000 {
-            let m = 1 + (rnd() % 12) as usize;
-            let mut lam = Vec::new();
-            let mut xs = Vec::new();
-            let (mut lo_exact, mut hi_exact) = (0i128, 0i128);
-            for _ in 0..m {
-                let a = (rnd() >> 12) as i64 * if rnd() & 1 == 0 { 1 } else { -1 };
-                let b1 = (rnd() >> (12 + rnd() % 40)) as i64 * if rnd() & 1 == 0 { 1 } else { -1 };
-                let b2 = b1 + (rnd() >> (12 + rnd() % 45)) as i64;
-                let l = a as f64 * 2f64.powi(-30);
-                lam.push(l);
-                xs.push(Interval::new(
-                    b1 as f64 * 2f64.powi(-40),
-                    b2 as f64 * 2f64.powi(-40),
-                ));
-                let (p1, p2) = (a as i128 * b1 as i128, a as i128 * b2 as i128);
-                lo_exact += p1.min(p2);
-                hi_exact += p1.max(p2);
-            }
-            let lo_e: Vec<f64> = xs.iter().map(|x| x.inf()).collect();
-            let hi_e: Vec<f64> = xs.iter().map(|x| x.sup()).collect();
-            let mag: Vec<f64> = xs.iter().map(|x| x.mag()).collect();
-            let c = combine((0..m).map(|t| (lam[t], lo_e[t], hi_e[t], mag[t])));
-            // Exact comparison at scale 2⁷⁰ (multiplying by a power of two is exact): for an
-            // integer E, L ≤ E ⟺ ⌊L⌋ ≤ E and H ≥ E ⟺ ⌈H⌉ ≥ E; both are integral f64 far
-            // below 2¹²⁷, so they convert to i128 exactly.
-            let scale = 2f64.powi(70);
-            let (lo, hi) = ((c.inf() * scale).floor(), (c.sup() * scale).ceil());
-            assert!(lo.is_finite() && hi.is_finite(), "{c:?}");
-            assert!(lo as i128 <= lo_exact && hi_exact <= hi as i128, "{c:?}");
-        }
     }
 }
