@@ -1,15 +1,15 @@
 //! Basic arithmetic: `+ − × ÷`, `sqr`, `sqrt`, `powi`, `abs`, `min`, `max`.
 //!
-//! Every bound is computed with the directed roundings of [`crate::round`] (`add_down`,
+//! Every bound is computed with the directed roundings of [`crate::directed`] (`add_down`,
 //! `mul_up`, …): with a hardware FMA they are exact, so `+ − × ÷ sqr sqrt` return the tightest
 //! `f64` enclosure (IEEE 1788's set-based flavor); elsewhere each inexact bound is stepped one
 //! ulp outward (at most one ulp from tightest; two for results of magnitude in
-//! `[2⁻¹⁰²², 2⁻¹⁰²⁰]`, see [`crate::round`]). The rules for infinities follow
+//! `[2⁻¹⁰²², 2⁻¹⁰²⁰]`, see [`crate::directed`]). The rules for infinities follow
 //! IEEE 1788: inside interval products `0 × ∞ = 0`, and division returns the hull of
 //! `{a / b : a ∈ x, b ∈ y, b ≠ 0}`.
 
 use crate::Interval;
-use crate::round::{EXACT_ROUNDING, fmax, fmin, mul_down, mul_up, pred_b, succ_b};
+use crate::directed::{EXACT_ROUNDING, fmax, fmin, mul_down, mul_up, pred_b, succ_b};
 use crate::rounding::{Portable, Rounding};
 use std::ops::{Add, AddAssign, Div, DivAssign, Mul, MulAssign, Neg, Sub, SubAssign};
 

@@ -265,7 +265,7 @@ fn trig(
     extremum: fn(i64) -> Option<bool>,
 ) -> Interval {
     let full = Interval::raw(-1.0, 1.0);
-    if !x.is_bounded() || crate::round::sub_up(x.hi, x.lo) >= 6.0 {
+    if !x.is_bounded() || crate::directed::sub_up(x.hi, x.lo) >= 6.0 {
         // Width ≥ 6 (close to 2π ≈ 6.283): [-1, 1] loses at most a hair of tightness.
         return full;
     }
@@ -297,7 +297,7 @@ fn trig(
     } else {
         // Pieces of width < 3: one piece if narrow, else three.
         let w = x.hi - x.lo;
-        let cuts: [f64; 4] = if crate::round::sub_up(x.hi, x.lo) < 3.0 {
+        let cuts: [f64; 4] = if crate::directed::sub_up(x.hi, x.lo) < 3.0 {
             [x.lo, x.hi, x.hi, x.hi]
         } else {
             let m1 = (x.lo + w / 3.0).clamp(x.lo, x.hi);
@@ -309,7 +309,7 @@ fn trig(
             if cuts[i] == cuts[i - 1] && i > 1 {
                 continue;
             }
-            if crate::round::sub_up(cuts[i], cuts[i - 1]) >= 3.0 {
+            if crate::directed::sub_up(cuts[i], cuts[i - 1]) >= 3.0 {
                 return full;
             }
             let d = df(cuts[i]);

@@ -1,6 +1,6 @@
 //! The [`Interval`] type: constructors, set operations and numeric queries.
 
-use crate::round::{fmax, fmin};
+use crate::directed::{fmax, fmin};
 use std::fmt;
 
 /// A closed interval `[inf, sup]` of extended reals with `f64` bounds, or the empty set.
@@ -74,7 +74,10 @@ impl Interval {
     /// assert!(i.contains(0.05) && i.contains(0.15));
     /// ```
     pub fn centered(x: f64, r: f64) -> Self {
-        Self::new(crate::round::sub_down(x, r), crate::round::add_up(x, r))
+        Self::new(
+            crate::directed::sub_down(x, r),
+            crate::directed::add_up(x, r),
+        )
     }
 
     /// Builds an interval from bounds that are already known to satisfy the invariant or to be
@@ -154,7 +157,7 @@ impl Interval {
         if self.is_empty() {
             0.0
         } else {
-            crate::round::sub_up(self.hi, self.lo)
+            crate::directed::sub_up(self.hi, self.lo)
         }
     }
 
@@ -171,7 +174,7 @@ impl Interval {
             return 0.0;
         }
         let m = self.mid();
-        crate::round::sub_up(m, self.lo).max(crate::round::sub_up(self.hi, m))
+        crate::directed::sub_up(m, self.lo).max(crate::directed::sub_up(self.hi, m))
     }
 
     /// A midpoint inside the interval (NaN for the empty set). Finite for unbounded intervals:
@@ -265,7 +268,7 @@ impl Interval {
     }
 
     /// True if `self` contains `tightest` and each bound lies at most one ulp outside it: the
-    /// accuracy of `+ − × ÷ √` without a hardware FMA (see [`crate::round::EXACT_ROUNDING`];
+    /// accuracy of `+ − × ÷ √` without a hardware FMA (see [`crate::directed::EXACT_ROUNDING`];
     /// except for bounds of magnitude in `[2⁻¹⁰²², 2⁻¹⁰²⁰]`, which may lie two ulps outside).
     /// Handy in tests that state the tightest result.
     ///

@@ -17,7 +17,7 @@
 //!
 //! * **Basic operations `+ − × ÷ √ sqr`**: IEEE 754 round-to-nearest gives `r̃` with
 //!   `|r − r̃| ≤ ½ ulp`, so `r ∈ [next_down(r̃), next_up(r̃)]`. Two modes, chosen at compile time
-//!   ([`round::EXACT_ROUNDING`]):
+//!   ([`directed::EXACT_ROUNDING`]):
 //!   - with a hardware fused multiply-add (aarch64; x86-64 built with `fma`), bounds are
 //!     *tightest*: an error-free transform gives the sign of `r − r̃` (TwoSum for sums, one
 //!     `mul_add` residual for products, quotients and square roots) and we step one ulp only
@@ -27,7 +27,7 @@
 //!     al. 2009): valid, at most one ulp from tightest, two for results of magnitude in
 //!     `[2⁻¹⁰²², 2⁻¹⁰²⁰]` just above the underflow threshold (square roots: always one). Exact
 //!     zeros stay exact (a zero sum is exact; a zero product is exact when an operand is zero).
-//!     See [`round`].
+//!     See [`directed`].
 //! * **Hardware rounding** ([`rounding`]): on CPUs with AVX-512F (detected at run time; no
 //!   target flags), hot loops can run the same algorithms for `+ − × ÷ √ sqr` and their
 //!   reverses on [`Avx512`], whose instructions carry their own directed rounding mode: each
@@ -90,19 +90,19 @@
 //! ```
 
 mod arith;
+mod bound_arrays;
+pub mod directed;
 mod elementary;
-mod ibox;
 mod interval;
-mod ivec;
+mod interval_box;
 mod reverse;
-pub mod round;
 pub mod rounding;
 #[cfg(test)]
 mod test_rng;
 
-pub use ibox::IntervalBox;
+pub use bound_arrays::{IntervalSliceMasked, IntervalVec};
+pub use directed::{down, up};
 pub use interval::Interval;
-pub use ivec::{IntervalSliceMasked, IntervalVec};
+pub use interval_box::IntervalBox;
 pub use reverse::*;
-pub use round::{down, up};
 pub use rounding::{Avx512, Portable, Rounding, RoundingTask};

@@ -6,7 +6,7 @@
 //! is feasible.
 
 use crate::Interval;
-use crate::round::{fmax, fmin};
+use crate::directed::{fmax, fmin};
 use crate::rounding::{Portable, Rounding};
 
 /// Reverse of `z = x + y`: `(x ∩ (z − y), y ∩ (z − x'))`, tightest per step. Empty operands

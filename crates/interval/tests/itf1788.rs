@@ -603,13 +603,13 @@ fn itf1788_conformance() {
         .chain(hw_min.iter().map(|(op, m)| (op.as_str(), *m)))
         .collect();
     let mut low = Vec::new();
-    // Without a hardware FMA, × ÷ √ step one ulp outward (see `round::EXACT_ROUNDING`): valid,
+    // Without a hardware FMA, × ÷ √ step one ulp outward (see `directed::EXACT_ROUNDING`): valid,
     // not tightest, so only containment (and the ulp bound below) is required of them.
     let one_ulp_ops = [
         "add", "sub", "mul", "div", "sqrt", "sqr", "recip", "mulRev", "sqrRev", "pown",
     ];
     for (op, min) in &tight_min {
-        let min = &if !setloc_interval::round::EXACT_ROUNDING && one_ulp_ops.contains(op) {
+        let min = &if !setloc_interval::directed::EXACT_ROUNDING && one_ulp_ops.contains(op) {
             0.0
         } else {
             *min

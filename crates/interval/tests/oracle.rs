@@ -224,10 +224,10 @@ fn trig_huge_arguments() {
 }
 
 /// `actual` must contain `expected`; where exact directed rounding is compiled in
-/// (`round::EXACT_ROUNDING`) it must equal it, elsewhere be at most one ulp wider per bound.
+/// (`directed::EXACT_ROUNDING`) it must equal it, elsewhere be at most one ulp wider per bound.
 #[track_caller]
 fn assert_close(actual: Interval, expected: Interval) {
-    if setloc_interval::round::EXACT_ROUNDING || expected.is_empty() {
+    if setloc_interval::directed::EXACT_ROUNDING || expected.is_empty() {
         assert_eq!(actual, expected);
         return;
     }
