@@ -1,7 +1,8 @@
 //! [`CtcCentred`]: the centred-form (mean-value) step after HC4, on the same tape.
 
 use crate::CtcHc4;
-use setloc_interval::{Interval, IntervalBox, IntervalVec, div_rev_hull};
+use setloc_interval::internal::IntervalVec;
+use setloc_interval::{Interval, IntervalBox, div_rev_hull};
 
 /// The centred form of every constraint of a [`CtcHc4`]: after forward-backward, the
 /// mean-value linearisation `f(m) + ∇f([x])·([x] − m) ∈ Y` contracted as a linear constraint
@@ -30,7 +31,7 @@ pub struct CtcCentred {
     pub(crate) holds: Vec<bool>,
     /// The workspace at the expansion point (constants and parameters as HC4's).
     pub(crate) mid_vals: IntervalVec,
-    /// Sparse gradient arena ([`crate::Tape::grad_workspace`]).
+    /// Sparse gradient arena (`Tape::grad_workspace`).
     pub(crate) grads: Vec<Interval>,
     pub(crate) mids: Vec<f64>,
     /// Scratch: the terms `gᵢ·(xᵢ − mᵢ)` of one output, and their suffix sums.

@@ -5,12 +5,12 @@
 //! stores its terms costs nothing where compiling a tape costs about as much as a hundred
 //! contractions. The unrolled forward-backward over `Δᵢ = aᵢ − bᵢ`, `sᵢ = Δᵢ²`, `S = Σ sᵢ`,
 //! `d = √S` runs, like the tape's HC4, on the fastest rounding back-end
-//! ([`setloc_interval::rounding`]); its speed is about that of the tape of the same constraint
+//! (the rounding back-ends of `setloc-interval`); its speed is about that of the tape of the same constraint
 //! (`cargo bench -p setloc-ctc --bench engine`), so its point is the free construction.
 
 use crate::Contractor;
-use setloc_interval::rounding::{preferred, run_fastest};
-use setloc_interval::{Avx512, Interval, IntervalBox, Rounding, RoundingTask};
+use setloc_interval::internal::{Avx512, Rounding, RoundingTask, preferred, run_fastest};
+use setloc_interval::{Interval, IntervalBox};
 
 /// Where a quantity of [`CtcDist`] lives: a box dimension, or a constant interval.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -1,8 +1,11 @@
 //! [`CtcHc4`]: the HC4-revise contractor of constraints compiled into one tape.
 
-use crate::{Contractor, Expr, Tape};
-use setloc_interval::rounding::{preferred, run_fastest};
-use setloc_interval::{Avx512, Interval, IntervalBox, IntervalVec, Rounding, RoundingTask};
+use crate::tape::Tape;
+use crate::{Contractor, Expr};
+use setloc_interval::internal::{
+    Avx512, IntervalVec, Rounding, RoundingTask, preferred, run_fastest,
+};
+use setloc_interval::{Interval, IntervalBox};
 use std::sync::Arc;
 
 /// Contractor for the constraints `fᵢ(x) ∈ Yᵢ`, all compiled into one tape: one forward pass,

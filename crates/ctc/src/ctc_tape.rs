@@ -1,7 +1,8 @@
 //! [`CtcTape`]: the contractors of one compiled tape in sequence, composed with `&`.
 
 use crate::ctc_centred::Centred;
-use crate::{Contractor, CtcCentred, CtcHc4, CtcJoint, Tape};
+use crate::tape::Tape;
+use crate::{Contractor, CtcCentred, CtcHc4, CtcJoint};
 use setloc_interval::{Interval, IntervalBox};
 use std::ops::BitAnd;
 

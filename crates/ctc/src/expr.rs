@@ -1,7 +1,7 @@
 //! [`Expr`]: symbolic expressions over box variables, built by operator overloading.
 //!
 //! An `Expr` is a cheap handle (`Rc`) to a DAG node. Building `let s = x.sqr(); s + s` shares the
-//! node `s`; [`crate::Tape::compile`] also merges structurally equal sub-expressions, so each
+//! node `s`; compiling (the tape) also merges structurally equal sub-expressions, so each
 //! distinct sub-expression is evaluated once, however often it is used.
 //!
 //! The operations (`sqr`, `sin`, `+`, `atan2`, …) and their builder methods and operator
@@ -55,7 +55,7 @@ impl Expr {
     }
 
     /// The node behind the handle.
-    pub fn node(&self) -> &Node {
+    pub(crate) fn node(&self) -> &Node {
         &self.0
     }
 

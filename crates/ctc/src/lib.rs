@@ -22,6 +22,10 @@
 //!
 //! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
 //!
+//! The compiled tape, its operators and the linear solvers are internals (a hidden
+//! `internal` module for the workspace's other crates); the tape's module doc says how to add
+//! an operator (one entry in its table).
+//!
 //! ```
 //! use setloc_ctc::{pave, CtcHc4, Eps, Expr};
 //! use setloc_interval::{Interval, IntervalBox};
@@ -64,11 +68,22 @@ pub use ctc_qinter::{CtcQInter, MaxOutliers};
 pub use ctc_subset::CtcSubset;
 pub use ctc_tape::CtcTape;
 pub use ctc_union::CtcUnion;
-pub use expr::{Expr, Node};
-pub use linear::{Combination, LinearScratch, precond_gauss_seidel};
+pub use expr::Expr;
+pub use linear::Combination;
 pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
 pub use subpaving::{PaveStats, Subpaving};
-pub use tape::{BinaryOp, Instr, Op, Tape, UnaryOp};
+
+/// **Not part of the API**: the compiled tape and the linear algebra under the contractors,
+/// for the other crates of the setloc workspace (the drone model encloses its ray constraints
+/// with [`Tape::enclose`](internal::Tape::enclose)) and for tests and benchmarks that look
+/// inside. Hidden from the documentation, with no stability promise: they change with the
+/// engine.
+#[doc(hidden)]
+pub mod internal {
+    pub use crate::expr::Node;
+    pub use crate::linear::{LinearScratch, precond_gauss_seidel};
+    pub use crate::tape::{BinaryOp, Instr, Op, Tape, UnaryOp};
+}
 
 /// The README's library example, compiled and run as a doctest so that it stays true.
 #[doc = include_str!("../../../README.md")]

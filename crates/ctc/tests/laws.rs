@@ -2,6 +2,7 @@
 //! remove a point that satisfies its constraint.
 
 use proptest::prelude::*;
+use setloc_ctc::internal::Tape;
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 

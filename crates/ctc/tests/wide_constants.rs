@@ -4,6 +4,7 @@
 //! feasible points. Point constants are numbers and may be merged freely.
 
 use proptest::prelude::*;
+use setloc_ctc::internal::Tape;
 use setloc_ctc::*;
 use setloc_interval::{Interval, IntervalBox};
 

@@ -4,7 +4,7 @@
 
 use criterion::{Criterion, black_box, criterion_main};
 use setloc_interval::Interval;
-use setloc_interval::rounding::{Avx512, Rounding, RoundingTask, run_fastest};
+use setloc_interval::internal::{Avx512, Rounding, RoundingTask, run_fastest};
 use std::time::{Duration, Instant};
 
 /// A fixed set of operand intervals, cycled through so branch prediction sees a mix.

@@ -27,7 +27,7 @@
 //! [`succ_b`] (Rump, Zimmermann, Boldo, Melquiond, *Computing predecessor and successor in
 //! rounding to nearest*, BIT 49, 2009): `c̃ ∓ (φ·|c̃| + η)` with `φ = 2⁻⁵³(1 + 2⁻⁵²)` and
 //! `η = 2⁻¹⁰⁷⁴`, four floating-point operations, no branch and no trip through the integer
-//! registers (the bit-stepping [`up`] / [`down`] cost about twice as many instructions).
+//! registers (fewer instructions than the bit-stepping [`up`] / [`down`]).
 //!
 //! Proof sketch, for `c > 0` finite (`c < 0` is the mirror image, rounding to nearest being
 //! symmetric; `c = ±0` gives `±η`). Let `2^k ≤ c < 2^(k+1)`, `ulp = ulp(c)`, `u = 2⁻⁵³`; then
@@ -55,7 +55,7 @@
 /// True where the exact directed roundings are used: targets with a hardware fused
 /// multiply-add (aarch64 always; x86-64 only when built with the `fma` target feature).
 /// Elsewhere `f64::mul_add` is a library call costing more than the whole interval operation,
-/// so `+ − × ÷ √` step one ulp outward unconditionally instead ([`pred_b`] / [`succ_b`]) —
+/// so `+ − × ÷ √` step one ulp outward unconditionally instead (`pred_b` / `succ_b`) —
 /// still valid, at most one ulp from tightest per bound (two in `[2⁻¹⁰²², 2⁻¹⁰²⁰]`), and
 /// several times cheaper than the error-free transforms (the HC4 hot loop is made of these
 /// operations).

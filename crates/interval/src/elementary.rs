@@ -5,7 +5,8 @@
 //! Extrema inside the argument interval are detected with an outward enclosure of the argument
 //! divided by an enclosure of π or π/2: if an extremum *might* lie inside, it is included.
 
-use crate::{Interval, down, up};
+use crate::Interval;
+use crate::directed::{down, up};
 
 /// Ulps of padding around a libm result (1 for libm's documented error, 1 for safety).
 pub(crate) const PAD_ULPS: u32 = 2;

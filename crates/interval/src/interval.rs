@@ -268,7 +268,7 @@ impl Interval {
     }
 
     /// True if `self` contains `tightest` and each bound lies at most one ulp outside it: the
-    /// accuracy of `+ − × ÷ √` without a hardware FMA (see [`crate::directed::EXACT_ROUNDING`];
+    /// accuracy of `+ − × ÷ √` without a hardware FMA (see `EXACT_ROUNDING` in `directed.rs`;
     /// except for bounds of magnitude in `[2⁻¹⁰²², 2⁻¹⁰²⁰]`, which may lie two ulps outside).
     /// Handy in tests that state the tightest result.
     ///
@@ -281,7 +281,8 @@ impl Interval {
     pub fn is_within_ulp_of(self, tightest: Interval) -> bool {
         self.is_superset(tightest)
             && (tightest.is_empty()
-                || (self.lo >= crate::down(tightest.lo) && self.hi <= crate::up(tightest.hi)))
+                || (self.lo >= crate::directed::down(tightest.lo)
+                    && self.hi <= crate::directed::up(tightest.hi)))
     }
 
     /// True if `other ⊆ self`.

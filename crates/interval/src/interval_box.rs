@@ -22,9 +22,9 @@ pub struct IntervalBox {
 /// The length is a `usize`, not a `u8`: with a byte the variants shared no layout past the tag
 /// (the `Vec` at offset 8 against the array at 8 and a byte at 1), and a box was copied in
 /// odd pieces (two overlapping 4-byte moves, three 8-byte ones, 16-byte moves at offsets 31,
-/// 47, …) that the next reads of the copy could not take from the store buffer: a clone cost
-/// 26 ns instead of 8 (criterion), a third of the engine's ring benchmark. Now the tag and
-/// the length fill the first 16 bytes, and the intervals are 16-byte aligned chunks.
+/// 47, …) that the next reads of the copy could not take from the store buffer (a clone cost
+/// three times as much; `bench/RESULTS.md`). Now the tag and the length fill the first 16
+/// bytes, and the intervals are 16-byte aligned chunks.
 #[derive(Clone)]
 enum Repr {
     Inline { len: usize, c: [Interval; INLINE] },

@@ -17,7 +17,7 @@
 //!
 //! * **Basic operations `+ − × ÷ √ sqr`**: IEEE 754 round-to-nearest gives `r̃` with
 //!   `|r − r̃| ≤ ½ ulp`, so `r ∈ [next_down(r̃), next_up(r̃)]`. Two modes, chosen at compile time
-//!   ([`directed::EXACT_ROUNDING`]):
+//!   (`EXACT_ROUNDING` in `directed.rs`):
 //!   - with a hardware fused multiply-add (aarch64; x86-64 built with `fma`), bounds are
 //!     *tightest*: an error-free transform gives the sign of `r − r̃` (TwoSum for sums, one
 //!     `mul_add` residual for products, quotients and square roots) and we step one ulp only
@@ -27,12 +27,13 @@
 //!     al. 2009): valid, at most one ulp from tightest, two for results of magnitude in
 //!     `[2⁻¹⁰²², 2⁻¹⁰²⁰]` just above the underflow threshold (square roots: always one). Exact
 //!     zeros stay exact (a zero sum is exact; a zero product is exact when an operand is zero).
-//!     See [`directed`].
-//! * **Hardware rounding** ([`rounding`]): on CPUs with AVX-512F (detected at run time; no
+//!     See `directed.rs`.
+//! * **Hardware rounding** (`rounding/`): on CPUs with AVX-512F (detected at run time; no
 //!   target flags), hot loops can run the same algorithms for `+ − × ÷ √ sqr` and their
-//!   reverses on [`Avx512`], whose instructions carry their own directed rounding mode: each
-//!   bound is then the exact directed rounding in one instruction (tightest; basic operations
-//!   1.3–1.9× faster). [`Interval`]'s methods always round portably.
+//!   reverses on the `Avx512` back-end, whose instructions carry their own directed rounding
+//!   mode: each bound is then the exact directed rounding in one instruction (tightest, and
+//!   faster: `bench/RESULTS.md`). [`Interval`]'s methods always round portably. The engine
+//!   (`setloc-ctc`) uses it; it is not part of this crate's API (see below).
 //! * **Interval rules** follow IEEE 1788: `0 × ∞ = 0` inside interval products; division is the
 //!   hull over the non-zero divisors (`[1, 2] / [0, 4] = [0.25, +∞]`, `[0, 0] / y = [0, 0]`,
 //!   `x / [0, 0] = ∅`); the empty set propagates; signed zeros denote the same point.
@@ -62,7 +63,7 @@
 //! ## Accuracy summary
 //! | operations | accuracy per bound |
 //! | --- | --- |
-//! | `+ − × ÷ recip sqr sqrt` | tightest with FMA or on [`Avx512`], else ≤ 1 ulp (≤ 2 for `\|r\| ∈ [2⁻¹⁰²², 2⁻¹⁰²⁰]`) |
+//! | `+ − × ÷ recip sqr sqrt` | tightest with FMA or on the AVX-512 back-end, else ≤ 1 ulp (≤ 2 for `\|r\| ∈ [2⁻¹⁰²², 2⁻¹⁰²⁰]`) |
 //! | `neg abs min max`, set ops | tightest |
 //! | `powi(n)` | tightest for `\|n\| ≤ 2`, else ≤ `2·log₂\|n\|` ulps |
 //! | `exp ln sin cos atan2` | ≤ 3 ulps (2 ulps padding around a faithful libm result) |
@@ -75,6 +76,11 @@
 //! See the functions re-exported from the `reverse` module: `add_rev`, `sub_rev`, `mul_rev`,
 //! `div_rev`, `div_rev_hull`, `sqr_rev`, `sqrt_rev`, `abs_rev`, `powi_rev`, `exp_rev`,
 //! `ln_rev`, `sin_rev`, `cos_rev`, `atan2_rev`, `min_rev`, `max_rev`, `neg_rev`.
+//!
+//! ## Scope of the API
+//! The API is [`Interval`], [`IntervalBox`] and the reverse operations. The rounding
+//! back-ends, the directed roundings and the tape's two-array interval vector are internals
+//! of the workspace, gathered in a hidden `internal` module (see its doc).
 //!
 //! ## Conventions
 //! * The empty set is a value ([`Interval::EMPTY`]); every operation on it returns it.
@@ -91,18 +97,28 @@
 
 mod arith;
 mod bound_arrays;
-pub mod directed;
+mod directed;
 mod elementary;
 mod interval;
 mod interval_box;
 mod reverse;
-pub mod rounding;
+mod rounding;
 #[cfg(test)]
 mod test_rng;
 
-pub use bound_arrays::{IntervalSliceMasked, IntervalVec};
-pub use directed::{down, up};
 pub use interval::Interval;
 pub use interval_box::IntervalBox;
 pub use reverse::*;
-pub use rounding::{Avx512, Portable, Rounding, RoundingTask};
+
+/// **Not part of the API**: the internals that other crates of the setloc workspace use (the
+/// expression tape's workspace layout, the rounding back-ends its hot loops are generic over,
+/// the directed roundings of `f64` operations), and the tests and benchmarks that look inside.
+/// Hidden from the documentation, with no stability promise: they change with the engine.
+#[doc(hidden)]
+pub mod internal {
+    pub use crate::bound_arrays::{IntervalSliceMasked, IntervalVec};
+    pub use crate::directed::{EXACT_ROUNDING, down, up};
+    pub use crate::rounding::{
+        Avx512, PORTABLE_ENV, Portable, Rounding, RoundingTask, preferred, run_fastest,
+    };
+}

@@ -376,7 +376,7 @@ fn root_down(v: f64, m: u32) -> f64 {
         if pow_dir(r, m, false) <= v {
             return r;
         }
-        r = crate::down(r).max(0.0);
+        r = crate::directed::down(r).max(0.0);
     }
     0.0
 }
@@ -391,7 +391,7 @@ fn root_up(v: f64, m: u32) -> f64 {
         if pow_dir(r, m, true) >= v {
             return r;
         }
-        r = crate::up(r);
+        r = crate::directed::up(r);
     }
     f64::INFINITY
 }

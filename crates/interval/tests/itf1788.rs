@@ -14,6 +14,7 @@
 mod common;
 
 use common::{Oracle, ge, le};
+use setloc_interval::internal::{Avx512, Rounding};
 use setloc_interval::*;
 use std::collections::BTreeMap;
 
@@ -609,7 +610,7 @@ fn itf1788_conformance() {
         "add", "sub", "mul", "div", "sqrt", "sqr", "recip", "mulRev", "sqrRev", "pown",
     ];
     for (op, min) in &tight_min {
-        let min = &if !setloc_interval::directed::EXACT_ROUNDING && one_ulp_ops.contains(op) {
+        let min = &if !setloc_interval::internal::EXACT_ROUNDING && one_ulp_ops.contains(op) {
             0.0
         } else {
             *min

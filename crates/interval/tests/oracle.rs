@@ -227,7 +227,7 @@ fn trig_huge_arguments() {
 /// (`directed::EXACT_ROUNDING`) it must equal it, elsewhere be at most one ulp wider per bound.
 #[track_caller]
 fn assert_close(actual: Interval, expected: Interval) {
-    if setloc_interval::directed::EXACT_ROUNDING || expected.is_empty() {
+    if setloc_interval::internal::EXACT_ROUNDING || expected.is_empty() {
         assert_eq!(actual, expected);
         return;
     }

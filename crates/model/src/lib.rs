@@ -12,11 +12,15 @@
 //! * [`result`]: the result format `setloc-result/1`;
 //! * [`sim`] ([`SimConfig`], [`Trajectory`](trajectory::Trajectory)) and [`Dataset`]: a seeded
 //!   fleet simulator of the paper's experiment and its multi-epoch file format
-//!   `setloc-dataset/1` (`docs/dataset.md`).
+//!   `setloc-dataset/1` (`docs/dataset.md`);
+//! * [`csp`]: one drone's constraint satisfaction problem — each sensor's measurement as
+//!   `(expression, target)` pairs over the pose box, compiled into one tape and contracted by
+//!   the contractors [`csp::Contraction`] composes (`setloc-ctc`'s `CtcHc4 & CtcCentred &
+//!   CtcJoint`) — and [`csp::solve_drone`], which paves it with the paper's fallback to the
+//!   base range alone when the image is inconsistent.
 //!
-//! It turns measurements into **data**. It is not a solver: contractors and the paver live in
-//! `setloc-ctc`; the module that turns a [`Scenario`] into contractors (the per-drone CSP) is
-//! added here separately; cooperation lives in `setloc-coop`. Nothing here prints.
+//! The contractors and the paver themselves live in `setloc-ctc`, cooperation between drones in
+//! `setloc-coop`. Nothing here prints.
 //!
 //! ```
 //! use setloc_model::{Camera, Pose};

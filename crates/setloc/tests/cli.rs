@@ -341,7 +341,7 @@ fn demo_rounding_line(value: Option<&str>) -> String {
 /// AVX-512F, and `SETLOC_PORTABLE_ROUNDING=1` turns it off on any CPU ("0" does not).
 #[test]
 fn demo_reports_the_rounding_back_end_and_the_variable_forces_portable() {
-    let hw = setloc_interval::Avx512::detect().is_some();
+    let hw = setloc_interval::internal::Avx512::detect().is_some();
     let default = demo_rounding_line(None);
     assert_eq!(default.contains("hardware"), hw, "{default}");
     let forced = demo_rounding_line(Some("1"));

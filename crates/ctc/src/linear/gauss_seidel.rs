@@ -1,7 +1,7 @@
 //! The rigorous part: interval Gauss–Seidel steps with a given row combination `λ`, and the
 //! emptiness certificate, enclosing `Σₜ λₜ xₜ` outward ([`combine`]).
 
-use setloc_interval::directed::{down, up};
+use setloc_interval::internal::{down, up};
 use setloc_interval::{Interval, div_rev_hull};
 
 /// The system `A·d ∈ b` (`A` row-major m×n) as the Gauss–Seidel steps read it.

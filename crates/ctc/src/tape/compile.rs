@@ -12,7 +12,8 @@ use super::ops::{Op, eval};
 use super::{Instr, Tape};
 use crate::expr::{Expr, Node};
 use rustc_hash::FxHashMap as HashMap;
-use setloc_interval::{Interval, IntervalVec};
+use setloc_interval::Interval;
+use setloc_interval::internal::IntervalVec;
 
 /// What makes two nodes one slot. A point constant is a number: equal points are one value.
 /// A constant of positive width is an *unknown* quantity known to lie in it (a measured cos φ,

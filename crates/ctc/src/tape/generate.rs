@@ -99,7 +99,7 @@ macro_rules! operators {
         #[inline(always)]
         #[allow(unused_variables)]
         pub(crate) fn eval(op: Op, a: Interval, b: Interval) -> Interval {
-            let r = setloc_interval::Portable;
+            let r = setloc_interval::internal::Portable;
             match op {
                 $( Op::Unary(UnaryOp::$uname $(($up))?) => {
                     let $ufr = r;
@@ -120,7 +120,7 @@ macro_rules! operators {
         #[inline(always)]
         #[allow(unused_variables)]
         pub(super) fn rev(op: Op, z: Interval, a: Interval, b: Interval) -> (Interval, Interval) {
-            let r = setloc_interval::Portable;
+            let r = setloc_interval::internal::Portable;
             match op {
                 $( Op::Unary(UnaryOp::$uname $(($up))?) => {
                     let a2 = {
@@ -147,7 +147,7 @@ macro_rules! operators {
         /// once.
         #[inline(always)]
         #[allow(unused_variables)]
-        pub(super) fn forward_step<R: setloc_interval::Rounding>(
+        pub(super) fn forward_step<R: setloc_interval::internal::Rounding>(
             r: R,
             vals: &mut $crate::tape::workspace::Ws<'_>,
             s: &$crate::tape::lower::Step,
@@ -185,7 +185,7 @@ macro_rules! operators {
         /// changed.
         #[inline(always)]
         #[allow(unused_variables)]
-        pub(super) fn backward_step<R: setloc_interval::Rounding>(
+        pub(super) fn backward_step<R: setloc_interval::internal::Rounding>(
             r: R,
             vals: &mut $crate::tape::workspace::Ws<'_>,
             dirty: &mut $crate::tape::workspace::Flags<'_>,

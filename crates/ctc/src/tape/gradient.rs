@@ -3,7 +3,8 @@
 use super::ops::{BinaryOp, Op, binary_grad_runs, deriv1, deriv2};
 use super::{Instr, Tape};
 use rustc_hash::FxHashMap as HashMap;
-use setloc_interval::{Interval, IntervalVec};
+use setloc_interval::Interval;
+use setloc_interval::internal::IntervalVec;
 
 /// Sparse forward-mode differentiation plan, fixed at compile time.
 ///

@@ -4,7 +4,8 @@ use super::Tape;
 use super::lower::{NO_TARGET, Step};
 use super::ops::{backward_step, forward_step};
 use super::workspace::{Flags, Ws};
-use setloc_interval::{Interval, IntervalVec, Portable, Rounding};
+use setloc_interval::Interval;
+use setloc_interval::internal::{IntervalVec, Portable, Rounding};
 
 impl Tape {
     /// Forward (natural) evaluation: `vals` is a workspace whose first `n_vars` intervals hold
@@ -14,9 +15,9 @@ impl Tape {
         self.forward_inline(Portable, vals);
     }
 
-    /// [`Tape::forward`] on rounding back-end `r`, inlined always: into CtcHc4's contraction, where it
-    /// runs next to [`Tape::backward`] (the call cost the ring benchmark 33 of its 653
-    /// instructions). `+ − × ÷ sqr sqrt` round with `r`, the other operations portably.
+    /// [`Tape::forward`] on rounding back-end `r`, inlined always: into CtcHc4's contraction,
+    /// where it runs next to [`Tape::backward`] (a call is a measurable share of a small
+    /// tape's pass). `+ − × ÷ sqr sqrt` round with `r`, the other operations portably.
     #[inline(always)]
     pub(crate) fn forward_inline<R: Rounding>(&self, r: R, vals: &mut IntervalVec) {
         self.forward_ws(r, &mut Ws::new(vals, self.init.len()));

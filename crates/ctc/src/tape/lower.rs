@@ -4,7 +4,8 @@
 use super::Instr;
 use super::ops::{Code, Op, code};
 use super::peephole::fuse_sums_of_squares;
-use setloc_interval::{Interval, IntervalVec};
+use setloc_interval::Interval;
+use setloc_interval::internal::IntervalVec;
 
 /// One instruction as [`Tape::forward`] and [`Tape::backward`] run it.
 ///

@@ -11,7 +11,7 @@ impl Tape {
     /// extension pays for every repeated variable. Allocates: meant for set-up, not hot loops.
     ///
     /// ```
-    /// use setloc_ctc::{Expr, Tape};
+    /// use setloc_ctc::{Expr, internal::Tape};
     /// use setloc_interval::Interval;
     /// let x = Expr::var(0);
     /// let t = Tape::compile(&[&x * (Expr::constant(1.0) - &x)], 1);

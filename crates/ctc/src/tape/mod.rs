@@ -34,7 +34,7 @@ pub use ops::{BinaryOp, Instr, Op, UnaryOp};
 
 use gradient::GradPlan;
 use lower::Step;
-use setloc_interval::IntervalVec;
+use setloc_interval::internal::IntervalVec;
 
 /// A compiled set of expressions over `n_vars` variables.
 #[derive(Clone, Debug)]

@@ -37,7 +37,8 @@
 
 use super::generate::operators;
 use super::gradient::twice;
-use setloc_interval::{self as iv, Interval, Rounding as _};
+use setloc_interval::internal::Rounding as _;
+use setloc_interval::{self as iv, Interval};
 
 /// An operation of the tape.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

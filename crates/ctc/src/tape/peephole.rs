@@ -6,7 +6,8 @@ use super::hc4::{narrowed, store};
 use super::lower::Step;
 use super::ops::{Code, Op};
 use super::workspace::{Flags, Ws};
-use setloc_interval::{Interval, Rounding};
+use setloc_interval::Interval;
+use setloc_interval::internal::Rounding;
 
 /// Merges each square used only by one sum into that sum's step ([`Code::AddSqr`]): sums of
 /// squares are everywhere in localisation (every range constraint), and the merged step saves

@@ -1,6 +1,7 @@
 //! [`Ws`] and [`Flags`]: the workspace and the change flags as the hot loops index them.
 
-use setloc_interval::{Interval, IntervalSliceMasked, IntervalVec};
+use setloc_interval::Interval;
+use setloc_interval::internal::{IntervalSliceMasked, IntervalVec};
 
 /// A workspace as [`Tape::forward`] and [`Tape::backward`] index it: by the slot numbers of
 /// their [`Step`]s, modulo the workspace length (a power of two, see [`Tape::compile`]), so

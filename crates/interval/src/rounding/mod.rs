@@ -8,9 +8,8 @@
 //! rounding mode (`vaddsd {rd-sae}`: "embedded rounding", no change to the FPU control word),
 //! so `a + b` rounded down is one instruction, exact (the largest double `≤ a + b`), as fast as
 //! a plain add. The outward step of the portable path costs four more floating-point
-//! operations per bound, dependent on each other (measured: `+ × ÷ sqr add_rev` 1.3–1.9×
-//! faster here, the ring's HC4 1.7×; `cargo bench -p setloc-interval --bench ops`,
-//! `cargo bench -p setloc-ctc --bench engine`). It exists
+//! operations per bound, dependent on each other (`bench/RESULTS.md` has the measured gain).
+//! It exists
 //! only where the CPU has AVX-512F, found at run time ([`Avx512::detect`]); setloc is still
 //! built with no target-cpu flags.
 //!

@@ -4,7 +4,7 @@ use super::Rounding;
 use crate::Interval;
 use crate::directed;
 
-/// The default back-end: round-to-nearest stepped outward (see [`crate::directed`]). Every
+/// The default back-end: round-to-nearest stepped outward (see `directed.rs`). Every
 /// [`Interval`] method uses it.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Portable;

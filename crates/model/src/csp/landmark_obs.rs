@@ -4,7 +4,8 @@
 use super::pose_exprs::sparse_dot;
 use super::{AttitudeModel, PoseExprs};
 use crate::{Camera, DroneMeas, ImageObs, Landmark};
-use setloc_ctc::{Expr, Tape};
+use setloc_ctc::Expr;
+use setloc_ctc::internal::Tape;
 use setloc_interval::Interval;
 use std::sync::{Arc, Mutex};
 

@@ -17,9 +17,8 @@ pub struct SolveOptions {
     /// Paper model or tight mode.
     pub attitude: AttitudeModel,
     /// Pixel or ray form of the image constraints. `None` (default): the ray form in the
-    /// paper model (4× faster and narrower there), the pixel form in tight mode (with the
-    /// linear programs it is the tighter of the two: 0.023 / 0.021 / 0.013 against 0.029 /
-    /// 0.029 / 0.017 on Codac's drone).
+    /// paper model (faster and narrower there), the pixel form in tight mode (with the linear
+    /// programs it is the tighter of the two there; figures in `bench/RESULTS.md`).
     pub projection: Option<ProjectionForm>,
     /// The contractors of every contraction. Default
     /// `Joint(Combination::LinearPrograms)`: HC4, the per-constraint mean-value forms, then
@@ -31,11 +30,9 @@ pub struct SolveOptions {
     /// Box budget of each paving.
     pub max_boxes: usize,
     /// Repeat each contraction while a component shrinks by more than this fraction of its
-    /// width (0: a single pass per box). Default 0.3: with the LP joint step, on Codac's drone
-    /// at eps 0.01, 0.2 and 0.3 give the same hull (0.065 / 0.048 / 0.033) and 0.3 costs 17 %
-    /// less; 0.5 is cheaper still but widens the three-landmark drone of the four-drone
-    /// scenario from 0.04 to 0.07 m; without the fixpoint (0) the hull is 2–3 % wider
-    /// (0.067 / 0.049 / 0.034) with 33 instead of 25 boxes.
+    /// width (0: a single pass per box). Default 0.3: on Codac's drone as tight as 0.2 and
+    /// cheaper, where 0.5 widens the three-landmark drone of the four-drone scenario and 0
+    /// widens the hull with more boxes (figures in `bench/RESULTS.md`).
     pub fixpoint_ratio: f64,
 }
 

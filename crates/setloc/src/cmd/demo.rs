@@ -11,9 +11,9 @@ use setloc_model::{SimConfig, simulate};
 use std::time::Instant;
 
 /// Which rounding back-end the contractors use here (results can differ in the last bits
-/// between the two; see `setloc_interval::rounding`).
+/// between the two; see the rounding back-ends of `setloc-interval`).
 fn rounding_label() -> String {
-    use setloc_interval::rounding::{Avx512, PORTABLE_ENV, preferred};
+    use setloc_interval::internal::{Avx512, PORTABLE_ENV, preferred};
     match (preferred(), Avx512::detect()) {
         (Some(_), _) => format!("hardware (AVX-512F; {PORTABLE_ENV}=1 for portable)"),
         (None, Some(_)) => format!("portable ({PORTABLE_ENV} is set)"),
