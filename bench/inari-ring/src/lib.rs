@@ -1,7 +1,7 @@
 //! setloc's HC4 ring benchmark, hand-written over the [`inari`] crate's intervals.
 //!
 //! One forward-backward (HC4) pass of `x² + y² ∈ [1, 1.01]`, the constraint that
-//! `crates/ctc/benches/engine.rs` contracts with setloc's `CtcTape`, so that
+//! `crates/ctc/benches/engine.rs` contracts with setloc's `CtcHc4`, so that
 //! `bench/compare_inari.sh` can time both in the same run. This package is outside the main
 //! workspace (its own empty `[workspace]`) because inari only compiles with
 //! `RUSTFLAGS=-Ctarget-cpu=haswell` or newer, flags the main workspace and CI must never use.

@@ -1,8 +1,8 @@
-//! The inari HC4 keeps known feasible points and matches setloc's `CtcTape` (within an ulp).
+//! The inari HC4 keeps known feasible points and matches setloc's `CtcHc4` (within an ulp).
 
 use inari::Interval;
 use inari_ring::{BOX, Box2, hc4_ring};
-use setloc_ctc::{Contractor, CtcTape, Expr};
+use setloc_ctc::{Contractor, CtcHc4, Expr};
 use setloc_interval::{Interval as SInterval, IntervalBox};
 
 fn inari_hc4(b: Box2) -> Box2 {
@@ -14,7 +14,7 @@ fn inari_hc4(b: Box2) -> Box2 {
 /// setloc's tape on the same box, as `(inf, sup)` pairs (`None` if empty).
 fn setloc_hc4(b: Box2) -> Option<[(f64, f64); 2]> {
     let (x, y) = (Expr::var(0), Expr::var(1));
-    let mut ctc = CtcTape::new(&[(x.sqr() + y.sqr(), SInterval::new(1.0, 1.01))], 2);
+    let mut ctc = CtcHc4::new(&[(x.sqr() + y.sqr(), SInterval::new(1.0, 1.01))], 2);
     let mut sb = IntervalBox::new(&[
         SInterval::new(b[0].inf(), b[0].sup()),
         SInterval::new(b[1].inf(), b[1].sup()),

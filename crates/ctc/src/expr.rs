@@ -54,8 +54,9 @@ impl Expr {
         Expr(Rc::new(Node::Param(k)))
     }
 
-    /// The node behind the handle.
-    pub(crate) fn node(&self) -> &Node {
+    /// The node behind the handle (internal: see `setloc_ctc::internal::Node`).
+    #[doc(hidden)]
+    pub fn node(&self) -> &Node {
         &self.0
     }
 

@@ -18,7 +18,8 @@
 //!   `CtcHc4::new(&cs, n) & CtcCentred::new() & CtcJoint::new(Combination::LinearPrograms)`.
 //! * [`CtcDist`]: the hand-written distance constraint `‖a − b‖ = d` (2-D / 3-D).
 //! * [`Paver`] / [`pave`]: SIVIA returning a [`Subpaving`], with eps per dimension ([`Eps`]),
-//!   pluggable [`Bisector`], a box budget, and a multithreaded variant returning the same set.
+//!   pluggable [`Bisector`], a budget on the boxes processed, an eps floor ([`eps_floor`]),
+//!   and a multithreaded variant returning the same set.
 //!
 //! Why hand-written: no Rust crate offers contractors or pavers (inari stops at arithmetic).
 //!
@@ -70,7 +71,7 @@ pub use ctc_tape::CtcTape;
 pub use ctc_union::CtcUnion;
 pub use expr::Expr;
 pub use linear::Combination;
-pub use paver::{DEFAULT_MAX_BOXES, Paver, PaverError, pave};
+pub use paver::{DEFAULT_MAX_BOXES, FLOOR_ULPS, Paver, PaverError, eps_floor, pave};
 pub use subpaving::{PaveStats, Subpaving};
 
 /// **Not part of the API**: the compiled tape and the linear algebra under the contractors,

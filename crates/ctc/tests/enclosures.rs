@@ -8,9 +8,9 @@
 //! * lies in the natural extension ([`Tape::forward`]), in the mean-value form
 //!   `f(m) + ∇f(X)·(X − m)` built from [`Tape::forward_grad_sparse`], and in [`Tape::enclose`]
 //!   (their intersection);
-//! * is kept by [`CtcTape`] in every centred form (`Off`, `On`, `Joint`, `Joint` with linear
-//!   programs) for targets containing it of every width class, on the whole box and on the
-//!   point box.
+//! * is kept by every composition of the tape's contractors (`CtcHc4`, `& CtcCentred`,
+//!   `& CtcJoint` by least squares, by linear programs) for targets containing it of every
+//!   width class, on the whole box and on the point box.
 
 mod common;
 #[allow(dead_code)]
@@ -18,7 +18,8 @@ mod common;
 mod widths;
 
 use common::{Big, Eval, Point, Verdict, judge};
-use setloc_ctc::{CenteredForm, Contractor, CtcTape, Expr, Tape};
+use setloc_ctc::internal::Tape;
+use setloc_ctc::{Combination, Contractor, CtcCentred, CtcHc4, CtcJoint, CtcTape, Expr};
 use setloc_interval::{Interval, IntervalBox};
 use std::collections::HashMap;
 use widths::{ALL_WIDTHS, Coverage, Rng, Width, any_interval, points, widen};
@@ -318,11 +319,15 @@ fn tape_contractors_keep_every_feasible_point_in_every_centred_form() {
     let mut o = Eval::default();
     let mut rng = Rng(0xe9c1_05e5_0000_0002);
     let mut cov = Coverage::default();
-    let forms = [
-        (CenteredForm::Off, false),
-        (CenteredForm::On, false),
-        (CenteredForm::Joint, false),
-        (CenteredForm::Joint, true),
+    let joint = |c: Combination| move |h: CtcHc4| h & CtcCentred::new() & CtcJoint::new(c);
+    let forms: [(&str, &dyn Fn(CtcHc4) -> CtcTape); 4] = [
+        ("HC4", &|h: CtcHc4| h.into()),
+        ("HC4 & centred", &|h: CtcHc4| h & CtcCentred::new()),
+        ("HC4 & centred & joint", &joint(Combination::LeastSquares)),
+        (
+            "HC4 & centred & joint (LP)",
+            &joint(Combination::LinearPrograms),
+        ),
     ];
     for _ in 0..1200 {
         let c = case(&mut rng);
@@ -351,10 +356,8 @@ fn tape_contractors_keep_every_feasible_point_in_every_centred_form() {
             continue;
         }
         cov.case(label(&c));
-        for (cf, lp) in forms {
-            let mut ctc = CtcTape::new(&constraints, n)
-                .with_centered_form(cf)
-                .with_joint_lp(lp);
+        for (form, compose) in forms {
+            let mut ctc = compose(CtcHc4::new(&constraints, n));
             for start in [&c.x[..], &at_p[..]] {
                 let mut b = IntervalBox::new(start);
                 for _ in 0..2 {
@@ -363,7 +366,7 @@ fn tape_contractors_keep_every_feasible_point_in_every_centred_form() {
                 cov.check();
                 assert!(
                     b.contains(&p),
-                    "{cf:?} (lp {lp}) removed the feasible {p:?}: {start:?} -> {b:?}; \
+                    "{form} removed the feasible {p:?}: {start:?} -> {b:?}; \
                      constraints {constraints:?}"
                 );
             }

@@ -152,7 +152,7 @@ fn eps_below_the_floating_point_floor_is_an_error_naming_it() {
     assert!(msg.contains("1.000e-16") && msg.contains("floor"), "{msg}");
     // An unbounded box has no floor to reach.
     let (x, y) = (Expr::var(0), Expr::var(1));
-    let mut half_plane = CtcTape::new(&[(&x + &y, Interval::new(0.0, f64::INFINITY))], 2);
+    let mut half_plane = CtcHc4::new(&[(&x + &y, Interval::new(0.0, f64::INFINITY))], 2);
     let err = pave(
         &IntervalBox::entire(2),
         &mut half_plane,
@@ -176,7 +176,7 @@ fn eps_at_the_floor_is_reached() {
     let x0 = IntervalBox::new(&[Interval::new(lo, hi)]);
     let floor = eps_floor(x0[0]);
     assert_eq!(floor, 4.0 * f64::EPSILON);
-    let mut c = CtcTape::new(&[(Expr::var(0), Interval::new(0.0, 2.0))], 1);
+    let mut c = CtcHc4::new(&[(Expr::var(0), Interval::new(0.0, 2.0))], 1);
     let sp = pave(&x0, &mut c, &Eps::uniform(floor, 1)).unwrap();
     assert!([16, 32].contains(&sp.len()), "{}", sp.len());
     assert!(sp.boxes().iter().all(|b| b[0].wid() <= floor));

@@ -12,6 +12,7 @@ mod common;
 use astro_float::RoundingMode;
 use common::widths::{ALL_WIDTHS, Coverage, Rng, Width, any_interval, points, widen};
 use common::{Big, Oracle, P, big, encloses, ge, le};
+use setloc_interval::internal::{Avx512, Portable, Rounding, RoundingTask};
 use setloc_interval::*;
 
 /// Up to `n` of `x`'s check points.

@@ -9,9 +9,11 @@
 //! horizontal over the attitude box) the CSP falls back to the pixel form, which is then the
 //! one tested; the test counts both.
 
-use setloc_ctc::{CenteredForm, Contractor};
+use setloc_ctc::Contractor;
 use setloc_interval::{Interval, IntervalBox};
-use setloc_model::csp::{AttitudeModel, CspForm, DroneCsp, ProjectionForm, Which};
+use setloc_model::csp::{
+    AttitudeModel, Combination, Contraction, CspForm, DroneCsp, ProjectionForm, Which,
+};
 use setloc_model::frames::{mat_t_vec, mat_vec};
 use setloc_model::{Bounds, Camera, DroneMeas, ImageObs, Landmark, Pose, Prior, Scenario};
 use std::collections::BTreeMap;
@@ -193,7 +195,11 @@ fn scenario(rng: &mut Rng, pose: Pose, classes: &[Width; 5]) -> Scenario {
 #[test]
 fn the_true_pose_survives_the_ray_form_at_every_measurement_width() {
     let mut rng = Rng(0x0a1e_5e1f_0000_0001);
-    let forms = [CenteredForm::Off, CenteredForm::On, CenteredForm::Joint];
+    let forms = [
+        Contraction::Hc4,
+        Contraction::Centred,
+        Contraction::Joint(Combination::LeastSquares),
+    ];
     let mut cases: BTreeMap<String, usize> = BTreeMap::new();
     let (mut ray, mut fallback, mut checks) = (0, 0, 0);
     for _ in 0..8000 {
@@ -229,11 +235,16 @@ fn the_true_pose_survives_the_ray_form_at_every_measurement_width() {
         let scn = scenario(&mut rng, pose, &classes);
         let drone = &scn.drones[0];
         let attitude = rng.pick(&[AttitudeModel::Constants, AttitudeModel::Shared]);
+        // A joint step half the time with the linear programs (one draw each, as before).
+        let (contraction, lp) = (rng.pick(&forms), rng.next().is_multiple_of(2));
+        let contraction = match contraction {
+            Contraction::Joint(_) if lp => Contraction::Joint(Combination::LinearPrograms),
+            c => c,
+        };
         let form = CspForm {
             attitude,
             projection: ProjectionForm::Ray,
-            centered: rng.pick(&forms),
-            joint_lp: rng.next().is_multiple_of(2),
+            contraction,
         };
         let mut csp = DroneCsp::build(&scn, drone, Which::ImageAndBase, form, &[])
             .expect("one landmark seen: constraints");

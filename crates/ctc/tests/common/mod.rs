@@ -12,7 +12,8 @@
 #![allow(dead_code)]
 
 use astro_float::{BigFloat, Consts, RoundingMode as Rm};
-use setloc_ctc::{BinaryOp, Expr, Node, UnaryOp};
+use setloc_ctc::Expr;
+use setloc_ctc::internal::{BinaryOp, Node, UnaryOp};
 use setloc_interval::Interval;
 use std::collections::HashMap;
 

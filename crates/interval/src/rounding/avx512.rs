@@ -144,8 +144,8 @@ impl Rounding for Avx512 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::directed::{down, up};
     use crate::Interval;
+    use crate::directed::{down, up};
 
     /// Random doubles of every exponent (bit patterns), of ordinary sizes, and the special
     /// values.

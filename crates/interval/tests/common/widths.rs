@@ -232,8 +232,8 @@ pub fn widen(rng: &mut Rng, z0: Interval, w: Width) -> Interval {
         _ => rng.unit(),
     };
     z0 | Interval::new(
-        setloc_interval::down(z0.inf() - d * t),
-        setloc_interval::up(z0.sup() + d * (1.0 - t)),
+        setloc_interval::internal::down(z0.inf() - d * t),
+        setloc_interval::internal::up(z0.sup() + d * (1.0 - t)),
     )
 }
 
