@@ -6,7 +6,9 @@
 //! * [`Contractor`]: one trait, `contract(&mut self, &mut IntervalBox)`, with combinators
 //!   [`Contractor::and`] ([`CtcInter`]), [`Contractor::or`] ([`CtcUnion`]),
 //!   [`Contractor::fixpoint`] ([`CtcFixpoint`]), [`CtcSubset`] (act on some dimensions),
-//!   [`CtcQInter`] (q-relaxed intersection, for outliers).
+//!   [`CtcQInter`] (q-relaxed intersection, for outliers), [`CtcRelaxed`] (the same over
+//!   groups of constraints of one compiled tape, with the full contractor where the outliers
+//!   are known).
 //! * [`Expr`] → [`CtcHc4`]: expressions built by operator overloading, compiled **once** into
 //!   a flat, topologically sorted tape where shared sub-expressions are evaluated once;
 //!   HC4-revise (forward then backward) over a preallocated workspace, so a contraction
@@ -46,6 +48,7 @@ mod ctc_hc4;
 mod ctc_inter;
 mod ctc_joint;
 mod ctc_qinter;
+mod ctc_relaxed;
 mod ctc_subset;
 mod ctc_tape;
 mod ctc_union;
@@ -66,6 +69,7 @@ pub use ctc_hc4::CtcHc4;
 pub use ctc_inter::CtcInter;
 pub use ctc_joint::CtcJoint;
 pub use ctc_qinter::{CtcQInter, MaxOutliers};
+pub use ctc_relaxed::CtcRelaxed;
 pub use ctc_subset::CtcSubset;
 pub use ctc_tape::CtcTape;
 pub use ctc_union::CtcUnion;
