@@ -69,6 +69,7 @@ impl EpochResult {
                 hull_before_coop: box3(&e.hull_before),
                 boxes: e.domain.boxes3().filter_map(|b| box3(&b)).collect(),
                 solve_ms: e.domain.solve_ms,
+                max_outliers: e.domain.outliers,
             })
             .collect();
         r

@@ -63,6 +63,11 @@ pub struct DroneResult {
     pub boxes: Vec<Box3>,
     /// Median wall time of this drone's own solve (ms).
     pub solve_ms: f64,
+    /// How many of the drone's own measurements the domain allows to be wrong (the q of
+    /// `--max-outliers`; with `auto`, the smallest that gave a non-empty domain). Result
+    /// revision 1.1; absent in older files (read as 0).
+    #[serde(default)]
+    pub max_outliers: usize,
 }
 
 /// A whole `setloc-result/1` file.
@@ -211,6 +216,7 @@ mod tests {
             hull_before_coop: b,
             boxes: vec![b.unwrap()],
             solve_ms: 3.5,
+            max_outliers: 1,
         });
         r.drones.push(DroneResult {
             id: 1,
@@ -219,6 +225,7 @@ mod tests {
             hull_before_coop: None,
             boxes: vec![],
             solve_ms: 0.1,
+            max_outliers: 0,
         });
         r
     }

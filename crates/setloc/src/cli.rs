@@ -2,7 +2,7 @@
 //! commands validate their meaning.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use setloc_model::csp::SolveOptions;
+use setloc_model::csp::{MaxOutliers, SolveOptions};
 use std::path::PathBuf;
 
 /// Guaranteed cooperative localization of drone fleets by interval analysis
@@ -74,6 +74,12 @@ pub struct SolverArgs {
     /// (a paving keeps fewer boxes than it processes, about 130 bytes each).
     #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
     pub max_boxes: usize,
+    /// How many of each drone's own measurements may be wrong (an image point, its u and v
+    /// together, or the base range): the domain is the set of poses consistent with all but at
+    /// most Q of them. `auto`: the smallest Q for which the domain is non-empty (reported per
+    /// drone). Default 0: all must hold (the paper's CSP).
+    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
+    pub max_outliers: MaxOutliers,
 }
 
 /// Form of the pinhole constraints.
@@ -195,6 +201,9 @@ pub struct DemoArgs {
     /// Box budget of each paving (boxes processed), as for `solve`.
     #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
     pub max_boxes: usize,
+    /// How many of each drone's own measurements may be wrong (`Q` or `auto`, as for `solve`).
+    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
+    pub max_outliers: MaxOutliers,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

@@ -2,8 +2,9 @@
 
 use super::{AttitudeModel, LandmarkObs, PoseExprs, ProjectionForm, RangeToBase};
 use crate::{DroneMeas, Scenario};
-use setloc_ctc::{Combination, CtcCentred, CtcHc4, CtcJoint, CtcTape, Expr};
+use setloc_ctc::{Combination, CtcCentred, CtcHc4, CtcJoint, CtcRelaxed, CtcTape, Expr};
 use setloc_interval::{Interval, IntervalBox};
+use std::ops::Range;
 
 /// Which measurements enter the CSP.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -76,25 +77,7 @@ impl DroneCsp {
         form: CspForm,
         extra: &[(Expr, Interval)],
     ) -> Option<DroneCsp> {
-        let pose = PoseExprs::new(drone, form.attitude);
-        let mut cs: Vec<(Expr, Interval)> = Vec::new();
-        if which == Which::ImageAndBase {
-            cs.extend(LandmarkObs::image_constraints(
-                form.projection,
-                &pose,
-                drone,
-                &scn.camera,
-                &scn.landmarks,
-                &drone.image,
-            ));
-        }
-        if let Some(d) = drone.base_dist {
-            cs.push(RangeToBase::constraint(&pose, scn.base_station, d));
-        }
-        cs.extend(extra.iter().cloned());
-        if cs.is_empty() {
-            return None;
-        }
+        let (cs, _) = Self::constraints(scn, drone, which, form, extra)?;
         let x0 = Self::initial_box(drone, form.attitude);
         let n = x0.len();
         Some(DroneCsp {
@@ -102,6 +85,71 @@ impl DroneCsp {
             x0,
             n_constraints: cs.len(),
         })
+    }
+
+    /// As [`DroneCsp::build`], relaxed: the poses consistent with all of the drone's
+    /// measurements but at most `q` ([`CtcRelaxed`]). A measurement is one image point (its
+    /// u, v and front constraints together) or the base range; `extra` constraints must always
+    /// hold. Returns the contractor, the initial box and the number of measurements.
+    pub fn build_relaxed(
+        scn: &Scenario,
+        drone: &DroneMeas,
+        which: Which,
+        form: CspForm,
+        extra: &[(Expr, Interval)],
+        q: usize,
+    ) -> Option<(CtcRelaxed, IntervalBox, usize)> {
+        let (cs, groups) = Self::constraints(scn, drone, which, form, extra)?;
+        let x0 = Self::initial_box(drone, form.attitude);
+        let m = groups.len();
+        let ctc = CtcRelaxed::new(&cs, groups, x0.len(), q, |cs, n| {
+            form.contraction.contractor(cs, n)
+        });
+        Some((ctc, x0, m))
+    }
+
+    /// The number of measurements [`DroneCsp::build_relaxed`] counts for `which`.
+    pub fn n_measurements(drone: &DroneMeas, which: Which) -> usize {
+        let image = if which == Which::ImageAndBase {
+            drone.image.len()
+        } else {
+            0
+        };
+        image + usize::from(drone.base_dist.is_some())
+    }
+
+    /// Every constraint of `which` measurements and `extra`, with the ranges of the
+    /// measurements' groups (`extra` is in none); `None` if there is no constraint at all.
+    fn constraints(
+        scn: &Scenario,
+        drone: &DroneMeas,
+        which: Which,
+        form: CspForm,
+        extra: &[(Expr, Interval)],
+    ) -> Option<(Vec<(Expr, Interval)>, Vec<Range<usize>>)> {
+        let pose = PoseExprs::new(drone, form.attitude);
+        let mut cs: Vec<(Expr, Interval)> = Vec::new();
+        let mut groups = Vec::new();
+        if which == Which::ImageAndBase {
+            for g in LandmarkObs::image_constraint_groups(
+                form.projection,
+                &pose,
+                drone,
+                &scn.camera,
+                &scn.landmarks,
+                &drone.image,
+            ) {
+                let start = cs.len();
+                cs.extend(g);
+                groups.push(start..cs.len());
+            }
+        }
+        if let Some(d) = drone.base_dist {
+            groups.push(cs.len()..cs.len() + 1);
+            cs.push(RangeToBase::constraint(&pose, scn.base_station, d));
+        }
+        cs.extend(extra.iter().cloned());
+        (!cs.is_empty()).then_some((cs, groups))
     }
 
     /// The prior box of `drone` in the solver's layout.

@@ -263,20 +263,38 @@ impl LandmarkObs {
         landmarks: &[Landmark],
         image: &[ImageObs],
     ) -> Vec<(Expr, Interval)> {
+        Self::image_constraint_groups(form, pose, drone, camera, landmarks, image)
+            .into_iter()
+            .flatten()
+            .collect()
+    }
+
+    /// As [`LandmarkObs::image_constraints`], one group per observation: the constraints a
+    /// wrong image point (a tracker on the wrong landmark) violates together (u, v and the
+    /// front constraint count as one measurement).
+    pub fn image_constraint_groups(
+        form: ProjectionForm,
+        pose: &PoseExprs,
+        drone: &DroneMeas,
+        camera: &Camera,
+        landmarks: &[Landmark],
+        image: &[ImageObs],
+    ) -> Vec<Vec<(Expr, Interval)>> {
         let ray = (form == ProjectionForm::Ray
             && !image.is_empty()
             && inverse_slack(&camera.body_to_camera.rot).is_some())
         .then(|| RayEnclosure::for_camera(camera));
-        let mut cs = Vec::new();
-        for obs in image {
-            let landmark = &landmarks[obs.landmark];
-            let (xn, yn) = Self::normalised(camera, obs);
-            match ray.as_ref().and_then(|r| r.bounds(drone, landmark, xn, yn)) {
-                Some(rb) => cs.extend(Self::ray_constraints(pose, camera, landmark, xn, yn, rb)),
-                None => cs.extend(Self::constraints(pose, camera, landmark, obs)),
-            }
-        }
-        cs
+        image
+            .iter()
+            .map(|obs| {
+                let landmark = &landmarks[obs.landmark];
+                let (xn, yn) = Self::normalised(camera, obs);
+                match ray.as_ref().and_then(|r| r.bounds(drone, landmark, xn, yn)) {
+                    Some(rb) => Self::ray_constraints(pose, camera, landmark, xn, yn, rb),
+                    None => Self::constraints(pose, camera, landmark, obs).into(),
+                }
+            })
+            .collect()
     }
 
     /// The ray-form constraints of one observation, given its enclosed right-hand sides.

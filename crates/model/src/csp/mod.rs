@@ -20,7 +20,7 @@ pub use pose_exprs::PoseExprs;
 pub use range_to_base::RangeToBase;
 /// How [`Contraction::Joint`] chooses its row combinations (from `setloc-ctc`).
 pub use setloc_ctc::Combination;
-pub use solve::{DroneDomain, SolveOptions, pave_which, solve_drone};
+pub use solve::{DroneDomain, MaxOutliers, SolveOptions, pave_relaxed, pave_which, solve_drone};
 
 /// Indices of the pose components in the solver's box.
 pub mod dims {

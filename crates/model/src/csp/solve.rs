@@ -34,6 +34,49 @@ pub struct SolveOptions {
     /// cheaper, where 0.5 widens the three-landmark drone of the four-drone scenario and 0
     /// widens the hull with more boxes (figures in `bench/RESULTS.md`).
     pub fixpoint_ratio: f64,
+    /// How many of the drone's own measurements (image points and the base range) may be
+    /// wrong. Default `Fixed(0)`: all must hold (the paper's CSP).
+    pub max_outliers: MaxOutliers,
+}
+
+/// How many of a drone's measurements may be outliers (outside their bounds), see
+/// [`DroneCsp::build_relaxed`] for what counts as one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MaxOutliers {
+    /// At most this many: the domain holds the truth whenever at most `q` measurements are
+    /// wrong.
+    Fixed(usize),
+    /// The smallest `q` for which the domain is non-empty (GOMNE, Jaulin's guaranteed
+    /// outlier minimal number estimator), reported in [`DroneDomain::outliers`]: the domain
+    /// holds the truth whenever at most that many measurements are wrong.
+    Auto,
+}
+
+impl Default for MaxOutliers {
+    fn default() -> Self {
+        MaxOutliers::Fixed(0)
+    }
+}
+
+impl std::str::FromStr for MaxOutliers {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        if s == "auto" {
+            return Ok(MaxOutliers::Auto);
+        }
+        s.parse::<usize>().map(MaxOutliers::Fixed).map_err(|_| {
+            format!("`{s}` is not a number of outliers: give a non-negative integer or `auto`")
+        })
+    }
+}
+
+impl std::fmt::Display for MaxOutliers {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MaxOutliers::Fixed(q) => write!(f, "{q}"),
+            MaxOutliers::Auto => f.write_str("auto"),
+        }
+    }
 }
 
 impl Default for SolveOptions {
@@ -47,6 +90,7 @@ impl Default for SolveOptions {
             attitude_eps: [f64::INFINITY; 3],
             max_boxes: setloc_ctc::DEFAULT_MAX_BOXES,
             fixpoint_ratio: 0.3,
+            max_outliers: MaxOutliers::default(),
         }
     }
 }
@@ -96,6 +140,10 @@ pub struct DroneDomain {
     pub z: Interval,
     /// Wall time of the solve (ms).
     pub solve_ms: f64,
+    /// How many of the drone's measurements the domain allows to be wrong (the `q` of
+    /// [`MaxOutliers`] used; with `Auto`, the smallest that gave a non-empty domain). 0 for a
+    /// base-only fallback.
+    pub outliers: usize,
 }
 
 impl DroneDomain {
@@ -137,22 +185,43 @@ pub fn solve_drone(
     extra: &[(Expr, Interval)],
 ) -> Result<DroneDomain, PaverError> {
     let start = Instant::now();
-    let (status, paving) = if drone.image.is_empty() {
-        (
-            DomainStatus::BaseOnly,
-            pave_which(scn, drone, opts, Which::BaseOnly, extra, None)?,
-        )
+    let which = if drone.image.is_empty() {
+        Which::BaseOnly
     } else {
-        let sp = pave_which(scn, drone, opts, Which::ImageAndBase, extra, None)?;
-        if sp.is_empty() {
-            (
-                DomainStatus::BaseOnly,
-                pave_which(scn, drone, opts, Which::BaseOnly, extra, None)?,
-            )
-        } else {
-            (DomainStatus::Ok, sp)
+        Which::ImageAndBase
+    };
+    let (mut sp, mut q) = match opts.max_outliers {
+        MaxOutliers::Fixed(q) => (pave_relaxed(scn, drone, opts, which, extra, None, q)?, q),
+        MaxOutliers::Auto => {
+            // q = m keeps the prior box (or the extra constraints' set): the search ends.
+            let m = DroneCsp::n_measurements(drone, which);
+            let dim = DroneCsp::initial_box(drone, opts.attitude).len();
+            let mut found = (
+                Subpaving::from_boxes(dim, Vec::new(), Default::default()),
+                0,
+            );
+            for q in 0..=m {
+                let sp = pave_relaxed(scn, drone, opts, which, extra, None, q)?;
+                if !sp.is_empty() {
+                    found = (sp, q);
+                    break;
+                }
+            }
+            found
         }
     };
+    let mut status = if which == Which::ImageAndBase {
+        DomainStatus::Ok
+    } else {
+        DomainStatus::BaseOnly
+    };
+    if sp.is_empty() && which == Which::ImageAndBase {
+        // More wrong measurements than allowed: the paper's fallback, the base range alone.
+        sp = pave_which(scn, drone, opts, Which::BaseOnly, extra, None)?;
+        status = DomainStatus::BaseOnly;
+        q = 0;
+    }
+    let paving = sp;
     let status = if paving.is_empty() {
         DomainStatus::Empty
     } else {
@@ -169,6 +238,7 @@ pub fn solve_drone(
         paving,
         z,
         solve_ms: start.elapsed().as_secs_f64() * 1e3,
+        outliers: q,
     })
 }
 
@@ -182,6 +252,20 @@ pub fn pave_which(
     extra: &[(Expr, Interval)],
     x0: Option<&IntervalBox>,
 ) -> Result<Subpaving, PaverError> {
+    pave_relaxed(scn, drone, opts, which, extra, x0, 0)
+}
+
+/// As [`pave_which`], allowing `q` of the drone's measurements to be wrong
+/// ([`DroneCsp::build_relaxed`]); `q = 0` is [`pave_which`] itself.
+pub fn pave_relaxed(
+    scn: &Scenario,
+    drone: &DroneMeas,
+    opts: &SolveOptions,
+    which: Which,
+    extra: &[(Expr, Interval)],
+    x0: Option<&IntervalBox>,
+    q: usize,
+) -> Result<Subpaving, PaverError> {
     // The arc alone is a thin 2-D set paved by many small boxes: there the centred form and the
     // fixpoint cost more than they save (same boxes, twice the time), so plain HC4 is used.
     let arc_only = which == Which::BaseOnly && extra.is_empty();
@@ -194,21 +278,32 @@ pub fn pave_which(
         contraction,
         ..opts.csp_form()
     };
+    let unconstrained = || {
+        let x0 = x0
+            .cloned()
+            .unwrap_or_else(|| DroneCsp::initial_box(drone, opts.attitude));
+        Ok(Subpaving::from_boxes(
+            x0.len(),
+            vec![x0],
+            Default::default(),
+        ))
+    };
+    if q > 0 {
+        return match DroneCsp::build_relaxed(scn, drone, which, form, extra, q) {
+            Some((mut ctc, b0, _)) if fixpoint_ratio > 0.0 => {
+                let mut ctc = CtcFixpoint::new(&mut ctc, fixpoint_ratio).max_iter(8);
+                opts.paver().pave(x0.unwrap_or(&b0), &mut ctc)
+            }
+            Some((mut ctc, b0, _)) => opts.paver().pave(x0.unwrap_or(&b0), &mut ctc),
+            None => unconstrained(),
+        };
+    }
     match DroneCsp::build(scn, drone, which, form, extra) {
         Some(mut csp) if fixpoint_ratio > 0.0 => {
             let mut ctc = CtcFixpoint::new(&mut csp.ctc, fixpoint_ratio).max_iter(8);
             opts.paver().pave(x0.unwrap_or(&csp.x0), &mut ctc)
         }
         Some(mut csp) => opts.paver().pave(x0.unwrap_or(&csp.x0), &mut csp.ctc),
-        None => {
-            let x0 = x0
-                .cloned()
-                .unwrap_or_else(|| DroneCsp::initial_box(drone, opts.attitude));
-            Ok(Subpaving::from_boxes(
-                x0.len(),
-                vec![x0],
-                Default::default(),
-            ))
-        }
+        None => unconstrained(),
     }
 }

@@ -41,6 +41,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         no_lp: false,
         fixpoint: SolveOptions::default().fixpoint_ratio,
         max_boxes: a.max_boxes,
+        max_outliers: a.max_outliers,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)

@@ -63,6 +63,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             }),
             fixpoint_ratio: s.fixpoint,
             max_boxes: s.max_boxes,
+            max_outliers: s.max_outliers,
             ..Default::default()
         },
         cooperate,
