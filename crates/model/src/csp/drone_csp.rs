@@ -6,6 +6,9 @@ use setloc_ctc::{Combination, CtcCentred, CtcHc4, CtcJoint, CtcRelaxed, CtcTape,
 use setloc_interval::{Interval, IntervalBox};
 use std::ops::Range;
 
+/// The constraint-index ranges of a drone's measurements, one per image point and the base range.
+type MeasurementGroups = Vec<Range<usize>>;
+
 /// Which measurements enter the CSP.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Which {
@@ -126,7 +129,7 @@ impl DroneCsp {
         which: Which,
         form: CspForm,
         extra: &[(Expr, Interval)],
-    ) -> Option<(Vec<(Expr, Interval)>, Vec<Range<usize>>)> {
+    ) -> Option<(Vec<(Expr, Interval)>, MeasurementGroups)> {
         let pose = PoseExprs::new(drone, form.attitude);
         let mut cs: Vec<(Expr, Interval)> = Vec::new();
         let mut groups = Vec::new();
