@@ -140,8 +140,8 @@ proptest! {
                 }
                 Fault::Shift(du, dv) => {
                     let k = k % n;
-                    d.image[k].u = d.image[k].u + Interval::from(du);
-                    d.image[k].v = d.image[k].v + Interval::from(dv);
+                    d.image[k].u += Interval::from(du);
+                    d.image[k].v += Interval::from(dv);
                     wrong.insert(k);
                 }
             }
