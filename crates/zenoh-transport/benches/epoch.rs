@@ -1,0 +1,161 @@
+#![allow(missing_docs)] // criterion_group! generates undocumented items
+//! One cooperative epoch (own solves done beforehand) with every drone an actor, over the
+//! in-process `ChannelBus` and over Zenoh peers on 127.0.0.1 (full mesh, TCP): Codac's four
+//! drones and a simulated 16-drone epoch, eps 0.05. Prints messages and bytes per epoch;
+//! criterion gives the latency. Run: `cargo bench -p setloc-zenoh --bench epoch`.
+
+use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
+use setloc_coop::*;
+use setloc_model::Scenario;
+use setloc_model::csp::SolveOptions;
+use setloc_wire::{FleetId, FleetKey};
+use setloc_zenoh::{PeerConfig, ZenohTransport};
+use std::net::TcpListener;
+use std::sync::Arc;
+use std::time::Duration;
+
+const TIMEOUT: Duration = Duration::from_secs(30);
+
+fn opts() -> CoopOptions {
+    CoopOptions {
+        solve: SolveOptions {
+            eps: 0.05,
+            yaw_eps: 0.05,
+            ..Default::default()
+        },
+        cooperate: false,
+        ..Default::default()
+    }
+}
+
+fn codac() -> Arc<Scenario> {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testdata/codac/coop_scenario.json");
+    Arc::new(Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}")))
+}
+
+fn simulated(drones: usize) -> Arc<Scenario> {
+    let ds = setloc_model::simulate(&setloc_model::SimConfig {
+        drones,
+        duration_s: 0.2,
+        ..Default::default()
+    })
+    .unwrap();
+    Arc::new(ds.epochs[0].scenario.clone())
+}
+
+/// Full mesh of `n` peers on free loopback ports.
+fn mesh(n: usize) -> Vec<PeerConfig> {
+    let held: Vec<TcpListener> = (0..n)
+        .map(|_| TcpListener::bind("127.0.0.1:0").unwrap())
+        .collect();
+    let ports: Vec<u16> = held
+        .iter()
+        .map(|l| l.local_addr().unwrap().port())
+        .collect();
+    drop(held);
+    let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
+    (0..n)
+        .map(|k| PeerConfig {
+            listen: vec![ep(ports[k])],
+            connect: ports[..k].iter().map(|&p| ep(p)).collect(),
+            gossip: false,
+            ..Default::default()
+        })
+        .collect()
+}
+
+fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
+    let own = solve_epoch(scn, &opts()).unwrap().drones;
+    let ids: Vec<u32> = own.iter().map(|e| e.id()).collect();
+    let nbrs: Vec<Vec<u32>> = own
+        .iter()
+        .map(|e| e.neighbours().iter().map(|n| n.id).collect())
+        .collect();
+    let (max_rounds, diameter) = (opts().max_rounds, ids.len() as u32);
+    let mut g = c.benchmark_group(name);
+    // A 16-drone epoch over Zenoh takes most of a second (see the crate's commit log).
+    g.sample_size(if ids.len() > 4 { 10 } else { 20 });
+
+    let run_bus = |fleet: &mut Vec<Estimator>| {
+        let bus = ChannelBus::fleet(&ids, &nbrs, Faults::NONE);
+        run_actors(fleet, bus, max_rounds, diameter, TIMEOUT).unwrap()
+    };
+    let out = run_bus(&mut own.clone());
+    eprintln!(
+        "{name}, ChannelBus: {} rounds, {} protocol messages per epoch",
+        out.rounds, out.messages
+    );
+    g.bench_function("epoch over ChannelBus", |b| {
+        b.iter_batched(
+            || own.clone(),
+            |mut f| run_bus(&mut f),
+            BatchSize::SmallInput,
+        )
+    });
+
+    let fleet_id = FleetId::new("bench").unwrap();
+    let key = FleetKey::from_bytes(b"benchmark fleet key, 32 bytes!!").unwrap();
+    let mut links: Vec<ZenohTransport> = mesh(ids.len())
+        .iter()
+        .zip(&ids)
+        .zip(&nbrs)
+        .map(|((p, &id), n)| {
+            ZenohTransport::open(p, fleet_id.clone(), id, key.clone(), Some(n)).unwrap()
+        })
+        .collect();
+    // Each epoch has its own time: frames still in flight from the previous one are dropped.
+    // Returns the outcome and the frames and bytes the links sent during the epoch.
+    let mut time = 0.0;
+    let mut run_zenoh = |fleet: &mut Vec<Estimator>| {
+        time += 1.0;
+        let sent = |links: &[ZenohTransport]| {
+            links.iter().fold((0, 0), |(f, b), l| {
+                (f + l.traffic().sent, b + l.traffic().sent_bytes)
+            })
+        };
+        let (f0, b0) = sent(&links);
+        for l in links.iter_mut() {
+            l.set_time(time);
+        }
+        let out = run_actors(
+            fleet,
+            links.iter_mut().collect(),
+            max_rounds,
+            diameter,
+            TIMEOUT,
+        )
+        .unwrap();
+        let (f1, b1) = sent(&links);
+        (out, f1 - f0, b1 - b0)
+    };
+    // Warm-up epoch (connections, subscriptions), then one for the traffic figures.
+    run_zenoh(&mut own.clone());
+    let (out, frames, bytes) = run_zenoh(&mut own.clone());
+    eprintln!(
+        "{name}, Zenoh: {} rounds, {} protocol messages; {frames} frames, {bytes} bytes per epoch",
+        out.rounds, out.messages
+    );
+    g.bench_function("epoch over Zenoh (loopback)", |b| {
+        b.iter_batched(
+            || own.clone(),
+            |mut f| run_zenoh(&mut f),
+            BatchSize::SmallInput,
+        )
+    });
+    g.finish();
+    let rejected: u64 = links.iter().map(|l| l.rejections().rejected()).sum();
+    assert_eq!(rejected, 0, "{name}: honest frames rejected");
+}
+
+fn bench(c: &mut Criterion) {
+    bench_fleet(c, "4 drones (Codac)", &codac());
+    bench_fleet(c, "16 drones (simulated)", &simulated(16));
+}
+
+criterion_group! {
+    name = benches;
+    config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(5));
+    targets = bench
+}
+criterion_main!(benches);
