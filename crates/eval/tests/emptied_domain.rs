@@ -22,6 +22,7 @@ fn inconsistent_range() -> Epoch {
     Epoch {
         t: 0.0,
         tracking_failure: vec![false; scn.drones.len()],
+        wrong_boxes: Vec::new(),
         scenario: scn,
     }
 }

@@ -3,11 +3,16 @@
 //!
 //! ```text
 //! { "schema": "setloc-dataset/1", "config": <SimConfig>,
-//!   "epochs": [ { "t": f64, "scenario": <scenario v1, drones[k].tracking_failure: bool> } ] }
+//!   "epochs": [ { "t": f64, "scenario": <scenario v1, drones[k].tracking_failure: bool>,
+//!                 "wrong_boxes"?: [ {"drone": id, "offset": [dx, dy]} ] } ] }
 //! ```
 //! Each `scenario` is a scenario file of `schema_version: 1` (a superset: every drone also
 //! carries `tracking_failure`, absent ⇒ false), validated by the same rules, with error paths
-//! prefixed by `epochs[k].scenario.`.
+//! prefixed by `epochs[k].scenario.`. `wrong_boxes` (absent ⇒ none) lists the drones that
+//! broadcast a wrong position box in that epoch ([`Epoch::broadcast_offset`]).
+//!
+//! Whether each measurement holds its bound is read off the truth the scenario carries
+//! ([`crate::bounds_check`]); a solver reads neither.
 
 use std::path::Path;
 
@@ -16,7 +21,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Ctx, DataError};
 use crate::interchange::RawScenario;
 use crate::scenario::Scenario;
-use crate::simconfig::SimConfig;
+use crate::simconfig::{MAX_COORD_M, SimConfig};
 
 /// The `schema` tag of a dataset file.
 pub const DATASET_SCHEMA: &str = "setloc-dataset/1";
@@ -40,6 +45,34 @@ pub struct Epoch {
     /// Per drone (aligned with `scenario.drones`): true iff its image points violate their
     /// bounds in this epoch (evaluation only; a solver must not read it).
     pub tracking_failure: Vec<bool>,
+    /// The drones that broadcast a wrong position box in this epoch (an injected fault, at
+    /// most one entry per drone, in drone order; empty without).
+    pub wrong_boxes: Vec<WrongBox>,
+}
+
+/// A drone that broadcasts a wrong position box: a fault of its cooperation software, not of
+/// its measurements. Its own domain is unaffected; the box it sends its neighbours is its
+/// position box moved by `offset`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct WrongBox {
+    /// The drone's id.
+    pub drone: u32,
+    /// Horizontal offset `[dx, dy]` (m) added to the box it sends.
+    pub offset: [f64; 2],
+}
+
+impl Epoch {
+    /// The offset `[dx, dy]` (m) the drone at `index` of `scenario.drones` adds to the position
+    /// box it broadcasts, if it broadcasts a wrong one in this epoch. Only the cooperation's
+    /// sending side may use it (`setloc_coop::Estimator::set_broadcast_offset`): a receiver
+    /// must not know.
+    pub fn broadcast_offset(&self, index: usize) -> Option<[f64; 2]> {
+        let id = self.scenario.drones.get(index)?.id;
+        self.wrong_boxes
+            .iter()
+            .find(|w| w.drone == id)
+            .map(|w| w.offset)
+    }
 }
 
 #[derive(Serialize, Deserialize)]
@@ -53,6 +86,8 @@ struct RawDataset {
 struct RawEpoch {
     t: f64,
     scenario: RawScenario,
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    wrong_boxes: Vec<WrongBox>,
 }
 
 impl Dataset {
@@ -95,10 +130,12 @@ impl Dataset {
                 .iter()
                 .map(|d| d.tracking_failure.unwrap_or(false))
                 .collect();
+            check_wrong_boxes(&e.wrong_boxes, &scenario, &ctx, k)?;
             epochs.push(Epoch {
                 t: e.t,
                 scenario,
                 tracking_failure,
+                wrong_boxes: e.wrong_boxes.clone(),
             });
         }
         Ok(Dataset {
@@ -130,7 +167,12 @@ impl Dataset {
             for (d, f) in scenario.drones.iter_mut().zip(&e.tracking_failure) {
                 d.tracking_failure = Some(*f);
             }
-            epochs.push(RawEpoch { t: e.t, scenario });
+            check_wrong_boxes(&e.wrong_boxes, &e.scenario, &ctx, k)?;
+            epochs.push(RawEpoch {
+                t: e.t,
+                scenario,
+                wrong_boxes: e.wrong_boxes.clone(),
+            });
         }
         Ok(RawDataset {
             schema: DATASET_SCHEMA.to_string(),
@@ -153,6 +195,41 @@ impl Dataset {
         w.write_all(b"\n").map_err(io)?;
         w.flush().map_err(io)
     }
+}
+
+/// Each wrong box names a drone of the scenario, once, with a finite offset within
+/// [`MAX_COORD_M`]; errors name `epochs[k].wrong_boxes[m]`.
+fn check_wrong_boxes(
+    boxes: &[WrongBox],
+    scn: &Scenario,
+    ctx: &Ctx,
+    k: usize,
+) -> Result<(), DataError> {
+    for (m, w) in boxes.iter().enumerate() {
+        let path = format!("epochs[{k}].wrong_boxes[{m}]");
+        if scn.drone(w.drone).is_none() {
+            return Err(ctx.invalid(
+                format!("{path}.drone"),
+                w.drone,
+                "no drone has this id",
+            ));
+        }
+        if boxes[..m].iter().any(|o| o.drone == w.drone) {
+            return Err(ctx.invalid(
+                format!("{path}.drone"),
+                w.drone,
+                "a drone broadcasts one box per epoch",
+            ));
+        }
+        if !w.offset.iter().all(|x| x.is_finite() && x.abs() <= MAX_COORD_M) {
+            return Err(ctx.invalid(
+                format!("{path}.offset"),
+                format!("{:?}", w.offset),
+                format!("must be finite and within ±{MAX_COORD_M} m"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn prefixed(err: DataError, k: usize) -> DataError {

@@ -12,7 +12,8 @@
 //! * [`result`]: the result format `setloc-result/1`;
 //! * [`sim`] ([`SimConfig`], [`Trajectory`](trajectory::Trajectory)) and [`Dataset`]: a seeded
 //!   fleet simulator of the paper's experiment and its multi-epoch file format
-//!   `setloc-dataset/1` (`docs/dataset.md`);
+//!   `setloc-dataset/1` (`docs/dataset.md`), with injected faults ([`FaultConfig`]) and
+//!   their ground truth ([`bounds_check`]: which measurements hold their bounds);
 //! * [`csp`]: one drone's constraint satisfaction problem — each sensor's measurement as
 //!   `(expression, target)` pairs over the pose box, compiled into one tape and contracted by
 //!   the contractors [`csp::Contraction`] composes (`setloc-ctc`'s `CtcHc4 & CtcCentred &
@@ -30,6 +31,7 @@
 //! assert!(cam.in_image(u, v));
 //! ```
 
+pub mod bounds_check;
 pub mod camera;
 pub mod csp;
 pub mod dataset;
@@ -41,14 +43,17 @@ pub mod result;
 pub mod scenario;
 pub mod sim;
 pub mod simconfig;
+pub mod simconfig_file;
+mod simfaults;
 pub mod trajectory;
 mod validate;
 
 pub use camera::Camera;
-pub use dataset::{Dataset, Epoch};
+pub use dataset::{Dataset, Epoch, WrongBox};
 pub use error::DataError;
 pub use frames::{Pose, RigidTransform, rot_wb};
 pub use result::{Box3, DomainStatus, DroneResult, ResultFile};
 pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
 pub use sim::{SimLimits, simulate, simulate_within};
-pub use simconfig::{FailureEpisode, FailureKind, RandomFailures, SimConfig};
+pub use simconfig_file::read_sim_config;
+pub use simconfig::{FailureEpisode, FailureKind, FaultConfig, RandomFailures, SimConfig};

@@ -8,10 +8,13 @@
 //!
 //! Noise: `value = truth + U(−b, b)`, interval `[value − b, value + b]` rounded outward and
 //! hulled with the truth (a no-op except at the last ulp), so **the truth is inside every
-//! interval** unless the drone's image is under a [`FailureKind::Shift`] episode. Distance
-//! intervals are clamped to `lo >= 0`. Yaw prior: compass `m = yaw + U(−b/2, b/2)`, prior
-//! `[m − b, m + b]` with `b = yaw_prior`. Prior x, y: the room. One ChaCha8 stream drives
-//! everything, in a fixed order: same config ⇒ byte-identical dataset.
+//! interval** unless the drone's image is under a [`FailureKind::Shift`] episode or a fault
+//! is injected ([`FaultConfig`]: wrong associations, shifted images, NLOS ranges, wrong
+//! broadcast boxes; drawn in [`crate::simfaults`]). Distance intervals are clamped to
+//! `lo >= 0`. Yaw prior: compass `m = yaw + U(−b/2, b/2)`, prior `[m − b, m + b]` with
+//! `b = yaw_prior`. Prior x, y: the room. One ChaCha8 stream drives everything but the faults,
+//! which have a stream of their own, each in a fixed order: same config ⇒ byte-identical
+//! dataset, and the same noise at any fault rate.
 //!
 //! Bounded: the configuration is checked ([`SimConfig::check`]) and the size of the dataset
 //! estimated (an upper bound, [`estimated_bytes`]) before any epoch is allocated; a dataset
@@ -26,11 +29,12 @@ use rand_chacha::ChaCha8Rng;
 use setloc_interval::Interval;
 
 use crate::camera::Camera;
-use crate::dataset::{Dataset, Epoch};
+use crate::dataset::{Dataset, Epoch, WrongBox};
 use crate::error::{Ctx, DataError};
 use crate::frames::Pose;
 use crate::scenario::{DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
-use crate::simconfig::{FailureEpisode, FailureKind, SimConfig};
+use crate::simconfig::{FailureEpisode, FailureKind, FaultConfig, SimConfig};
+use crate::simfaults::{DroneDraws, PointDraws, RangeDraws, biased_range, fault_stream};
 use crate::trajectory::{Trajectory, uniform};
 
 /// The `generator` name written into simulated scenarios.
@@ -72,6 +76,10 @@ mod part_bytes {
     pub const IMAGE_POINT: f64 = 560.0;
     /// An inter-drone range.
     pub const RANGE: f64 = 260.0;
+    /// The injected faults' settings in the config.
+    pub const FAULTS: f64 = 400.0;
+    /// One wrong broadcast box of an epoch.
+    pub const WRONG_BOX: f64 = 120.0;
 }
 
 /// An upper bound on the size (bytes) of the dataset file of `cfg`, with at most
@@ -82,12 +90,18 @@ pub fn estimated_bytes(cfg: &SimConfig, ranges_per_epoch: usize) -> f64 {
     let epochs = (cfg.duration_s * cfg.rate_hz).round();
     let (n, m) = (cfg.drones as f64, cfg.landmarks as f64);
     let items = (cfg.failures.len() + cfg.no_base_dist.len()) as f64;
+    let (faults, wrong_box) = if cfg.faults.is_default() {
+        (0.0, 0.0)
+    } else {
+        (FAULTS, WRONG_BOX)
+    };
     CONFIG
+        + faults
         + CONFIG_ITEM * items
         + epochs
             * (EPOCH
                 + LANDMARK * m
-                + n * (DRONE + IMAGE_POINT * m)
+                + n * (DRONE + IMAGE_POINT * m + wrong_box)
                 + RANGE * ranges_per_epoch as f64)
 }
 
@@ -165,8 +179,9 @@ pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, D
         episodes,
         pairs,
     };
+    let mut faults = fault_stream(cfg.seed);
     let epochs = (0..cfg.epochs())
-        .map(|k| world.epoch(&mut rng, k as f64 / cfg.rate_hz))
+        .map(|k| world.epoch(&mut rng, &mut faults, k as f64 / cfg.rate_hz))
         .collect();
     Ok(Dataset {
         config: cfg.clone(),
@@ -283,7 +298,9 @@ fn distance(rng: &mut impl Rng, truth: f64, b: f64) -> Interval {
     Interval::new(d.inf().max(0.0), d.sup())
 }
 
-fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
+/// The Euclidean distance, as the simulator computes every true range (so a reader that
+/// recomputes one from the true poses gets the same bits).
+pub(crate) fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
     (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
 }
 
@@ -299,16 +316,24 @@ struct World<'a> {
 }
 
 impl World<'_> {
-    fn epoch(&self, rng: &mut impl Rng, t: f64) -> Epoch {
+    /// Epoch at `t`: noise from `rng`, faults from `faults`.
+    fn epoch(&self, rng: &mut impl Rng, faults: &mut impl Rng, t: f64) -> Epoch {
         let cfg = self.cfg;
         let poses: Vec<Pose> = self.trajectories.iter().map(|tr| tr.pose(t)).collect();
         let mut drones = Vec::with_capacity(poses.len());
         let mut tracking_failure = Vec::with_capacity(poses.len());
+        let mut wrong_boxes = Vec::new();
         for (k, pose) in poses.iter().enumerate() {
             let fail = self.episodes[k]
                 .iter()
                 .find(|e| e.start_s <= t && t < e.end_s);
-            let (d, failed) = self.drone(rng, k, pose, fail.map(|e| e.kind));
+            let (d, failed, offset) = self.drone(rng, faults, k, pose, fail.map(|e| e.kind));
+            if let Some(offset) = offset {
+                wrong_boxes.push(WrongBox {
+                    drone: d.id,
+                    offset,
+                });
+            }
             drones.push(d);
             tracking_failure.push(failed);
         }
@@ -316,7 +341,7 @@ impl World<'_> {
         for &(i, j) in &self.pairs {
             let truth = dist3(poses[i].position(), poses[j].position());
             if truth <= cfg.comm_range_m {
-                let d = distance(rng, truth, cfg.bounds.inter_dist);
+                let d = range(rng, faults, &cfg.faults, truth, cfg.bounds.inter_dist);
                 inter_dist.push(InterDist {
                     i: drones[i].id,
                     j: drones[j].id,
@@ -345,33 +370,49 @@ impl World<'_> {
             t,
             scenario,
             tracking_failure,
+            wrong_boxes,
         }
     }
 
-    /// One drone's measurements; the flag is true iff a reported image point misses its truth.
+    /// One drone's measurements, the flag true iff a reported image point misses its truth,
+    /// and the offset of its broadcast box if it broadcasts a wrong one.
     fn drone(
         &self,
         rng: &mut impl Rng,
+        faults: &mut impl Rng,
         k: usize,
         pose: &Pose,
         fail: Option<FailureKind>,
-    ) -> (DroneMeas, bool) {
+    ) -> (DroneMeas, bool, Option<[f64; 2]>) {
         let (cfg, b) = (self.cfg, self.cfg.bounds);
-        let shift = (fail == Some(FailureKind::Shift)).then(|| {
+        let episode_shift = (fail == Some(FailureKind::Shift)).then(|| {
             let (m, a) = (uniform(rng, cfg.shift_px), uniform(rng, [0.0, TAU]));
             (m * a.cos(), m * a.sin())
         });
+        let draws = DroneDraws::draw(faults);
+        let shift = match fail {
+            Some(_) => episode_shift,
+            None => draws.shift(&cfg.faults, cfg.shift_px),
+        };
+        let in_view: Vec<(usize, (f64, f64))> = (self.landmarks.iter().enumerate())
+            .filter_map(|(n, l)| Some((n, sees(cfg, &self.camera, pose, *l)?)))
+            .collect();
+        let true_pixels: Vec<(f64, f64)> = in_view.iter().map(|&(_, p)| p).collect();
+        let size = (self.camera.width as f64, self.camera.height as f64);
         let mut image = Vec::new();
         let mut failed = false;
-        for (n, l) in self.landmarks.iter().enumerate() {
-            let Some((tu, tv)) = sees(cfg, &self.camera, pose, *l) else {
-                continue;
-            };
+        for (slot, &(n, (tu, tv))) in in_view.iter().enumerate() {
+            let point = PointDraws::draw(faults);
             if fail == Some(FailureKind::Blind) {
                 continue;
             }
             let (u, v) = match shift {
-                None => (bounded(rng, tu, b.pixel), bounded(rng, tv, b.pixel)),
+                None => {
+                    let healthy = (bounded(rng, tu, b.pixel), bounded(rng, tv, b.pixel));
+                    point
+                        .wrong_association(&cfg.faults, slot, &true_pixels, b.pixel, size)
+                        .unwrap_or(healthy)
+                }
                 Some((du, dv)) => {
                     let u =
                         Interval::centered(tu + du + uniform(rng, [-b.pixel, b.pixel]), b.pixel);
@@ -393,7 +434,8 @@ impl World<'_> {
             });
         }
         let base = dist3(pose.position(), cfg.base_station);
-        let base_dist = (!cfg.no_base_dist.contains(&k)).then(|| distance(rng, base, b.base_dist));
+        let base_dist = (!cfg.no_base_dist.contains(&k))
+            .then(|| range(rng, faults, &cfg.faults, base, b.base_dist));
         let compass = pose.yaw + uniform(rng, [-b.yaw_prior / 2.0, b.yaw_prior / 2.0]);
         let yaw = Interval::centered(compass, b.yaw_prior).convex_hull(Interval::point(pose.yaw));
         let [rx, ry, _] = cfg.room;
@@ -411,6 +453,21 @@ impl World<'_> {
                 yaw,
             },
         };
-        (meas, failed)
+        (meas, failed, draws.wrong_box(&cfg.faults))
+    }
+}
+
+/// A UWB range: [`distance`], or with an NLOS bias if one is injected (`faults` drawn from the
+/// fault stream either way).
+fn range(
+    rng: &mut impl Rng,
+    faults: &mut impl Rng,
+    cfg: &FaultConfig,
+    truth: f64,
+    b: f64,
+) -> Interval {
+    match RangeDraws::draw(faults).nlos_bias(cfg) {
+        Some(bias) => biased_range(rng, truth, b, bias),
+        None => distance(rng, truth, b),
     }
 }

@@ -56,6 +56,104 @@ pub struct SimConfig {
     pub failures: Vec<FailureEpisode>,
     /// Random failure episodes for the drones without explicit ones.
     pub random_failures: RandomFailures,
+    /// Injected faults beyond the episodes (all rates 0 by default; absent in the file ⇒
+    /// the default, and written only when not the default, so a dataset without injected
+    /// faults is the same file as before they existed).
+    #[serde(default, skip_serializing_if = "FaultConfig::is_default")]
+    pub faults: FaultConfig,
+}
+
+/// Faults injected at random, each with its own rate (a probability in `[0, 1]`), drawn from
+/// a generator stream of their own: the noise of every measurement is the same at any rate,
+/// and with one seed the faults of a lower rate are a subset of those of a higher one.
+///
+/// A fault is an injected *cause*; whether a measurement then violates its bound is read off
+/// the truth ([`crate::bounds_check`]), e.g. an NLOS bias below the bound is no violation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FaultConfig {
+    /// Per image point: the tracker reports the pixel of another landmark in view (a random
+    /// pixel of the image if none) as this landmark. Not applied to a shifted image.
+    pub wrong_association_rate: f64,
+    /// Per drone and epoch outside a failure episode: every image point shifted by
+    /// [`SimConfig::shift_px`], as in a [`FailureKind::Shift`] episode.
+    pub shift_rate: f64,
+    /// Per UWB range (to the base and between drones): a positive non-line-of-sight bias
+    /// drawn uniformly in [`FaultConfig::nlos_bias_m`] is added to the measured value.
+    pub nlos_rate: f64,
+    /// `[lo, hi]` of the NLOS bias (m). The range violates its bound `b` for certain when
+    /// `lo > 2b` (the noise is within `±b`); the default `[0.2, 1.0]` does at `b = 0.05`.
+    pub nlos_bias_m: [f64; 2],
+    /// Per drone and epoch: the drone broadcasts its position box offset horizontally by a
+    /// vector of length in [`FaultConfig::wrong_box_offset_m`] (random direction); its own
+    /// domain is untouched (`Epoch::broadcast_offset`).
+    pub wrong_box_rate: f64,
+    /// `[lo, hi]` of the length of a wrong box's offset (m).
+    pub wrong_box_offset_m: [f64; 2],
+}
+
+impl Default for FaultConfig {
+    fn default() -> Self {
+        FaultConfig {
+            wrong_association_rate: 0.0,
+            shift_rate: 0.0,
+            nlos_rate: 0.0,
+            // MILUV's UWB ranges: 99th percentile of the error +0.96 m.
+            nlos_bias_m: [0.2, 1.0],
+            wrong_box_rate: 0.0,
+            wrong_box_offset_m: [0.5, 2.0],
+        }
+    }
+}
+
+impl FaultConfig {
+    /// True for the default (no fault injected).
+    pub fn is_default(&self) -> bool {
+        *self == FaultConfig::default()
+    }
+
+    /// `(json name, value)` of every rate.
+    pub fn rates(&self) -> [(&'static str, f64); 4] {
+        [
+            ("wrong_association_rate", self.wrong_association_rate),
+            ("shift_rate", self.shift_rate),
+            ("nlos_rate", self.nlos_rate),
+            ("wrong_box_rate", self.wrong_box_rate),
+        ]
+    }
+
+    /// `(json name, [lo, hi])` of every magnitude range (m).
+    pub fn ranges(&self) -> [(&'static str, [f64; 2]); 2] {
+        [
+            ("nlos_bias_m", self.nlos_bias_m),
+            ("wrong_box_offset_m", self.wrong_box_offset_m),
+        ]
+    }
+
+    /// Checks every rate (finite, in `[0, 1]`) and range (finite, `0 <= lo <= hi <=`
+    /// [`MAX_COORD_M`]); errors name `faults.<field>`.
+    pub(crate) fn check_in(&self, ctx: &Ctx) -> Result<(), DataError> {
+        for (name, p) in self.rates() {
+            if !(p.is_finite() && (0.0..=1.0).contains(&p)) {
+                return Err(ctx.invalid(
+                    format!("faults.{name}"),
+                    p,
+                    "a probability: must be in [0, 1]",
+                ));
+            }
+        }
+        for (name, [lo, hi]) in self.ranges() {
+            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= MAX_COORD_M)
+            {
+                return Err(ctx.invalid(
+                    format!("faults.{name}"),
+                    format!("[{lo}, {hi}]"),
+                    format!("need finite 0 <= lo <= hi <= {MAX_COORD_M} m"),
+                ));
+            }
+        }
+        Ok(())
+    }
 }
 
 /// A time window in which one drone's image tracking fails.
@@ -143,6 +241,7 @@ impl Default for SimConfig {
                 min_s: 0.6,
                 max_s: 2.0,
             },
+            faults: FaultConfig::default(),
         }
     }
 }
@@ -301,6 +400,6 @@ impl SimConfig {
                 "need 0 <= min_s <= max_s",
             ));
         }
-        Ok(())
+        self.faults.check_in(ctx)
     }
 }

@@ -143,11 +143,60 @@ pub struct SimSettings {
     pub radio_range: Option<f64>,
 }
 
+/// Injected faults of `setloc sim` (defaults: none). Rates are probabilities in [0, 1].
+#[derive(Debug, Clone, Default, clap::Args)]
+pub struct FaultSettings {
+    /// Probability that an image point is a wrong association: the pixel of another landmark
+    /// in view (a random pixel if none) reported as this one [default: 0].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub wrong_association_rate: Option<f64>,
+    /// Probability that a drone's image is shifted in an epoch (every point offset by 15-40
+    /// px, as in a shift episode) [default: 0].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub shift_rate: Option<f64>,
+    /// Probability that a UWB range (to the base or between drones) has a positive
+    /// non-line-of-sight bias [default: 0].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub nlos_rate: Option<f64>,
+    /// Range of the NLOS bias (m), uniform [default: 0.2:1.0, beyond the ±0.05 m bound].
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range, allow_hyphen_values = true)]
+    pub nlos_bias: Option<[f64; 2]>,
+    /// Outliers among the measurements: sets both --wrong-association-rate and --nlos-rate.
+    #[arg(long, value_name = "P", allow_negative_numbers = true, conflicts_with_all = ["wrong_association_rate", "nlos_rate"])]
+    pub outlier_rate: Option<f64>,
+    /// Probability that a drone broadcasts a wrong position box in an epoch (its own domain
+    /// unaffected) [default: 0].
+    #[arg(long, value_name = "P", allow_negative_numbers = true)]
+    pub wrong_box_rate: Option<f64>,
+    /// Range of the length of a wrong box's horizontal offset (m) [default: 0.5:2.0].
+    #[arg(long, value_name = "LO:HI", value_parser = parse_range, allow_hyphen_values = true)]
+    pub wrong_box_offset: Option<[f64; 2]>,
+}
+
+/// `LO:HI`, two numbers (their values are checked with the config, naming the flag).
+fn parse_range(s: &str) -> Result<[f64; 2], String> {
+    let (lo, hi) = s
+        .split_once(':')
+        .ok_or_else(|| "expected LO:HI, two numbers separated by a colon".to_string())?;
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .map_err(|_| format!("{t:?} is not a number (expected LO:HI)"))
+    };
+    Ok([num(lo)?, num(hi)?])
+}
+
 /// `setloc sim`.
 #[derive(Debug, clap::Args)]
 pub struct SimArgs {
+    /// Simulator configuration (JSON, the `config` object of a dataset; absent fields take
+    /// the defaults). The flags override it.
+    #[arg(long, value_name = "SIMCONFIG.json")]
+    pub config: Option<PathBuf>,
     #[command(flatten)]
     pub sim: SimSettings,
+    #[command(flatten)]
+    pub faults: FaultSettings,
     /// Output dataset file.
     #[arg(long, value_name = "DATASET.json")]
     pub out: PathBuf,

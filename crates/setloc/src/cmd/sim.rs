@@ -1,13 +1,14 @@
 //! `setloc sim`: run the seeded simulator and write a dataset.
 
 use super::Outcome;
-use crate::cli::{SimArgs, SimSettings};
+use crate::cli::{FaultSettings, SimArgs, SimSettings};
 use anyhow::{Result, bail};
-use setloc_model::{SimConfig, SimLimits, simulate_within};
+use setloc_model::{FaultConfig, SimConfig, SimLimits, read_sim_config, simulate_within};
 
-/// The simulator configuration: the model's defaults, overridden by the flags given (the
-/// real-valued ones checked here, to name the flag; the model checks the whole config).
-pub fn config(s: &SimSettings) -> Result<SimConfig> {
+/// The simulator configuration: `base` (the model's defaults or a config file), overridden
+/// by the flags given (the real-valued ones checked here, to name the flag; the model checks
+/// the whole config).
+pub fn config(base: SimConfig, s: &SimSettings) -> Result<SimConfig> {
     for (flag, v) in [
         ("--duration", s.duration),
         ("--rate", s.rate),
@@ -19,7 +20,7 @@ pub fn config(s: &SimSettings) -> Result<SimConfig> {
             bail!("{flag} = {v}: must be finite and > 0");
         }
     }
-    let mut cfg = SimConfig::default();
+    let mut cfg = base;
     if let Some(n) = s.drones {
         cfg.drones = n;
         // The default explicit episodes name drone R1; keep them only if it exists.
@@ -43,13 +44,60 @@ pub fn config(s: &SimSettings) -> Result<SimConfig> {
     Ok(cfg)
 }
 
+/// `faults` overridden by the fault flags given, each checked here to name the flag: a rate
+/// finite in [0, 1], a range `LO:HI` finite with `0 <= LO <= HI`.
+pub fn faults(mut f: FaultConfig, s: &FaultSettings) -> Result<FaultConfig> {
+    let rate = |flag: &str, p: Option<f64>| -> Result<Option<f64>> {
+        match p {
+            Some(p) if !(p.is_finite() && (0.0..=1.0).contains(&p)) => {
+                bail!("{flag} = {p}: a probability, must be in [0, 1]")
+            }
+            _ => Ok(p),
+        }
+    };
+    if let Some(p) = rate("--outlier-rate", s.outlier_rate)? {
+        f.wrong_association_rate = p;
+        f.nlos_rate = p;
+    }
+    for (flag, p, slot) in [
+        (
+            "--wrong-association-rate",
+            s.wrong_association_rate,
+            &mut f.wrong_association_rate,
+        ),
+        ("--shift-rate", s.shift_rate, &mut f.shift_rate),
+        ("--nlos-rate", s.nlos_rate, &mut f.nlos_rate),
+        ("--wrong-box-rate", s.wrong_box_rate, &mut f.wrong_box_rate),
+    ] {
+        if let Some(p) = rate(flag, p)? {
+            *slot = p;
+        }
+    }
+    for (flag, r, slot) in [
+        ("--nlos-bias", s.nlos_bias, &mut f.nlos_bias_m),
+        ("--wrong-box-offset", s.wrong_box_offset, &mut f.wrong_box_offset_m),
+    ] {
+        let Some([lo, hi]) = r else { continue };
+        if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi) {
+            bail!("{flag} = {lo}:{hi}: need finite 0 <= LO <= HI (m)");
+        }
+        *slot = [lo, hi];
+    }
+    Ok(f)
+}
+
 /// Runs `setloc sim`.
 pub fn run(a: &SimArgs) -> Result<Outcome> {
     let mb = a.max_output_mb;
     if !(mb.is_finite() && mb > 0.0) {
         bail!("--max-output-mb = {mb}: must be finite and > 0");
     }
-    let cfg = config(&a.sim)?;
+    let base = match &a.config {
+        Some(path) => read_sim_config(path)?,
+        None => SimConfig::default(),
+    };
+    let mut cfg = config(base, &a.sim)?;
+    cfg.faults = faults(cfg.faults, &a.faults)?;
     let limits = SimLimits {
         max_bytes: (mb * 1e6) as u64,
     };
