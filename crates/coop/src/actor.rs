@@ -153,7 +153,7 @@ impl<'a, T: Transport> Actor<'a, T> {
         self.publish(PositionMsg {
             from: id,
             round,
-            pos: self.est.position(),
+            pos: self.est.broadcast(),
             changed: true,
             last_change,
             latest_change: latest,
@@ -204,7 +204,7 @@ impl<'a, T: Transport> Actor<'a, T> {
             self.publish(PositionMsg {
                 from: id,
                 round,
-                pos: self.est.position(),
+                pos: self.est.broadcast(),
                 changed,
                 last_change,
                 latest_change: latest,
@@ -214,7 +214,7 @@ impl<'a, T: Transport> Actor<'a, T> {
         let fin = PositionMsg {
             from: id,
             round,
-            pos: self.est.position(),
+            pos: self.est.broadcast(),
             changed: false,
             last_change,
             latest_change: latest,

@@ -47,6 +47,9 @@ pub struct Estimator {
     /// The drone's own constraints (built on first use), re-applied to every box after the
     /// inter-distances: a box must satisfy both, and each sharpens the other.
     own: Option<CtcTape>,
+    /// Fault injection: `[dx, dy]` (m) added to every box this drone sends (see
+    /// [`Estimator::set_broadcast_offset`]).
+    broadcast_offset: Option<[f64; 2]>,
 }
 
 impl Estimator {
@@ -71,6 +74,7 @@ impl Estimator {
             scn,
             index,
             own: None,
+            broadcast_offset: None,
         }
     }
 
@@ -84,9 +88,29 @@ impl Estimator {
         &self.neighbours
     }
 
-    /// The position box `(x, y, z)` to send.
+    /// The drone's position box `(x, y, z)`: the hull of its domain.
     pub fn position(&self) -> [Interval; 3] {
         self.domain.position_hull()
+    }
+
+    /// Fault injection (a simulated faulty drone, e.g. from a dataset's `wrong_boxes`,
+    /// `setloc_model::Epoch::broadcast_offset`): every box this drone sends is its position box
+    /// moved by `[dx, dy]` (m). Its own domain, and what it does with its neighbours' boxes,
+    /// are unchanged; `None` (the default) sends the true box.
+    pub fn set_broadcast_offset(&mut self, offset: Option<[f64; 2]>) {
+        self.broadcast_offset = offset;
+    }
+
+    /// The box `(x, y, z)` this drone sends its neighbours: [`Estimator::position`], moved by
+    /// the broadcast offset if one is set (an empty box stays empty).
+    pub fn broadcast(&self) -> [Interval; 3] {
+        let [x, y, z] = self.position();
+        match self.broadcast_offset {
+            Some([dx, dy]) if !x.is_empty() && !y.is_empty() => {
+                [x + Interval::point(dx), y + Interval::point(dy), z]
+            }
+            _ => [x, y, z],
+        }
     }
 
     /// Contracts the domain with the neighbours' position boxes `(id, box)` (unknown ids and

@@ -67,7 +67,7 @@ pub fn cooperate(fleet: &mut [Estimator], max_rounds: u32) -> Result<FleetOutcom
             outcome.truncated = true;
             return Ok(outcome);
         }
-        let boxes: Vec<[Interval; 3]> = fleet.iter().map(|e| e.position()).collect();
+        let boxes: Vec<[Interval; 3]> = fleet.iter().map(|e| e.broadcast()).collect();
         let next: Vec<Result<bool, PaverError>> = fleet
             .par_iter_mut()
             .zip(nbr_index.par_iter())

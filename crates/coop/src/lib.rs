@@ -5,7 +5,10 @@
 //! send; a drone whose box shrank re-sends it; the fleet iterates to a fixed point.
 //!
 //! * [`Estimator`]: one drone's pure logic — its domain, its measured ranges to neighbours,
-//!   [`Estimator::refine`] with a neighbour's box. No I/O, no clock.
+//!   [`Estimator::refine`] with a neighbour's box. No I/O, no clock. What it sends is
+//!   [`Estimator::broadcast`]: its position box, moved by an offset when a simulated fault is
+//!   injected ([`Estimator::set_broadcast_offset`], from a dataset's `wrong_boxes`); its own
+//!   domain never sees the offset.
 //! * [`cooperate`]: the synchronous, deterministic fixed point over a fleet (round `r` uses the
 //!   boxes of round `r − 1`), used by `setloc solve` and the evaluation (`setloc-eval`).
 //! * [`Transport`] and [`run_actors`]: the same protocol with each drone an independent actor

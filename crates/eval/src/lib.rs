@@ -14,7 +14,11 @@
 //!   cooperation, each domain measured by [`DomainEval`] (box count, hull widths, error,
 //!   containment of the truth).
 //! * [`table1`]: [`Table1`], the means per fleet size and drone ([`CellStats`]).
-//! * [`report`]: Table 1 as text, `table1.csv`, `table1.json`, `epochs.csv`.
+//! * [`faults`]: Table 2, [`FaultSummary`]: per fleet size, containment, empty domains and
+//!   width of the healthy drone-epochs (own measurements within their bounds, from the
+//!   dataset's truth) apart from the faulty ones.
+//! * [`report`]: Table 1 as text, `table1.csv`, `table1.json`, `epochs.csv`; Table 2 as text,
+//!   `faults.csv`, `faults.json`.
 //!
 //! The figures are drawn by the `setloc` binary from [`DatasetEval`]: drawing needs a plotting
 //! library and an embedded font, which a user of the numbers should not have to build.
@@ -35,6 +39,7 @@
 //! ```
 
 mod error;
+pub mod faults;
 pub mod record;
 pub mod report;
 pub mod run;
@@ -42,6 +47,7 @@ pub mod select;
 pub mod table1;
 
 pub use error::EvalError;
+pub use faults::{FaultRow, FaultSummary};
 pub use record::{DomainEval, DroneEpoch};
 pub use run::{
     DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,

@@ -1,6 +1,7 @@
 //! The evaluation's outputs: Table 1 as text ([`table1_text`], printed by the CLI) and as files
 //! (`table1.csv`, `table1.json`: [`write_table1`]; one row per drone-epoch in `epochs.csv`:
-//! [`write_epochs_csv`]).
+//! [`write_epochs_csv`]); Table 2, the fault summary, likewise ([`faults_text`],
+//! `faults.csv`, `faults.json`: [`write_faults`]).
 
 use serde::Serialize;
 use setloc_coop::{CoopOptions, Refinement};
@@ -8,6 +9,7 @@ use std::fmt::Write;
 use std::path::{Path, PathBuf};
 
 use crate::EvalError;
+use crate::faults::FaultSummary;
 use crate::record::DroneEpoch;
 use crate::table1::{CellStats, Table1};
 
@@ -160,6 +162,99 @@ pub fn write_table1(
     Ok(vec![csv_path, json_path])
 }
 
+fn share(n: usize, of: usize) -> String {
+    if of == 0 {
+        "-".to_string()
+    } else {
+        format!("{n}/{of} ({:.1}%)", 100.0 * n as f64 / of as f64)
+    }
+}
+
+/// Table 2 as text (printed by `eval` and `demo` after Table 1).
+pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Table 2: fault summary over {epochs} epochs: drone-epochs whose own measurements all \
+         hold their bounds (healthy) and the others (faulty), after cooperation\n"
+    );
+    let _ = writeln!(
+        s,
+        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8}",
+        "",
+        "healthy: truth inside",
+        "empty",
+        "width m",
+        "own w. m",
+        "faulty: truth inside",
+        "empty",
+        "w.box",
+        "ms/drone"
+    );
+    for r in &t.rows {
+        let _ = writeln!(
+            s,
+            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1}",
+            fleet_label(r.fleet),
+            share(r.healthy_contained, r.healthy),
+            r.healthy_empty,
+            opt(r.healthy_mean_width, 3),
+            opt(r.healthy_own_mean_width, 3),
+            share(r.faulty_contained, r.faulty),
+            r.faulty_empty,
+            r.sent_wrong_box,
+            r.mean_ms
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n(width: mean max(wx, wy) of the healthy non-empty domains after cooperation; own w.: \
+         of their own domains before it; w.box: drone-epochs that broadcast a wrong box)\n"
+    );
+    s
+}
+
+/// Writes `faults.csv` and `faults.json` (Table 2) to `dir` (which must exist); returns their
+/// paths.
+pub fn write_faults(
+    dir: &Path,
+    t: &FaultSummary,
+    epochs: usize,
+    coop: &CoopOptions,
+) -> Result<Vec<PathBuf>, EvalError> {
+    let csv_path = dir.join("faults.csv");
+    let csv_err = |source| EvalError::Csv {
+        path: csv_path.clone(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(&csv_path).map_err(csv_err)?;
+    for r in &t.rows {
+        w.serialize(r).map_err(csv_err)?;
+    }
+    w.flush().map_err(|e| csv_err(e.into()))?;
+    let json_path = dir.join("faults.json");
+    let json = serde_json::json!({
+        "schema": "setloc-faults/1",
+        "epochs": epochs,
+        "eps": coop.solve.eps,
+        "yaw_eps": coop.solve.yaw_eps,
+        "method": method_name(coop.method),
+        "healthy": "drone-epochs whose own measurements (z, roll, pitch, priors, base range, image points, ranges to drones of the fleet) all hold their bounds, from the dataset's truth; faulty: the others",
+        "containment": "truth (x, y, yaw) inside a box of the final domain (after cooperation); an empty domain does not contain it",
+        "width": WIDTH_DEFINITION,
+        "own_width": "the same for the healthy drone-epochs' own domains, before cooperation",
+        "sent_wrong_box": "drone-epochs that broadcast a wrong position box (injected)",
+        "time": "own solve + cooperation wall time / fleet size, ms",
+        "rows": &t.rows,
+    });
+    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises") + "\n";
+    std::fs::write(&json_path, text).map_err(|source| EvalError::Write {
+        path: json_path.clone(),
+        source,
+    })?;
+    Ok(vec![csv_path, json_path])
+}
+
 /// One row of `epochs.csv`.
 #[derive(Serialize)]
 struct EpochRow {
@@ -184,6 +279,10 @@ struct EpochRow {
     own_ms: f64,
     coop_ms: f64,
     rounds: u32,
+    // Ground truth of the faults, last: the columns before are as they always were.
+    own_bounds_hold: Option<bool>,
+    n_bad_meas: Option<usize>,
+    sent_wrong_box: bool,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -217,6 +316,9 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             own_ms: r.own_ms,
             coop_ms: r.coop_ms,
             rounds: r.rounds,
+            own_bounds_hold: r.own_bounds_hold,
+            n_bad_meas: r.n_bad_meas,
+            sent_wrong_box: r.sent_wrong_box,
         })
         .map_err(err)?;
     }

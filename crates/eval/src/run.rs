@@ -14,6 +14,7 @@ use crate::select::sub_fleet;
 use rayon::prelude::*;
 use setloc_coop::{CoopOptions, cooperate, estimators};
 use setloc_ctc::PaverError;
+use setloc_model::bounds_check::violated_bounds;
 use setloc_model::csp::{DroneDomain, solve_drone};
 use setloc_model::result::{Box3, box3};
 use setloc_model::{Dataset, DomainStatus, Epoch};
@@ -90,6 +91,10 @@ pub fn evaluate_epoch(
         }
         let sub = Arc::new(sub_fleet(scn, k));
         let mut fleet = estimators(&sub, own[..k].to_vec(), &opts.coop);
+        // an injected wrong broadcast box: moves what the drone sends, not its domain
+        for (i, e) in fleet.iter_mut().enumerate() {
+            e.set_broadcast_offset(epoch.broadcast_offset(i));
+        }
         let start = Instant::now();
         let outcome = cooperate(&mut fleet, opts.coop.max_rounds)?;
         let coop_ms = start.elapsed().as_secs_f64() * 1e3;
@@ -97,6 +102,8 @@ pub fn evaluate_epoch(
         let fleet_failure = (0..k).any(failed);
         for (i, (e, d)) in fleet.iter().zip(&own).enumerate() {
             let truth = sub.drones[i].true_pose.as_ref();
+            // the ranges of the sub-fleet only: a drone outside it is no neighbour here
+            let bad = violated_bounds(&sub, i).map(|b| b.len());
             out.records.push(DroneEpoch {
                 fleet: k,
                 epoch: index,
@@ -106,6 +113,9 @@ pub fn evaluate_epoch(
                 status: e.domain.status,
                 tracking_failure: failed(i),
                 fleet_failure,
+                own_bounds_hold: bad.map(|n| n == 0),
+                n_bad_meas: bad,
+                sent_wrong_box: epoch.broadcast_offset(i).is_some(),
                 blind: sub.drones[i].image.is_empty(),
                 own: DomainEval::of(d.boxes3(), truth),
                 coop: DomainEval::of(e.domain.boxes3(), truth),

@@ -47,9 +47,13 @@ pub fn violated_bounds(scn: &Scenario, index: usize) -> Option<Vec<Measurement>>
             bad.push(m);
         }
     };
-    let yaw_held = [p.yaw, p.yaw - std::f64::consts::TAU, p.yaw + std::f64::consts::TAU]
-        .iter()
-        .any(|&y| d.prior.yaw.contains(y));
+    let yaw_held = [
+        p.yaw,
+        p.yaw - std::f64::consts::TAU,
+        p.yaw + std::f64::consts::TAU,
+    ]
+    .iter()
+    .any(|&y| d.prior.yaw.contains(y));
     check(d.z.contains(p.z), Measurement::Z);
     check(d.roll.contains(p.roll), Measurement::Roll);
     check(d.pitch.contains(p.pitch), Measurement::Pitch);

@@ -208,11 +208,7 @@ fn check_wrong_boxes(
     for (m, w) in boxes.iter().enumerate() {
         let path = format!("epochs[{k}].wrong_boxes[{m}]");
         if scn.drone(w.drone).is_none() {
-            return Err(ctx.invalid(
-                format!("{path}.drone"),
-                w.drone,
-                "no drone has this id",
-            ));
+            return Err(ctx.invalid(format!("{path}.drone"), w.drone, "no drone has this id"));
         }
         if boxes[..m].iter().any(|o| o.drone == w.drone) {
             return Err(ctx.invalid(
@@ -221,7 +217,11 @@ fn check_wrong_boxes(
                 "a drone broadcasts one box per epoch",
             ));
         }
-        if !w.offset.iter().all(|x| x.is_finite() && x.abs() <= MAX_COORD_M) {
+        if !w
+            .offset
+            .iter()
+            .all(|x| x.is_finite() && x.abs() <= MAX_COORD_M)
+        {
             return Err(ctx.invalid(
                 format!("{path}.offset"),
                 format!("{:?}", w.offset),

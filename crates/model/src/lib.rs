@@ -55,5 +55,5 @@ pub use frames::{Pose, RigidTransform, rot_wb};
 pub use result::{Box3, DomainStatus, DroneResult, ResultFile};
 pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
 pub use sim::{SimLimits, simulate, simulate_within};
-pub use simconfig_file::read_sim_config;
 pub use simconfig::{FailureEpisode, FailureKind, FaultConfig, RandomFailures, SimConfig};
+pub use simconfig_file::read_sim_config;

@@ -143,8 +143,7 @@ impl FaultConfig {
             }
         }
         for (name, [lo, hi]) in self.ranges() {
-            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= MAX_COORD_M)
-            {
+            if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi && hi <= MAX_COORD_M) {
                 return Err(ctx.invalid(
                     format!("faults.{name}"),
                     format!("[{lo}, {hi}]"),

@@ -128,7 +128,7 @@ impl RangeDraws {
     /// The NLOS bias (m) of this range, if one is injected.
     pub(crate) fn nlos_bias(&self, f: &FaultConfig) -> Option<f64> {
         let [lo, hi] = f.nlos_bias_m;
-        (self.hit < f.nlos_rate).then(|| lo + (hi - lo) * self.bias)
+        (self.hit < f.nlos_rate).then_some(lo + (hi - lo) * self.bias)
     }
 }
 

@@ -27,11 +27,7 @@ fn base() -> SimConfig {
 }
 
 fn with(faults: FaultConfig) -> Dataset {
-    simulate(&SimConfig {
-        faults,
-        ..base()
-    })
-    .unwrap()
+    simulate(&SimConfig { faults, ..base() }).unwrap()
 }
 
 /// `hits` of `n` trials is within 4 standard deviations of `n p`.
@@ -58,7 +54,10 @@ fn wrong_associations_at_their_rate_violate_their_bounds_and_nothing_else_change
         assert_eq!(a.scenario.inter_dist, b.scenario.inter_dist);
         assert!(b.wrong_boxes.is_empty());
         for (k, (da, db)) in a.scenario.drones.iter().zip(&b.scenario.drones).enumerate() {
-            assert_eq!((da.z, da.base_dist, da.prior), (db.z, db.base_dist, db.prior));
+            assert_eq!(
+                (da.z, da.base_dist, da.prior),
+                (db.z, db.base_dist, db.prior)
+            );
             assert_eq!(da.image.len(), db.image.len());
             let bad = violated_bounds(&b.scenario, k).unwrap();
             let mut any = false;
@@ -87,7 +86,10 @@ fn wrong_associations_at_their_rate_violate_their_bounds_and_nothing_else_change
         }
     }
     assert_rate("wrong associations", changed, points, p);
-    assert!(coincident * 50 < changed, "{coincident} of {changed} wrong points hold");
+    assert!(
+        coincident * 50 < changed,
+        "{coincident} of {changed} wrong points hold"
+    );
 }
 
 #[test]
@@ -188,7 +190,11 @@ fn faults_of_a_lower_rate_are_among_those_of_a_higher_one() {
                 violated_bounds(&a.scenario, k).unwrap(),
                 violated_bounds(&b.scenario, k).unwrap(),
             );
-            assert!(ba.iter().all(|m| bb.contains(m)), "t = {}: {ba:?} ⊄ {bb:?}", a.t);
+            assert!(
+                ba.iter().all(|m| bb.contains(m)),
+                "t = {}: {ba:?} ⊄ {bb:?}",
+                a.t
+            );
             (n_lo, n_hi) = (n_lo + ba.len(), n_hi + bb.len());
             if let Some(o) = a.broadcast_offset(k) {
                 assert_eq!(b.broadcast_offset(k), Some(o));
@@ -240,7 +246,12 @@ fn every_flag_agrees_with_the_truth_recomputed_from_the_poses() {
             agree(d.z, p.z, 0.0, is_bad(Measurement::Z));
             agree(d.prior.yaw, p.yaw, 0.0, is_bad(Measurement::Yaw));
             let base = dist(p.position(), s.base_station);
-            agree(d.base_dist.unwrap(), base, 1e-9, is_bad(Measurement::BaseDist));
+            agree(
+                d.base_dist.unwrap(),
+                base,
+                1e-9,
+                is_bad(Measurement::BaseDist),
+            );
             for (n, o) in d.image.iter().enumerate() {
                 let l = s.landmarks[o.landmark].pos.map(|i| i.mid());
                 let (tu, tv) = cam.project(&p, l).unwrap();
@@ -265,7 +276,10 @@ fn every_flag_agrees_with_the_truth_recomputed_from_the_poses() {
             }
         }
     }
-    assert!(violated > 500 && held > 10 * violated, "{held} held, {violated} violated");
+    assert!(
+        violated > 500 && held > 10 * violated,
+        "{held} held, {violated} violated"
+    );
 }
 
 #[test]
@@ -368,15 +382,27 @@ fn bad_fault_data_in_files_are_errors_naming_the_field() {
     assert_eq!((cfg.drones, cfg.faults.nlos_rate), (3, 0.25));
     assert_eq!(cfg.faults.nlos_bias_m, FaultConfig::default().nlos_bias_m);
     for (text, path, value) in [
-        (r#"{"faults": {"nlos_rat": 0.1}}"#, "faults.nlos_rat", "(a field)"),
+        (
+            r#"{"faults": {"nlos_rat": 0.1}}"#,
+            "faults.nlos_rat",
+            "(a field)",
+        ),
         (r#"{"faults": {"nlos_rate": 2}}"#, "faults.nlos_rate", "2"),
-        (r#"{"faults": {"shift_rate": "x"}}"#, "faults.shift_rate", "\"x\""),
+        (
+            r#"{"faults": {"shift_rate": "x"}}"#,
+            "faults.shift_rate",
+            "\"x\"",
+        ),
         (r#"{"faults": 0.1}"#, "faults", "0.1"),
     ] {
         let p = write("bad.json", text);
         let err = read_sim_config(&p).unwrap_err();
         assert!(err.to_string().contains(&p.display().to_string()), "{err}");
-        assert_eq!(invalid(Err::<(), _>(err)), (path.into(), value.into()), "{text}");
+        assert_eq!(
+            invalid(Err::<(), _>(err)),
+            (path.into(), value.into()),
+            "{text}"
+        );
     }
     // a dataset's wrong boxes: a known drone, once, a finite offset
     let ds = with(FaultConfig {
@@ -394,10 +420,16 @@ fn bad_fault_data_in_files_are_errors_naming_the_field() {
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["epochs"][0]["wrong_boxes"][3]["drone"] = 1.into();
     let err = Dataset::from_json_str(&v.to_string(), "d.json").unwrap_err();
-    assert_eq!(invalid(Err::<(), _>(err)).0, "epochs[0].wrong_boxes[3].drone");
+    assert_eq!(
+        invalid(Err::<(), _>(err)).0,
+        "epochs[0].wrong_boxes[3].drone"
+    );
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["epochs"][0]["wrong_boxes"][0]["offset"][0] = 1e300.into();
     let err = Dataset::from_json_str(&v.to_string(), "d.json").unwrap_err();
-    assert_eq!(invalid(Err::<(), _>(err)).0, "epochs[0].wrong_boxes[0].offset");
+    assert_eq!(
+        invalid(Err::<(), _>(err)).0,
+        "epochs[0].wrong_boxes[0].offset"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -1,5 +1,5 @@
-//! `setloc eval`: the paper's fleet-size experiment on a dataset (`setloc-eval`) — Table 1
-//! printed, tables (CSV, JSON) and figures written to a directory. This file wires the flags
+//! `setloc eval`: the paper's fleet-size experiment on a dataset (`setloc-eval`) — Table 1 and
+//! Table 2 (the fault summary) printed, tables (CSV, JSON) and figures written to a directory. This file wires the flags
 //! to the evaluation, shows the progress and prints.
 
 use super::{Outcome, coop_options};
@@ -8,7 +8,7 @@ use crate::eval_figures;
 use anyhow::{Context, Result};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use setloc_coop::CoopOptions;
-use setloc_eval::{EvalOptions, Table1, evaluate_dataset, report};
+use setloc_eval::{EvalOptions, FaultSummary, Table1, evaluate_dataset, report};
 use setloc_model::Dataset;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -31,7 +31,7 @@ pub fn print_files(files: &[PathBuf]) {
     }
 }
 
-/// Evaluates `ds`, prints Table 1 and writes tables and figures to `dir`; returns the files.
+/// Evaluates `ds`, prints Tables 1 and 2 and writes tables and figures to `dir`; returns the files.
 pub fn evaluate(
     ds: &Dataset,
     coop: &CoopOptions,
@@ -65,6 +65,8 @@ pub fn evaluate(
 
     let t1 = Table1::from_records(&ev.records);
     print!("{}", report::table1_text(&t1, ds.epochs.len(), coop));
+    let t2 = FaultSummary::from_records(&ev.records);
+    print!("{}", report::faults_text(&t2, ds.epochs.len()));
     println!(
         "evaluated {} epochs x fleet sizes {:?} in {secs:.1} s",
         ds.epochs.len(),
@@ -72,6 +74,7 @@ pub fn evaluate(
     );
 
     let mut files = report::write_table1(dir, &t1, ds.epochs.len(), coop)?;
+    files.extend(report::write_faults(dir, &t2, ds.epochs.len(), coop)?);
     files.push(report::write_epochs_csv(dir, &ev.records)?);
     files.extend(eval_figures::draw(ds, &ev, &fleet_sizes, dir)?);
     Ok(files)

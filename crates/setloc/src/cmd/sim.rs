@@ -75,7 +75,11 @@ pub fn faults(mut f: FaultConfig, s: &FaultSettings) -> Result<FaultConfig> {
     }
     for (flag, r, slot) in [
         ("--nlos-bias", s.nlos_bias, &mut f.nlos_bias_m),
-        ("--wrong-box-offset", s.wrong_box_offset, &mut f.wrong_box_offset_m),
+        (
+            "--wrong-box-offset",
+            s.wrong_box_offset,
+            &mut f.wrong_box_offset_m,
+        ),
     ] {
         let Some([lo, hi]) = r else { continue };
         if !(lo.is_finite() && hi.is_finite() && 0.0 <= lo && lo <= hi) {

@@ -1,0 +1,192 @@
+//! Table 2, the fault summary ([`FaultSummary::from_records`]): per fleet size, the drone-epochs
+//! whose own measurements all hold their bounds (*healthy*, [`DroneEpoch::own_bounds_hold`])
+//! apart from the others (*faulty*), after cooperation.
+//!
+//! The guarantee promises the truth inside every healthy drone's domain only if every
+//! neighbour is healthy too and sends its true box; Table 2 shows what is left of it when they
+//! are not: healthy containment below 100 % is damage done by the neighbours. The width cost
+//! of robustness is the healthy mean width against the own solves' (before cooperation).
+//!
+//! Detections (true and false alarms against the injected truth: `sent_wrong_box`, the
+//! neighbours' `own_bounds_hold`) belong here as further columns once the cooperation reports
+//! them; a drone-epoch without a truth (`own_bounds_hold = None`) is counted in neither group.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::record::DroneEpoch;
+
+/// One row of Table 2: one fleet size, all its drones and epochs.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FaultRow {
+    /// Fleet size.
+    pub fleet: usize,
+    /// Drone-epochs whose own measurements all hold their bounds.
+    pub healthy: usize,
+    /// Of those, final domains containing the truth.
+    pub healthy_contained: usize,
+    /// `healthy_contained / healthy`.
+    pub healthy_containment: Option<f64>,
+    /// Of those, empty final domains.
+    pub healthy_empty: usize,
+    /// Mean width `max(wx, wy)` of the healthy non-empty final domains (m).
+    pub healthy_mean_width: Option<f64>,
+    /// Mean width of the same drone-epochs' own domains, before cooperation (m).
+    pub healthy_own_mean_width: Option<f64>,
+    /// Drone-epochs with some measurement outside its bound.
+    pub faulty: usize,
+    /// Of those, final domains containing the truth.
+    pub faulty_contained: usize,
+    /// `faulty_contained / faulty`.
+    pub faulty_containment: Option<f64>,
+    /// Of those, empty final domains.
+    pub faulty_empty: usize,
+    /// Drone-epochs that broadcast a wrong box (healthy or not).
+    pub sent_wrong_box: usize,
+    /// Mean time per drone and epoch: own solve + share of the cooperation (ms).
+    pub mean_ms: f64,
+}
+
+#[derive(Default)]
+struct Sums {
+    row: FaultRow,
+    width: (f64, usize),
+    own_width: (f64, usize),
+    ms: (f64, usize),
+}
+
+impl Sums {
+    fn add(&mut self, r: &DroneEpoch) {
+        let row = &mut self.row;
+        self.ms = (self.ms.0 + r.own_ms + r.coop_ms, self.ms.1 + 1);
+        row.sent_wrong_box += usize::from(r.sent_wrong_box);
+        let contained = usize::from(r.coop.contains_truth == Some(true));
+        let empty = usize::from(r.coop.boxes == 0);
+        match r.own_bounds_hold {
+            Some(true) => {
+                row.healthy += 1;
+                row.healthy_contained += contained;
+                row.healthy_empty += empty;
+                if let Some(w) = r.coop.width() {
+                    self.width = (self.width.0 + w, self.width.1 + 1);
+                }
+                if let Some(w) = r.own.width() {
+                    self.own_width = (self.own_width.0 + w, self.own_width.1 + 1);
+                }
+            }
+            Some(false) => {
+                row.faulty += 1;
+                row.faulty_contained += contained;
+                row.faulty_empty += empty;
+            }
+            None => {}
+        }
+    }
+
+    fn finish(mut self, fleet: usize) -> FaultRow {
+        let mean = |(sum, n): (f64, usize)| (n > 0).then(|| sum / n as f64);
+        let r = &mut self.row;
+        r.fleet = fleet;
+        r.healthy_containment = mean((r.healthy_contained as f64, r.healthy));
+        r.faulty_containment = mean((r.faulty_contained as f64, r.faulty));
+        r.healthy_mean_width = mean(self.width);
+        r.healthy_own_mean_width = mean(self.own_width);
+        r.mean_ms = mean(self.ms).unwrap_or(0.0);
+        self.row
+    }
+}
+
+/// Table 2: one row per fleet size, by increasing size.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct FaultSummary {
+    /// The rows.
+    pub rows: Vec<FaultRow>,
+}
+
+impl FaultSummary {
+    /// Accumulates `records` (in the given order).
+    pub fn from_records<'a, I: IntoIterator<Item = &'a DroneEpoch>>(records: I) -> Self {
+        let mut sums: BTreeMap<usize, Sums> = BTreeMap::new();
+        for r in records {
+            sums.entry(r.fleet).or_default().add(r);
+        }
+        FaultSummary {
+            rows: sums.into_iter().map(|(k, s)| s.finish(k)).collect(),
+        }
+    }
+
+    /// The row of fleet size `fleet`.
+    pub fn row(&self, fleet: usize) -> Option<&FaultRow> {
+        self.rows.iter().find(|r| r.fleet == fleet)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::DomainEval;
+    use setloc_model::DomainStatus;
+
+    fn record(fleet: usize, holds: Option<bool>, width: Option<f64>, inside: bool) -> DroneEpoch {
+        let d = DomainEval {
+            boxes: usize::from(width.is_some()),
+            wx: width,
+            wy: width.map(|w| w / 2.0),
+            err: width.map(|_| 0.0),
+            contains_truth: Some(inside),
+        };
+        DroneEpoch {
+            fleet,
+            epoch: 0,
+            t: 0.0,
+            index: 0,
+            id: 1,
+            status: if width.is_some() {
+                DomainStatus::Ok
+            } else {
+                DomainStatus::Empty
+            },
+            tracking_failure: false,
+            fleet_failure: false,
+            own_bounds_hold: holds,
+            n_bad_meas: holds.map(|h| usize::from(!h)),
+            sent_wrong_box: holds == Some(true) && !inside,
+            blind: false,
+            own: DomainEval {
+                wx: Some(1.0),
+                wy: Some(1.0),
+                ..d
+            },
+            coop: d,
+            own_ms: 1.0,
+            coop_ms: 0.5,
+            rounds: 1,
+        }
+    }
+
+    #[test]
+    fn healthy_and_faulty_counted_apart() {
+        let recs = [
+            record(4, Some(true), Some(0.2), true),
+            record(4, Some(true), Some(0.4), false),
+            record(4, Some(true), None, false),
+            record(4, Some(false), Some(3.0), true),
+            record(4, Some(false), None, false),
+            record(4, None, Some(9.0), true),
+            record(1, Some(false), Some(1.0), false),
+        ];
+        let t = FaultSummary::from_records(&recs);
+        assert_eq!(t.rows.iter().map(|r| r.fleet).collect::<Vec<_>>(), [1, 4]);
+        let r = t.row(4).unwrap();
+        assert_eq!((r.healthy, r.healthy_contained, r.healthy_empty), (3, 1, 1));
+        assert_eq!((r.faulty, r.faulty_contained, r.faulty_empty), (2, 1, 1));
+        assert_eq!(r.healthy_containment, Some(1.0 / 3.0));
+        assert_eq!(r.faulty_containment, Some(0.5));
+        assert!((r.healthy_mean_width.unwrap() - 0.3).abs() < 1e-12);
+        assert_eq!(r.healthy_own_mean_width, Some(1.0));
+        assert_eq!((r.sent_wrong_box, r.mean_ms), (2, 1.5));
+        let r = t.row(1).unwrap();
+        assert_eq!((r.healthy, r.healthy_containment, r.faulty), (0, None, 1));
+    }
+}

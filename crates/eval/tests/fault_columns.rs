@@ -1,0 +1,153 @@
+//! The fault columns of `epochs.csv` (`own_bounds_hold`, `n_bad_meas`, `sent_wrong_box`) against
+//! the dataset's truth, checked here measurement by measurement without the model's
+//! `bounds_check`; Table 2 (`faults.csv`) against the rows of `epochs.csv`.
+
+use setloc_coop::CoopOptions;
+use setloc_eval::{EvalOptions, FaultSummary, evaluate_dataset, report};
+use setloc_model::csp::SolveOptions;
+use setloc_model::{Dataset, FaultConfig, Scenario, SimConfig, simulate};
+use std::collections::HashMap;
+
+fn faulty_dataset() -> Dataset {
+    simulate(&SimConfig {
+        drones: 4,
+        duration_s: 3.0,
+        seed: 5,
+        faults: FaultConfig {
+            wrong_association_rate: 0.1,
+            shift_rate: 0.05,
+            nlos_rate: 0.1,
+            wrong_box_rate: 0.1,
+            ..FaultConfig::default()
+        },
+        ..SimConfig::default()
+    })
+    .unwrap()
+}
+
+/// The number of drone `k`'s measurements outside their bounds when the first `fleet` drones
+/// cooperate (ranges to drones beyond the fleet are not measurements of this fleet).
+fn bad_measurements(s: &Scenario, k: usize, fleet: usize) -> usize {
+    let d = &s.drones[k];
+    let p = d.true_pose.unwrap();
+    let mut bad = [
+        d.z.contains(p.z),
+        d.roll.contains(p.roll),
+        d.pitch.contains(p.pitch),
+        d.prior.x.contains(p.x),
+        d.prior.y.contains(p.y),
+        d.prior.yaw.contains(p.yaw),
+    ]
+    .iter()
+    .filter(|&&held| !held)
+    .count();
+    let q = p.position();
+    let base = (0..3)
+        .map(|a| (q[a] - s.base_station[a]).powi(2))
+        .sum::<f64>()
+        .sqrt();
+    bad += usize::from(!d.base_dist.unwrap().contains(base));
+    for o in &d.image {
+        let (tu, tv) = o.true_uv.unwrap();
+        bad += usize::from(!(o.u.contains(tu) && o.v.contains(tv)));
+    }
+    let in_fleet = |id: u32| s.drones[..fleet].iter().any(|d| d.id == id);
+    for m in &s.inter_dist {
+        if (m.i == d.id || m.j == d.id) && in_fleet(m.i) && in_fleet(m.j) {
+            bad += usize::from(!m.d.contains(m.truth.unwrap()));
+        }
+    }
+    bad
+}
+
+#[test]
+fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
+    let ds = faulty_dataset();
+    let coop = CoopOptions {
+        solve: SolveOptions {
+            eps: 0.1,
+            yaw_eps: 0.1,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let opts = EvalOptions {
+        coop: coop.clone(),
+        fleet_sizes: vec![1, 4],
+        snapshots: vec![],
+    };
+    let ev = evaluate_dataset(&ds, &opts, &|| ()).unwrap();
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("fault_columns");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv =
+        std::fs::read_to_string(report::write_epochs_csv(&dir, &ev.records).unwrap()).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let (fleet, epoch, drone) = (col("fleet"), col("epoch"), col("drone"));
+    let (holds, n_bad, wrong) = (
+        col("own_bounds_hold"),
+        col("n_bad_meas"),
+        col("sent_wrong_box"),
+    );
+    let contains = col("contains_truth");
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), ds.epochs.len() * 5);
+    // per fleet: (healthy, healthy contained, faulty, faulty contained, wrong boxes)
+    let mut counts: HashMap<usize, [usize; 5]> = HashMap::new();
+    let (mut faulty_rows, mut range_only) = (0, 0);
+    for r in &rows {
+        let k: usize = r[fleet].parse().unwrap();
+        let e = &ds.epochs[r[epoch].parse::<usize>().unwrap()];
+        let id: u32 = r[drone].parse().unwrap();
+        let i = e.scenario.drones.iter().position(|d| d.id == id).unwrap();
+        let bad = bad_measurements(&e.scenario, i, k);
+        assert_eq!(
+            r[n_bad],
+            bad.to_string(),
+            "fleet {k}, t = {}, drone {id}",
+            e.t
+        );
+        assert_eq!(r[holds], (bad == 0).to_string());
+        let sent = e.wrong_boxes.iter().any(|w| w.drone == id);
+        assert_eq!(r[wrong], sent.to_string());
+        // a range fault makes a drone faulty only in a fleet where the range is measured
+        range_only += usize::from(k == 4 && bad > bad_measurements(&e.scenario, i, 1));
+        faulty_rows += usize::from(bad > 0);
+        let c = counts.entry(k).or_default();
+        let inside = usize::from(r[contains] == "true");
+        if bad == 0 {
+            c[0] += 1;
+            c[1] += inside;
+        } else {
+            c[2] += 1;
+            c[3] += inside;
+        }
+        c[4] += usize::from(sent);
+    }
+    assert!(
+        faulty_rows > 10 && range_only > 0,
+        "{faulty_rows} faulty, {range_only}"
+    );
+    let t2 = FaultSummary::from_records(&ev.records);
+    for r in &t2.rows {
+        let c = counts[&r.fleet];
+        assert_eq!(
+            [
+                r.healthy,
+                r.healthy_contained,
+                r.faulty,
+                r.faulty_contained,
+                r.sent_wrong_box
+            ],
+            c,
+            "fleet {}",
+            r.fleet
+        );
+    }
+    let files = report::write_faults(&dir, &t2, ds.epochs.len(), &coop).unwrap();
+    let faults_csv = std::fs::read_to_string(&files[0]).unwrap();
+    assert_eq!(faults_csv.lines().count(), 1 + 2);
+    let text = report::faults_text(&t2, ds.epochs.len());
+    assert!(text.starts_with("Table 2: fault summary"), "{text}");
+}

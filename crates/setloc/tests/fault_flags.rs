@@ -1,0 +1,155 @@
+//! `setloc sim` with injected faults, then `setloc eval`: Table 2 printed and written; bad
+//! fault flags and config files exit 2 naming the flag or field and the value; without fault
+//! flags the dataset is the one without faults, byte for byte.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn setloc(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_setloc"))
+        .args(args)
+        .output()
+        .expect("run setloc")
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh empty directory under the target dir, named after the test.
+fn temp_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+#[test]
+fn sim_with_faults_then_eval_prints_and_writes_table_2() {
+    let dir = temp_dir("faults_eval");
+    let ds = dir.join("ds.json");
+    let o = setloc(&[
+        "sim",
+        "--drones",
+        "3",
+        "--duration",
+        "2",
+        "--outlier-rate",
+        "0.2",
+        "--wrong-box-rate",
+        "0.2",
+        "--out",
+        s(&ds),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&ds).unwrap();
+    assert!(text.contains("\"nlos_rate\": 0.2") && text.contains("\"wrong_boxes\""));
+    let out = dir.join("eval");
+    let o = setloc(&[
+        "eval",
+        s(&ds),
+        "--eps",
+        "0.1",
+        "--figures-at",
+        "0",
+        "--quiet",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("Table 1:") && stdout.contains("Table 2: fault summary"));
+    let csv = std::fs::read_to_string(out.join("faults.csv")).unwrap();
+    assert!(csv.starts_with("fleet,healthy,healthy_contained,healthy_containment,healthy_empty"));
+    assert_eq!(csv.lines().count(), 1 + 3, "{csv}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("faults.json")).unwrap()).unwrap();
+    assert_eq!(json["schema"], "setloc-faults/1");
+    let r = &json["rows"][2];
+    assert_eq!(r["fleet"], 3);
+    let n = r["healthy"].as_u64().unwrap() + r["faulty"].as_u64().unwrap();
+    assert_eq!(n, 10 * 3);
+    assert!(r["faulty"].as_u64().unwrap() > 0 && r["sent_wrong_box"].as_u64().unwrap() > 0);
+    let epochs = std::fs::read_to_string(out.join("epochs.csv")).unwrap();
+    let header = epochs.lines().next().unwrap();
+    assert!(header.ends_with(",rounds,own_bounds_hold,n_bad_meas,sent_wrong_box"));
+}
+
+#[test]
+fn no_fault_flag_and_zero_rates_give_the_dataset_without_faults() {
+    let dir = temp_dir("faults_default");
+    let (a, b) = (dir.join("a.json"), dir.join("b.json"));
+    let o = setloc(&["sim", "--duration", "2", "--out", s(&a)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let o = setloc(&[
+        "sim",
+        "--duration",
+        "2",
+        "--outlier-rate",
+        "0",
+        "--shift-rate",
+        "0",
+        "--wrong-box-rate",
+        "0",
+        "--out",
+        s(&b),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+}
+
+#[test]
+fn bad_fault_flags_and_config_files_exit_2_naming_them() {
+    let dir = temp_dir("faults_bad");
+    let out = dir.join("x.json");
+    for (flags, expect) in [
+        (&["--nlos-rate", "NaN"][..], "--nlos-rate = NaN"),
+        (&["--shift-rate", "-0.1"][..], "--shift-rate = -0.1"),
+        (&["--wrong-box-rate", "1.5"][..], "--wrong-box-rate = 1.5"),
+        (&["--outlier-rate", "inf"][..], "--outlier-rate = inf"),
+        (
+            &["--wrong-association-rate", "2"][..],
+            "--wrong-association-rate = 2",
+        ),
+        (&["--nlos-bias", "1:0.5"][..], "--nlos-bias = 1:0.5"),
+        (
+            &["--wrong-box-offset", "-1:2"][..],
+            "--wrong-box-offset = -1:2",
+        ),
+        (&["--nlos-bias", "0.5"][..], "--nlos-bias"),
+        (
+            &["--outlier-rate", "0.1", "--nlos-rate", "0.1"][..],
+            "cannot be used with",
+        ),
+    ] {
+        let mut args = vec!["sim", "--out", s(&out)];
+        args.extend_from_slice(flags);
+        let o = setloc(&args);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}");
+        assert!(stderr(&o).contains(expect), "{flags:?}: {}", stderr(&o));
+    }
+    for (text, expect) in [
+        (
+            r#"{"faults": {"nlos_rate": -1}}"#,
+            "`faults.nlos_rate` = -1",
+        ),
+        (r#"{"faults": {"nlos_rat": 0.1}}"#, "`faults.nlos_rat`"),
+        (
+            r#"{"faults": {"wrong_box_offset_m": [2, 1]}}"#,
+            "`faults.wrong_box_offset_m` = [2, 1]",
+        ),
+        (r#"{"faults": "#, "cfg.json:1:"),
+    ] {
+        let cfg = dir.join("cfg.json");
+        std::fs::write(&cfg, text).unwrap();
+        let o = setloc(&["sim", "--config", s(&cfg), "--out", s(&out)]);
+        assert_eq!(o.status.code(), Some(2), "{text}");
+        let e = stderr(&o);
+        assert!(e.contains(s(&cfg)) && e.contains(expect), "{text}: {e}");
+    }
+    assert!(!out.exists());
+}
