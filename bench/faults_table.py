@@ -1,0 +1,79 @@
+#!/usr/bin/env python3
+"""The fault table of bench/faults_table.sh from the runs' epochs.csv files.
+
+Usage: faults_table.py MANIFEST.tsv
+MANIFEST: one run per line, tab-separated: fleet, rate, mode, seed, path of its epochs.csv.
+One row per (fleet, rate, mode), summed over the seeds: healthy drone-epochs (own_bounds_hold)
+with the truth inside their final domain, their empty domains, the faulty ones likewise, the
+mean width max(wx, wy) of the healthy non-empty domains after cooperation and of their own
+domains before it, and the mean time per drone-epoch (own solve + share of the cooperation).
+A column computed from further epochs.csv columns (detections, q used) goes in ROW below.
+"""
+import csv
+import sys
+from collections import defaultdict
+
+
+def pct(n, of):
+    return f"{n}/{of} ({100.0 * n / of:.1f}%)" if of else "-"
+
+
+def mean(xs):
+    return f"{sum(xs) / len(xs):.3f}" if xs else "-"
+
+
+def main(manifest):
+    groups = defaultdict(lambda: defaultdict(list))
+    order = []
+    seeds = defaultdict(set)
+    for line in open(manifest):
+        fleet, rate, mode, seed, path = line.rstrip("\n").split("\t")
+        key = (int(fleet), float(rate), mode)
+        if key not in groups:
+            order.append(key)
+        seeds[key].add(seed)
+        g = groups[key]
+        for r in csv.DictReader(open(path)):
+            if int(r["fleet"]) != key[0]:
+                continue
+            healthy = r["own_bounds_hold"] == "true"
+            side = "h" if healthy else "f"
+            inside = r["contains_truth"] == "true"
+            empty = r["status"] == "empty"
+            g[side + "_n"].append(1)
+            g[side + "_in"].append(int(inside))
+            g[side + "_empty"].append(int(empty))
+            if healthy and not empty:
+                g["h_w"].append(max(float(r["wx"]), float(r["wy"])))
+            if healthy and r["own_wx"]:
+                g["h_own_w"].append(max(float(r["own_wx"]), float(r["own_wy"])))
+            g["ms"].append(float(r["own_ms"]) + float(r["coop_ms"]))
+            g["bad"].append(int(r["n_bad_meas"] or 0))
+            g["wrong_box"].append(int(r["sent_wrong_box"] == "true"))
+    head = ["fleet", "rate", "mode", "seeds", "healthy: truth inside", "h.empty",
+            "faulty: truth inside", "f.empty", "h.width m", "h.own w. m", "ms/drone",
+            "bad meas", "w.box"]
+    rows = []
+    for key in order:
+        g = groups[key]
+        fleet, rate, mode = key
+        rows.append([
+            str(fleet), f"{100 * rate:g}%", mode, str(len(seeds[key])),
+            pct(sum(g["h_in"]), sum(g["h_n"])), str(sum(g["h_empty"])),
+            pct(sum(g["f_in"]), sum(g["f_n"])), str(sum(g["f_empty"])),
+            mean(g["h_w"]), mean(g["h_own_w"]), f"{sum(g['ms']) / max(len(g['ms']), 1):.1f}",
+            str(sum(g["bad"])), str(sum(g["wrong_box"])),
+        ])
+    widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
+    print("  ".join(h.rjust(w) for h, w in zip(head, widths)))
+    for r in rows:
+        print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
+    print("\nhealthy: drone-epochs whose own measurements (ranges to the fleet included) all hold "
+          "their bounds; widths: mean max(wx, wy) after cooperation, and of the own domains "
+          "before it; bad meas: measurements outside their bounds; w.box: wrong boxes sent")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    main(sys.argv[1])
