@@ -49,10 +49,11 @@ def main(manifest):
                 g["h_own_w"].append(max(float(r["own_wx"]), float(r["own_wy"])))
             g["ms"].append(float(r["own_ms"]) + float(r["coop_ms"]))
             g["bad"].append(int(r["n_bad_meas"] or 0))
+            g["bad_rng"].append(int(r["n_bad_ranges"] or 0))
             g["wrong_box"].append(int(r["sent_wrong_box"] == "true"))
     head = ["fleet", "rate", "mode", "seeds", "healthy: truth inside", "h.empty",
             "faulty: truth inside", "f.empty", "h.width m", "h.own w. m", "ms/drone",
-            "bad meas", "w.box"]
+            "bad meas", "bad rng", "w.box"]
     rows = []
     for key in order:
         g = groups[key]
@@ -62,15 +63,16 @@ def main(manifest):
             pct(sum(g["h_in"]), sum(g["h_n"])), str(sum(g["h_empty"])),
             pct(sum(g["f_in"]), sum(g["f_n"])), str(sum(g["f_empty"])),
             mean(g["h_w"]), mean(g["h_own_w"]), f"{sum(g['ms']) / max(len(g['ms']), 1):.1f}",
-            str(sum(g["bad"])), str(sum(g["wrong_box"])),
+            str(sum(g["bad"])), str(sum(g["bad_rng"])), str(sum(g["wrong_box"])),
         ])
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
     print("  ".join(h.rjust(w) for h, w in zip(head, widths)))
     for r in rows:
         print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
-    print("\nhealthy: drone-epochs whose own measurements (ranges to the fleet included) all hold "
-          "their bounds; widths: mean max(wx, wy) after cooperation, and of the own domains "
-          "before it; bad meas: measurements outside their bounds; w.box: wrong boxes sent")
+    print("\nhealthy: drone-epochs whose own measurements (those of the own solve: z, roll, pitch, "
+          "priors, base range, image points) all hold their bounds; widths: mean max(wx, wy) after cooperation, and of the own domains "
+          "before it; bad meas: own measurements outside their bounds; bad rng: inter-drone ranges "
+          "outside theirs (each counted at both ends); w.box: wrong boxes sent")
 
 
 if __name__ == "__main__":

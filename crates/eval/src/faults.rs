@@ -7,9 +7,10 @@
 //! are not: healthy containment below 100 % is damage done by the neighbours. The width cost
 //! of robustness is the healthy mean width against the own solves' (before cooperation).
 //!
-//! Detections (true and false alarms against the injected truth: `sent_wrong_box`, the
-//! neighbours' `own_bounds_hold`) belong here as further columns once the cooperation reports
-//! them; a drone-epoch without a truth (`own_bounds_hold = None`) is counted in neither group.
+//! Detections (true and false alarms against the injected truth: `n_faulty_neighbours`,
+//! `sent_wrong_box`, the neighbours' `own_bounds_hold`) belong here as further columns once the
+//! cooperation reports them; a drone-epoch without a truth (`own_bounds_hold = None`) is
+//! counted in neither group.
 
 use std::collections::BTreeMap;
 
@@ -151,6 +152,8 @@ mod tests {
             fleet_failure: false,
             own_bounds_hold: holds,
             n_bad_meas: holds.map(|h| usize::from(!h)),
+            n_bad_ranges: Some(0),
+            n_faulty_neighbours: Some(0),
             sent_wrong_box: holds == Some(true) && !inside,
             blind: false,
             own: DomainEval {

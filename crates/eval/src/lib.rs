@@ -17,6 +17,8 @@
 //! * [`faults`]: Table 2, [`FaultSummary`]: per fleet size, containment, empty domains and
 //!   width of the healthy drone-epochs (own measurements within their bounds, from the
 //!   dataset's truth) apart from the faulty ones.
+//! * [`truth`]: the ground truth of the faults per drone and fleet ([`fleet_truth`]: own
+//!   measurements outside their bounds, bad ranges, faulty neighbours, wrong boxes).
 //! * [`report`]: Table 1 as text, `table1.csv`, `table1.json`, `epochs.csv`; Table 2 as text,
 //!   `faults.csv`, `faults.json`.
 //!
@@ -45,6 +47,7 @@ pub mod report;
 pub mod run;
 pub mod select;
 pub mod table1;
+pub mod truth;
 
 pub use error::EvalError;
 pub use faults::{FaultRow, FaultSummary};
@@ -54,3 +57,4 @@ pub use run::{
 };
 pub use select::{fleet_sizes, largest_fleet, nearest_epoch, pick_snapshots, sub_fleet};
 pub use table1::{CellStats, Table1};
+pub use truth::{DroneTruth, fleet_truth};

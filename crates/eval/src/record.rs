@@ -93,12 +93,17 @@ pub struct DroneEpoch {
     pub tracking_failure: bool,
     /// Ground truth: some drone of the fleet (this one included) has a tracking failure.
     pub fleet_failure: bool,
-    /// Ground truth: every one of this drone's own measurements holds its bound — z, roll,
-    /// pitch, the priors, the base range, each image point and each range to a drone of the
-    /// fleet (`setloc_model::bounds_check`); `None` if some truth is missing.
+    /// Ground truth: every one of this drone's own measurements holds its bound — those of
+    /// its own solve: z, roll, pitch, the priors, the base range, each image point
+    /// ([`crate::truth`]); `None` if some truth is missing.
     pub own_bounds_hold: Option<bool>,
     /// Ground truth: how many of those measurements violate their bounds (`None` as above).
     pub n_bad_meas: Option<usize>,
+    /// Ground truth: how many of its ranges to drones of the fleet violate their bounds.
+    pub n_bad_ranges: Option<usize>,
+    /// Ground truth: neighbours in the fleet whose range or box it cannot trust (a bad range,
+    /// a neighbour whose own bounds do not hold, or one that sends a wrong box).
+    pub n_faulty_neighbours: Option<usize>,
     /// Injected fault: this drone broadcast a wrong position box (its own domain unaffected).
     pub sent_wrong_box: bool,
     /// No image point at all.

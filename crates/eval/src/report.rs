@@ -239,7 +239,7 @@ pub fn write_faults(
         "eps": coop.solve.eps,
         "yaw_eps": coop.solve.yaw_eps,
         "method": method_name(coop.method),
-        "healthy": "drone-epochs whose own measurements (z, roll, pitch, priors, base range, image points, ranges to drones of the fleet) all hold their bounds, from the dataset's truth; faulty: the others",
+        "healthy": "drone-epochs whose own measurements (those of the own solve: z, roll, pitch, priors, base range, image points) all hold their bounds, from the dataset's truth; faulty: the others. Inter-drone ranges count with the neighbours (epochs.csv: n_bad_ranges, n_faulty_neighbours)",
         "containment": "truth (x, y, yaw) inside a box of the final domain (after cooperation); an empty domain does not contain it",
         "width": WIDTH_DEFINITION,
         "own_width": "the same for the healthy drone-epochs' own domains, before cooperation",
@@ -282,6 +282,8 @@ struct EpochRow {
     // Ground truth of the faults, last: the columns before are as they always were.
     own_bounds_hold: Option<bool>,
     n_bad_meas: Option<usize>,
+    n_bad_ranges: Option<usize>,
+    n_faulty_neighbours: Option<usize>,
     sent_wrong_box: bool,
 }
 
@@ -318,6 +320,8 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             rounds: r.rounds,
             own_bounds_hold: r.own_bounds_hold,
             n_bad_meas: r.n_bad_meas,
+            n_bad_ranges: r.n_bad_ranges,
+            n_faulty_neighbours: r.n_faulty_neighbours,
             sent_wrong_box: r.sent_wrong_box,
         })
         .map_err(err)?;

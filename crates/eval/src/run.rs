@@ -11,10 +11,10 @@
 
 use crate::record::{DomainEval, DroneEpoch};
 use crate::select::sub_fleet;
+use crate::truth::fleet_truth;
 use rayon::prelude::*;
 use setloc_coop::{CoopOptions, cooperate, estimators};
 use setloc_ctc::PaverError;
-use setloc_model::bounds_check::violated_bounds;
 use setloc_model::csp::{DroneDomain, solve_drone};
 use setloc_model::result::{Box3, box3};
 use setloc_model::{Dataset, DomainStatus, Epoch};
@@ -100,10 +100,11 @@ pub fn evaluate_epoch(
         let coop_ms = start.elapsed().as_secs_f64() * 1e3;
         let failed = |i: usize| epoch.tracking_failure.get(i).copied().unwrap_or(false);
         let fleet_failure = (0..k).any(failed);
+        // the ranges of the sub-fleet only: a drone outside it is no neighbour here
+        let truths = fleet_truth(epoch, &sub);
         for (i, (e, d)) in fleet.iter().zip(&own).enumerate() {
             let truth = sub.drones[i].true_pose.as_ref();
-            // the ranges of the sub-fleet only: a drone outside it is no neighbour here
-            let bad = violated_bounds(&sub, i).map(|b| b.len());
+            let faults = truths[i];
             out.records.push(DroneEpoch {
                 fleet: k,
                 epoch: index,
@@ -113,9 +114,11 @@ pub fn evaluate_epoch(
                 status: e.domain.status,
                 tracking_failure: failed(i),
                 fleet_failure,
-                own_bounds_hold: bad.map(|n| n == 0),
-                n_bad_meas: bad,
-                sent_wrong_box: epoch.broadcast_offset(i).is_some(),
+                own_bounds_hold: faults.bad_own.map(|n| n == 0),
+                n_bad_meas: faults.bad_own,
+                n_bad_ranges: faults.bad_ranges,
+                n_faulty_neighbours: faults.faulty_neighbours,
+                sent_wrong_box: faults.sent_wrong_box,
                 blind: sub.drones[i].image.is_empty(),
                 own: DomainEval::of(d.boxes3(), truth),
                 coop: DomainEval::of(e.domain.boxes3(), truth),

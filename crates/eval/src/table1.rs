@@ -200,6 +200,8 @@ mod tests {
             fleet_failure: failure,
             own_bounds_hold: Some(!failure),
             n_bad_meas: Some(usize::from(failure)),
+            n_bad_ranges: Some(0),
+            n_faulty_neighbours: Some(0),
             sent_wrong_box: false,
             blind: false,
             own: d,

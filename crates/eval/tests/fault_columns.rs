@@ -1,11 +1,12 @@
-//! The fault columns of `epochs.csv` (`own_bounds_hold`, `n_bad_meas`, `sent_wrong_box`) against
-//! the dataset's truth, checked here measurement by measurement without the model's
-//! `bounds_check`; Table 2 (`faults.csv`) against the rows of `epochs.csv`.
+//! The fault columns of `epochs.csv` (`own_bounds_hold`, `n_bad_meas`, `n_bad_ranges`,
+//! `n_faulty_neighbours`, `sent_wrong_box`) against the dataset's truth, checked here
+//! measurement by measurement without the model's `bounds_check`; Table 2 (`faults.csv`)
+//! against the rows of `epochs.csv`.
 
 use setloc_coop::CoopOptions;
 use setloc_eval::{EvalOptions, FaultSummary, evaluate_dataset, report};
 use setloc_model::csp::SolveOptions;
-use setloc_model::{Dataset, FaultConfig, Scenario, SimConfig, simulate};
+use setloc_model::{Dataset, Epoch, FaultConfig, Scenario, SimConfig, simulate};
 use std::collections::HashMap;
 
 fn faulty_dataset() -> Dataset {
@@ -25,9 +26,8 @@ fn faulty_dataset() -> Dataset {
     .unwrap()
 }
 
-/// The number of drone `k`'s measurements outside their bounds when the first `fleet` drones
-/// cooperate (ranges to drones beyond the fleet are not measurements of this fleet).
-fn bad_measurements(s: &Scenario, k: usize, fleet: usize) -> usize {
+/// The number of drone `k`'s own measurements (those of its own solve) outside their bounds.
+fn bad_own(s: &Scenario, k: usize) -> usize {
     let d = &s.drones[k];
     let p = d.true_pose.unwrap();
     let mut bad = [
@@ -51,13 +51,33 @@ fn bad_measurements(s: &Scenario, k: usize, fleet: usize) -> usize {
         let (tu, tv) = o.true_uv.unwrap();
         bad += usize::from(!(o.u.contains(tu) && o.v.contains(tv)));
     }
-    let in_fleet = |id: u32| s.drones[..fleet].iter().any(|d| d.id == id);
+    bad
+}
+
+/// Drone `k`'s bad ranges and faulty neighbours when the first `fleet` drones cooperate (a
+/// drone beyond the fleet is no neighbour): a neighbour is faulty for it if their range is
+/// bad, its own measurements are not all within their bounds, or it sends a wrong box.
+fn neighbours(e: &Epoch, k: usize, fleet: usize) -> (usize, usize) {
+    let s = &e.scenario;
+    let id = s.drones[k].id;
+    let (mut bad, mut faulty) = (0, Vec::new());
     for m in &s.inter_dist {
-        if (m.i == d.id || m.j == d.id) && in_fleet(m.i) && in_fleet(m.j) {
-            bad += usize::from(!m.d.contains(m.truth.unwrap()));
+        let other = match (m.i == id, m.j == id) {
+            (true, _) => m.j,
+            (_, true) => m.i,
+            _ => continue,
+        };
+        let Some(j) = s.drones[..fleet].iter().position(|d| d.id == other) else {
+            continue;
+        };
+        let range_bad = !m.d.contains(m.truth.unwrap());
+        bad += usize::from(range_bad);
+        let wrong_box = e.wrong_boxes.iter().any(|w| w.drone == other);
+        if (range_bad || bad_own(s, j) > 0 || wrong_box) && !faulty.contains(&j) {
+            faulty.push(j);
         }
     }
-    bad
+    (bad, faulty.len())
 }
 
 #[test]
@@ -90,18 +110,19 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
         col("n_bad_meas"),
         col("sent_wrong_box"),
     );
+    let (n_ranges, n_nbrs) = (col("n_bad_ranges"), col("n_faulty_neighbours"));
     let contains = col("contains_truth");
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), ds.epochs.len() * 5);
     // per fleet: (healthy, healthy contained, faulty, faulty contained, wrong boxes)
     let mut counts: HashMap<usize, [usize; 5]> = HashMap::new();
-    let (mut faulty_rows, mut range_only) = (0, 0);
+    let (mut faulty_rows, mut faulty_nbrs) = (0, 0);
     for r in &rows {
         let k: usize = r[fleet].parse().unwrap();
         let e = &ds.epochs[r[epoch].parse::<usize>().unwrap()];
         let id: u32 = r[drone].parse().unwrap();
         let i = e.scenario.drones.iter().position(|d| d.id == id).unwrap();
-        let bad = bad_measurements(&e.scenario, i, k);
+        let bad = bad_own(&e.scenario, i);
         assert_eq!(
             r[n_bad],
             bad.to_string(),
@@ -111,8 +132,10 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
         assert_eq!(r[holds], (bad == 0).to_string());
         let sent = e.wrong_boxes.iter().any(|w| w.drone == id);
         assert_eq!(r[wrong], sent.to_string());
-        // a range fault makes a drone faulty only in a fleet where the range is measured
-        range_only += usize::from(k == 4 && bad > bad_measurements(&e.scenario, i, 1));
+        let (bad_ranges, faulty) = neighbours(e, i, k);
+        assert_eq!(r[n_ranges], bad_ranges.to_string());
+        assert_eq!(r[n_nbrs], faulty.to_string());
+        faulty_nbrs += usize::from(faulty > 0 && bad_ranges > 0);
         faulty_rows += usize::from(bad > 0);
         let c = counts.entry(k).or_default();
         let inside = usize::from(r[contains] == "true");
@@ -126,8 +149,8 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
         c[4] += usize::from(sent);
     }
     assert!(
-        faulty_rows > 10 && range_only > 0,
-        "{faulty_rows} faulty, {range_only}"
+        faulty_rows > 10 && faulty_nbrs > 10,
+        "{faulty_rows} faulty, {faulty_nbrs} with bad ranges"
     );
     let t2 = FaultSummary::from_records(&ev.records);
     for r in &t2.rows {

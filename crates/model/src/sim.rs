@@ -10,7 +10,7 @@
 //! hulled with the truth (a no-op except at the last ulp), so **the truth is inside every
 //! interval** unless the drone's image is under a [`FailureKind::Shift`] episode or a fault
 //! is injected ([`FaultConfig`]: wrong associations, shifted images, NLOS ranges, wrong
-//! broadcast boxes; drawn in [`crate::simfaults`]). Distance intervals are clamped to
+//! broadcast boxes; drawn in `simfaults.rs`). Distance intervals are clamped to
 //! `lo >= 0`. Yaw prior: compass `m = yaw + U(−b/2, b/2)`, prior `[m − b, m + b]` with
 //! `b = yaw_prior`. Prior x, y: the room. One ChaCha8 stream drives everything but the faults,
 //! which have a stream of their own, each in a fixed order: same config ⇒ byte-identical

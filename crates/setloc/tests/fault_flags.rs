@@ -76,7 +76,9 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
     assert!(r["faulty"].as_u64().unwrap() > 0 && r["sent_wrong_box"].as_u64().unwrap() > 0);
     let epochs = std::fs::read_to_string(out.join("epochs.csv")).unwrap();
     let header = epochs.lines().next().unwrap();
-    assert!(header.ends_with(",rounds,own_bounds_hold,n_bad_meas,sent_wrong_box"));
+    assert!(header.ends_with(
+        ",rounds,own_bounds_hold,n_bad_meas,n_bad_ranges,n_faulty_neighbours,sent_wrong_box"
+    ));
 }
 
 #[test]
