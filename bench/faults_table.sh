@@ -57,7 +57,9 @@ if [ -z "${SETLOC:-}" ]; then
 fi
 mkdir -p "$OUT"
 MANIFEST="$OUT/manifest.tsv"
+FAILED="$OUT/failed.txt"
 : > "$MANIFEST"
+: > "$FAILED"
 read -r -a SIM_EXTRA <<< "$SIM_FLAGS"
 read -r -a EVAL_EXTRA <<< "$EVAL_FLAGS"
 for k in $FLEETS; do
@@ -82,10 +84,15 @@ for k in $FLEETS; do
         name=${m%%=*}
         read -r -a mode_flags <<< "${m#*=}"
         echo "fleet $k, rate $rate, seed $seed, mode $name" >&2
-        "$SETLOC" eval "$run/dataset.json" --fleet-sizes "$k" --figures-at 0 --quiet \
-          "${EVAL_EXTRA[@]}" "${mode_flags[@]}" --out "$run/$name" > "$run/$name.log"
-        printf '%s\t%s\t%s\t%s\t%s\n' "$k" "$rate" "$name" "$seed" "$run/$name/epochs.csv" \
-          >> "$MANIFEST"
+        if "$SETLOC" eval "$run/dataset.json" --fleet-sizes "$k" --figures-at 0 --quiet \
+          "${EVAL_EXTRA[@]}" "${mode_flags[@]}" --out "$run/$name" > "$run/$name.log" 2>&1; then
+          printf '%s\t%s\t%s\t%s\t%s\n' "$k" "$rate" "$name" "$seed" "$run/$name/epochs.csv" \
+            >> "$MANIFEST"
+        else
+          # a run that stops (e.g. on the box budget) is left out of the table and listed
+          echo "fleet $k, rate $rate, seed $seed, mode $name: $(grep -m1 '^error' "$run/$name.log")" \
+            >> "$FAILED"
+        fi
       done
       rm "$run/dataset.json"
     done
@@ -94,3 +101,6 @@ done
 echo "sim: ${FAULTS[*]} RATE ${SIM_FLAGS} | eval: ${EVAL_FLAGS:-defaults} | seeds 1..$SEEDS" \
   "$([ $ROOM_SCALE = 1 ] && echo '| rooms of 4 m² per drone')"
 python3 bench/faults_table.py "$MANIFEST"
+if [ -s "$FAILED" ]; then
+  echo; echo "runs left out (their logs are in $OUT):"; cat "$FAILED"
+fi
