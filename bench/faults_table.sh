@@ -19,8 +19,8 @@
 #                      the 4 x 4 m default for 4 drones) instead of the default room
 #   --out DIR          work directory                               [default target/faults-table]
 # Env: SETLOC, a setloc binary to use instead of building target/release/setloc.
-# Datasets are deleted once evaluated (a 100-drone one is ~30 MB); each run's epochs.csv and
-# faults.json stay in DIR/<fleet>-<rate>-s<seed>/<mode>/.
+# Datasets and figures are deleted once evaluated (a 100-drone dataset is ~30 MB); each run's
+# epochs.csv, faults.json and table1.* stay in DIR/<fleet>-<rate>-s<seed>/<mode>/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEEDS=10
@@ -88,6 +88,7 @@ for k in $FLEETS; do
           "${EVAL_EXTRA[@]}" "${mode_flags[@]}" --out "$run/$name" > "$run/$name.log" 2>&1; then
           printf '%s\t%s\t%s\t%s\t%s\n' "$k" "$rate" "$name" "$seed" "$run/$name/epochs.csv" \
             >> "$MANIFEST"
+          rm -f "$run/$name"/*.png "$run/$name"/*.svg # eval's figures: ~100 MB a 100-drone run
         else
           # a run that stops (e.g. on the box budget) is left out of the table and listed
           echo "fleet $k, rate $rate, seed $seed, mode $name: $(grep -m1 '^error' "$run/$name.log")" \
