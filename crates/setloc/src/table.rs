@@ -43,6 +43,20 @@ pub fn solve_summary(
             d.solve_ms
         );
     }
+    let relaxed: Vec<String> = r
+        .drones
+        .iter()
+        .filter(|d| d.max_outliers > 0)
+        .map(|d| format!("drone {}: q = {}", d.id, d.max_outliers))
+        .collect();
+    if !relaxed.is_empty() {
+        let _ = writeln!(
+            s,
+            "outliers tolerated: {}; each domain holds the truth if at most q of that drone's \
+             measurements are wrong",
+            relaxed.join(", ")
+        );
+    }
     let o = &run.outcome;
     let _ = writeln!(
         s,
