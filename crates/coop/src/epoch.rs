@@ -1,6 +1,6 @@
 //! [`solve_epoch`]: one scenario, end to end — own solves, then cooperation.
 
-use crate::{Estimator, FleetOutcome, Refinement, cooperate, neighbours_of};
+use crate::{Estimator, FaultyNeighbours, FleetOutcome, Refinement, cooperate, neighbours_of};
 use rayon::prelude::*;
 use setloc_ctc::PaverError;
 use setloc_model::csp::{DroneDomain, SolveOptions, solve_drone};
@@ -22,6 +22,8 @@ pub struct CoopOptions {
     pub tol: f64,
     /// Round cap (default 100).
     pub max_rounds: u32,
+    /// Wrong neighbours each drone tolerates (default `Fixed(0)`: the paper's method).
+    pub max_faulty_neighbours: FaultyNeighbours,
 }
 
 impl Default for CoopOptions {
@@ -32,6 +34,7 @@ impl Default for CoopOptions {
             method: Refinement::Contract,
             tol: 1e-4,
             max_rounds: 100,
+            max_faulty_neighbours: FaultyNeighbours::Fixed(0),
         }
     }
 }
@@ -70,6 +73,10 @@ impl EpochResult {
                 boxes: e.domain.boxes3().filter_map(|b| box3(&b)).collect(),
                 solve_ms: e.domain.solve_ms,
                 max_outliers: e.domain.outliers,
+                suspected_neighbours: e.suspected_neighbours().to_vec(),
+                suspects_own_tracker: e.suspects_own_tracker(),
+                faulty_neighbours_tolerated: (!e.faulty_neighbours().is_plain())
+                    .then(|| e.faulty_neighbours_tolerated()),
             })
             .collect();
         r
@@ -97,6 +104,7 @@ pub fn estimators(
                 opts.solve.clone(),
                 opts.tol,
             )
+            .with_faulty_neighbours(opts.max_faulty_neighbours)
         })
         .collect()
 }

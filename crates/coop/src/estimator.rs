@@ -1,5 +1,11 @@
 //! [`Estimator`]: one drone's cooperative refinement, as pure logic.
+//!
+//! The plain method (the paper's) lives here; the fault-tolerant one, with its detections and
+//! the fallback on a suspected tracker, in `robust`.
 
+mod robust;
+
+use crate::FaultyNeighbours;
 use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
@@ -47,6 +53,10 @@ pub struct Estimator {
     /// The drone's own constraints (built on first use), re-applied to every box after the
     /// inter-distances: a box must satisfy both, and each sharpens the other.
     own: Option<CtcTape>,
+    faulty: FaultyNeighbours,
+    suspected: Vec<u32>,
+    suspects_own: bool,
+    tolerated: usize,
 }
 
 impl Estimator {
@@ -71,7 +81,48 @@ impl Estimator {
             scn,
             index,
             own: None,
+            faulty: FaultyNeighbours::Fixed(0),
+            suspected: Vec::new(),
+            suspects_own: false,
+            tolerated: 0,
         }
+    }
+
+    /// Tolerates `f` wrong neighbours (default `Fixed(0)`: the paper's method).
+    pub fn with_faulty_neighbours(mut self, f: FaultyNeighbours) -> Self {
+        self.faulty = f;
+        self.tolerated = match f {
+            FaultyNeighbours::Fixed(q) => q,
+            FaultyNeighbours::Auto => 0,
+        };
+        self
+    }
+
+    /// The tolerance to wrong neighbours this drone was built with.
+    pub fn faulty_neighbours(&self) -> FaultyNeighbours {
+        self.faulty
+    }
+
+    /// Neighbours (ids, ascending) whose box, with the measured distance, was inconsistent with
+    /// every box of this drone's domain in some refinement: every pose kept is at a distance
+    /// outside the measured range from every point of their box. Only detected when wrong
+    /// neighbours are tolerated (not with `Fixed(0)`); cleared when the drone suspects its own
+    /// tracker (the judgement was made against a domain it no longer trusts).
+    pub fn suspected_neighbours(&self) -> &[u32] {
+        &self.suspected
+    }
+
+    /// True if the drone's own image-based domain (status `ok`) was inconsistent with more of
+    /// its neighbours than it tolerates: it then suspected its own tracker and fell back to its
+    /// base distance and the neighbours (status `base_only`).
+    pub fn suspects_own_tracker(&self) -> bool {
+        self.suspects_own
+    }
+
+    /// The number of wrong neighbours the final domain tolerates: `q` with `Fixed(q)`, the
+    /// largest q any refinement needed with `Auto`.
+    pub fn faulty_neighbours_tolerated(&self) -> usize {
+        self.tolerated
     }
 
     /// Drone id.
@@ -110,13 +161,17 @@ impl Estimator {
             return Ok(false);
         }
         let before = self.position();
-        match self.method {
-            Refinement::Contract => self.contract(&known),
-            Refinement::Repave => {
-                // Re-pave, then contract the new boxes as the `Contract` method does: the new
-                // boxes are smaller, so the contraction bites harder.
-                self.repave(&known)?;
-                self.contract(&known);
+        if !self.faulty.is_plain() {
+            self.refine_robust(&known)?;
+        } else {
+            match self.method {
+                Refinement::Contract => self.contract(&known),
+                Refinement::Repave => {
+                    // Re-pave, then contract the new boxes as the `Contract` method does: the
+                    // new boxes are smaller, so the contraction bites harder.
+                    self.repave(&known)?;
+                    self.contract(&known);
+                }
             }
         }
         if self.domain.paving.is_empty() {
@@ -148,7 +203,8 @@ impl Estimator {
         }
     }
 
-    fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+    /// Builds the drone's own constraints on first use.
+    fn build_own(&mut self) {
         if self.own.is_none() {
             let drone = &self.scn.drones[self.index];
             self.own = DroneCsp::build(
@@ -165,18 +221,21 @@ impl Estimator {
             )
             .map(|c| c.ctc);
         }
+    }
+
+    /// `‖p − p_j‖ ∈ d_kj` for a neighbour `j` whose position box is `p`.
+    fn dist_to(&self, n: &Neighbour, p: &[Interval; 3]) -> CtcDist<3> {
+        CtcDist::new(
+            [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()],
+            [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
+            Term::Const(n.d),
+        )
+    }
+
+    fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+        self.build_own();
         let mut own = self.own.take();
-        let a = [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()];
-        let mut ctcs: Vec<CtcDist<3>> = known
-            .iter()
-            .map(|(n, p)| {
-                CtcDist::new(
-                    a,
-                    [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
-                    Term::Const(n.d),
-                )
-            })
-            .collect();
+        let mut ctcs: Vec<CtcDist<3>> = known.iter().map(|(n, p)| self.dist_to(n, p)).collect();
         let mut before = IntervalBox::default();
         self.domain.paving.retain_mut(|b| {
             // A few passes over the neighbours: each distance can sharpen the others' effect.

@@ -13,6 +13,13 @@
 //!   transport, with injectable loss, duplication, reordering and delay ([`Faults`]); messages
 //!   carry their round, so the actors reproduce [`cooperate`] exactly, whatever the faults.
 //! * [`solve_epoch`]: own solves (in parallel) then cooperation, for one scenario.
+//! * [`FaultyNeighbours`] (`CoopOptions::max_faulty_neighbours`): fault-tolerant
+//!   cooperation. Each neighbour's box with its measured distance is one constraint; with `q`
+//!   tolerated, a drone combines them by a q-relaxed intersection (`setloc_ctc::CtcQInter`,
+//!   also inside the re-paving), so up to `q` wrong neighbours neither empty nor corrupt its
+//!   domain, and a healthy drone does not pass their damage on. The estimator reports the
+//!   neighbours inconsistent with its domain, and suspects its own tracker (falling back to
+//!   base distance plus neighbours) when its image domain is inconsistent with more than `q`.
 //!
 //! Per-drone cost depends on the number of neighbours, never on the fleet size.
 
@@ -20,6 +27,7 @@ mod actor;
 mod bus;
 mod epoch;
 mod estimator;
+mod faulty;
 mod fleet;
 mod message;
 mod transport;
@@ -28,6 +36,7 @@ pub use actor::{ActorError, run_actors};
 pub use bus::{ChannelBus, Faults};
 pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
+pub use faulty::FaultyNeighbours;
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
 pub use message::PositionMsg;
 pub use transport::Transport;

@@ -9,11 +9,13 @@ use setloc_interval::{Interval, IntervalBox};
 /// *violated on the whole box*: every point of the box is one of its outliers. With `v` such
 /// parts,
 /// * `v > q`: no point of the box can be kept — the result is empty;
-/// * `v = q`: every kept point satisfies every other part, so the result is the intersection
-///   of the other parts' copies, contracted once more by each of them in turn;
-/// * `v < q`: per dimension, the hull of the points covered by at least `m − q` of the
-///   contracted intervals (a point satisfying `m − q` parts lies in their `m − q` copies, so
-///   each of its coordinates lies in `m − q` intervals).
+/// * `v ≤ q`: a kept point satisfies some `m − q` of the other parts, so it lies in the
+///   intersection of their copies, contracted once more by each of them in turn. While there
+///   are few such subsets (at most [`CtcQInter::MAX_SUBSETS`]; with `v = q` there is one) the
+///   result is the hull of these contracted intersections — the exact q-intersection of the
+///   copies, and tighter still; beyond, per dimension, the hull of the points covered by at
+///   least `m − q` of the contracted intervals (each coordinate of a kept point lies in
+///   `m − q` of them).
 ///
 /// With `q ≥ m` the box is returned unchanged (every point may be an outlier of every part),
 /// but the parts still run, so that [`CtcQInter::last_violated`] says which of them the box
@@ -24,6 +26,10 @@ pub struct CtcQInter {
     copies: Vec<IntervalBox>,
     violated: Vec<bool>,
     events: Vec<(f64, i32)>,
+    live: Vec<usize>,
+    pick: Vec<usize>,
+    scratch: IntervalBox,
+    acc: IntervalBox,
 }
 
 /// How many of the constraints may be violated (outliers) in a [`CtcQInter`].
@@ -40,8 +46,17 @@ impl CtcQInter {
             copies: Vec::with_capacity(m),
             violated: vec![false; m],
             events: Vec::with_capacity(2 * m),
+            live: Vec::with_capacity(m),
+            pick: Vec::with_capacity(m),
+            scratch: IntervalBox::default(),
+            acc: IntervalBox::default(),
         }
     }
+
+    /// The most subsets of `m − q` parts enumerated (beyond, the per-dimension q-hull): with
+    /// `m` parts and `q = 1` up to 64 parts are combined exactly, costing `m − 1` more
+    /// contractions per subset.
+    pub const MAX_SUBSETS: usize = 64;
 
     /// Number of parts `m`.
     pub fn len(&self) -> usize {
@@ -72,6 +87,47 @@ impl CtcQInter {
     /// How many parts the last call's box violated.
     pub fn violated_count(&self) -> usize {
         self.violated.iter().filter(|&&v| v).count()
+    }
+
+    /// The hull over the `need`-subsets of the live parts of their copies' intersection,
+    /// contracted by each part of the subset; `x` becomes that hull (within `x`).
+    fn subset_hull(&mut self, x: &mut IntervalBox, need: usize) {
+        self.acc.clone_from(x);
+        self.acc.set_empty();
+        self.pick.clear();
+        self.pick.extend(0..need);
+        loop {
+            self.scratch.clone_from(x);
+            for &i in &self.pick {
+                self.scratch.intersect_with(&self.copies[self.live[i]]);
+            }
+            for &i in &self.pick {
+                if self.scratch.is_empty() {
+                    break;
+                }
+                self.parts[self.live[i]].contract(&mut self.scratch);
+            }
+            if !self.scratch.is_empty() {
+                self.acc.hull_with(&self.scratch);
+            }
+            // Next combination in lexicographic order.
+            let n = self.live.len();
+            let Some(k) = (0..need).rev().find(|&k| self.pick[k] < n - need + k) else {
+                break;
+            };
+            self.pick[k] += 1;
+            for j in k + 1..need {
+                self.pick[j] = self.pick[j - 1] + 1;
+            }
+        }
+        if self.acc.is_empty() {
+            x.set_empty();
+        } else {
+            x.intersect_with(&self.acc);
+            if x.is_empty() {
+                x.set_empty();
+            }
+        }
     }
 
     /// Per dimension, the hull of the points covered by at least `need` of the non-empty copies.
@@ -137,31 +193,33 @@ impl Contractor for CtcQInter {
         }
         if v > self.q {
             x.set_empty();
-        } else if v == self.q {
-            // Every kept point satisfies all the parts not violated.
-            for c in self.copies.iter().filter(|c| !c.is_empty()) {
-                x.intersect_with(c);
-            }
-            for (part, _) in self
-                .parts
-                .iter_mut()
-                .zip(&self.violated)
-                .filter(|(_, bad)| !**bad)
-            {
-                if x.is_empty() {
-                    break;
-                }
-                part.contract(x);
-            }
-            if x.is_empty() {
-                x.set_empty();
-            }
+            return;
+        }
+        let need = m - self.q;
+        self.live.clear();
+        self.live.extend((0..m).filter(|&i| !self.violated[i]));
+        if binomial_at_most(self.live.len(), need, Self::MAX_SUBSETS) {
+            self.subset_hull(x, need);
         } else {
-            self.q_hull(x, (m - self.q) as i32);
+            self.q_hull(x, need as i32);
         }
     }
 
     fn involves(&self, dim: usize) -> bool {
         self.parts.iter().any(|p| p.involves(dim))
     }
+}
+
+/// True if `C(n, k) ≤ cap` (computed without overflow).
+fn binomial_at_most(n: usize, k: usize, cap: usize) -> bool {
+    let k = k.min(n - k);
+    let mut c: usize = 1;
+    for i in 0..k {
+        // C(n, i + 1) = C(n, i) · (n − i) / (i + 1), exact at every step.
+        c = c * (n - i) / (i + 1);
+        if c > cap {
+            return false;
+        }
+    }
+    true
 }

@@ -183,8 +183,9 @@ fn one_dimensional_cases_keep_every_point_of_enough_parts() {
 fn two_dimensional_cases_keep_every_point_of_enough_parts() {
     let mut g = XorShift64::new(0x2545_f491_4f6c_dd1d);
     let mut checked = 0;
-    for case in 0..150 {
-        let m = 1 + case % 5;
+    for case in 0..180 {
+        // Mostly 1 to 5 parts; a few of 10 for the per-dimension path.
+        let m = if case % 6 == 5 { 10 } else { 1 + case % 5 };
         let parts: Vec<Part> = (0..m).map(|_| random_part(&mut g, 2, false)).collect();
         let x = IntervalBox::new(&[
             random_interval(&mut g, -1.0, 1.0) + Interval::new(-0.5, 0.5),
@@ -217,8 +218,11 @@ fn exact_q_hull(parts: &[Interval], x: Interval, q: usize) -> Interval {
 fn interval_parts_give_the_exact_q_hull() {
     let mut g = XorShift64::new(0x0123_4567_89ab_cdef);
     let mut nonempty = 0;
+    // Up to 12 parts: the many-subset cases (C(m, m − q) > MAX_SUBSETS) take the
+    // per-dimension path, exact too in 1-D.
+    let mut per_dimension = 0;
     for case in 0..2000 {
-        let m = 1 + case % 5;
+        let m = 1 + case % 12;
         let parts: Vec<Interval> = (0..m).map(|_| random_interval(&mut g, -1.5, 1.5)).collect();
         let x = random_interval(&mut g, -1.0, 1.0) + Interval::new(-0.5, 0.5);
         for q in 0..=m + 1 {
@@ -232,6 +236,7 @@ fn interval_parts_give_the_exact_q_hull() {
             let mut y = IntervalBox::new(&[x]);
             c.contract(&mut y);
             let want = exact_q_hull(&parts, x, q);
+            per_dimension += usize::from(q < m && binomial(m, m - q) > CtcQInter::MAX_SUBSETS);
             nonempty += usize::from(!want.is_empty());
             assert!(
                 y[0] == want || (y.is_empty() && want.is_empty()),
@@ -241,6 +246,14 @@ fn interval_parts_give_the_exact_q_hull() {
         }
     }
     assert!(nonempty > 1000, "too few non-empty q-hulls: {nonempty}");
+    assert!(
+        per_dimension > 100,
+        "per-dimension path too rare: {per_dimension}"
+    );
+}
+
+fn binomial(n: usize, k: usize) -> usize {
+    (0..k).fold(1, |c, i| c * (n - i) / (i + 1))
 }
 
 /// q = 1 with one or two constraints (a published q-intersection once returned empty there):
@@ -313,9 +326,78 @@ fn exactly_q_violated_intersects_the_others() {
         y[0].wid() < 0.1,
         "x should be pinned near 1 by both rings: {y:?}"
     );
-    // With q = 2 (more than the one violated part) only the q-hull applies: wider.
+    // With q = 2 one ring suffices: the hull of both rings, wider.
     c.set_q(MaxOutliers(2));
     let mut z = x.clone();
     c.contract(&mut z);
     assert!(z.contains(&[1.0, 0.0]) && y.is_subset(&z));
+}
+
+/// Box parts in 2-D: the result is the exact q-intersection of the boxes (the hull of the
+/// intersections of `m − q` of them), not the per-dimension hull. Three boxes overlapping two
+/// by two in x or in y, but no two of them anywhere: keeping 2 of 3 leaves nothing, while the
+/// per-dimension hull would keep the unit square.
+#[test]
+fn box_parts_give_the_exact_q_intersection() {
+    let b = |x: (f64, f64), y: (f64, f64)| {
+        Part::InBox(vec![Interval::new(x.0, x.1), Interval::new(y.0, y.1)]).contractor()
+    };
+    let x = IntervalBox::new(&[Interval::new(-10.0, 10.0); 2]);
+    let mut c = CtcQInter::new(
+        vec![
+            b((0.0, 1.0), (0.0, 1.0)),
+            b((0.0, 1.0), (5.0, 6.0)),
+            b((5.0, 6.0), (0.0, 1.0)),
+        ],
+        MaxOutliers(1),
+    );
+    let mut y = x.clone();
+    c.contract(&mut y);
+    assert!(
+        y.is_empty(),
+        "no point lies in two of the three boxes: {y:?}"
+    );
+
+    // Random boxes: the result equals the hull of the (m − q)-wise intersections.
+    let mut g = XorShift64::new(0x5851_f42d_4c95_7f2d);
+    for case in 0..500 {
+        let m = 1 + case % 5;
+        let boxes: Vec<[Interval; 2]> = (0..m)
+            .map(|_| {
+                [
+                    random_interval(&mut g, -1.5, 1.5),
+                    random_interval(&mut g, -1.5, 1.5),
+                ]
+            })
+            .collect();
+        for q in 0..m {
+            let mut c = CtcQInter::new(
+                boxes
+                    .iter()
+                    .map(|b| Part::InBox(b.to_vec()).contractor())
+                    .collect(),
+                MaxOutliers(q),
+            );
+            let mut y = x.clone();
+            c.contract(&mut y);
+            let mut want = x.clone();
+            want.set_empty();
+            for mask in 0u32..1 << m {
+                if mask.count_ones() as usize != m - q {
+                    continue;
+                }
+                let mut i = x.clone();
+                for (_, b) in boxes.iter().enumerate().filter(|(k, _)| mask >> k & 1 == 1) {
+                    i.intersect_with(&IntervalBox::new(b));
+                }
+                if !i.is_empty() {
+                    want.hull_with(&i);
+                }
+            }
+            assert!(
+                y == want || (y.is_empty() && want.is_empty()),
+                "case {case}, q = {q}, {boxes:?}: {y:?}, exact {want:?}"
+            );
+        }
+    }
 }

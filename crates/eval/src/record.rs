@@ -105,6 +105,12 @@ pub struct DroneEpoch {
     pub coop_ms: f64,
     /// Cooperation rounds of the fleet in this epoch.
     pub rounds: u32,
+    /// Ids of the neighbours this drone found inconsistent with its domain (fault-tolerant
+    /// cooperation only, `setloc_coop::Estimator::suspected_neighbours`).
+    pub suspected_neighbours: Vec<u32>,
+    /// This drone's image domain was refuted by its neighbours: it fell back to base distance
+    /// plus neighbours (`setloc_coop::Estimator::suspects_own_tracker`).
+    pub suspects_own_tracker: bool,
 }
 
 #[cfg(test)]

@@ -70,11 +70,19 @@ fn opt(x: Option<f64>, digits: usize) -> String {
 /// then containment and cost; `epochs` evaluated with the options `coop`.
 pub fn table1_text(t: &Table1, epochs: usize, coop: &CoopOptions) -> String {
     let (eps, method) = (coop.solve.eps, method_name(coop.method));
+    let faulty = if coop.max_faulty_neighbours.is_plain() {
+        String::new()
+    } else {
+        format!(
+            ", faulty neighbours tolerated {}",
+            coop.max_faulty_neighbours
+        )
+    };
     let mut s = String::new();
     let _ = writeln!(
         s,
         "Table 1: horizontal position statistics for groups of 1 to n drones, means over {epochs} \
-         epochs (eps {eps}, method {method})\n"
+         epochs (eps {eps}, method {method}{faulty})\n"
     );
     block(
         &mut s,
@@ -145,6 +153,7 @@ pub fn write_table1(
         "eps": coop.solve.eps,
         "yaw_eps": coop.solve.yaw_eps,
         "method": method_name(coop.method),
+        "max_faulty_neighbours": coop.max_faulty_neighbours.to_string(),
         "width": WIDTH_DEFINITION,
         "error": "horizontal distance from the centre of the (x, y) bounding box to the truth",
         "containment": "truth (x, y, yaw) inside a box; counted over the epochs where no drone of the fleet has a tracking failure (the others separately)",

@@ -112,6 +112,8 @@ pub fn evaluate_epoch(
                 own_ms: d.solve_ms,
                 coop_ms: coop_ms / k as f64,
                 rounds: outcome.rounds,
+                suspected_neighbours: e.suspected_neighbours().to_vec(),
+                suspects_own_tracker: e.suspects_own_tracker(),
             });
         }
         if keep {

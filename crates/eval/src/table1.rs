@@ -204,6 +204,8 @@ mod tests {
             own_ms: 2.0,
             coop_ms: 1.0,
             rounds: 1,
+            suspected_neighbours: vec![],
+            suspects_own_tracker: false,
         }
     }
 

@@ -68,6 +68,19 @@ pub struct DroneResult {
     /// revision 1.1; absent in older files (read as 0).
     #[serde(default)]
     pub max_outliers: usize,
+    /// Revision 1.1: ids of the neighbours whose box, with the measured distance, was
+    /// inconsistent with this drone's domain (fault-tolerant cooperation only). Written only
+    /// when non-empty; absent reads as empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub suspected_neighbours: Vec<u32>,
+    /// Revision 1.1: the drone's image-based domain was inconsistent with more neighbours than
+    /// tolerated, so it fell back to base distance plus neighbours. Written only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub suspects_own_tracker: bool,
+    /// Revision 1.1: the number of wrong neighbours the final domain tolerates (written only
+    /// when fault-tolerant cooperation ran).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub faulty_neighbours_tolerated: Option<usize>,
 }
 
 /// A whole `setloc-result/1` file.
@@ -217,6 +230,9 @@ mod tests {
             boxes: vec![b.unwrap()],
             solve_ms: 3.5,
             max_outliers: 1,
+            suspected_neighbours: vec![],
+            suspects_own_tracker: false,
+            faulty_neighbours_tolerated: None,
         });
         r.drones.push(DroneResult {
             id: 1,
@@ -226,6 +242,9 @@ mod tests {
             boxes: vec![],
             solve_ms: 0.1,
             max_outliers: 0,
+            suspected_neighbours: vec![3],
+            suspects_own_tracker: true,
+            faulty_neighbours_tolerated: Some(1),
         });
         r
     }
@@ -240,6 +259,20 @@ mod tests {
         assert_eq!(v["drones"][1]["hull"], serde_json::json!([]));
         assert_eq!(v["drones"][0]["hull"][2], serde_json::json!([0.8, 0.9]));
         assert_eq!(v["dims"], serde_json::json!(["x", "y", "yaw"]));
+        // Revision 1.1 fields: absent when they say nothing, present otherwise.
+        for key in [
+            "suspected_neighbours",
+            "suspects_own_tracker",
+            "faulty_neighbours_tolerated",
+        ] {
+            assert!(v["drones"][0].get(key).is_none(), "{key}");
+        }
+        assert_eq!(
+            v["drones"][1]["suspected_neighbours"],
+            serde_json::json!([3])
+        );
+        assert_eq!(v["drones"][1]["suspects_own_tracker"], true);
+        assert_eq!(v["drones"][1]["faulty_neighbours_tolerated"], 1);
         assert_eq!(ResultFile::from_json_str(&text, "r").unwrap(), r);
         for st in [
             DomainStatus::Ok,

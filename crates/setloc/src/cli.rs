@@ -2,6 +2,7 @@
 //! commands validate their meaning.
 
 use clap::{Parser, Subcommand, ValueEnum};
+use setloc_coop::FaultyNeighbours;
 use setloc_model::csp::{MaxOutliers, SolveOptions};
 use std::path::PathBuf;
 
@@ -80,6 +81,13 @@ pub struct SolverArgs {
     /// drone). Default 0: all must hold (the paper's CSP).
     #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
     pub max_outliers: MaxOutliers,
+    /// Wrong neighbours (a box missing its drone, a range beyond its bound) each drone
+    /// tolerates in cooperation: it keeps the poses consistent with all but Q of its
+    /// neighbours, reports those inconsistent with its domain, and falls back to base distance
+    /// plus neighbours when more than Q disagree with its image. `auto`: per refinement the
+    /// smallest Q that keeps the domain non-empty. 0: the paper's method.
+    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0))]
+    pub max_faulty_neighbours: FaultyNeighbours,
 }
 
 /// Form of the pinhole constraints.
@@ -204,6 +212,9 @@ pub struct DemoArgs {
     /// How many of each drone's own measurements may be wrong (`Q` or `auto`, as for `solve`).
     #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
     pub max_outliers: MaxOutliers,
+    /// Wrong neighbours each drone tolerates in cooperation, as for `solve`.
+    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0))]
+    pub max_faulty_neighbours: FaultyNeighbours,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

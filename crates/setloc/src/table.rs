@@ -1,4 +1,5 @@
-//! The `solve` summary: one line per drone, then the cooperation and the timings.
+//! The `solve` summary: one line per drone, the suspicions of fault-tolerant cooperation, then
+//! the cooperation and the timings.
 
 use setloc_coop::EpochResult;
 use setloc_model::ResultFile;
@@ -43,6 +44,21 @@ pub fn solve_summary(
             d.solve_ms
         );
     }
+    for line in suspicions(r) {
+        let _ = writeln!(s, "{line}");
+    }
+    let tolerated: Vec<String> = r
+        .drones
+        .iter()
+        .filter_map(|d| Some(format!("{}:{}", d.id, d.faulty_neighbours_tolerated?)))
+        .collect();
+    if !tolerated.is_empty() {
+        let _ = writeln!(
+            s,
+            "wrong neighbours tolerated (id:q): {}",
+            tolerated.join(" ")
+        );
+    }
     let o = &run.outcome;
     let _ = writeln!(
         s,
@@ -58,4 +74,31 @@ pub fn solve_summary(
         }
     );
     s
+}
+
+/// One line per drone that suspected something in fault-tolerant cooperation.
+fn suspicions(r: &ResultFile) -> Vec<String> {
+    let mut out = Vec::new();
+    for d in &r.drones {
+        let mut what = Vec::new();
+        if d.suspects_own_tracker {
+            what.push(
+                "suspects its own tracker (image refuted by its neighbours; fell back to base \
+                 distance + neighbours)"
+                    .to_string(),
+            );
+        }
+        if !d.suspected_neighbours.is_empty() {
+            let ids: Vec<String> = d.suspected_neighbours.iter().map(u32::to_string).collect();
+            what.push(format!(
+                "finds neighbour{} {} inconsistent with its domain",
+                if ids.len() > 1 { "s" } else { "" },
+                ids.join(", ")
+            ));
+        }
+        if !what.is_empty() {
+            out.push(format!("drone {} {}", d.id, what.join("; ")));
+        }
+    }
+    out
 }

@@ -42,6 +42,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         fixpoint: SolveOptions::default().fixpoint_ratio,
         max_boxes: a.max_boxes,
         max_outliers: a.max_outliers,
+        max_faulty_neighbours: a.max_faulty_neighbours,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)
@@ -50,7 +51,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
     ds.write(&dataset)?;
     println!(
         "simulated {} drones, {} landmarks, {} epochs over {} s (seed {}), eps {} m / {} rad, \
-         method contract\ninterval rounding: {}\n",
+         method contract{}\ninterval rounding: {}\n",
         cfg.drones,
         cfg.landmarks,
         ds.epochs.len(),
@@ -58,6 +59,14 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         cfg.seed,
         coop.solve.eps,
         coop.solve.yaw_eps,
+        if coop.max_faulty_neighbours.is_plain() {
+            String::new()
+        } else {
+            format!(
+                ", faulty neighbours tolerated: {}",
+                coop.max_faulty_neighbours
+            )
+        },
         rounding_label()
     );
     let settings = EvalSettings {

@@ -71,6 +71,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             Method::Contract => Refinement::Contract,
             Method::Repave => Refinement::Repave,
         },
+        max_faulty_neighbours: s.max_faulty_neighbours,
         ..Default::default()
     })
 }

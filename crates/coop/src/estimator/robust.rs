@@ -1,0 +1,192 @@
+//! Fault-tolerant refinement: the neighbours' distance constraints combined by a q-relaxed
+//! intersection ([`CtcQInter`]), then the drone's own constraints; detection of the neighbours
+//! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
+
+use super::{Estimator, Neighbour, Refinement};
+use crate::FaultyNeighbours;
+use setloc_ctc::{Contractor, CtcFixpoint, CtcQInter, MaxOutliers, PaverError};
+use setloc_interval::{Interval, IntervalBox};
+use setloc_model::DomainStatus;
+use setloc_model::csp::{CspForm, DroneCsp, Which, pave_which};
+
+impl Estimator {
+    /// One refinement tolerating wrong neighbours (as [`Estimator::faulty_neighbours`] says).
+    ///
+    /// If the relaxed contraction empties a domain that came from the image (status `ok`),
+    /// more neighbours disagree with it than are tolerated: the drone suspects its own tracker
+    /// and, as on an inconsistent image, falls back to the base distance (re-paved alone, status
+    /// `base_only`) and contracts that with the neighbours.
+    pub(super) fn refine_robust(
+        &mut self,
+        known: &[(Neighbour, [Interval; 3])],
+    ) -> Result<(), PaverError> {
+        let m = known.len();
+        let flags = match self.faulty {
+            FaultyNeighbours::Fixed(q) => {
+                let mut flags = self.relaxed_step(known, q)?;
+                if self.domain.paving.is_empty() && self.domain.status == DomainStatus::Ok {
+                    self.fall_back()?;
+                    flags = self.relaxed_step(known, q)?;
+                }
+                flags
+            }
+            FaultyNeighbours::Auto => {
+                // Tolerating more than half of the neighbours would let a majority overrule
+                // the image: beyond that the image is the suspect.
+                let ceiling = if self.domain.status == DomainStatus::Ok {
+                    m / 2
+                } else {
+                    m
+                };
+                match self.smallest_q(known, ceiling)? {
+                    Some((q, flags)) => {
+                        self.tolerated = self.tolerated.max(q);
+                        flags
+                    }
+                    None if self.domain.status == DomainStatus::Ok => {
+                        self.fall_back()?;
+                        let (q, flags) = self.smallest_q(known, m)?.unwrap_or((m, vec![]));
+                        self.tolerated = self.tolerated.max(q);
+                        flags
+                    }
+                    None => vec![],
+                }
+            }
+        };
+        if !self.domain.paving.is_empty() {
+            for ((n, _), _) in known.iter().zip(&flags).filter(|(_, f)| **f) {
+                if let Err(at) = self.suspected.binary_search(&n.id) {
+                    self.suspected.insert(at, n.id);
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The smallest `q ≤ ceiling` whose relaxed step leaves the domain non-empty, with that
+    /// step's flags (the domain is then that step's result); `None` (domain empty) if none.
+    fn smallest_q(
+        &mut self,
+        known: &[(Neighbour, [Interval; 3])],
+        ceiling: usize,
+    ) -> Result<Option<(usize, Vec<bool>)>, PaverError> {
+        let start = self.domain.paving.clone();
+        for q in 0..=ceiling {
+            if q > 0 {
+                self.domain.paving.clone_from(&start);
+            }
+            let flags = self.relaxed_step(known, q)?;
+            if !self.domain.paving.is_empty() {
+                return Ok(Some((q, flags)));
+            }
+        }
+        Ok(None)
+    }
+
+    /// The own image is refuted by the neighbours: rebuild the domain from the base distance
+    /// alone (the paper's fallback on an inconsistent image).
+    fn fall_back(&mut self) -> Result<(), PaverError> {
+        self.suspects_own = true;
+        self.suspected.clear();
+        self.domain.status = DomainStatus::BaseOnly;
+        self.own = None; // the own constraints are now the base distance only
+        let drone = &self.scn.drones[self.index];
+        self.domain.paving = pave_which(&self.scn, drone, &self.opts, Which::BaseOnly, &[], None)?;
+        Ok(())
+    }
+
+    /// The relaxed neighbours (`q` of them may be wrong) over the current boxes.
+    fn relaxed_neighbours(&self, known: &[(Neighbour, [Interval; 3])], q: usize) -> CtcQInter {
+        CtcQInter::new(
+            known
+                .iter()
+                .map(|(n, p)| Box::new(self.dist_to(n, p)) as Box<dyn Contractor + Send>)
+                .collect(),
+            MaxOutliers(q),
+        )
+    }
+
+    /// One relaxed refinement with `q` tolerated, by the estimator's method; returns per
+    /// neighbour whether its constraint was violated on every box left (all true if none left).
+    fn relaxed_step(
+        &mut self,
+        known: &[(Neighbour, [Interval; 3])],
+        q: usize,
+    ) -> Result<Vec<bool>, PaverError> {
+        if self.method == Refinement::Repave {
+            self.repave_relaxed(known, q)?;
+        }
+        Ok(self.contract_relaxed(known, q))
+    }
+
+    /// As the plain contraction, with the neighbours relaxed: per box, a few passes of the
+    /// q-relaxed intersection of the distances then the own constraints.
+    fn contract_relaxed(&mut self, known: &[(Neighbour, [Interval; 3])], q: usize) -> Vec<bool> {
+        self.build_own();
+        let mut own = self.own.take();
+        let mut nbrs = self.relaxed_neighbours(known, q);
+        let mut everywhere = vec![true; known.len()];
+        let mut hit = vec![false; known.len()];
+        let mut before = IntervalBox::default();
+        self.domain.paving.retain_mut(|b| {
+            hit.iter_mut().for_each(|h| *h = false);
+            for _ in 0..4 {
+                before.clone_from(b);
+                nbrs.contract(b);
+                // Violated on a box holding everything kept of this one: violated on all of it.
+                for (h, v) in hit.iter_mut().zip(nbrs.last_violated()) {
+                    *h |= *v;
+                }
+                if let Some(o) = own.as_mut() {
+                    o.contract(b);
+                }
+                if b.is_empty() || before.max_wid() - b.max_wid() <= 1e-3 * before.max_wid() {
+                    break;
+                }
+            }
+            let keep = !b.is_empty();
+            if keep {
+                for (e, h) in everywhere.iter_mut().zip(&hit) {
+                    *e &= *h;
+                }
+            }
+            keep
+        });
+        self.own = own;
+        everywhere
+    }
+
+    /// As the plain re-paving, with the neighbours relaxed: the paver's contractor is the
+    /// q-relaxed intersection of the distances then the own constraints, repeated to a fixed
+    /// point as in the own solve.
+    fn repave_relaxed(
+        &mut self,
+        known: &[(Neighbour, [Interval; 3])],
+        q: usize,
+    ) -> Result<(), PaverError> {
+        let hull = self.domain.paving.hull().clone();
+        if hull.is_empty() {
+            return Ok(());
+        }
+        let nbrs = self.relaxed_neighbours(known, q);
+        let drone = &self.scn.drones[self.index];
+        let form: CspForm = self.opts.csp_form();
+        let paver = self.opts.paver();
+        let ratio = self.opts.fixpoint_ratio;
+        self.domain.paving = match DroneCsp::build(&self.scn, drone, self.which(), form, &[]) {
+            Some(csp) => {
+                let mut ctc = nbrs.and(csp.ctc);
+                if ratio > 0.0 {
+                    paver.pave(&hull, &mut CtcFixpoint::new(&mut ctc, ratio).max_iter(8))?
+                } else {
+                    paver.pave(&hull, &mut ctc)?
+                }
+            }
+            None => {
+                let mut nbrs = nbrs;
+                paver.pave(&hull, &mut nbrs)?
+            }
+        };
+        Ok(())
+    }
+}

@@ -1,0 +1,343 @@
+//! Fault-tolerant cooperation on Codac's four-drone `coop_scenario.json` at eps 0.05: a
+//! neighbour with a wrong box, a drone with a shifted image, `auto`, the default unchanged,
+//! and the actors equal to the synchronous fixed point.
+
+use setloc_coop::*;
+use setloc_ctc::Subpaving;
+use setloc_interval::{Interval, IntervalBox};
+use setloc_model::csp::SolveOptions;
+use setloc_model::{DomainStatus, Scenario};
+use std::sync::Arc;
+use std::time::Duration;
+
+fn scenario() -> Scenario {
+    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testdata/codac/coop_scenario.json");
+    Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}"))
+}
+
+fn opts(faulty: FaultyNeighbours, method: Refinement) -> CoopOptions {
+    CoopOptions {
+        solve: SolveOptions {
+            eps: 0.05,
+            yaw_eps: 0.05,
+            ..Default::default()
+        },
+        method,
+        max_faulty_neighbours: faulty,
+        ..Default::default()
+    }
+}
+
+fn truth_inside(e: &Estimator, scn: &Scenario, k: usize) -> bool {
+    let t = scn.drones[k].true_pose.unwrap();
+    e.domain
+        .boxes3()
+        .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw))
+}
+
+/// The drones after their own solves, not yet cooperating, with drone `faulty`'s domain
+/// shifted by `dx` m in x: it then sends a box that misses its true position by about `dx`.
+fn own_with_wrong_box(
+    scn: &Arc<Scenario>,
+    o: &CoopOptions,
+    faulty: usize,
+    dx: f64,
+) -> Vec<Estimator> {
+    let mut fleet = solve_epoch(
+        scn,
+        &CoopOptions {
+            cooperate: false,
+            ..o.clone()
+        },
+    )
+    .unwrap()
+    .drones;
+    let d = &mut fleet[faulty].domain;
+    let shifted: Vec<IntervalBox> = d
+        .paving
+        .iter()
+        .map(|b| {
+            let mut b = b.clone();
+            b[0] = Interval::new(b[0].inf() + dx, b[0].sup() + dx);
+            b
+        })
+        .collect();
+    d.paving = Subpaving::from_boxes(d.paving.hull().len(), shifted, Default::default());
+    fleet
+}
+
+/// Own solves, drone `faulty` shifted, then the synchronous cooperation.
+fn cooperate_with_wrong_box(
+    o: &CoopOptions,
+    faulty: usize,
+    dx: f64,
+) -> (Arc<Scenario>, Vec<Estimator>) {
+    let scn = Arc::new(scenario());
+    let mut fleet = own_with_wrong_box(&scn, o, faulty, dx);
+    assert!(
+        !truth_inside(&fleet[faulty], &scn, faulty),
+        "the shifted box must miss the truth"
+    );
+    cooperate(&mut fleet, o.max_rounds).unwrap();
+    (scn, fleet)
+}
+
+fn report(what: &str, scn: &Scenario, fleet: &[Estimator]) {
+    for (k, e) in fleet.iter().enumerate() {
+        let h = e.domain.hull3();
+        eprintln!(
+            "{what}: drone {k} {:?} truth {} hull {:.3} x {:.3} suspects {:?} own {} q {}",
+            e.domain.status,
+            truth_inside(e, scn, k),
+            h[0].wid(),
+            h[1].wid(),
+            e.suspected_neighbours(),
+            e.suspects_own_tracker(),
+            e.faulty_neighbours_tolerated()
+        );
+    }
+}
+
+/// Drone 2 broadcasts a box 1 m off. Without protection a healthy neighbour loses its truth
+/// (the vulnerability); tolerating one wrong neighbour, none does, and drone 2's neighbours
+/// report it.
+#[test]
+fn a_wrong_neighbour_box_is_tolerated_and_reported() {
+    for method in [Refinement::Contract, Refinement::Repave] {
+        let (scn, plain) =
+            cooperate_with_wrong_box(&opts(FaultyNeighbours::Fixed(0), method), 2, 1.0);
+        report(&format!("{method:?} q=0"), &scn, &plain);
+        let lost: Vec<usize> = [0, 1, 3]
+            .into_iter()
+            .filter(|&k| !truth_inside(&plain[k], &scn, k))
+            .collect();
+        assert!(
+            !lost.is_empty(),
+            "{method:?}: with q = 0 some healthy drone should lose its truth"
+        );
+
+        let (scn, robust) =
+            cooperate_with_wrong_box(&opts(FaultyNeighbours::Fixed(1), method), 2, 1.0);
+        report(&format!("{method:?} q=1"), &scn, &robust);
+        for k in [0, 1, 3] {
+            assert!(
+                truth_inside(&robust[k], &scn, k),
+                "{method:?}: healthy drone {k} lost its truth with q = 1"
+            );
+            assert_eq!(robust[k].faulty_neighbours_tolerated(), 1);
+            assert!(!robust[k].suspects_own_tracker(), "{method:?}: drone {k}");
+        }
+        let reporters: Vec<usize> = [0, 1, 3]
+            .into_iter()
+            .filter(|&k| robust[k].suspected_neighbours().contains(&2))
+            .collect();
+        assert!(
+            !reporters.is_empty(),
+            "{method:?}: no neighbour reported drone 2"
+        );
+        // No false alarm: only drone 2 is ever suspected by a healthy drone.
+        for k in [0, 1, 3] {
+            assert!(
+                robust[k].suspected_neighbours().iter().all(|&id| id == 2),
+                "{method:?}: drone {k} suspects {:?}",
+                robust[k].suspected_neighbours()
+            );
+        }
+    }
+}
+
+/// The scenario with every pixel of drone `k` shifted by `(du, dv)` px (a tracker off target).
+fn with_shifted_image(k: usize, du: f64, dv: f64) -> Arc<Scenario> {
+    let mut scn = scenario();
+    for p in &mut scn.drones[k].image {
+        p.u = Interval::new(p.u.inf() + du, p.u.sup() + du);
+        p.v = Interval::new(p.v.inf() + dv, p.v.sup() + dv);
+    }
+    Arc::new(scn)
+}
+
+/// 30 px, down and to the right.
+const DIAGONAL_30: f64 = 30.0 / std::f64::consts::SQRT_2;
+
+/// Drone 2's image shifted 30 px: its own domain is wrong but not empty (status `ok`). Without
+/// protection its wrong box takes the truth from a healthy neighbour. Tolerating one wrong
+/// neighbour, its two precise neighbours (0 and 1) refute its image: it suspects its own
+/// tracker, falls back to base distance plus neighbours and ends with its truth; the healthy
+/// drones keep theirs.
+#[test]
+fn a_shifted_own_image_is_suspected_and_replaced_by_the_fallback() {
+    let scn = with_shifted_image(2, DIAGONAL_30, -DIAGONAL_30);
+    let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
+    let own = solve_epoch(
+        &scn,
+        &CoopOptions {
+            cooperate: false,
+            ..o.clone()
+        },
+    )
+    .unwrap();
+    assert_eq!(own.drones[2].domain.status, DomainStatus::Ok);
+    assert!(
+        !truth_inside(&own.drones[2], &scn, 2),
+        "the shifted image must give a wrong domain"
+    );
+
+    let plain = solve_epoch(
+        &scn,
+        &opts(FaultyNeighbours::Fixed(0), Refinement::Contract),
+    )
+    .unwrap();
+    report("shifted image, q=0", &scn, &plain.drones);
+    assert!(
+        [0, 1, 3]
+            .into_iter()
+            .any(|k| !truth_inside(&plain.drones[k], &scn, k)),
+        "with q = 0 the wrong image should cost a healthy drone its truth"
+    );
+
+    for method in [Refinement::Contract, Refinement::Repave] {
+        let r = solve_epoch(&scn, &opts(FaultyNeighbours::Fixed(1), method)).unwrap();
+        report(&format!("shifted image, {method:?} q=1"), &scn, &r.drones);
+        let e = &r.drones[2];
+        assert!(e.suspects_own_tracker(), "{method:?}");
+        assert_eq!(e.domain.status, DomainStatus::BaseOnly, "{method:?}");
+        assert!(
+            truth_inside(e, &scn, 2),
+            "{method:?}: drone 2 after the fallback"
+        );
+        // The suspicions judged against the refuted image were dropped with it.
+        assert!(e.suspected_neighbours().is_empty(), "{method:?}");
+        for k in [0, 1, 3] {
+            assert!(truth_inside(&r.drones[k], &scn, k), "{method:?}: drone {k}");
+            assert!(!r.drones[k].suspects_own_tracker(), "{method:?}: drone {k}");
+        }
+        let file = r.to_result(0.05);
+        assert!(file.drones[2].suspects_own_tracker);
+        assert_eq!(file.drones[2].status, DomainStatus::BaseOnly);
+    }
+}
+
+/// A shift the neighbours cannot refute: 30 px along u leaves drone 2 a wrong domain that is
+/// still consistent with all three neighbours, so nothing is detected — but with one wrong
+/// neighbour tolerated, the healthy drones keep their truth all the same.
+#[test]
+fn an_unrefutable_shift_is_not_detected_but_does_no_harm() {
+    let scn = with_shifted_image(2, 30.0, 0.0);
+    let r = solve_epoch(
+        &scn,
+        &opts(FaultyNeighbours::Fixed(1), Refinement::Contract),
+    )
+    .unwrap();
+    report("u + 30 px, q=1", &scn, &r.drones);
+    assert!(!truth_inside(&r.drones[2], &scn, 2));
+    assert!(!r.drones[2].suspects_own_tracker());
+    for k in [0, 1, 3] {
+        assert!(truth_inside(&r.drones[k], &scn, k), "drone {k}");
+    }
+}
+
+/// `Auto` reports the q it needed: 0 everywhere on consistent data, 1 for the drone whose
+/// domain the wrong box of drone 2 would empty (it also reports drone 2).
+#[test]
+fn auto_reports_the_q_it_used() {
+    let scn = Arc::new(scenario());
+    let r = solve_epoch(&scn, &opts(FaultyNeighbours::Auto, Refinement::Contract)).unwrap();
+    report("clean, auto", &scn, &r.drones);
+    for (k, e) in r.drones.iter().enumerate() {
+        assert_eq!(e.faulty_neighbours_tolerated(), 0, "drone {k}");
+        assert!(e.suspected_neighbours().is_empty() && !e.suspects_own_tracker());
+        assert!(truth_inside(e, &scn, k), "drone {k}");
+    }
+    let file = r.to_result(0.05);
+    assert!(
+        file.drones
+            .iter()
+            .all(|d| d.faulty_neighbours_tolerated == Some(0))
+    );
+
+    let (scn, fleet) =
+        cooperate_with_wrong_box(&opts(FaultyNeighbours::Auto, Refinement::Contract), 2, 1.0);
+    report("wrong box, auto", &scn, &fleet);
+    assert_eq!(fleet[0].faulty_neighbours_tolerated(), 1);
+    assert_eq!(fleet[0].suspected_neighbours(), &[2]);
+    assert!(truth_inside(&fleet[0], &scn, 0));
+}
+
+/// The default is the paper's method: the same boxes as `Fixed(0)` spelled out, nothing
+/// suspected, and none of the fault-tolerance fields in the result file.
+#[test]
+fn the_default_is_the_plain_method() {
+    assert_eq!(
+        CoopOptions::default().max_faulty_neighbours,
+        FaultyNeighbours::Fixed(0)
+    );
+    let scn = Arc::new(scenario());
+    let base = opts(FaultyNeighbours::Fixed(0), Refinement::Contract);
+    let default = CoopOptions {
+        max_faulty_neighbours: Default::default(),
+        ..base.clone()
+    };
+    let a = solve_epoch(&scn, &default).unwrap();
+    let b = solve_epoch(&scn, &base).unwrap();
+    for (x, y) in a.drones.iter().zip(&b.drones) {
+        assert_eq!(x.domain.paving.boxes(), y.domain.paving.boxes());
+        assert!(x.suspected_neighbours().is_empty() && !x.suspects_own_tracker());
+    }
+    let json = a.to_result(0.05).to_json().unwrap();
+    for key in [
+        "suspected_neighbours",
+        "suspects_own_tracker",
+        "faulty_neighbours_tolerated",
+    ] {
+        assert!(!json.contains(key), "{key} written by the plain method");
+    }
+}
+
+/// The actors reach the same fault-tolerant fixed point as `cooperate`: same boxes, same
+/// suspicions, same q, with a lossy network.
+#[test]
+fn actors_reproduce_the_fault_tolerant_fixed_point() {
+    let lossy = Faults {
+        loss: 0.3,
+        duplicate: 0.3,
+        delay: 0.3,
+        seed: 5,
+    };
+    for faulty in [FaultyNeighbours::Fixed(1), FaultyNeighbours::Auto] {
+        let o = opts(faulty, Refinement::Contract);
+        let (_, sync) = cooperate_with_wrong_box(&o, 2, 1.0);
+        let scn = Arc::new(scenario());
+        let mut fleet = own_with_wrong_box(&scn, &o, 2, 1.0);
+        let ids: Vec<u32> = fleet.iter().map(|e| e.id()).collect();
+        let nbrs: Vec<Vec<u32>> = fleet
+            .iter()
+            .map(|e| e.neighbours().iter().map(|n| n.id).collect())
+            .collect();
+        let bus = ChannelBus::fleet(&ids, &nbrs, lossy);
+        run_actors(
+            &mut fleet,
+            bus,
+            o.max_rounds,
+            ids.len() as u32,
+            Duration::from_secs(30),
+        )
+        .unwrap();
+        for (a, s) in fleet.iter().zip(&sync) {
+            assert_eq!(
+                a.domain.paving.boxes(),
+                s.domain.paving.boxes(),
+                "{faulty:?}: drone {}",
+                a.id()
+            );
+            assert_eq!(a.domain.status, s.domain.status);
+            assert_eq!(a.suspected_neighbours(), s.suspected_neighbours());
+            assert_eq!(a.suspects_own_tracker(), s.suspects_own_tracker());
+            assert_eq!(
+                a.faulty_neighbours_tolerated(),
+                s.faulty_neighbours_tolerated()
+            );
+        }
+        assert!(sync[0].suspected_neighbours().contains(&2), "{faulty:?}");
+    }
+}
