@@ -86,7 +86,7 @@ pub struct SolverArgs {
     /// neighbours, reports those inconsistent with its domain, and falls back to base distance
     /// plus neighbours when more than Q disagree with its image. `auto`: per refinement the
     /// smallest Q that keeps the domain non-empty. 0: the paper's method.
-    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0))]
+    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
 }
 
@@ -213,7 +213,7 @@ pub struct DemoArgs {
     #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
     pub max_outliers: MaxOutliers,
     /// Wrong neighbours each drone tolerates in cooperation, as for `solve`.
-    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0))]
+    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
     /// No progress bar.
     #[arg(long, short)]

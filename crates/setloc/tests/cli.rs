@@ -370,3 +370,84 @@ fn inconsistent_data_exit_1_with_result() {
     assert_eq!(r.drones[1].status, DomainStatus::Empty);
     assert!(r.drones[1].boxes.is_empty() && r.drones[1].hull.is_none());
 }
+
+#[test]
+fn bad_max_faulty_neighbours_exit_2_and_name_the_value() {
+    let scn = shared("coop_scenario.json");
+    for bad in ["x", "-1", "1.5", ""] {
+        for cmd in [
+            vec!["solve", s(&scn)],
+            vec!["eval", "/nonexistent/ds.json"],
+            vec!["demo"],
+        ] {
+            let mut args = cmd.clone();
+            args.extend(["--max-faulty-neighbours", bad]);
+            let o = setloc(&args);
+            assert_eq!(o.status.code(), Some(2), "{args:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains("--max-faulty-neighbours") && e.contains(&format!("'{bad}'")),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
+
+/// Fault-tolerant cooperation from the command line: drone 2's pixels all shifted by 30 px,
+/// one wrong neighbour tolerated. The summary says drone 2 suspects its own tracker and which
+/// drones found it inconsistent; the result file carries the revision 1.1 fields.
+#[test]
+fn solve_with_faulty_neighbours_reports_suspicions() {
+    let dir = temp_dir("solve_faulty");
+    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let shift = 30.0 / std::f64::consts::SQRT_2;
+    for p in v["drones"][2]["meas"]["image"].as_array_mut().unwrap() {
+        for (axis, by) in [("u", shift), ("v", -shift)] {
+            for key in ["value", "lo", "hi"] {
+                let x = p[axis][key].as_f64().unwrap();
+                p[axis][key] = serde_json::json!(x + by);
+            }
+        }
+    }
+    let scn = dir.join("shifted.json");
+    std::fs::write(&scn, v.to_string()).unwrap();
+    let out = dir.join("result.json");
+    let o = setloc(&[
+        "solve",
+        s(&scn),
+        "--eps",
+        "0.05",
+        "--max-faulty-neighbours",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("drone 2 suspects its own tracker"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("inconsistent with its domain"), "{stdout}");
+    assert!(stdout.contains("wrong neighbours tolerated (id:q): 0:1 1:1 2:1 3:1"));
+    let r = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "r").unwrap();
+    assert!(r.drones[2].suspects_own_tracker);
+    assert_eq!(r.drones[2].status, DomainStatus::BaseOnly);
+    assert!(r.drones.iter().any(|d| d.suspected_neighbours == [2]));
+    assert!(
+        r.drones
+            .iter()
+            .all(|d| d.faulty_neighbours_tolerated == Some(1))
+    );
+
+    // The same file without protection: nothing suspected, nothing written about it.
+    let o = setloc(&["solve", s(&scn), "--eps", "0.05", "--out", s(&out)]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        !stdout.contains("suspects") && !stdout.contains("tolerated"),
+        "{stdout}"
+    );
+    let json = std::fs::read_to_string(&out).unwrap();
+    assert!(!json.contains("faulty_neighbours_tolerated"));
+}
