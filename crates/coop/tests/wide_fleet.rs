@@ -2,7 +2,8 @@
 //! measurement widened at random (from a hair to beyond the whole circle for the attitude, and
 //! unbounded), own solves then cooperation. Widening keeps each true value inside its interval,
 //! so every drone's final domain must hold its truth (or the solve hits its box budget, which
-//! claims nothing). `SETLOC_WIDE_CASES` sets the number of cases (default 150).
+//! claims nothing), with plain or fault-tolerant cooperation. `SETLOC_WIDE_CASES` sets the
+//! number of cases (default 150).
 
 use proptest::prelude::*;
 use proptest::test_runner::{Config, TestRunner};
@@ -82,9 +83,17 @@ fn cooperation_keeps_the_truth_at_any_width() {
         prop::collection::vec((class(), 0.0f64..=1.0), 6),
         prop::sample::select(vec![0.05, 0.2, 0.5]),
         any::<bool>(),
+        // Plain cooperation, or tolerating wrong neighbours (there are none: every range and
+        // box holds, so the relaxed sets must hold the truth as well).
+        prop::sample::select(vec![
+            FaultyNeighbours::Fixed(0),
+            FaultyNeighbours::Fixed(0),
+            FaultyNeighbours::Fixed(1),
+            FaultyNeighbours::Auto,
+        ]),
     );
     runner
-        .run(&strategy, |(drones, inter, eps, repave)| {
+        .run(&strategy, |(drones, inter, eps, repave, faulty)| {
             let mut scn = base.clone();
             let mut widest = 0.0f64;
             for (d, (c, s)) in scn.drones.iter_mut().zip(&drones) {
@@ -122,6 +131,7 @@ fn cooperation_keeps_the_truth_at_any_width() {
                 } else {
                     Refinement::Contract
                 },
+                max_faulty_neighbours: faulty,
                 ..Default::default()
             };
             let mut n = counts.borrow_mut();
@@ -138,7 +148,7 @@ fn cooperation_keeps_the_truth_at_any_width() {
                     .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw));
                 prop_assert!(
                     inside,
-                    "drone {k}: truth outside ({:?}), hull {:?}",
+                    "drone {k} ({faulty:?}): truth outside ({:?}), hull {:?}",
                     e.domain.status,
                     e.domain.hull3()
                 );
