@@ -17,7 +17,8 @@ pub enum FaultyNeighbours {
     /// Per refinement, the smallest q for which the domain stays non-empty (GOMNE-style). A
     /// drone whose own domain came from its image tries q up to half its neighbours; if more
     /// than half disagree with it, it suspects its own tracker (see
-    /// [`crate::Estimator::suspects_own_tracker`]) and then tries every q.
+    /// [`crate::Estimator::suspects_own_tracker`]) and then tries every q. This adapts to the
+    /// data but guarantees nothing: a wrong box consistent with the domain is used at q = 0.
     Auto,
 }
 

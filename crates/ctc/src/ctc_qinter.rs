@@ -19,13 +19,14 @@ use setloc_interval::{Interval, IntervalBox};
 ///
 /// With `q ≥ m` the box is returned unchanged (every point may be an outlier of every part),
 /// but the parts still run, so that [`CtcQInter::last_violated`] says which of them the box
-/// violates.
+/// violates. The parts run in order until more than `q` are violated.
 pub struct CtcQInter {
     parts: Vec<Box<dyn Contractor + Send>>,
     q: usize,
     copies: Vec<IntervalBox>,
     violated: Vec<bool>,
     events: Vec<(f64, i32)>,
+    ends: Vec<f64>,
     live: Vec<usize>,
     pick: Vec<usize>,
     scratch: IntervalBox,
@@ -46,6 +47,7 @@ impl CtcQInter {
             copies: Vec::with_capacity(m),
             violated: vec![false; m],
             events: Vec::with_capacity(2 * m),
+            ends: Vec::with_capacity(m),
             live: Vec::with_capacity(m),
             pick: Vec::with_capacity(m),
             scratch: IntervalBox::default(),
@@ -79,7 +81,9 @@ impl CtcQInter {
     }
 
     /// Per part, whether it was violated on the whole box of the last call (its contraction of
-    /// the box came out empty). All false after a call on an empty box.
+    /// the box came out empty). All false after a call on an empty box; once more than `q`
+    /// parts are found violated the box is emptied at once, and the parts not yet run then
+    /// read false.
     pub fn last_violated(&self) -> &[bool] {
         &self.violated
     }
@@ -131,38 +135,88 @@ impl CtcQInter {
     }
 
     /// Per dimension, the hull of the points covered by at least `need` of the non-empty copies.
-    fn q_hull(&mut self, x: &mut IntervalBox, need: i32) {
+    fn q_hull(&mut self, x: &mut IntervalBox, need: usize) {
+        let slack = self.live.len() - need;
         for d in 0..x.len() {
-            self.events.clear();
-            for c in &self.copies {
-                if !c.is_empty() {
-                    // Closed intervals: at equal abscissa, openings (+1) sort before closings.
-                    self.events.push((c[d].inf(), 1));
-                    self.events.push((c[d].sup(), -1));
-                }
-            }
-            self.events
-                .sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
-            let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
-            for &(v, e) in &self.events {
-                if e > 0 {
-                    depth += 1;
-                    if depth >= need {
-                        lo = lo.min(v);
-                    }
-                } else {
-                    if depth >= need {
-                        hi = hi.max(v);
-                    }
-                    depth -= 1;
-                }
-            }
-            x[d] = x[d] & Interval::new(lo, hi);
+            let h = if slack < FEW_CANDIDATES {
+                self.q_hull_by_candidates(d, need, slack)
+            } else {
+                self.q_hull_by_sweep(d, need)
+            };
+            x[d] = x[d] & h;
             if x[d].is_empty() {
                 x.set_empty();
                 return;
             }
         }
+    }
+
+    /// The q-hull on dimension `d` by testing few candidates, in `O(n · slack)`. The hull's
+    /// lower bound is the smallest lower end covered `need` times; a point covered `need`
+    /// times has `need` lower ends at or below it, so it lies at or above the `need`-th
+    /// smallest of them: only the `slack + 1` largest lower ends can be the bound (and the
+    /// `slack + 1` smallest upper ends the upper bound).
+    fn q_hull_by_candidates(&mut self, d: usize, need: usize, slack: usize) -> Interval {
+        let covered = |copies: &[IntervalBox], live: &[usize], t: f64| {
+            live.iter().filter(|&&i| copies[i][d].contains(t)).count() >= need
+        };
+        self.ends.clear();
+        self.ends
+            .extend(self.live.iter().map(|&i| self.copies[i][d].inf()));
+        // The slack + 1 largest lower ends, ascending.
+        let k = self.ends.len() - slack - 1;
+        self.ends.select_nth_unstable_by(k, f64::total_cmp);
+        self.ends[k..].sort_unstable_by(f64::total_cmp);
+        let Some(lo) = self.ends[k..]
+            .iter()
+            .copied()
+            .find(|&t| covered(&self.copies, &self.live, t))
+        else {
+            return Interval::EMPTY;
+        };
+        self.ends.clear();
+        self.ends
+            .extend(self.live.iter().map(|&i| self.copies[i][d].sup()));
+        // The slack + 1 smallest upper ends, descending.
+        self.ends.select_nth_unstable_by(slack, f64::total_cmp);
+        self.ends[..=slack].sort_unstable_by(|a, b| b.total_cmp(a));
+        let Some(hi) = self.ends[..=slack]
+            .iter()
+            .copied()
+            .find(|&t| covered(&self.copies, &self.live, t))
+        else {
+            return Interval::EMPTY;
+        };
+        Interval::new(lo, hi)
+    }
+
+    /// The q-hull on dimension `d` by a sweep over the sorted ends, in `O(n log n)`.
+    fn q_hull_by_sweep(&mut self, d: usize, need: usize) -> Interval {
+        let need = need as i32;
+        self.events.clear();
+        for &i in &self.live {
+            let c = &self.copies[i];
+            // Closed intervals: at equal abscissa, openings (+1) sort before closings.
+            self.events.push((c[d].inf(), 1));
+            self.events.push((c[d].sup(), -1));
+        }
+        self.events
+            .sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
+        let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
+        for &(v, e) in &self.events {
+            if e > 0 {
+                depth += 1;
+                if depth >= need {
+                    lo = lo.min(v);
+                }
+            } else {
+                if depth >= need {
+                    hi = hi.max(v);
+                }
+                depth -= 1;
+            }
+        }
+        Interval::new(lo, hi)
     }
 }
 
@@ -187,13 +241,14 @@ impl Contractor for CtcQInter {
             part.contract(c);
             *bad = c.is_empty();
             v += usize::from(*bad);
+            if v > self.q {
+                // Too many violated: the box goes, whatever the parts not yet run say.
+                x.set_empty();
+                return;
+            }
         }
         if self.q >= m {
             return; // every point may be an outlier of every part
-        }
-        if v > self.q {
-            x.set_empty();
-            return;
         }
         let need = m - self.q;
         self.live.clear();
@@ -201,7 +256,7 @@ impl Contractor for CtcQInter {
         if binomial_at_most(self.live.len(), need, Self::MAX_SUBSETS) {
             self.subset_hull(x, need);
         } else {
-            self.q_hull(x, need as i32);
+            self.q_hull(x, need);
         }
     }
 
@@ -209,6 +264,10 @@ impl Contractor for CtcQInter {
         self.parts.iter().any(|p| p.involves(dim))
     }
 }
+
+/// Below this slack (tolerated violations left, `q − v`) the per-dimension q-hull tests
+/// candidates (`O(n · slack)`) instead of sorting all `2n` ends (`O(n log n)`).
+const FEW_CANDIDATES: usize = 8;
 
 /// True if `C(n, k) ≤ cap` (computed without overflow).
 fn binomial_at_most(n: usize, k: usize, cap: usize) -> bool {

@@ -47,17 +47,8 @@ pub fn solve_summary(
     for line in suspicions(r) {
         let _ = writeln!(s, "{line}");
     }
-    let tolerated: Vec<String> = r
-        .drones
-        .iter()
-        .filter_map(|d| Some(format!("{}:{}", d.id, d.faulty_neighbours_tolerated?)))
-        .collect();
-    if !tolerated.is_empty() {
-        let _ = writeln!(
-            s,
-            "wrong neighbours tolerated (id:q): {}",
-            tolerated.join(" ")
-        );
+    if let Some(line) = tolerated(r) {
+        let _ = writeln!(s, "{line}");
     }
     let o = &run.outcome;
     let _ = writeln!(
@@ -101,4 +92,29 @@ fn suspicions(r: &ResultFile) -> Vec<String> {
         }
     }
     out
+}
+
+/// How many wrong neighbours the drones tolerated, grouped by q (ids listed for small groups):
+/// e.g. `wrong neighbours tolerated: q=0 for 97 drones, q=1 for 3 (ids 4, 7, 9)`.
+fn tolerated(r: &ResultFile) -> Option<String> {
+    let mut by_q: std::collections::BTreeMap<usize, Vec<u32>> = Default::default();
+    for d in &r.drones {
+        by_q.entry(d.faulty_neighbours_tolerated?)
+            .or_default()
+            .push(d.id);
+    }
+    let groups: Vec<String> = by_q
+        .iter()
+        .map(|(q, ids)| {
+            let n = ids.len();
+            let who = if n <= 10 {
+                let ids: Vec<String> = ids.iter().map(u32::to_string).collect();
+                format!(" (id{} {})", if n > 1 { "s" } else { "" }, ids.join(", "))
+            } else {
+                String::new()
+            };
+            format!("q={q} for {n} drone{}{who}", if n > 1 { "s" } else { "" })
+        })
+        .collect();
+    (!groups.is_empty()).then(|| format!("wrong neighbours tolerated: {}", groups.join(", ")))
 }

@@ -430,7 +430,10 @@ fn solve_with_faulty_neighbours_reports_suspicions() {
         "{stdout}"
     );
     assert!(stdout.contains("inconsistent with its domain"), "{stdout}");
-    assert!(stdout.contains("wrong neighbours tolerated (id:q): 0:1 1:1 2:1 3:1"));
+    assert!(
+        stdout.contains("wrong neighbours tolerated: q=1 for 4 drones (ids 0, 1, 2, 3)"),
+        "{stdout}"
+    );
     let r = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "r").unwrap();
     assert!(r.drones[2].suspects_own_tracker);
     assert_eq!(r.drones[2].status, DomainStatus::BaseOnly);

@@ -65,22 +65,43 @@ impl Estimator {
 
     /// The smallest `q ≤ ceiling` whose relaxed step leaves the domain non-empty, with that
     /// step's flags (the domain is then that step's result); `None` (domain empty) if none.
+    /// The relaxed set grows with q, so the search gallops (0, 1, 2, 4, …) to a q that keeps
+    /// the domain, then bisects back: a few steps even when most neighbours disagree.
     fn smallest_q(
         &mut self,
         known: &[(Neighbour, [Interval; 3])],
         ceiling: usize,
     ) -> Result<Option<(usize, Vec<bool>)>, PaverError> {
         let start = self.domain.paving.clone();
-        for q in 0..=ceiling {
-            if q > 0 {
-                self.domain.paving.clone_from(&start);
-            }
+        let mut emptied: Option<usize> = None; // the largest q known to empty the domain
+        let mut q = 0;
+        let mut kept = loop {
+            self.domain.paving.clone_from(&start);
             let flags = self.relaxed_step(known, q)?;
             if !self.domain.paving.is_empty() {
-                return Ok(Some((q, flags)));
+                break (q, self.domain.paving.clone(), flags);
+            }
+            emptied = Some(q);
+            if q >= ceiling {
+                return Ok(None);
+            }
+            q = (2 * q).clamp(1, ceiling);
+        };
+        if let Some(mut lo) = emptied {
+            while kept.0 - lo > 1 {
+                let mid = lo + (kept.0 - lo) / 2;
+                self.domain.paving.clone_from(&start);
+                let flags = self.relaxed_step(known, mid)?;
+                if self.domain.paving.is_empty() {
+                    lo = mid;
+                } else {
+                    kept = (mid, self.domain.paving.clone(), flags);
+                }
             }
         }
-        Ok(None)
+        let (q, paving, flags) = kept;
+        self.domain.paving = paving;
+        Ok(Some((q, flags)))
     }
 
     /// The own image is refuted by the neighbours: rebuild the domain from the base distance
