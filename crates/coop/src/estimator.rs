@@ -3,14 +3,16 @@
 //! The plain method (the paper's) lives here; the fault-tolerant one, with its detections and
 //! the fallback on a suspected tracker, in `robust`.
 
+mod own_constraints;
 mod robust;
 
+use own_constraints::OwnConstraints;
+
 use crate::FaultyNeighbours;
-use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
+use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
-    AttitudeModel, Contraction, CspForm, DroneCsp, DroneDomain, SolveOptions, Which, dims,
-    pave_which,
+    AttitudeModel, Contraction, CspForm, DroneDomain, SolveOptions, Which, dims, pave_relaxed,
 };
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
@@ -52,7 +54,7 @@ pub struct Estimator {
     index: usize,
     /// The drone's own constraints (built on first use), re-applied to every box after the
     /// inter-distances: a box must satisfy both, and each sharpens the other.
-    own: Option<CtcTape>,
+    own: Option<OwnConstraints>,
     faulty: FaultyNeighbours,
     suspected: Vec<u32>,
     suspects_own: bool,
@@ -203,23 +205,17 @@ impl Estimator {
         }
     }
 
-    /// Builds the drone's own constraints on first use.
+    /// Builds the drone's own constraints on first use (relaxed as its own solve was).
     fn build_own(&mut self) {
         if self.own.is_none() {
             let drone = &self.scn.drones[self.index];
-            self.own = DroneCsp::build(
-                &self.scn,
-                drone,
-                self.which(),
-                CspForm {
-                    // Forward-backward only: cheap per box; the centred form already ran at
-                    // paving.
-                    contraction: Contraction::Hc4,
-                    ..self.opts.csp_form()
-                },
-                &[],
-            )
-            .map(|c| c.ctc);
+            let form = CspForm {
+                // Forward-backward only: cheap per box; the centred form already ran at paving.
+                contraction: Contraction::Hc4,
+                ..self.opts.csp_form()
+            };
+            self.own =
+                OwnConstraints::build(&self.scn, drone, self.which(), form, self.domain.outliers);
         }
     }
 
@@ -274,7 +270,15 @@ impl Estimator {
         let which = self.which();
         let hull = self.domain.paving.hull().clone();
         let drone = &self.scn.drones[self.index];
-        self.domain.paving = pave_which(&self.scn, drone, &self.opts, which, &extra, Some(&hull))?;
+        self.domain.paving = pave_relaxed(
+            &self.scn,
+            drone,
+            &self.opts,
+            which,
+            &extra,
+            Some(&hull),
+            self.domain.outliers,
+        )?;
         Ok(())
     }
 }

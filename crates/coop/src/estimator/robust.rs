@@ -2,12 +2,12 @@
 //! intersection ([`CtcQInter`]), then the drone's own constraints; detection of the neighbours
 //! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
 
-use super::{Estimator, Neighbour, Refinement};
+use super::{Estimator, Neighbour, OwnConstraints, Refinement};
 use crate::FaultyNeighbours;
 use setloc_ctc::{Contractor, CtcFixpoint, CtcQInter, MaxOutliers, PaverError};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::DomainStatus;
-use setloc_model::csp::{CspForm, DroneCsp, Which, pave_which};
+use setloc_model::csp::{CspForm, Which, pave_which};
 
 impl Estimator {
     /// One refinement tolerating wrong neighbours (as [`Estimator::faulty_neighbours`] says).
@@ -110,6 +110,7 @@ impl Estimator {
         self.suspects_own = true;
         self.suspected.clear();
         self.domain.status = DomainStatus::BaseOnly;
+        self.domain.outliers = 0; // as the own solve's fallback: the base range must hold
         self.own = None; // the own constraints are now the base distance only
         let drone = &self.scn.drones[self.index];
         self.domain.paving = pave_which(&self.scn, drone, &self.opts, Which::BaseOnly, &[], None)?;
@@ -194,9 +195,10 @@ impl Estimator {
         let form: CspForm = self.opts.csp_form();
         let paver = self.opts.paver();
         let ratio = self.opts.fixpoint_ratio;
-        self.domain.paving = match DroneCsp::build(&self.scn, drone, self.which(), form, &[]) {
-            Some(csp) => {
-                let mut ctc = nbrs.and(csp.ctc);
+        let own = OwnConstraints::build(&self.scn, drone, self.which(), form, self.domain.outliers);
+        self.domain.paving = match own {
+            Some(own) => {
+                let mut ctc = nbrs.and(own);
                 if ratio > 0.0 {
                     paver.pave(&hull, &mut CtcFixpoint::new(&mut ctc, ratio).max_iter(8))?
                 } else {
