@@ -1,10 +1,18 @@
 //! [`Estimator`]: one drone's cooperative refinement, as pure logic.
+//!
+//! The plain method (the paper's) lives here; the fault-tolerant one, with its detections and
+//! the fallback on a suspected tracker, in `robust`.
 
-use setloc_ctc::{Contractor, CtcDist, CtcTape, Expr, PaverError, Term};
+mod own_constraints;
+mod robust;
+
+use own_constraints::OwnConstraints;
+
+use crate::FaultyNeighbours;
+use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
-    AttitudeModel, Contraction, CspForm, DroneCsp, DroneDomain, SolveOptions, Which, dims,
-    pave_which,
+    AttitudeModel, Contraction, CspForm, DroneDomain, SolveOptions, Which, dims, pave_relaxed,
 };
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
@@ -46,10 +54,14 @@ pub struct Estimator {
     index: usize,
     /// The drone's own constraints (built on first use), re-applied to every box after the
     /// inter-distances: a box must satisfy both, and each sharpens the other.
-    own: Option<CtcTape>,
     /// Fault injection: `[dx, dy]` (m) added to every box this drone sends (see
     /// [`Estimator::set_broadcast_offset`]).
     broadcast_offset: Option<[f64; 2]>,
+    own: Option<OwnConstraints>,
+    faulty: FaultyNeighbours,
+    suspected: Vec<u32>,
+    suspects_own: bool,
+    tolerated: usize,
 }
 
 impl Estimator {
@@ -75,7 +87,48 @@ impl Estimator {
             index,
             own: None,
             broadcast_offset: None,
+            faulty: FaultyNeighbours::Fixed(0),
+            suspected: Vec::new(),
+            suspects_own: false,
+            tolerated: 0,
         }
+    }
+
+    /// Tolerates `f` wrong neighbours (default `Fixed(0)`: the paper's method).
+    pub fn with_faulty_neighbours(mut self, f: FaultyNeighbours) -> Self {
+        self.faulty = f;
+        self.tolerated = match f {
+            FaultyNeighbours::Fixed(q) => q,
+            FaultyNeighbours::Auto => 0,
+        };
+        self
+    }
+
+    /// The tolerance to wrong neighbours this drone was built with.
+    pub fn faulty_neighbours(&self) -> FaultyNeighbours {
+        self.faulty
+    }
+
+    /// Neighbours (ids, ascending) whose box, with the measured distance, was inconsistent with
+    /// every box of this drone's domain in some refinement: every pose kept is at a distance
+    /// outside the measured range from every point of their box. Only detected when wrong
+    /// neighbours are tolerated (not with `Fixed(0)`); cleared when the drone suspects its own
+    /// tracker (the judgement was made against a domain it no longer trusts).
+    pub fn suspected_neighbours(&self) -> &[u32] {
+        &self.suspected
+    }
+
+    /// True if the drone's own image-based domain (status `ok`) was inconsistent with more of
+    /// its neighbours than it tolerates: it then suspected its own tracker and fell back to its
+    /// base distance and the neighbours (status `base_only`).
+    pub fn suspects_own_tracker(&self) -> bool {
+        self.suspects_own
+    }
+
+    /// The number of wrong neighbours the final domain tolerates: `q` with `Fixed(q)`, the
+    /// largest q any refinement needed with `Auto`.
+    pub fn faulty_neighbours_tolerated(&self) -> usize {
+        self.tolerated
     }
 
     /// Drone id.
@@ -134,13 +187,17 @@ impl Estimator {
             return Ok(false);
         }
         let before = self.position();
-        match self.method {
-            Refinement::Contract => self.contract(&known),
-            Refinement::Repave => {
-                // Re-pave, then contract the new boxes as the `Contract` method does: the new
-                // boxes are smaller, so the contraction bites harder.
-                self.repave(&known)?;
-                self.contract(&known);
+        if !self.faulty.is_plain() {
+            self.refine_robust(&known)?;
+        } else {
+            match self.method {
+                Refinement::Contract => self.contract(&known),
+                Refinement::Repave => {
+                    // Re-pave, then contract the new boxes as the `Contract` method does: the
+                    // new boxes are smaller, so the contraction bites harder.
+                    self.repave(&known)?;
+                    self.contract(&known);
+                }
             }
         }
         if self.domain.paving.is_empty() {
@@ -172,35 +229,33 @@ impl Estimator {
         }
     }
 
-    fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+    /// Builds the drone's own constraints on first use (relaxed as its own solve was).
+    fn build_own(&mut self) {
         if self.own.is_none() {
             let drone = &self.scn.drones[self.index];
-            self.own = DroneCsp::build(
-                &self.scn,
-                drone,
-                self.which(),
-                CspForm {
-                    // Forward-backward only: cheap per box; the centred form already ran at
-                    // paving.
-                    contraction: Contraction::Hc4,
-                    ..self.opts.csp_form()
-                },
-                &[],
-            )
-            .map(|c| c.ctc);
+            let form = CspForm {
+                // Forward-backward only: cheap per box; the centred form already ran at paving.
+                contraction: Contraction::Hc4,
+                ..self.opts.csp_form()
+            };
+            self.own =
+                OwnConstraints::build(&self.scn, drone, self.which(), form, self.domain.outliers);
         }
+    }
+
+    /// `‖p − p_j‖ ∈ d_kj` for a neighbour `j` whose position box is `p`.
+    fn dist_to(&self, n: &Neighbour, p: &[Interval; 3]) -> CtcDist<3> {
+        CtcDist::new(
+            [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()],
+            [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
+            Term::Const(n.d),
+        )
+    }
+
+    fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+        self.build_own();
         let mut own = self.own.take();
-        let a = [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()];
-        let mut ctcs: Vec<CtcDist<3>> = known
-            .iter()
-            .map(|(n, p)| {
-                CtcDist::new(
-                    a,
-                    [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
-                    Term::Const(n.d),
-                )
-            })
-            .collect();
+        let mut ctcs: Vec<CtcDist<3>> = known.iter().map(|(n, p)| self.dist_to(n, p)).collect();
         let mut before = IntervalBox::default();
         self.domain.paving.retain_mut(|b| {
             // A few passes over the neighbours: each distance can sharpen the others' effect.
@@ -239,7 +294,15 @@ impl Estimator {
         let which = self.which();
         let hull = self.domain.paving.hull().clone();
         let drone = &self.scn.drones[self.index];
-        self.domain.paving = pave_which(&self.scn, drone, &self.opts, which, &extra, Some(&hull))?;
+        self.domain.paving = pave_relaxed(
+            &self.scn,
+            drone,
+            &self.opts,
+            which,
+            &extra,
+            Some(&hull),
+            self.domain.outliers,
+        )?;
         Ok(())
     }
 }

@@ -3,16 +3,34 @@
 use crate::Contractor;
 use setloc_interval::{Interval, IntervalBox};
 
-/// Keeps the points satisfying all but at most `q` of the inner contractors.
+/// Keeps the points satisfying all but at most `q` of the `m` inner contractors.
 ///
-/// Each contractor narrows its own copy of the box; per dimension the result is the hull of the
-/// points covered by at least `m − q` of the `m` contracted intervals (a valid outer enclosure:
-/// a point in `m − q` boxes has every coordinate in `m − q` intervals).
+/// Each contractor narrows its own copy of the box. A part whose copy comes out empty is
+/// *violated on the whole box*: every point of the box is one of its outliers. With `v` such
+/// parts,
+/// * `v > q`: no point of the box can be kept — the result is empty;
+/// * `v ≤ q`: a kept point satisfies some `m − q` of the other parts, so it lies in the
+///   intersection of their copies, contracted once more by each of them in turn. While there
+///   are few such subsets (at most [`CtcQInter::MAX_SUBSETS`]; with `v = q` there is one) the
+///   result is the hull of these contracted intersections — the exact q-intersection of the
+///   copies, and tighter still; beyond, per dimension, the hull of the points covered by at
+///   least `m − q` of the contracted intervals (each coordinate of a kept point lies in
+///   `m − q` of them).
+///
+/// With `q ≥ m` the box is returned unchanged (every point may be an outlier of every part),
+/// but the parts still run, so that [`CtcQInter::last_violated`] says which of them the box
+/// violates. The parts run in order until more than `q` are violated.
 pub struct CtcQInter {
     parts: Vec<Box<dyn Contractor + Send>>,
     q: usize,
     copies: Vec<IntervalBox>,
+    violated: Vec<bool>,
     events: Vec<(f64, i32)>,
+    ends: Vec<f64>,
+    live: Vec<usize>,
+    pick: Vec<usize>,
+    scratch: IntervalBox,
+    acc: IntervalBox,
 }
 
 /// How many of the constraints may be violated (outliers) in a [`CtcQInter`].
@@ -22,53 +40,110 @@ pub struct MaxOutliers(pub usize);
 impl CtcQInter {
     /// The q-relaxed intersection of `parts`, tolerating `q.0` outliers.
     pub fn new(parts: Vec<Box<dyn Contractor + Send>>, q: MaxOutliers) -> Self {
+        let m = parts.len();
         CtcQInter {
             parts,
             q: q.0,
-            copies: Vec::new(),
-            events: Vec::new(),
+            copies: Vec::with_capacity(m),
+            violated: vec![false; m],
+            events: Vec::with_capacity(2 * m),
+            ends: Vec::with_capacity(m),
+            live: Vec::with_capacity(m),
+            pick: Vec::with_capacity(m),
+            scratch: IntervalBox::default(),
+            acc: IntervalBox::default(),
         }
     }
-}
 
-impl Contractor for CtcQInter {
-    fn contract(&mut self, x: &mut IntervalBox) {
-        let m = self.parts.len();
-        if x.is_empty() || self.q >= m {
-            return; // every point may be an outlier of every part
+    /// The most subsets of `m − q` parts enumerated (beyond, the per-dimension q-hull): with
+    /// `m` parts and `q = 1` up to 64 parts are combined exactly, costing `m − 1` more
+    /// contractions per subset.
+    pub const MAX_SUBSETS: usize = 64;
+
+    /// Number of parts `m`.
+    pub fn len(&self) -> usize {
+        self.parts.len()
+    }
+
+    /// True if there is no part.
+    pub fn is_empty(&self) -> bool {
+        self.parts.is_empty()
+    }
+
+    /// The tolerated number of violated parts.
+    pub fn q(&self) -> usize {
+        self.q
+    }
+
+    /// Changes the tolerated number of violated parts.
+    pub fn set_q(&mut self, q: MaxOutliers) {
+        self.q = q.0;
+    }
+
+    /// Per part, whether it was violated on the whole box of the last call (its contraction of
+    /// the box came out empty). All false after a call on an empty box; once more than `q`
+    /// parts are found violated the box is emptied at once, and the parts not yet run then
+    /// read false.
+    pub fn last_violated(&self) -> &[bool] {
+        &self.violated
+    }
+
+    /// How many parts the last call's box violated.
+    pub fn violated_count(&self) -> usize {
+        self.violated.iter().filter(|&&v| v).count()
+    }
+
+    /// The hull over the `need`-subsets of the live parts of their copies' intersection,
+    /// contracted by each part of the subset; `x` becomes that hull (within `x`).
+    fn subset_hull(&mut self, x: &mut IntervalBox, need: usize) {
+        self.acc.clone_from(x);
+        self.acc.set_empty();
+        self.pick.clear();
+        self.pick.extend(0..need);
+        loop {
+            self.scratch.clone_from(x);
+            for &i in &self.pick {
+                self.scratch.intersect_with(&self.copies[self.live[i]]);
+            }
+            for &i in &self.pick {
+                if self.scratch.is_empty() {
+                    break;
+                }
+                self.parts[self.live[i]].contract(&mut self.scratch);
+            }
+            if !self.scratch.is_empty() {
+                self.acc.hull_with(&self.scratch);
+            }
+            // Next combination in lexicographic order.
+            let n = self.live.len();
+            let Some(k) = (0..need).rev().find(|&k| self.pick[k] < n - need + k) else {
+                break;
+            };
+            self.pick[k] += 1;
+            for j in k + 1..need {
+                self.pick[j] = self.pick[j - 1] + 1;
+            }
         }
-        self.copies.resize(m, x.clone());
-        for (c, part) in self.copies.iter_mut().zip(self.parts.iter_mut()) {
-            c.clone_from(x);
-            part.contract(c);
+        if self.acc.is_empty() {
+            x.set_empty();
+        } else {
+            x.intersect_with(&self.acc);
+            if x.is_empty() {
+                x.set_empty();
+            }
         }
-        let need = (m - self.q) as i32;
+    }
+
+    /// Per dimension, the hull of the points covered by at least `need` of the non-empty copies.
+    fn q_hull(&mut self, x: &mut IntervalBox, need: usize) {
+        let slack = self.live.len() - need;
         for d in 0..x.len() {
-            self.events.clear();
-            for c in &self.copies {
-                if !c.is_empty() {
-                    // Closed intervals: at equal abscissa, openings (+1) sort before closings.
-                    self.events.push((c[d].inf(), 1));
-                    self.events.push((c[d].sup(), -1));
-                }
-            }
-            self.events
-                .sort_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
-            let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
-            for &(v, e) in &self.events {
-                if e > 0 {
-                    depth += 1;
-                    if depth >= need {
-                        lo = lo.min(v);
-                    }
-                } else {
-                    if depth >= need {
-                        hi = hi.max(v);
-                    }
-                    depth -= 1;
-                }
-            }
-            x[d] = x[d] & Interval::new(lo, hi);
+            let h = if slack < FEW_CANDIDATES {
+                self.q_hull_by_candidates(d, need, slack)
+            } else {
+                self.q_hull_by_sweep(d, need)
+            };
+            x[d] = x[d] & h;
             if x[d].is_empty() {
                 x.set_empty();
                 return;
@@ -76,7 +151,134 @@ impl Contractor for CtcQInter {
         }
     }
 
+    /// The q-hull on dimension `d` by testing few candidates, in `O(n · slack)`. The hull's
+    /// lower bound is the smallest lower end covered `need` times; a point covered `need`
+    /// times has `need` lower ends at or below it, so it lies at or above the `need`-th
+    /// smallest of them: only the `slack + 1` largest lower ends can be the bound (and the
+    /// `slack + 1` smallest upper ends the upper bound).
+    fn q_hull_by_candidates(&mut self, d: usize, need: usize, slack: usize) -> Interval {
+        let covered = |copies: &[IntervalBox], live: &[usize], t: f64| {
+            live.iter().filter(|&&i| copies[i][d].contains(t)).count() >= need
+        };
+        self.ends.clear();
+        self.ends
+            .extend(self.live.iter().map(|&i| self.copies[i][d].inf()));
+        // The slack + 1 largest lower ends, ascending.
+        let k = self.ends.len() - slack - 1;
+        self.ends.select_nth_unstable_by(k, f64::total_cmp);
+        self.ends[k..].sort_unstable_by(f64::total_cmp);
+        let Some(lo) = self.ends[k..]
+            .iter()
+            .copied()
+            .find(|&t| covered(&self.copies, &self.live, t))
+        else {
+            return Interval::EMPTY;
+        };
+        self.ends.clear();
+        self.ends
+            .extend(self.live.iter().map(|&i| self.copies[i][d].sup()));
+        // The slack + 1 smallest upper ends, descending.
+        self.ends.select_nth_unstable_by(slack, f64::total_cmp);
+        self.ends[..=slack].sort_unstable_by(|a, b| b.total_cmp(a));
+        let Some(hi) = self.ends[..=slack]
+            .iter()
+            .copied()
+            .find(|&t| covered(&self.copies, &self.live, t))
+        else {
+            return Interval::EMPTY;
+        };
+        Interval::new(lo, hi)
+    }
+
+    /// The q-hull on dimension `d` by a sweep over the sorted ends, in `O(n log n)`.
+    fn q_hull_by_sweep(&mut self, d: usize, need: usize) -> Interval {
+        let need = need as i32;
+        self.events.clear();
+        for &i in &self.live {
+            let c = &self.copies[i];
+            // Closed intervals: at equal abscissa, openings (+1) sort before closings.
+            self.events.push((c[d].inf(), 1));
+            self.events.push((c[d].sup(), -1));
+        }
+        self.events
+            .sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
+        let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
+        for &(v, e) in &self.events {
+            if e > 0 {
+                depth += 1;
+                if depth >= need {
+                    lo = lo.min(v);
+                }
+            } else {
+                if depth >= need {
+                    hi = hi.max(v);
+                }
+                depth -= 1;
+            }
+        }
+        Interval::new(lo, hi)
+    }
+}
+
+impl Contractor for CtcQInter {
+    fn contract(&mut self, x: &mut IntervalBox) {
+        let m = self.parts.len();
+        self.violated.iter_mut().for_each(|v| *v = false);
+        if x.is_empty() {
+            return;
+        }
+        if self.copies.len() != m {
+            self.copies.resize(m, x.clone());
+        }
+        let mut v = 0;
+        for ((c, part), bad) in self
+            .copies
+            .iter_mut()
+            .zip(self.parts.iter_mut())
+            .zip(self.violated.iter_mut())
+        {
+            c.clone_from(x);
+            part.contract(c);
+            *bad = c.is_empty();
+            v += usize::from(*bad);
+            if v > self.q {
+                // Too many violated: the box goes, whatever the parts not yet run say.
+                x.set_empty();
+                return;
+            }
+        }
+        if self.q >= m {
+            return; // every point may be an outlier of every part
+        }
+        let need = m - self.q;
+        self.live.clear();
+        self.live.extend((0..m).filter(|&i| !self.violated[i]));
+        if binomial_at_most(self.live.len(), need, Self::MAX_SUBSETS) {
+            self.subset_hull(x, need);
+        } else {
+            self.q_hull(x, need);
+        }
+    }
+
     fn involves(&self, dim: usize) -> bool {
         self.parts.iter().any(|p| p.involves(dim))
     }
+}
+
+/// Below this slack (tolerated violations left, `q − v`) the per-dimension q-hull tests
+/// candidates (`O(n · slack)`) instead of sorting all `2n` ends (`O(n log n)`).
+const FEW_CANDIDATES: usize = 8;
+
+/// True if `C(n, k) ≤ cap` (computed without overflow).
+fn binomial_at_most(n: usize, k: usize, cap: usize) -> bool {
+    let k = k.min(n - k);
+    let mut c: usize = 1;
+    for i in 0..k {
+        // C(n, i + 1) = C(n, i) · (n − i) / (i + 1), exact at every step.
+        c = c * (n - i) / (i + 1);
+        if c > cap {
+            return false;
+        }
+    }
+    true
 }

@@ -155,6 +155,8 @@ mod tests {
             n_bad_ranges: Some(0),
             n_faulty_neighbours: Some(0),
             sent_wrong_box: holds == Some(true) && !inside,
+            suspected_neighbours: Vec::new(),
+            suspects_own_tracker: false,
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),

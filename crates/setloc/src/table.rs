@@ -1,4 +1,5 @@
-//! The `solve` summary: one line per drone, then the cooperation and the timings.
+//! The `solve` summary: one line per drone, the suspicions of fault-tolerant cooperation, then
+//! the cooperation and the timings.
 
 use setloc_coop::EpochResult;
 use setloc_model::ResultFile;
@@ -57,6 +58,12 @@ pub fn solve_summary(
             relaxed.join(", ")
         );
     }
+    for line in suspicions(r) {
+        let _ = writeln!(s, "{line}");
+    }
+    if let Some(line) = tolerated(r) {
+        let _ = writeln!(s, "{line}");
+    }
     let o = &run.outcome;
     let _ = writeln!(
         s,
@@ -72,4 +79,56 @@ pub fn solve_summary(
         }
     );
     s
+}
+
+/// One line per drone that suspected something in fault-tolerant cooperation.
+fn suspicions(r: &ResultFile) -> Vec<String> {
+    let mut out = Vec::new();
+    for d in &r.drones {
+        let mut what = Vec::new();
+        if d.suspects_own_tracker {
+            what.push(
+                "suspects its own tracker (image refuted by its neighbours; fell back to base \
+                 distance + neighbours)"
+                    .to_string(),
+            );
+        }
+        if !d.suspected_neighbours.is_empty() {
+            let ids: Vec<String> = d.suspected_neighbours.iter().map(u32::to_string).collect();
+            what.push(format!(
+                "finds neighbour{} {} inconsistent with its domain",
+                if ids.len() > 1 { "s" } else { "" },
+                ids.join(", ")
+            ));
+        }
+        if !what.is_empty() {
+            out.push(format!("drone {} {}", d.id, what.join("; ")));
+        }
+    }
+    out
+}
+
+/// How many wrong neighbours the drones tolerated, grouped by q (ids listed for small groups):
+/// e.g. `wrong neighbours tolerated: q=0 for 97 drones, q=1 for 3 (ids 4, 7, 9)`.
+fn tolerated(r: &ResultFile) -> Option<String> {
+    let mut by_q: std::collections::BTreeMap<usize, Vec<u32>> = Default::default();
+    for d in &r.drones {
+        by_q.entry(d.faulty_neighbours_tolerated?)
+            .or_default()
+            .push(d.id);
+    }
+    let groups: Vec<String> = by_q
+        .iter()
+        .map(|(q, ids)| {
+            let n = ids.len();
+            let who = if n <= 10 {
+                let ids: Vec<String> = ids.iter().map(u32::to_string).collect();
+                format!(" (id{} {})", if n > 1 { "s" } else { "" }, ids.join(", "))
+            } else {
+                String::new()
+            };
+            format!("q={q} for {n} drone{}{who}", if n > 1 { "s" } else { "" })
+        })
+        .collect();
+    (!groups.is_empty()).then(|| format!("wrong neighbours tolerated: {}", groups.join(", ")))
 }
