@@ -192,32 +192,41 @@ impl CtcQInter {
 
     /// The q-hull on dimension `d` by a sweep over the sorted ends, in `O(n log n)`.
     fn q_hull_by_sweep(&mut self, d: usize, need: usize) -> Interval {
-        let need = need as i32;
-        self.events.clear();
-        for &i in &self.live {
-            let c = &self.copies[i];
-            // Closed intervals: at equal abscissa, openings (+1) sort before closings.
-            self.events.push((c[d].inf(), 1));
-            self.events.push((c[d].sup(), -1));
-        }
-        self.events
-            .sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
-        let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
-        for &(v, e) in &self.events {
-            if e > 0 {
-                depth += 1;
-                if depth >= need {
-                    lo = lo.min(v);
-                }
-            } else {
-                if depth >= need {
-                    hi = hi.max(v);
-                }
-                depth -= 1;
-            }
-        }
-        Interval::new(lo, hi)
+        let ends = self.live.iter().map(|&i| self.copies[i][d]);
+        q_hull_sweep(ends, need, &mut self.events)
     }
+}
+
+/// The hull of the points covered by at least `need` of the closed intervals `ends` (empty if
+/// none is), by a sweep over their sorted ends; `events` is scratch.
+pub(crate) fn q_hull_sweep(
+    ends: impl Iterator<Item = Interval>,
+    need: usize,
+    events: &mut Vec<(f64, i32)>,
+) -> Interval {
+    let need = need as i32;
+    events.clear();
+    for i in ends {
+        // Closed intervals: at equal abscissa, openings (+1) sort before closings.
+        events.push((i.inf(), 1));
+        events.push((i.sup(), -1));
+    }
+    events.sort_unstable_by(|p, q| p.0.total_cmp(&q.0).then(q.1.cmp(&p.1)));
+    let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
+    for &(v, e) in events.iter() {
+        if e > 0 {
+            depth += 1;
+            if depth >= need {
+                lo = lo.min(v);
+            }
+        } else {
+            if depth >= need {
+                hi = hi.max(v);
+            }
+            depth -= 1;
+        }
+    }
+    Interval::new(lo, hi)
 }
 
 impl Contractor for CtcQInter {

@@ -1,5 +1,6 @@
 //! [`CtcRelaxed`]: the q-relaxed intersection of groups of constraints compiled in one tape.
 
+use crate::ctc_qinter::q_hull_sweep;
 use crate::{Contractor, CtcHc4, CtcTape, Expr};
 use setloc_interval::{Interval, IntervalBox};
 use std::ops::Range;
@@ -133,31 +134,10 @@ impl CtcRelaxed {
 
     /// Per dimension, the hull of the points covered by at least `need` of the non-empty
     /// copies.
-    fn q_hull(&mut self, x: &mut IntervalBox, need: i32) {
+    fn q_hull(&mut self, x: &mut IntervalBox, need: usize) {
         for d in 0..x.len() {
-            self.events.clear();
-            for c in self.copies.iter().filter(|c| !c.is_empty()) {
-                // Closed intervals: at equal abscissa, openings (+1) sort before closings.
-                self.events.push((c[d].inf(), 1));
-                self.events.push((c[d].sup(), -1));
-            }
-            self.events
-                .sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
-            let (mut depth, mut lo, mut hi) = (0, f64::INFINITY, f64::NEG_INFINITY);
-            for &(v, e) in &self.events {
-                if e > 0 {
-                    depth += 1;
-                    if depth >= need {
-                        lo = lo.min(v);
-                    }
-                } else {
-                    if depth >= need {
-                        hi = hi.max(v);
-                    }
-                    depth -= 1;
-                }
-            }
-            x[d] = x[d] & Interval::new(lo, hi);
+            let ends = self.copies.iter().filter(|c| !c.is_empty()).map(|c| c[d]);
+            x[d] = x[d] & q_hull_sweep(ends, need, &mut self.events);
             if x[d].is_empty() {
                 x.set_empty();
                 return;
@@ -193,7 +173,7 @@ impl Contractor for CtcRelaxed {
         } else if violated == self.q {
             self.contract_full(x);
         } else {
-            self.q_hull(x, (m - self.q) as i32);
+            self.q_hull(x, m - self.q);
             if self.hard && !x.is_empty() {
                 self.violated.fill(true);
                 self.contract_full(x);
