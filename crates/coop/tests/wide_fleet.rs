@@ -6,7 +6,6 @@
 //! number of cases (default 150).
 
 use proptest::prelude::*;
-use proptest::test_runner::{Config, TestRunner};
 use setloc_coop::*;
 use setloc_interval::Interval;
 use setloc_model::Scenario;
@@ -44,30 +43,8 @@ fn amount(c: u8, s: f64, nominal: f64, angle: bool) -> f64 {
 
 #[test]
 fn cooperation_keeps_the_truth_at_any_width() {
-    let cases = std::env::var("SETLOC_WIDE_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(150);
     let base = scenario();
-    // A fixed seed (`SETLOC_WIDE_SEED` picks another), so that CI runs the same cases.
-    let seed: u64 = std::env::var("SETLOC_WIDE_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
-    let mut seed_bytes = [0u8; 32];
-    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let rng = proptest::test_runner::TestRng::from_seed(
-        proptest::test_runner::RngAlgorithm::ChaCha,
-        &seed_bytes,
-    );
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        rng,
-    );
+    let mut runner = setloc_testkit::seeded_runner(150);
     let counts = std::cell::RefCell::new((0usize, 0usize, 0usize, 0f64));
     // Per drone: classes and fractions for z, roll, pitch, base distance, pixels; per
     // inter-distance one class.

@@ -290,30 +290,7 @@ struct Coverage {
 /// (default 1500).
 #[test]
 fn truth_is_in_the_domain_at_any_width() {
-    use proptest::test_runner::{Config, TestRunner};
-    let cases = std::env::var("SETLOC_WIDE_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1500);
-    // A fixed seed (`SETLOC_WIDE_SEED` picks another), so that CI runs the same cases.
-    let seed: u64 = std::env::var("SETLOC_WIDE_SEED")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1);
-    let mut seed_bytes = [0u8; 32];
-    seed_bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let rng = proptest::test_runner::TestRng::from_seed(
-        proptest::test_runner::RngAlgorithm::ChaCha,
-        &seed_bytes,
-    );
-    let mut runner = TestRunner::new_with_rng(
-        Config {
-            cases,
-            failure_persistence: None,
-            ..Config::default()
-        },
-        rng,
-    );
+    let mut runner = setloc_testkit::seeded_runner(1500);
     let seen = std::cell::RefCell::new(Coverage::default());
     let strategy = (
         (

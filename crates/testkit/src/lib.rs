@@ -7,6 +7,8 @@
 //!   reproducible outputs.)
 //! * [`avx512_or_skip`]: a test that needs the AVX-512 back-end says `SKIPPED` where the CPU
 //!   has none, and fails instead when [`EXPECT_AVX512`] says the run must exercise it.
+//! * [`seeded_runner`]: a proptest runner with a fixed seed and a case count from the
+//!   environment, for the property tests that report what they drew.
 
 use std::io::Write;
 
@@ -80,6 +82,25 @@ pub fn avx512_or_skip<T>(test: &str, backend: Option<T>) -> Option<T> {
     );
     let _ = std::io::stderr().lock().write_all(line.as_bytes());
     None
+}
+
+/// A proptest runner over a fixed seed, so that CI runs the same cases every time:
+/// `SETLOC_WIDE_SEED` picks another seed (default 1), `SETLOC_WIDE_CASES` another number of
+/// cases (default `default_cases`). No failure persistence: a failure prints its case.
+pub fn seeded_runner(default_cases: u32) -> proptest::test_runner::TestRunner {
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let env = |name: &str| std::env::var(name).ok().and_then(|s| s.parse::<u64>().ok());
+    let cases = env("SETLOC_WIDE_CASES").map_or(default_cases, |c| c as u32);
+    let mut seed = [0u8; 32];
+    seed[..8].copy_from_slice(&env("SETLOC_WIDE_SEED").unwrap_or(1).to_le_bytes());
+    TestRunner::new_with_rng(
+        Config {
+            cases,
+            failure_persistence: None,
+            ..Config::default()
+        },
+        TestRng::from_seed(RngAlgorithm::ChaCha, &seed),
+    )
 }
 
 #[cfg(test)]
