@@ -1,0 +1,60 @@
+//! What a replay produces: per robot, the guaranteed box and the EKF estimate over time.
+
+use crate::{Layout, ReplayOptions};
+use setloc_interval::Interval;
+
+/// One evaluation instant of one robot.
+#[derive(Clone, Debug)]
+pub struct TrackPoint {
+    /// Time since the start of the recording (s).
+    pub t: f64,
+    /// The guaranteed horizontal position box `[x, y]` (m), in the truth's frame.
+    pub position: [Interval; 2],
+    /// The truth `[x, y]` at `t` (interpolated; evaluation only).
+    pub truth: [f64; 2],
+    /// The EKF's mean `[x, y]` at `t`.
+    pub ekf_mean: [f64; 2],
+    /// The EKF's covariance of `[x, y]` at `t`.
+    pub ekf_cov: [[f64; 2]; 2],
+}
+
+/// One robot's track over the recording.
+#[derive(Clone, Debug)]
+pub struct RobotTrack {
+    /// The robot's name in the recording (e.g. `ifo001`, `robot3`).
+    pub robot: String,
+    /// The evaluation instants, in time order.
+    pub points: Vec<TrackPoint>,
+    /// Wall-clock time the guaranteed tracker spent on this robot (s).
+    pub solve_seconds: f64,
+    /// Wall-clock time the EKF spent on this robot (s).
+    pub ekf_seconds: f64,
+}
+
+/// A measurement bound chosen from the data.
+#[derive(Clone, Debug)]
+pub struct BoundRecord {
+    /// What it bounds, e.g. `anchor_range_error`.
+    pub name: String,
+    /// Lower end of the error interval.
+    pub lo: f64,
+    /// Upper end of the error interval.
+    pub hi: f64,
+    /// The rule that chose it, e.g. `1st..99th percentile of the calibration segment 0..20 s`.
+    pub rule: String,
+}
+
+/// The outcome of a replay.
+#[derive(Clone, Debug)]
+pub struct Replay {
+    /// The layout replayed.
+    pub layout: Layout,
+    /// The options used.
+    pub options: ReplayOptions,
+    /// Length of the recording replayed (s).
+    pub recording_seconds: f64,
+    /// One track per robot.
+    pub robots: Vec<RobotTrack>,
+    /// The bounds used.
+    pub bounds: Vec<BoundRecord>,
+}
