@@ -12,9 +12,10 @@
 
 pub mod miluv;
 pub mod mrclam;
+pub mod summary;
 mod track;
 
-pub use track::{BoundRecord, Replay, RobotTrack, TrackPoint};
+pub use track::{AssumptionStats, BoundRecord, Replay, RobotTrack, TrackPoint};
 
 use setloc_model::csp::MaxOutliers;
 use std::path::{Path, PathBuf};

@@ -1,16 +1,332 @@
-//! Replay of a MILUV run: loader, model, tracker, EKF.
+//! Replay of a MILUV run: loader ([`load`], [`config`]), bounds from a calibration segment
+//! ([`bounds`]), the guaranteed tracker ([`tracker`]) and the EKF beside it ([`ekf`]).
+//!
+//! Every measurement of the run is replayed once, in time order: a range between a tag and an
+//! anchor corrects the tag's drone; a range between two drones' tags corrects both, each with
+//! the other's box at that instant (cooperation; ignored with `--no-coop`); a height corrects its
+//! drone. The boxes and the EKF are read at 10 Hz evaluation instants after the calibration
+//! segment, the motion capture interpolated there.
 
-use crate::{Replay, ReplayError, ReplayOptions};
+pub mod bounds;
+pub mod config;
+pub mod ekf;
+pub mod load;
+pub mod tracker;
+pub mod truth;
+
+use crate::{BoundRecord, Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
+use bounds::{Bounds, ErrorBound, MAX_TRUTH_GAP, anchor_position, tag_owner};
+use ekf::{Ekf, EkfParams, Observation};
+use load::Run;
+use setloc_interval::Interval;
 use std::path::Path;
+use std::time::Instant;
+use tracker::{Constraint, Tracker, TrackerParams};
+
+/// Evaluation rate (Hz).
+pub const EVAL_HZ: f64 = 10.0;
+
+/// Assumed bound on each horizontal velocity component (m/s): the platform's envelope, not
+/// chosen from the calibration segment (the drones fly slower there, 0.4 m/s at most, than
+/// later, about 1 m/s); the motion capture's largest speed over the run is reported beside it.
+pub const V_HORIZONTAL: f64 = 1.5;
+/// Assumed bound on the vertical velocity (m/s) (take-off and landing reach 1.4 m/s).
+pub const V_VERTICAL: f64 = 2.0;
+/// Window of the relaxed intersection: the last 8 ranges of a drone, none older than 4 s.
+pub const WINDOW: usize = 8;
+/// See [`WINDOW`].
+pub const MAX_AGE: f64 = 4.0;
 
 /// Replays the recording in `dir`.
 pub fn replay(
     dir: &Path,
-    _opts: &ReplayOptions,
-    _progress: &mut dyn FnMut(f64, f64),
+    opts: &ReplayOptions,
+    progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Replay, ReplayError> {
-    Err(ReplayError::Solve(format!(
-        "{}: this layout's replay is not built yet",
-        dir.display()
-    )))
+    let run = Run::read(dir)?;
+    let bounds = Bounds::from_calibration(&run)
+        .map_err(|m| ReplayError::Solve(format!("{}: {m}", dir.display())))?;
+    Ok(replay_run(&run, &bounds, opts, progress))
+}
+
+/// The flight volume: the anchors' horizontal hull, and from 0.5 m below the lowest floor
+/// offset to 1 m above the highest anchor (assumed to hold at all times).
+pub fn prior_box(run: &Run) -> [Interval; 3] {
+    let a = &run.config.anchors;
+    let span = |k: usize| {
+        let lo = a
+            .iter()
+            .map(|a| a.position[k])
+            .fold(f64::INFINITY, f64::min);
+        let hi = a
+            .iter()
+            .map(|a| a.position[k])
+            .fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    };
+    let floor = run
+        .drones
+        .iter()
+        .map(|d| d.height_bias)
+        .fold(f64::INFINITY, f64::min);
+    let ((x0, x1), (y0, y1), (_, z1)) = (span(0), span(1), span(2));
+    [
+        Interval::new(x0, x1),
+        Interval::new(y0, y1),
+        Interval::new(floor - 0.5, z1 + 1.0),
+    ]
+}
+
+fn norm(v: [f64; 3]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
+}
+
+/// `range − [lo, hi] ± slack`, cut at 0 (a distance).
+fn distance_interval(range: f64, b: &ErrorBound, slack: f64) -> Interval {
+    let r = Interval::point(range) - Interval::new(b.lo, b.hi) + Interval::new(-slack, slack);
+    r & Interval::POSITIVE
+}
+
+/// The largest horizontal speed component of the motion capture over the run (evaluation
+/// only: reported beside the assumed bound), from positions 0.1 s apart.
+fn truth_max_speed(run: &Run) -> f64 {
+    let mut v: f64 = 0.0;
+    for poses in &run.truth {
+        let step = 10;
+        for w in poses.windows(step + 1) {
+            let (a, b) = (&w[0], &w[step]);
+            let dt = b.t - a.t;
+            if dt > 0.0 && dt < 0.2 {
+                v = v
+                    .max(((b.p[0] - a.p[0]) / dt).abs())
+                    .max(((b.p[1] - a.p[1]) / dt).abs());
+            }
+        }
+    }
+    v
+}
+
+/// Acceleration spectral density for the EKF from the calibration segment's motion capture:
+/// the variance of its horizontal acceleration (second differences 0.1 s apart) times 1 s.
+fn calibration_accel_psd(run: &Run, t1: f64) -> f64 {
+    let mut acc = Vec::new();
+    for poses in &run.truth {
+        let mut t = poses.first().map_or(0.0, |p| p.t);
+        while t + 0.2 < t1 {
+            let p: Vec<_> = [t, t + 0.1, t + 0.2]
+                .iter()
+                .filter_map(|&s| truth::pose_at(poses, s, MAX_TRUTH_GAP))
+                .collect();
+            if p.len() == 3 {
+                for k in 0..2 {
+                    acc.push((p[2].p[k] - 2.0 * p[1].p[k] + p[0].p[k]) / 0.01);
+                }
+            }
+            t += 0.1;
+        }
+    }
+    let n = acc.len().max(1) as f64;
+    (acc.iter().map(|a| a * a).sum::<f64>() / n).max(1e-4)
+}
+
+/// Replays a loaded run with the given bounds.
+pub fn replay_run(
+    run: &Run,
+    bounds: &Bounds,
+    opts: &ReplayOptions,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Replay {
+    let n = run.drones.len();
+    let prior = prior_box(run);
+    let params = TrackerParams {
+        v_horizontal: V_HORIZONTAL,
+        v_vertical: V_VERTICAL,
+        window: WINDOW,
+        max_age: MAX_AGE,
+        prior,
+    };
+    // Every measurement once, in time order: ranges, then each drone's heights.
+    #[derive(Clone, Copy)]
+    enum Event {
+        Range(usize),
+        Height(usize, usize),
+    }
+    let mut events: Vec<(f64, Event)> = run
+        .ranges
+        .iter()
+        .enumerate()
+        .map(|(k, r)| (r.t, Event::Range(k)))
+        .collect();
+    for (i, d) in run.drones.iter().enumerate() {
+        events.extend(
+            d.heights
+                .iter()
+                .enumerate()
+                .map(|(k, h)| (h.t, Event::Height(i, k))),
+        );
+    }
+    events.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let t0 = events.first().map_or(0.0, |e| e.0);
+    let t_end = events.last().map_or(0.0, |e| e.0);
+    let mut trackers: Vec<Tracker> = (0..n).map(|_| Tracker::new(params, t0)).collect();
+    let centre = prior.map(|i| i.mid());
+    let half = prior.map(|i| i.rad());
+    let ekf_params = EkfParams {
+        accel_psd: calibration_accel_psd(run, bounds.calibration_end),
+        gate_sigmas: 3.0,
+    };
+    let mut ekf = Ekf::new(&vec![centre; n], half, 0.5, t0, ekf_params);
+    let mut tracks: Vec<RobotTrack> = run
+        .drones
+        .iter()
+        .map(|d| RobotTrack {
+            robot: d.name.clone(),
+            points: Vec::new(),
+            solve_seconds: 0.0,
+            ekf_seconds: 0.0,
+            assumption: Default::default(),
+        })
+        .collect();
+    let mut t_eval = (bounds.calibration_end * EVAL_HZ).ceil() / EVAL_HZ;
+    let mut last_progress = t0;
+    for &(t, ev) in events
+        .iter()
+        .chain(std::iter::once(&(f64::INFINITY, Event::Range(usize::MAX))))
+    {
+        // Evaluation instants before this event read the state of the last correction.
+        while t_eval <= t.min(t_end) {
+            for (i, tr) in tracks.iter_mut().enumerate() {
+                let Some(truth) = truth::pose_at(&run.truth[i], t_eval, MAX_TRUTH_GAP) else {
+                    continue;
+                };
+                let b = trackers[i].predict(t_eval);
+                let (ekf_mean, ekf_cov) = ekf.horizontal_at(i, t_eval);
+                tr.points.push(TrackPoint {
+                    t: t_eval,
+                    position: [b[0], b[1]],
+                    truth: [truth.p[0], truth.p[1]],
+                    ekf_mean,
+                    ekf_cov,
+                });
+            }
+            t_eval = ((t_eval * EVAL_HZ).round() + 1.0) / EVAL_HZ;
+        }
+        if !t.is_finite() {
+            break;
+        }
+        if t - last_progress >= 1.0 {
+            progress(t - t0, t_end - t0);
+            last_progress = t;
+        }
+        let started = Instant::now();
+        let ekf_time;
+        match ev {
+            Event::Height(i, k) => {
+                let d = &run.drones[i];
+                let h = d.heights[k];
+                let z = Interval::point(h.range)
+                    - Interval::point(d.height_bias)
+                    - Interval::new(bounds.height.lo, bounds.height.hi);
+                let s = trackers[i].correct(Constraint::Height { t, z }, opts.max_outliers);
+                tracks[i].assumption.record(s.q, s.raised);
+                let e = Instant::now();
+                ekf.predict(t);
+                ekf.update(
+                    Observation::Height { i },
+                    h.range - d.height_bias,
+                    bounds.height.mean,
+                    bounds.height.std.powi(2),
+                );
+                ekf_time = e.elapsed().as_secs_f64();
+                let all = started.elapsed().as_secs_f64();
+                tracks[i].solve_seconds += all - ekf_time;
+                tracks[i].ekf_seconds += ekf_time;
+            }
+            Event::Range(k) => {
+                let r = run.ranges[k];
+                let Some((i, li)) = tag_owner(run, r.from) else {
+                    continue;
+                };
+                if let Some(a) = anchor_position(run, r.to) {
+                    let rho = distance_interval(r.range, &bounds.anchor, norm(li));
+                    let s = trackers[i].correct(
+                        Constraint::Range {
+                            t,
+                            centre: a.map(Interval::point),
+                            rho,
+                        },
+                        opts.max_outliers,
+                    );
+                    tracks[i].assumption.record(s.q, s.raised);
+                    let e = Instant::now();
+                    ekf.predict(t);
+                    let var = bounds.anchor.std.powi(2) + norm(li).powi(2) / 3.0;
+                    ekf.update(
+                        Observation::Anchor { i, a },
+                        r.range,
+                        bounds.anchor.mean,
+                        var,
+                    );
+                    ekf_time = e.elapsed().as_secs_f64();
+                } else if let Some((j, lj)) = tag_owner(run, r.to) {
+                    if !opts.cooperation || i == j {
+                        continue;
+                    }
+                    let rho = distance_interval(r.range, &bounds.inter, norm(li) + norm(lj));
+                    // Each end is corrected with the other's box at this instant.
+                    let bj = trackers[j].predict(t);
+                    let s = trackers[i]
+                        .correct(Constraint::Range { t, centre: bj, rho }, opts.max_outliers);
+                    tracks[i].assumption.record(s.q, s.raised);
+                    let bi = trackers[i].predict(t);
+                    let s = trackers[j]
+                        .correct(Constraint::Range { t, centre: bi, rho }, opts.max_outliers);
+                    tracks[j].assumption.record(s.q, s.raised);
+                    let e = Instant::now();
+                    ekf.predict(t);
+                    let var =
+                        bounds.inter.std.powi(2) + (norm(li).powi(2) + norm(lj).powi(2)) / 3.0;
+                    ekf.update(Observation::Inter { i, j }, r.range, bounds.inter.mean, var);
+                    ekf_time = e.elapsed().as_secs_f64();
+                } else {
+                    continue;
+                }
+                let all = started.elapsed().as_secs_f64();
+                tracks[i].solve_seconds += all - ekf_time;
+                tracks[i].ekf_seconds += ekf_time;
+            }
+        }
+    }
+    progress(t_end - t0, t_end - t0);
+    let mut records = bounds.records();
+    records.push(BoundRecord {
+        name: "speed_horizontal".into(),
+        lo: -V_HORIZONTAL,
+        hi: V_HORIZONTAL,
+        rule: format!(
+            "assumed per axis (the platform's envelope); the motion capture's largest over the run is {:.2} m/s (checked, evaluation only)",
+            truth_max_speed(run)
+        ),
+    });
+    records.push(BoundRecord {
+        name: "speed_vertical".into(),
+        lo: -V_VERTICAL,
+        hi: V_VERTICAL,
+        rule: "assumed (take-off and landing reach about 1.4 m/s)".into(),
+    });
+    for (k, name) in ["prior_x", "prior_y", "prior_z"].into_iter().enumerate() {
+        records.push(BoundRecord {
+            name: name.into(),
+            lo: prior[k].inf(),
+            hi: prior[k].sup(),
+            rule: "flight volume assumed: the anchors' horizontal hull; z from 0.5 m below the floor to 1 m above the highest anchor".into(),
+        });
+    }
+    Replay {
+        layout: Layout::Miluv,
+        options: *opts,
+        recording_seconds: t_end - t0,
+        robots: tracks,
+        bounds: records,
+    }
 }
