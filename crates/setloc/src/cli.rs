@@ -37,6 +37,30 @@ pub enum Command {
     Eval(EvalArgs),
     /// Simulate the paper-like default flight, evaluate it, print Table 1, draw figures.
     Demo(DemoArgs),
+    /// Replay a real recording (a MILUV run or an MR.CLAM dataset): guaranteed tracking with
+    /// an EKF beside it; per-robot table, summary.json, track.csv and figures.
+    Replay(ReplayArgs),
+}
+
+/// `setloc replay`.
+#[derive(Debug, clap::Args)]
+pub struct ReplayArgs {
+    /// The recording: a MILUV run directory (ifo00N/ beside the devkit's config/) or an
+    /// MR.CLAM dataset directory.
+    pub dir: PathBuf,
+    /// Ignore the inter-robot measurements (each robot alone; the EKF too).
+    #[arg(long)]
+    pub no_coop: bool,
+    /// Parts of each correction's relaxed intersection that may be wrong; `auto`: the
+    /// smallest Q giving a non-empty set at each correction.
+    #[arg(long, value_name = "Q|auto", default_value = "auto")]
+    pub max_outliers: MaxOutliers,
+    /// Output directory (summary.json, track.csv, figures).
+    #[arg(long, value_name = "DIR", default_value = "replay-out")]
+    pub out: PathBuf,
+    /// No progress bar.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// Solver options shared by `solve`, `eval` and `demo`.

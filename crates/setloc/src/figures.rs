@@ -18,7 +18,7 @@ use std::sync::Once;
 /// DejaVu Sans (Bitstream Vera license, `assets/DejaVuSans.LICENSE`): text renders without
 /// system fonts.
 static FONT: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
-const SANS: &str = "sans-serif";
+pub(crate) const SANS: &str = "sans-serif";
 
 fn register_font() {
     static ONCE: Once = Once::new();
@@ -43,7 +43,7 @@ pub fn drone_colour(k: usize) -> RGBColor {
     C[k % C.len()]
 }
 
-fn draw_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+pub(crate) fn draw_err<E: std::fmt::Display>(e: E) -> anyhow::Error {
     anyhow!("drawing: {e}")
 }
 
@@ -83,7 +83,7 @@ pub struct MapPanel {
 }
 
 /// Writes `base.png` and `base.svg`, returning both paths.
-fn both(
+pub(crate) fn both(
     base: &Path,
     size: (u32, u32),
     draw_png: impl Fn(DrawingArea<BitMapBackend, Shift>) -> Result<()>,

@@ -11,6 +11,7 @@ mod cli;
 mod cmd;
 mod eval_figures;
 mod figures;
+mod replay_figures;
 mod table;
 
 use std::process::ExitCode;

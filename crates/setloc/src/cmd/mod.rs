@@ -2,6 +2,7 @@
 
 mod demo;
 mod eval;
+mod replay;
 mod sim;
 mod solve;
 
@@ -26,6 +27,7 @@ pub fn dispatch(args: Args) -> Result<Outcome> {
         Command::Sim(a) => sim::run(&a),
         Command::Eval(a) => eval::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Replay(a) => replay::run(&a),
     }
 }
 
