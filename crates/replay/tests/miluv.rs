@@ -1,0 +1,307 @@
+//! The MILUV replay on the slice in `testdata/replay/miluv/` (the first 32 s of a real run).
+
+use setloc_model::csp::MaxOutliers;
+use setloc_replay::summary::summarize;
+use setloc_replay::{Layout, Replay, ReplayError, ReplayOptions, detect, replay};
+use std::path::{Path, PathBuf};
+
+fn slice() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testdata/replay/miluv/cirObstacles_3_random_0")
+}
+
+fn run(dir: &Path, cooperation: bool, q: MaxOutliers) -> Replay {
+    let opts = ReplayOptions {
+        cooperation,
+        max_outliers: q,
+    };
+    replay(dir, &opts, &mut |_, _| {}).unwrap_or_else(|e| panic!("replay: {e}"))
+}
+
+/// A copy of the slice in a fresh temporary folder, for tests that edit it.
+fn copy_slice(tag: &str) -> PathBuf {
+    let root = std::env::temp_dir().join(format!("setloc-miluv-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    let src = slice().parent().unwrap().to_path_buf();
+    copy_dir(&src, &root);
+    root.join("cirObstacles_3_random_0")
+}
+
+fn copy_dir(src: &Path, dst: &Path) {
+    std::fs::create_dir_all(dst).unwrap();
+    for e in std::fs::read_dir(src).unwrap() {
+        let e = e.unwrap();
+        let to = dst.join(e.file_name());
+        if e.path().is_dir() {
+            copy_dir(&e.path(), &to);
+        } else {
+            std::fs::copy(e.path(), to).unwrap();
+        }
+    }
+}
+
+#[test]
+fn miluv_slice_is_detected() {
+    assert_eq!(detect(&slice()), Some(Layout::Miluv));
+    assert_eq!(detect(slice().parent().unwrap()), None);
+}
+
+#[test]
+fn miluv_boxes_hold_the_truth_at_every_instant() {
+    for coop in [true, false] {
+        for q in [
+            MaxOutliers::Auto,
+            MaxOutliers::Fixed(0),
+            MaxOutliers::Fixed(1),
+        ] {
+            let r = run(&slice(), coop, q);
+            assert_eq!(r.robots.len(), 3);
+            for t in &r.robots {
+                assert!(
+                    t.points.len() >= 100,
+                    "{}: {} instants",
+                    t.robot,
+                    t.points.len()
+                );
+                for p in &t.points {
+                    assert!(
+                        p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1]),
+                        "{} at {} s (coop {coop}, q {q}): box {:?} misses the truth {:?}",
+                        t.robot,
+                        p.t,
+                        p.position,
+                        p.truth
+                    );
+                    // Evaluated only after the 20 s calibration segment.
+                    assert!(p.t > 20.0);
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn miluv_boxes_are_narrower_than_the_flight_volume() {
+    let r = run(&slice(), true, MaxOutliers::Auto);
+    let prior: Vec<_> = r
+        .bounds
+        .iter()
+        .filter(|b| b.name.starts_with("prior_"))
+        .collect();
+    assert_eq!(prior.len(), 3);
+    let s = summarize(&r, 1.0);
+    for t in &s.robots {
+        assert!(
+            t.mean_width_x < prior[0].hi - prior[0].lo,
+            "{}: {}",
+            t.robot,
+            t.mean_width_x
+        );
+        assert!(
+            t.mean_width_y < prior[1].hi - prior[1].lo,
+            "{}: {}",
+            t.robot,
+            t.mean_width_y
+        );
+        assert!(t.rmse.is_finite());
+    }
+}
+
+#[test]
+fn miluv_ekf_runs_and_reports() {
+    let r = run(&slice(), true, MaxOutliers::Auto);
+    let s = summarize(&r, 1.0);
+    for t in &s.robots {
+        // The EKF converges from the flight volume's centre within the calibration segment.
+        assert!(
+            t.ekf_rmse.is_finite() && t.ekf_rmse < 3.0,
+            "{}: EKF RMSE {}",
+            t.robot,
+            t.ekf_rmse
+        );
+        assert!(
+            t.ekf_nees.is_finite() && t.ekf_nees > 0.0,
+            "{}: NEES {}",
+            t.robot,
+            t.ekf_nees
+        );
+    }
+    for p in r.robots.iter().flat_map(|t| &t.points) {
+        let [[a, b], [c, d]] = p.ekf_cov;
+        assert!(a > 0.0 && d > 0.0 && (b - c).abs() < 1e-9 * (a + d) && a * d - b * c > 0.0);
+    }
+}
+
+#[test]
+fn miluv_bounds_are_recorded_with_their_rule() {
+    let r = run(&slice(), true, MaxOutliers::Auto);
+    let names: Vec<_> = r.bounds.iter().map(|b| b.name.as_str()).collect();
+    for n in [
+        "anchor_range_error",
+        "inter_drone_range_error",
+        "height_error",
+        "speed_horizontal",
+    ] {
+        assert!(names.contains(&n), "{n} missing from {names:?}");
+    }
+    let a = &r.bounds[0];
+    assert!(
+        a.lo < 0.0 && a.hi > 0.0 && a.hi > -a.lo,
+        "NLOS: asymmetric, {a:?}"
+    );
+    assert!(a.rule.contains("first 20 s"));
+}
+
+/// Replaces the columns named by `garble` of every uwb_range.csv under `run` with a value.
+fn garble_columns(run: &Path, garble: impl Fn(&str) -> bool) {
+    for d in ["ifo001", "ifo002", "ifo003"] {
+        let path = run.join(d).join("uwb_range.csv");
+        let mut rd = csv::Reader::from_path(&path).unwrap();
+        let header = rd.headers().unwrap().clone();
+        let mut wr = csv::Writer::from_path(path.with_extension("tmp")).unwrap();
+        wr.write_record(&header).unwrap();
+        for (k, rec) in rd.records().enumerate() {
+            let rec = rec.unwrap();
+            let row: Vec<String> = header
+                .iter()
+                .zip(rec.iter())
+                .map(|(h, v)| {
+                    if garble(h) {
+                        format!("{}", 1e3 * (k as f64 + 0.5))
+                    } else {
+                        v.to_string()
+                    }
+                })
+                .collect();
+            wr.write_record(&row).unwrap();
+        }
+        wr.flush().unwrap();
+        std::fs::rename(path.with_extension("tmp"), path).unwrap();
+    }
+}
+
+#[test]
+fn miluv_truth_columns_never_reach_the_estimators() {
+    let dir = copy_slice("truthcols");
+    garble_columns(&dir, |h| {
+        h == "gt_range" || h == "bias" || h.starts_with("r_iw_a_") || h.starts_with("q_ai_")
+    });
+    let (a, b) = (
+        run(&slice(), true, MaxOutliers::Auto),
+        run(&dir, true, MaxOutliers::Auto),
+    );
+    for (ta, tb) in a.robots.iter().zip(&b.robots) {
+        assert_eq!(ta.points.len(), tb.points.len());
+        for (p, q) in ta.points.iter().zip(&tb.points) {
+            assert_eq!(p.t.to_bits(), q.t.to_bits());
+            for k in 0..2 {
+                assert_eq!(p.position[k].inf().to_bits(), q.position[k].inf().to_bits());
+                assert_eq!(p.position[k].sup().to_bits(), q.position[k].sup().to_bits());
+                assert_eq!(p.ekf_mean[k].to_bits(), q.ekf_mean[k].to_bits());
+            }
+        }
+    }
+    // The same edit to a column the estimator reads does change the track (the check bites).
+    garble_columns(&dir, |h| h == "range");
+    let c = run(&dir, true, MaxOutliers::Auto);
+    assert!(a.robots.iter().zip(&c.robots).any(|(x, y)| {
+        x.points
+            .iter()
+            .zip(&y.points)
+            .any(|(p, q)| p.position != q.position || p.ekf_mean != q.ekf_mean)
+    }));
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
+/// Replays `dir` and returns the Malformed error's parts.
+fn malformed(dir: &Path) -> (PathBuf, usize, String, String) {
+    match replay(dir, &ReplayOptions::default(), &mut |_, _| {}) {
+        Err(ReplayError::Malformed {
+            path,
+            line,
+            field,
+            message,
+        }) => (path, line, field, message),
+        Err(e) => panic!("expected a Malformed error, got {e}"),
+        Ok(_) => panic!("expected a Malformed error, got a replay"),
+    }
+}
+
+fn edit(path: &Path, f: impl Fn(&str) -> String) {
+    let text = std::fs::read_to_string(path).unwrap();
+    std::fs::write(path, f(&text)).unwrap();
+}
+
+#[test]
+fn miluv_malformed_inputs_name_file_line_field_and_value() {
+    let dir = copy_slice("malformed");
+    let ranges = dir.join("ifo002/uwb_range.csv");
+    let original = std::fs::read_to_string(&ranges).unwrap();
+
+    // A range that is not a number, on the third line.
+    let mut lines: Vec<String> = original.lines().map(str::to_string).collect();
+    lines[2] = lines[2].replacen(&lines[2].split(',').next().unwrap().to_string(), "abc", 1);
+    std::fs::write(&ranges, lines.join("\n") + "\n").unwrap();
+    let (path, line, field, message) = malformed(&dir);
+    assert!(path.ends_with("ifo002/uwb_range.csv"), "{}", path.display());
+    assert_eq!((line, field.as_str()), (3, "range"));
+    assert!(message.contains("`abc`"), "{message}");
+
+    // A missing column.
+    std::fs::write(&ranges, original.replacen("from_id", "from", 1)).unwrap();
+    let (_, line, field, _) = malformed(&dir);
+    assert_eq!((line, field.as_str()), (1, "from_id"));
+
+    // A tag id that is not an integer.
+    std::fs::write(&ranges, &original).unwrap();
+    let mut lines: Vec<String> = original.lines().map(str::to_string).collect();
+    let cells: Vec<&str> = lines[1].splitn(3, ',').collect();
+    lines[1] = format!("{},{},{}", cells[0], "10.5", cells[2]);
+    std::fs::write(&ranges, lines.join("\n") + "\n").unwrap();
+    let (_, line, field, message) = malformed(&dir);
+    assert_eq!((line, field.as_str()), (2, "from_id"));
+    assert!(message.contains("10.5"), "{message}");
+    std::fs::write(&ranges, &original).unwrap();
+
+    // Heights out of time order.
+    let heights = dir.join("ifo001/height.csv");
+    edit(&heights, |t| {
+        let mut l: Vec<&str> = t.lines().collect();
+        l.swap(5, 6);
+        l.join("\n") + "\n"
+    });
+    let (path, line, field, message) = malformed(&dir);
+    assert!(path.ends_with("ifo001/height.csv"));
+    assert_eq!((line, field.as_str()), (7, "timestamp"));
+    assert!(message.contains("time order"), "{message}");
+
+    // An anchor position that is not a vector.
+    let config = dir.parent().unwrap().join("config");
+    std::fs::copy(slice().join("ifo001/height.csv"), &heights).unwrap();
+    edit(&config.join("uwb/anchors.yaml"), |t| {
+        t.replacen("[3.273827392578125,", "[3.27x,", 1)
+    });
+    let (path, line, field, message) = malformed(&dir);
+    assert!(path.ends_with("uwb/anchors.yaml"));
+    assert_eq!((line, field.as_str()), (3, "0"));
+    assert!(message.contains("3.27x"), "{message}");
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
+
+#[test]
+fn miluv_unknown_run_and_missing_files_are_errors() {
+    let dir = copy_slice("unknown");
+    let renamed = dir.with_file_name("someOtherRun");
+    std::fs::rename(&dir, &renamed).unwrap();
+    let (path, _, field, message) = malformed(&renamed);
+    assert!(path.ends_with("experiments.csv"));
+    assert_eq!(field, "experiment");
+    assert!(message.contains("someOtherRun"), "{message}");
+    std::fs::rename(&renamed, &dir).unwrap();
+    std::fs::remove_file(dir.join("ifo003/mocap.csv")).unwrap();
+    match replay(&dir, &ReplayOptions::default(), &mut |_, _| {}) {
+        Err(ReplayError::Io { path, .. }) => assert!(path.ends_with("ifo003/mocap.csv")),
+        other => panic!("expected an Io error, got {:?}", other.map(|_| ())),
+    }
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+}
