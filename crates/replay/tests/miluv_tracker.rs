@@ -1,0 +1,180 @@
+//! The guaranteed tracker on synthetic flights where the truth is known exactly: every box
+//! holds the truth whenever at most q parts are wrong; with more, the check can bite.
+
+use setloc_interval::Interval;
+use setloc_model::csp::MaxOutliers;
+use setloc_replay::miluv::tracker::{Constraint, Tracker, TrackerParams};
+
+/// A small deterministic generator (xorshift), uniform in [0, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+const ANCHORS: [[f64; 3]; 4] = [
+    [3.0, 3.0, 1.8],
+    [3.0, -3.0, 1.6],
+    [-3.0, -3.0, 1.9],
+    [-3.0, 3.0, 1.7],
+];
+const V: f64 = 1.0;
+const LEVER: f64 = 0.2;
+const ERR: (f64, f64) = (-0.1, 0.3);
+
+fn params() -> TrackerParams {
+    TrackerParams {
+        v_horizontal: V,
+        v_vertical: V,
+        window: 8,
+        max_age: 4.0,
+        prior: [
+            Interval::new(-3.0, 3.0),
+            Interval::new(-3.0, 3.0),
+            Interval::new(0.0, 2.0),
+        ],
+    }
+}
+
+fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
+    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
+}
+
+/// Flies a random bounded-speed path for `steps` measurements; every `outlier_every`-th range
+/// gets +3 m (none if 0). Returns (instants checked, misses).
+fn fly(seed: u64, steps: usize, q: MaxOutliers, outlier_every: usize) -> (usize, usize) {
+    let mut rng = Rng(seed);
+    let mut p = [0.0, 0.0, 1.0];
+    let mut vel = [0.0; 3];
+    let mut t = 0.0;
+    let mut tr = Tracker::new(params(), t);
+    let (mut checked, mut misses) = (0, 0);
+    for k in 0..steps {
+        let dt = rng.range(0.05, 0.6);
+        // New velocity within the bound (per axis), held over dt: the speed bound holds.
+        for (i, v) in vel.iter_mut().enumerate() {
+            *v = (*v + rng.range(-0.5, 0.5)).clamp(-V, V);
+            let lim = params().prior[i];
+            if p[i] + *v * dt < lim.inf() + 0.3 || p[i] + *v * dt > lim.sup() - 0.3 {
+                *v = 0.0;
+            }
+        }
+        let mid = t + dt / 2.0;
+        let pm = [
+            p[0] + vel[0] * dt / 2.0,
+            p[1] + vel[1] * dt / 2.0,
+            p[2] + vel[2] * dt / 2.0,
+        ];
+        // Halfway, the predicted box must hold the truth.
+        let b = tr.predict(mid);
+        checked += 1;
+        misses += usize::from(!(0..3).all(|i| b[i].contains(pm[i])));
+        for (pi, vi) in p.iter_mut().zip(vel) {
+            *pi += vi * dt;
+        }
+        t += dt;
+        let c = if k % 3 == 2 {
+            let z = p[2] + rng.range(ERR.0, ERR.1);
+            Constraint::Height {
+                t,
+                z: Interval::point(z) - Interval::new(ERR.0, ERR.1),
+            }
+        } else {
+            let a = ANCHORS[rng.next().mul_add(4.0, 0.0) as usize % 4];
+            // The tag at a random yaw around the body point.
+            let yaw = rng.range(0.0, std::f64::consts::TAU);
+            let tag = [p[0] + LEVER * yaw.cos(), p[1] + LEVER * yaw.sin(), p[2]];
+            let mut r = dist(tag, a) + rng.range(ERR.0, ERR.1);
+            if outlier_every > 0 && k % outlier_every == 0 {
+                r += 3.0;
+            }
+            let rho = (Interval::point(r) - Interval::new(ERR.0, ERR.1)
+                + Interval::new(-LEVER, LEVER))
+                & Interval::POSITIVE;
+            Constraint::Range {
+                t,
+                centre: a.map(Interval::point),
+                rho,
+            }
+        };
+        tr.correct(c, q);
+        let b = tr.predict(t);
+        checked += 1;
+        misses += usize::from(!(0..3).all(|i| b[i].contains(p[i])));
+    }
+    (checked, misses)
+}
+
+#[test]
+fn tracker_holds_the_truth_when_every_measurement_is_within_its_bounds() {
+    for seed in 1..=20 {
+        for q in [
+            MaxOutliers::Fixed(0),
+            MaxOutliers::Fixed(1),
+            MaxOutliers::Auto,
+        ] {
+            let (n, miss) = fly(seed, 300, q, 0);
+            assert_eq!(
+                miss, 0,
+                "seed {seed}, q {q}: {miss} of {n} boxes miss the truth"
+            );
+        }
+    }
+}
+
+#[test]
+fn tracker_with_q_1_survives_one_gross_outlier_per_window() {
+    // One range in 16 measurements is 3 m long: at most one wrong part in each window of 8.
+    for seed in 1..=20 {
+        let (n, miss) = fly(seed, 300, MaxOutliers::Fixed(1), 16);
+        assert_eq!(miss, 0, "seed {seed}: {miss} of {n} boxes miss the truth");
+    }
+}
+
+#[test]
+fn tracker_with_q_0_can_lose_the_truth_to_an_outlier() {
+    // The check bites: without relaxation, some 3 m outliers push the box off the truth.
+    let misses: usize = (1..=20)
+        .map(|seed| fly(seed, 300, MaxOutliers::Fixed(0), 16).1)
+        .sum();
+    assert!(misses > 0);
+}
+
+#[test]
+fn tracker_boxes_shrink_with_measurements_and_stay_bounded_without() {
+    let p = params();
+    let mut tr = Tracker::new(p, 0.0);
+    let truth = [0.5, -0.5, 1.0];
+    let mut t = 0.0;
+    for k in 0..40 {
+        t += 0.1;
+        let a = ANCHORS[k % 4];
+        let r = dist(truth, a);
+        let rho = Interval::point(r) + Interval::new(-0.05, 0.05);
+        tr.correct(
+            Constraint::Range {
+                t,
+                centre: a.map(Interval::point),
+                rho,
+            },
+            MaxOutliers::Fixed(0),
+        );
+        let z = Interval::point(truth[2]) + Interval::new(-0.05, 0.05);
+        tr.correct(Constraint::Height { t, z }, MaxOutliers::Fixed(0));
+    }
+    let b = tr.predict(t);
+    // From the 6 x 6 m flight volume to about 1.3 x 1.4 m (the box of eight rings carried by
+    // the speed bound, contracted without paving).
+    assert!(b[0].wid() < 1.5 && b[1].wid() < 1.5, "{b:?}");
+    assert!((0..3).all(|i| b[i].contains(truth[i])));
+    // A minute without measurements: the box grows back to the flight volume, never beyond.
+    let late = tr.predict(t + 60.0);
+    assert_eq!(late, p.prior);
+}
