@@ -8,7 +8,10 @@
 //!
 //! One module per layout ([`miluv`], [`mrclam`]): its loader, its measurement model on the
 //! `setloc-ctc` engine, its motion model and its EKF. Truth columns are read only into
-//! [`TrackPoint::truth`]: the estimators never see them.
+//! [`TrackPoint::truth`] (and, on the calibration segment, to choose the bounds): the estimators
+//! never see them. [`summary`] turns a [`Replay`] into the per-robot figures of merit that
+//! `setloc replay` prints and writes (`summary.json`); the model, the assumptions and the bounds
+//! rule are in `docs/replay.md`.
 
 pub mod miluv;
 pub mod mrclam;
