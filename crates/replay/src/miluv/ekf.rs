@@ -13,6 +13,9 @@ pub struct EkfParams {
     pub accel_psd: f64,
     /// Innovations beyond this many standard deviations are rejected.
     pub gate_sigmas: f64,
+    /// No gate before this time (s): while the filter converges from its wide start, a gate
+    /// would reject the very ranges that correct it.
+    pub gate_from: f64,
 }
 
 /// A scalar measurement for [`Ekf::update`].
@@ -155,7 +158,7 @@ impl Ekf {
             self.ph[r] = (0..dim).map(|c| self.p[r * dim + c] * self.h[c]).sum();
         }
         let s = (0..dim).map(|r| self.h[r] * self.ph[r]).sum::<f64>() + var;
-        if nu * nu > self.params.gate_sigmas.powi(2) * s {
+        if self.t >= self.params.gate_from && nu * nu > self.params.gate_sigmas.powi(2) * s {
             self.rejected += 1;
             return false;
         }

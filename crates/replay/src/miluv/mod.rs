@@ -174,6 +174,7 @@ pub fn replay_run(
     let ekf_params = EkfParams {
         accel_psd: calibration_accel_psd(run, bounds.calibration_end),
         gate_sigmas: 3.0,
+        gate_from: bounds.calibration_end,
     };
     let mut ekf = Ekf::new(&vec![centre; n], half, 0.5, t0, ekf_params);
     let mut tracks: Vec<RobotTrack> = run
