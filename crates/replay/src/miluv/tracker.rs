@@ -184,25 +184,28 @@ impl Tracker {
             }
         }
         let m = parts.len();
-        let (mut q_now, raise) = match q {
-            MaxOutliers::Fixed(_) => (q_fixed(q), true),
-            MaxOutliers::Auto => (0, true),
+        // Auto starts at 0; both raise q until the set is non-empty (q = m keeps the prior).
+        let requested = match q {
+            MaxOutliers::Fixed(q) => q,
+            MaxOutliers::Auto => 0,
         };
+        let mut q_now = requested;
         let mut ctc = CtcQInter::new(parts, Q(q_now.min(m)));
         let prior = IntervalBox::new(&p.prior);
         let mut b = prior.clone();
         // Contracted, not paved: paving each range correction at 0.1 m narrowed the boxes of
-        // the MILUV run by under 1 % at 140 times the cost (the sets are nearly boxes).
+        // the MILUV run by under 1 % at 140 times the cost (there a fresh ring meets a wide
+        // grown box, whose intersection is nearly a box).
         loop {
             b.clone_from(&prior);
             ctc.contract(&mut b);
-            if !b.is_empty() || q_now >= m || !raise {
+            if !b.is_empty() || q_now >= m {
                 break;
             }
             q_now += 1;
             ctc.set_q(Q(q_now));
         }
-        let raised = matches!(q, MaxOutliers::Fixed(_)) && q_now > q_fixed(q);
+        let raised = matches!(q, MaxOutliers::Fixed(_)) && q_now > requested;
         if b.is_empty() {
             // Unreachable with q = m (the prior alone); kept bounded all the same.
             b.clone_from(&prior);
@@ -214,12 +217,5 @@ impl Tracker {
             q: q_now,
             raised,
         }
-    }
-}
-
-fn q_fixed(q: MaxOutliers) -> usize {
-    match q {
-        MaxOutliers::Fixed(q) => q,
-        MaxOutliers::Auto => 0,
     }
 }
