@@ -1,16 +1,146 @@
-//! Replay of a UTIAS MR.CLAM dataset: loader, model, tracker, EKF.
+//! Replay of a UTIAS MR.CLAM dataset (five ground robots, range-bearing to 15 landmarks and
+//! to each other, commanded odometry, Vicon truth): loader ([`load`]), bounds from the
+//! calibration segment ([`calibrate`]), the range-bearing model on the engine ([`model`]),
+//! the guaranteed tracker ([`tracker`]) and the EKF beside it ([`ekf`]).
+//!
+//! The estimators see only [`load::Sensors`] and the [`calibrate::Bounds`]; the truth
+//! ([`load::Truth`]) goes to the calibration, which reads it only before
+//! [`CALIBRATION_END`], and to the evaluation. See `docs/replay-mrclam.md`.
 
-use crate::{Replay, ReplayError, ReplayOptions};
+pub mod calibrate;
+pub mod ekf;
+pub mod load;
+pub mod model;
+pub mod tracker;
+pub mod truth;
+
+use crate::{Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
+use calibrate::Bounds;
+use setloc_model::csp::MaxOutliers;
 use std::path::Path;
+use tracker::{CorrectionStats, TrackerConfig};
+
+/// End of the calibration segment (s): bounds come from before it, evaluation from after.
+pub const CALIBRATION_END: f64 = 60.0;
+/// The evaluation rate's period (s): 10 Hz.
+pub const EVAL_PERIOD: f64 = 0.1;
+/// Measurements in each robot's window.
+pub const WINDOW: usize = 10;
+/// Outliers tolerated per window with [`MaxOutliers::Auto`].
+pub const AUTO_OUTLIERS: usize = 2;
+/// How well the initial poses are known: position (m), heading (rad).
+pub const START_MARGIN: [f64; 2] = [0.1, 0.1];
+
+/// A replay with what only MR.CLAM has: the typed bounds and per-robot counts.
+#[derive(Clone, Debug)]
+pub struct MrClamRun {
+    /// The shared outcome.
+    pub replay: Replay,
+    /// The bounds used.
+    pub bounds: Bounds,
+    /// The tracker's configuration.
+    pub config: TrackerConfig,
+    /// Per robot, the tracker's correction counts.
+    pub corrections: Vec<CorrectionStats>,
+    /// Per robot, the measurements the EKF's gate dropped.
+    pub ekf_gated: Vec<usize>,
+    /// Per robot, misread barcodes dropped by the loader.
+    pub misreads: Vec<usize>,
+}
+
+/// The tracker's configuration for `opts`.
+pub fn config(opts: &ReplayOptions) -> TrackerConfig {
+    TrackerConfig {
+        window: WINDOW,
+        q: match opts.max_outliers {
+            MaxOutliers::Fixed(q) => q,
+            MaxOutliers::Auto => AUTO_OUTLIERS,
+        },
+        cooperation: opts.cooperation,
+        start_margin: START_MARGIN,
+    }
+}
+
+/// The evaluation instants: every [`EVAL_PERIOD`] from the first to `end`.
+fn instants(end: f64) -> Vec<f64> {
+    let n = (end / EVAL_PERIOD).floor() as usize;
+    (1..=n).map(|k| k as f64 * EVAL_PERIOD).collect()
+}
 
 /// Replays the recording in `dir`.
 pub fn replay(
     dir: &Path,
-    _opts: &ReplayOptions,
-    _progress: &mut dyn FnMut(f64, f64),
+    opts: &ReplayOptions,
+    progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Replay, ReplayError> {
-    Err(ReplayError::Solve(format!(
-        "{}: this layout's replay is not built yet",
-        dir.display()
-    )))
+    run(dir, opts, progress).map(|r| r.replay)
+}
+
+/// Replays the recording in `dir`, keeping the MR.CLAM details.
+pub fn run(
+    dir: &Path,
+    opts: &ReplayOptions,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<MrClamRun, ReplayError> {
+    let rec = load::load(dir)?;
+    let bounds = calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END)
+        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
+    let end = rec.truth.end().min(
+        rec.sensors
+            .robots
+            .iter()
+            .filter_map(|r| r.odometry.last().map(|o| o.t))
+            .fold(f64::INFINITY, f64::min),
+    );
+    if end <= CALIBRATION_END {
+        return Err(ReplayError::Solve(format!(
+            "{}: the recording lasts {end:.1} s, not longer than the {CALIBRATION_END} s calibration segment",
+            dir.display()
+        )));
+    }
+    let cfg = config(opts);
+    let eval = instants(end);
+    let start = calibrate::start_poses(&rec.truth)
+        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
+    let tracked = tracker::track(&rec.sensors, &bounds, &start, &cfg, &eval, progress);
+    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &tracked.snapshots);
+
+    let mut robots = Vec::with_capacity(tracked.snapshots.len());
+    for (r, snaps) in tracked.snapshots.iter().enumerate() {
+        let points = snaps
+            .iter()
+            .zip(&ekf.estimates[r])
+            .filter(|(s, _)| s.t >= CALIBRATION_END)
+            .filter_map(|(s, e)| {
+                let truth = rec.truth.at(r, s.t)?;
+                Some(TrackPoint {
+                    t: s.t,
+                    position: [s.pose[0], s.pose[1]],
+                    truth: [truth.x, truth.y],
+                    ekf_mean: [e.mean[0], e.mean[1]],
+                    ekf_cov: [[e.cov[0][0], e.cov[0][1]], [e.cov[1][0], e.cov[1][1]]],
+                })
+            })
+            .collect();
+        robots.push(RobotTrack {
+            robot: format!("robot{}", r + 1),
+            points,
+            solve_seconds: tracked.seconds[r],
+            ekf_seconds: ekf.seconds[r],
+        });
+    }
+    Ok(MrClamRun {
+        replay: Replay {
+            layout: Layout::MrClam,
+            options: *opts,
+            recording_seconds: end,
+            robots,
+            bounds: bounds.records(),
+        },
+        bounds,
+        config: cfg,
+        corrections: tracked.stats,
+        ekf_gated: ekf.gated,
+        misreads: rec.sensors.robots.iter().map(|r| r.misreads).collect(),
+    })
 }

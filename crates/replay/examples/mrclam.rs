@@ -1,0 +1,98 @@
+//! Replays an MR.CLAM dataset and prints the per-robot table:
+//! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N]`.
+
+use setloc_model::csp::MaxOutliers;
+use setloc_replay::{ReplayOptions, mrclam};
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() {
+    let mut args = std::env::args().skip(1);
+    let mut dir = PathBuf::from("data/mrclam/MRCLAM_Dataset7");
+    let mut opts = ReplayOptions::default();
+    while let Some(a) = args.next() {
+        match a.as_str() {
+            "--no-coop" => opts.cooperation = false,
+            "--q" => {
+                let q = args.next().and_then(|q| q.parse().ok()).unwrap_or_else(|| {
+                    eprintln!("--q needs a number");
+                    std::process::exit(2)
+                });
+                opts.max_outliers = MaxOutliers::Fixed(q);
+            }
+            _ => dir = PathBuf::from(a),
+        }
+    }
+    let clock = Instant::now();
+    let run = match mrclam::run(&dir, &opts, &mut |_, _| {}) {
+        Ok(r) => r,
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::exit(2)
+        }
+    };
+    let wall = clock.elapsed().as_secs_f64();
+    for b in &run.replay.bounds {
+        println!("bound {:<24} [{:+.4}, {:+.4}]  {}", b.name, b.lo, b.hi, b.rule);
+    }
+    println!(
+        "window m = {}, q = {}, cooperation = {}",
+        run.config.window, run.config.q, run.config.cooperation
+    );
+    println!(
+        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6}",
+        "robot", "epochs", "contain", "wid_x", "wid_y", "rmse", "ekf_rmse", "ekf_nees", "skipped", "gated", "time"
+    );
+    let mut all = (0usize, 0usize);
+    for (r, track) in run.replay.robots.iter().enumerate() {
+        let n = track.points.len();
+        let inside = track
+            .points
+            .iter()
+            .filter(|p| p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1]))
+            .count();
+        all = (all.0 + inside, all.1 + n);
+        let mean = |f: &dyn Fn(&setloc_replay::TrackPoint) -> f64| {
+            track.points.iter().map(f).sum::<f64>() / n as f64
+        };
+        let wx = mean(&|p| p.position[0].wid());
+        let wy = mean(&|p| p.position[1].wid());
+        let rmse = mean(&|p| {
+            (p.position[0].mid() - p.truth[0]).powi(2) + (p.position[1].mid() - p.truth[1]).powi(2)
+        })
+        .sqrt();
+        let ekf_rmse = mean(&|p| {
+            (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2)
+        })
+        .sqrt();
+        let nees = mean(&|p| {
+            let e = [p.truth[0] - p.ekf_mean[0], p.truth[1] - p.ekf_mean[1]];
+            let c = p.ekf_cov;
+            let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
+            (e[0] * e[0] * c[1][1] - 2.0 * e[0] * e[1] * c[0][1] + e[1] * e[1] * c[0][0]) / det
+        });
+        let c = run.corrections[r];
+        println!(
+            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2}",
+            track.robot,
+            n,
+            100.0 * inside as f64 / n as f64,
+            wx,
+            wy,
+            rmse,
+            ekf_rmse,
+            nees,
+            format!("{}/{}", c.inconsistent, c.corrections),
+            run.ekf_gated[r],
+            track.solve_seconds + track.ekf_seconds
+        );
+    }
+    println!(
+        "all: containment {:.2}% of {} robot-instants; {:.0} s recorded, wall {:.2} s ({:.0}x real time for 5 robots)",
+        100.0 * all.0 as f64 / all.1 as f64,
+        all.1,
+        run.replay.recording_seconds,
+        wall,
+        run.replay.recording_seconds / wall
+    );
+}

@@ -1,0 +1,406 @@
+//! The baseline: one extended Kalman filter per robot on the same data and motion model
+//! (unicycle driven by the commands), cooperative in the usual decentralised way — a
+//! robot-to-robot measurement updates the observer with the observed robot's estimate (its
+//! covariance added to the measurement noise) and the observed robot with the observer's.
+//! The cross-correlations this creates are ignored (as in the naive cooperative EKF).
+//!
+//! Noise from the same calibration statistics as the tracker's bounds: the measurement
+//! noise is the mean and standard deviation of the calibration errors inside the bounds, the
+//! rate noise a white noise of density `σ²·LAG` (the commands' errors are correlated over the
+//! robots' lag). Measurements whose Mahalanobis distance exceeds the 99.9 % χ² gate are
+//! dropped. The filter starts from the tracker's box, at the first evaluation instant where
+//! it is narrower than [`START_WIDTH`] in position and [`START_HEADING`] in heading (the
+//! initial pose is not given); until then it reports the box.
+
+use super::calibrate::{Bounds, ErrorBound, LAG};
+use super::load::{Odometry, Sensors, Target};
+use super::tracker::Snapshot;
+use super::truth::wrap;
+use std::time::Instant;
+
+/// Position width (m) of the tracker's box under which the filter starts.
+pub const START_WIDTH: f64 = 1.0;
+/// Heading width (rad) under which the filter starts.
+pub const START_HEADING: f64 = 0.5;
+/// The 99.9 % quantile of χ² with 2 degrees of freedom.
+const GATE: f64 = 13.815;
+/// The longest prediction step (s).
+const MAX_STEP: f64 = 0.05;
+
+type M3 = [[f64; 3]; 3];
+
+/// One robot's estimate at one evaluation instant.
+#[derive(Clone, Copy, Debug)]
+pub struct Estimate {
+    /// Time (s).
+    pub t: f64,
+    /// Mean `[x, y, θ]`.
+    pub mean: [f64; 3],
+    /// Covariance.
+    pub cov: M3,
+}
+
+/// What the filter produced.
+#[derive(Clone, Debug)]
+pub struct EkfOutput {
+    /// Per robot, the estimate at every evaluation instant.
+    pub estimates: Vec<Vec<Estimate>>,
+    /// Per robot, wall-clock time (s).
+    pub seconds: Vec<f64>,
+    /// Per robot, measurements dropped by the gate.
+    pub gated: Vec<usize>,
+}
+
+struct Filter<'a> {
+    x: [f64; 3],
+    p: M3,
+    t: f64,
+    started: bool,
+    odometry: &'a [Odometry],
+    next: usize,
+    seconds: f64,
+    gated: usize,
+}
+
+fn mul(a: &M3, b: &M3) -> M3 {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+        }
+    }
+    c
+}
+
+fn transpose(a: &M3) -> M3 {
+    let mut c = [[0.0; 3]; 3];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][j] = a[j][i];
+        }
+    }
+    c
+}
+
+/// `H P Hᵀ` for a 2×3 `H`.
+fn project(h: &[[f64; 3]; 2], p: &M3) -> [[f64; 2]; 2] {
+    let mut s = [[0.0; 2]; 2];
+    for i in 0..2 {
+        for j in 0..2 {
+            s[i][j] = (0..3)
+                .map(|k| (0..3).map(|l| h[i][k] * p[k][l] * h[j][l]).sum::<f64>())
+                .sum();
+        }
+    }
+    s
+}
+
+fn inv2(s: &[[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
+    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+    if det.abs() < 1e-300 || !det.is_finite() {
+        return None;
+    }
+    Some([[s[1][1] / det, -s[0][1] / det], [-s[1][0] / det, s[0][0] / det]])
+}
+
+impl Filter<'_> {
+    fn predict_to(&mut self, t: f64, bounds: &Bounds) {
+        let sv = bounds.velocity_std.powi(2) * LAG;
+        let sw = bounds.yaw_rate_std.powi(2) * LAG;
+        while self.t < t {
+            let (v, w) = match self.next {
+                0 => (0.0, 0.0),
+                i => (self.odometry[i - 1].v, self.odometry[i - 1].w),
+            };
+            let mut end = (self.t + MAX_STEP).min(t);
+            if let Some(o) = self.odometry.get(self.next) {
+                end = end.min(o.t);
+            }
+            let dt = end - self.t;
+            if dt > 0.0 {
+                let (c, s) = (self.x[2].cos(), self.x[2].sin());
+                self.x[0] += v * dt * c;
+                self.x[1] += v * dt * s;
+                self.x[2] = wrap(self.x[2] + w * dt);
+                let f = [[1.0, 0.0, -v * dt * s], [0.0, 1.0, v * dt * c], [0.0, 0.0, 1.0]];
+                let mut p = mul(&mul(&f, &self.p), &transpose(&f));
+                // G diag(sv·dt, sw·dt) Gᵀ with G = [[c, 0], [s, 0], [0, 1]]·dt / dt.
+                let (qv, qw) = (sv * dt, sw * dt);
+                p[0][0] += c * c * qv;
+                p[0][1] += c * s * qv;
+                p[1][0] += c * s * qv;
+                p[1][1] += s * s * qv;
+                p[2][2] += qw;
+                self.p = p;
+                self.t = end;
+            }
+            if self.odometry.get(self.next).is_some_and(|o| o.t <= self.t) {
+                self.next += 1;
+            }
+        }
+    }
+
+    /// Updates with range `z[0]` and bearing `z[1]` to a target at `target` whose own
+    /// position covariance is `target_cov` (2×2, zero for a landmark).
+    fn update(&mut self, z: [f64; 2], noise: [f64; 2], target: [f64; 2], target_cov: [[f64; 2]; 2]) {
+        let (dx, dy) = (target[0] - self.x[0], target[1] - self.x[1]);
+        let q = dx * dx + dy * dy;
+        if q < 1e-6 {
+            self.gated += 1;
+            return;
+        }
+        let r = q.sqrt();
+        let h = [[-dx / r, -dy / r, 0.0], [dy / q, -dx / q, -1.0]];
+        // The target's part of the Jacobian is minus the position part.
+        let ht = [[dx / r, dy / r], [-dy / q, dx / q]];
+        let mut s = project(&h, &self.p);
+        for i in 0..2 {
+            s[i][i] += noise[i];
+            for j in 0..2 {
+                s[i][j] += (0..2)
+                    .map(|k| (0..2).map(|l| ht[i][k] * target_cov[k][l] * ht[j][l]).sum::<f64>())
+                    .sum::<f64>();
+            }
+        }
+        let nu = [z[0] - r, wrap(z[1] - wrap(dy.atan2(dx) - self.x[2]))];
+        let Some(si) = inv2(&s) else {
+            self.gated += 1;
+            return;
+        };
+        let d2 = (0..2)
+            .map(|i| (0..2).map(|j| nu[i] * si[i][j] * nu[j]).sum::<f64>())
+            .sum::<f64>();
+        if d2 > GATE {
+            self.gated += 1;
+            return;
+        }
+        // K = P Hᵀ S⁻¹ (3×2).
+        let mut pht = [[0.0; 2]; 3];
+        for i in 0..3 {
+            for j in 0..2 {
+                pht[i][j] = (0..3).map(|k| self.p[i][k] * h[j][k]).sum();
+            }
+        }
+        let mut k = [[0.0; 2]; 3];
+        for i in 0..3 {
+            for j in 0..2 {
+                k[i][j] = (0..2).map(|l| pht[i][l] * si[l][j]).sum();
+            }
+        }
+        for i in 0..3 {
+            self.x[i] += k[i][0] * nu[0] + k[i][1] * nu[1];
+        }
+        self.x[2] = wrap(self.x[2]);
+        // P ← P − K S Kᵀ (symmetrised).
+        let mut p = self.p;
+        for i in 0..3 {
+            for j in 0..3 {
+                p[i][j] -= (0..2)
+                    .map(|a| (0..2).map(|b| k[i][a] * s[a][b] * k[j][b]).sum::<f64>())
+                    .sum::<f64>();
+            }
+        }
+        for i in 0..3 {
+            for j in 0..i {
+                let m = 0.5 * (p[i][j] + p[j][i]);
+                p[i][j] = m;
+                p[j][i] = m;
+            }
+        }
+        self.p = p;
+    }
+
+    fn start_from(&mut self, s: &Snapshot) {
+        self.x = [s.pose[0].mid(), s.pose[1].mid(), wrap(s.pose[2].mid())];
+        self.p = [[0.0; 3]; 3];
+        for d in 0..3 {
+            self.p[d][d] = (s.pose[d].wid() / 2.0).powi(2);
+        }
+        self.started = true;
+    }
+}
+
+fn box_estimate(s: &Snapshot) -> Estimate {
+    let mut cov = [[0.0; 3]; 3];
+    for (d, row) in cov.iter_mut().enumerate() {
+        row[d] = (s.pose[d].wid() / 2.0).powi(2);
+    }
+    Estimate {
+        t: s.t,
+        mean: [s.pose[0].mid(), s.pose[1].mid(), s.pose[2].mid()],
+        cov,
+    }
+}
+
+fn noise(e: &ErrorBound) -> f64 {
+    e.std.powi(2)
+}
+
+/// Runs the filters over `sensors`; `boxes` are the tracker's snapshots (per robot, at the
+/// evaluation instants), used only to start each filter.
+pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<Snapshot>]) -> EkfOutput {
+    let mut filters: Vec<Filter> = sensors
+        .robots
+        .iter()
+        .map(|s| Filter {
+            x: [0.0; 3],
+            p: [[0.0; 3]; 3],
+            t: 0.0,
+            started: false,
+            odometry: &s.odometry,
+            next: s.odometry.partition_point(|o| o.t <= 0.0),
+            seconds: 0.0,
+            gated: 0,
+        })
+        .collect();
+    let mut events: Vec<(f64, usize, usize)> = sensors
+        .robots
+        .iter()
+        .enumerate()
+        .flat_map(|(r, s)| s.measurements.iter().enumerate().map(move |(i, m)| (m.t, r, i)))
+        .collect();
+    events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let n_eval = boxes.first().map_or(0, Vec::len);
+    let mut estimates: Vec<Vec<Estimate>> = vec![Vec::with_capacity(n_eval); filters.len()];
+    let mut next_eval = 0;
+    let mut ev = events.iter().peekable();
+    while next_eval < n_eval {
+        let te = boxes[0][next_eval].t;
+        while let Some(&&(t, r, i)) = ev.peek() {
+            if t > te {
+                break;
+            }
+            ev.next();
+            let m = sensors.robots[r].measurements[i];
+            let clock = Instant::now();
+            match m.target {
+                Target::Landmark(l) => {
+                    let f = &mut filters[r];
+                    f.predict_to(t, bounds);
+                    if f.started {
+                        let lm = &sensors.landmarks[l];
+                        let z = [m.range - bounds.landmark_range.mean, m.bearing - bounds.landmark_bearing.mean];
+                        let n = [noise(&bounds.landmark_range), noise(&bounds.landmark_bearing)];
+                        let cov = [[lm.std[0].powi(2), 0.0], [0.0, lm.std[1].powi(2)]];
+                        f.update(z, n, lm.position, cov);
+                    }
+                }
+                Target::Robot(j) if cooperation => {
+                    filters[r].predict_to(t, bounds);
+                    filters[j].predict_to(t, bounds);
+                    if filters[r].started && filters[j].started {
+                        let z = [m.range - bounds.robot_range.mean, m.bearing - bounds.robot_bearing.mean];
+                        let n = [noise(&bounds.robot_range), noise(&bounds.robot_bearing)];
+                        let (xj, pj) = (filters[j].x, filters[j].p);
+                        let cov_j = [[pj[0][0], pj[0][1]], [pj[1][0], pj[1][1]]];
+                        let (xi, pi) = (filters[r].x, filters[r].p);
+                        filters[r].update(z, n, [xj[0], xj[1]], cov_j);
+                        // The observed robot: where the observer's estimate and the
+                        // measurement put it, with the observer's covariance carried through.
+                        let dir = xi[2] + z[1];
+                        let (c, s) = (dir.cos(), dir.sin());
+                        let seen = [xi[0] + z[0] * c, xi[1] + z[0] * s];
+                        let jac = [[1.0, 0.0, -z[0] * s, c, -z[0] * s], [0.0, 1.0, z[0] * c, s, z[0] * c]];
+                        let mut full = [[0.0f64; 5]; 5];
+                        for a in 0..3 {
+                            for b in 0..3 {
+                                full[a][b] = pi[a][b];
+                            }
+                        }
+                        full[3][3] = n[0];
+                        full[4][4] = n[1];
+                        let mut cov = [[0.0; 2]; 2];
+                        for a in 0..2 {
+                            for b in 0..2 {
+                                cov[a][b] = (0..5)
+                                    .map(|k| (0..5).map(|l| jac[a][k] * full[k][l] * jac[b][l]).sum::<f64>())
+                                    .sum();
+                            }
+                        }
+                        filters[j].update_position(seen, cov);
+                    }
+                }
+                Target::Robot(_) => {}
+            }
+            filters[r].seconds += clock.elapsed().as_secs_f64();
+        }
+        for (r, f) in filters.iter_mut().enumerate() {
+            let clock = Instant::now();
+            let snap = &boxes[r][next_eval];
+            if !f.started
+                && snap.pose[0].wid() < START_WIDTH
+                && snap.pose[1].wid() < START_WIDTH
+                && snap.pose[2].wid() < START_HEADING
+            {
+                f.start_from(snap);
+                f.t = snap.t;
+                f.next = f.odometry.partition_point(|o| o.t <= snap.t);
+            }
+            let est = if f.started {
+                f.predict_to(te, bounds);
+                Estimate { t: te, mean: f.x, cov: f.p }
+            } else {
+                box_estimate(snap)
+            };
+            estimates[r].push(est);
+            f.seconds += clock.elapsed().as_secs_f64();
+        }
+        next_eval += 1;
+    }
+    EkfOutput {
+        estimates,
+        seconds: filters.iter().map(|f| f.seconds).collect(),
+        gated: filters.iter().map(|f| f.gated).collect(),
+    }
+}
+
+impl Filter<'_> {
+    /// Updates with a direct measurement `z` of the position, of covariance `cov`.
+    fn update_position(&mut self, z: [f64; 2], cov: [[f64; 2]; 2]) {
+        let h = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
+        let mut s = project(&h, &self.p);
+        for i in 0..2 {
+            for j in 0..2 {
+                s[i][j] += cov[i][j];
+            }
+        }
+        let Some(si) = inv2(&s) else {
+            self.gated += 1;
+            return;
+        };
+        let nu = [z[0] - self.x[0], z[1] - self.x[1]];
+        let d2 = (0..2)
+            .map(|i| (0..2).map(|j| nu[i] * si[i][j] * nu[j]).sum::<f64>())
+            .sum::<f64>();
+        if d2 > GATE {
+            self.gated += 1;
+            return;
+        }
+        let mut k = [[0.0; 2]; 3];
+        for i in 0..3 {
+            for j in 0..2 {
+                k[i][j] = (0..2).map(|l| self.p[i][l] * si[l][j]).sum();
+            }
+        }
+        for i in 0..3 {
+            self.x[i] += k[i][0] * nu[0] + k[i][1] * nu[1];
+        }
+        self.x[2] = wrap(self.x[2]);
+        let mut p = self.p;
+        for i in 0..3 {
+            for j in 0..3 {
+                p[i][j] -= (0..2)
+                    .map(|a| (0..2).map(|b| k[i][a] * s[a][b] * k[j][b]).sum::<f64>())
+                    .sum::<f64>();
+            }
+        }
+        for i in 0..3 {
+            for j in 0..i {
+                let m = 0.5 * (p[i][j] + p[j][i]);
+                p[i][j] = m;
+                p[j][i] = m;
+            }
+        }
+        self.p = p;
+    }
+}

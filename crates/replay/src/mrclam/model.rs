@@ -1,0 +1,210 @@
+//! The planar range-bearing model on the `setloc-ctc` engine, over a sliding window of
+//! measurements transported to the current time.
+//!
+//! The box is the current pose `(x, y, θ)` followed by [`SLOT_VARS`] variables per window
+//! slot: a measurement taken at an earlier time `tₖ`, with
+//! * `r`, `β`: its range and bearing (the measured values minus the error interval);
+//! * `γ`, `b = (bx, by)`: the robot's motion since `tₖ` — heading change and displacement,
+//!   expressed in the body frame at `tₖ` (so they do not depend on the unknown pose, and
+//!   grow from the odometry alone; see [`Slot::transport`]);
+//! * `L = (Lx, Ly)`: where the target was at `tₖ` (a surveyed landmark ± 3σ, or the observed
+//!   robot's box).
+//!
+//! With `θₖ = θ − γ` and `pₖ = p − R(θₖ)·b` the pose at `tₖ`, the measurement says
+//! `L = pₖ + r·(cos(θₖ + β), sin(θₖ + β))`: two constraints per slot, one group of the
+//! relaxed intersection ([`CtcRelaxed`]), which keeps the poses consistent with all but `q`
+//! of the window's measurements. The reverse constraint of a robot-to-robot measurement (on
+//! the observed robot) is a slot with `r = 0`: `pₖ ∈ L`, `L` the observer's box pushed by
+//! the measurement. An unused slot has `L = ℝ²`: every pose satisfies it.
+
+use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr, MaxOutliers};
+use setloc_interval::{Interval, IntervalBox};
+
+/// The pose's dimensions: x, y, θ.
+pub const POSE: usize = 3;
+/// Variables per slot: r, β, γ, bx, by, Lx, Ly.
+pub const SLOT_VARS: usize = 7;
+/// Above this heading width (rad) the window is contracted on slices of the heading: HC4
+/// alone cannot narrow a heading it knows nothing about.
+const SLICE_ABOVE: f64 = 0.4;
+/// The width of one heading slice (rad), and the most slices.
+const SLICE_WIDTH: f64 = 0.2;
+const MAX_SLICES: usize = 32;
+/// Passes of the window contractor while it still narrows the pose by more than this ratio.
+const FIXPOINT_RATIO: f64 = 0.05;
+const MAX_PASSES: usize = 3;
+
+/// One measurement in the window, transported to the current time.
+#[derive(Clone, Copy, Debug)]
+pub struct Slot {
+    /// Range (m), the error interval taken off.
+    pub range: Interval,
+    /// Bearing (rad), the error interval taken off.
+    pub bearing: Interval,
+    /// Heading change since the measurement.
+    pub gamma: Interval,
+    /// Displacement since the measurement, in the body frame at the measurement.
+    pub b: [Interval; 2],
+    /// The target's position at the measurement.
+    pub target: [Interval; 2],
+}
+
+impl Slot {
+    /// A slot that every pose satisfies.
+    pub const VACANT: Slot = Slot {
+        range: Interval::ZERO,
+        bearing: Interval::ZERO,
+        gamma: Interval::ZERO,
+        b: [Interval::ZERO, Interval::ZERO],
+        target: [Interval::ENTIRE, Interval::ENTIRE],
+    };
+
+    /// A measurement taken now.
+    pub fn new(range: Interval, bearing: Interval, target: [Interval; 2]) -> Slot {
+        Slot {
+            range,
+            bearing,
+            target,
+            ..Slot::VACANT
+        }
+    }
+
+    /// Moves the slot on by one motion step: forward speed in `v`, yaw rate in `w`, for
+    /// `dt` seconds. The heading over the step lies in the hull of its two ends, so the
+    /// displacement lies in `v·dt·(cos, sin)` of that hull.
+    pub fn transport(&mut self, v: Interval, w: Interval, dt: Interval) {
+        let next = self.gamma + w * dt;
+        let during = self.gamma | next;
+        let step = v * dt;
+        self.b[0] += step * during.cos();
+        self.b[1] += step * during.sin();
+        self.gamma = next;
+    }
+}
+
+/// The two constraints of slot `k` (box variables from `POSE + k·SLOT_VARS`).
+fn slot_constraints(k: usize) -> [(Expr, Interval); 2] {
+    let (x, y, theta) = (Expr::var(0), Expr::var(1), Expr::var(2));
+    let v = |i: usize| Expr::var(POSE + k * SLOT_VARS + i);
+    let (r, beta, gamma, bx, by, lx, ly) = (v(0), v(1), v(2), v(3), v(4), v(5), v(6));
+    let theta_k = theta - gamma;
+    let (c, s) = (theta_k.cos(), theta_k.sin());
+    let seen = &theta_k + beta;
+    let ex = x + &r * seen.cos() - &c * &bx + &s * &by - lx;
+    let ey = y + &r * seen.sin() - &s * &bx - &c * &by - ly;
+    [(ex, Interval::ZERO), (ey, Interval::ZERO)]
+}
+
+/// The relaxed intersection of a window of `m` slots, with its scratch boxes.
+pub struct Window {
+    ctc: CtcQInter,
+    m: usize,
+    work: IntervalBox,
+    slice: IntervalBox,
+    hull: IntervalBox,
+}
+
+impl Window {
+    /// A window of `m` slots tolerating `q` outliers among them.
+    pub fn new(m: usize, q: usize) -> Window {
+        let n = POSE + m * SLOT_VARS;
+        let parts = (0..m)
+            .map(|k| Box::new(CtcHc4::new(&slot_constraints(k), n)) as Box<dyn Contractor + Send>)
+            .collect();
+        let ctc = CtcQInter::new(parts, MaxOutliers(q));
+        Window {
+            ctc,
+            m,
+            work: IntervalBox::entire(n),
+            slice: IntervalBox::entire(n),
+            hull: IntervalBox::entire(n),
+        }
+    }
+
+    /// The number of slots.
+    pub fn len(&self) -> usize {
+        self.m
+    }
+
+    /// Always false: a window has at least one slot.
+    pub fn is_empty(&self) -> bool {
+        self.m == 0
+    }
+
+    /// Contracts `pose` with the slots (`slots.len() == self.len()`); returns false, leaving
+    /// `pose` unchanged, if no pose satisfies all but `q` of them.
+    pub fn contract(&mut self, pose: &mut [Interval; POSE], slots: &[Slot]) -> bool {
+        debug_assert_eq!(slots.len(), self.m);
+        for (d, p) in pose.iter().enumerate() {
+            self.work[d] = *p;
+        }
+        for (k, s) in slots.iter().enumerate() {
+            let o = POSE + k * SLOT_VARS;
+            let vals = [
+                s.range, s.bearing, s.gamma, s.b[0], s.b[1], s.target[0], s.target[1],
+            ];
+            for (i, v) in vals.into_iter().enumerate() {
+                self.work[o + i] = v;
+            }
+        }
+        let heading = pose[2];
+        if heading.wid() > SLICE_ABOVE {
+            let n = ((heading.wid() / SLICE_WIDTH).ceil() as usize).clamp(2, MAX_SLICES);
+            self.hull.set_empty();
+            let mut any = false;
+            for i in 0..n {
+                // Slice i ends where slice i + 1 starts (the same expression), so they cover
+                // the heading whatever the rounding of the cut points.
+                let lo = if i == 0 {
+                    heading.inf()
+                } else {
+                    heading.inf() + heading.wid() * (i as f64 / n as f64)
+                };
+                let hi = if i + 1 == n {
+                    heading.sup()
+                } else {
+                    heading.inf() + heading.wid() * ((i + 1) as f64 / n as f64)
+                };
+                self.slice.clone_from(&self.work);
+                self.slice[2] = Interval::new(lo, hi);
+                contract_to_fixpoint(&mut self.ctc, &mut self.slice);
+                if !self.slice.is_empty() {
+                    if any {
+                        self.hull.hull_with(&self.slice);
+                    } else {
+                        self.hull.clone_from(&self.slice);
+                        any = true;
+                    }
+                }
+            }
+            if !any {
+                return false;
+            }
+            std::mem::swap(&mut self.work, &mut self.hull);
+        } else {
+            contract_to_fixpoint(&mut self.ctc, &mut self.work);
+            if self.work.is_empty() {
+                return false;
+            }
+        }
+        for (d, p) in pose.iter_mut().enumerate() {
+            *p = self.work[d];
+        }
+        true
+    }
+}
+
+/// Runs `ctc` on `b` until the pose stops narrowing by more than [`FIXPOINT_RATIO`].
+fn contract_to_fixpoint(ctc: &mut CtcQInter, b: &mut IntervalBox) {
+    for _ in 0..MAX_PASSES {
+        let before = [b[0].wid(), b[1].wid(), b[2].wid()];
+        ctc.contract(b);
+        if b.is_empty() {
+            return;
+        }
+        let narrowed = (0..POSE).any(|d| b[d].wid() < (1.0 - FIXPOINT_RATIO) * before[d]);
+        if !narrowed {
+            return;
+        }
+    }
+}
