@@ -13,9 +13,11 @@ use super::truth::wrap;
 use crate::BoundRecord;
 
 /// Lower and upper percentile of the rule.
-const QUANTILES: (f64, f64) = (0.005, 0.995);
+const QUANTILES: (f64, f64) = (0.01, 0.99);
+/// The EKF's noise: mean and standard deviation of the errors between these percentiles.
+const EKF_QUANTILES: (f64, f64) = (0.005, 0.995);
 /// Widening of each side, as a fraction of the percentile interval's width.
-pub const MARGIN: f64 = 0.25;
+pub const MARGIN: f64 = 0.0;
 /// How far back the commands' hull reaches (s): the robot's true rates lie in the hull of the
 /// commands of the last `LAG` seconds, widened by the rate bounds.
 pub const LAG: f64 = 1.0;
@@ -32,9 +34,9 @@ pub struct ErrorBound {
     pub lo: f64,
     /// Upper end.
     pub hi: f64,
-    /// Mean of the calibration errors inside [lo, hi].
+    /// Mean of the calibration errors between their 0.5th and 99.5th percentiles (the EKF's).
     pub mean: f64,
-    /// Standard deviation of the calibration errors inside [lo, hi].
+    /// Standard deviation of the same errors (the EKF's).
     pub std: f64,
     /// How many calibration errors the bound was chosen from.
     pub samples: usize,
@@ -70,7 +72,9 @@ impl Bounds {
         let seg = format!("calibration segment 0..{:.0} s", self.calibration_end);
         let rule = |what: &str, b: &ErrorBound| {
             format!(
-                "{what}0.5th..99.5th percentile of {} errors on the {seg}, each side widened by {:.0} % of the width",
+                "{what}{}th..{}th percentile of {} errors on the {seg}, each side widened by {:.0} % of the width",
+                QUANTILES.0 * 100.0,
+                QUANTILES.1 * 100.0,
                 b.samples,
                 MARGIN * 100.0
             )
@@ -124,7 +128,10 @@ fn bound(mut errors: Vec<f64>, end: f64, what: &'static str) -> Result<ErrorBoun
     let (a, b) = (quantile(&errors, QUANTILES.0), quantile(&errors, QUANTILES.1));
     let pad = MARGIN * (b - a);
     let (lo, hi) = (a - pad, b + pad);
-    let inside: Vec<f64> = errors.iter().copied().filter(|e| (lo..=hi).contains(e)).collect();
+    // The EKF's statistics drop the gross errors by a rule of their own, so that they do not
+    // depend on how tight the bounds are.
+    let (ga, gb) = (quantile(&errors, EKF_QUANTILES.0), quantile(&errors, EKF_QUANTILES.1));
+    let inside: Vec<f64> = errors.iter().copied().filter(|e| (ga..=gb).contains(e)).collect();
     let n = inside.len() as f64;
     let mean = inside.iter().sum::<f64>() / n;
     let var = inside.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);

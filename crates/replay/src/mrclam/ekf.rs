@@ -8,20 +8,14 @@
 //! noise is the mean and standard deviation of the calibration errors inside the bounds, the
 //! rate noise a white noise of density `σ²·LAG` (the commands' errors are correlated over the
 //! robots' lag). Measurements whose Mahalanobis distance exceeds the 99.9 % χ² gate are
-//! dropped. The filter starts from the tracker's box, at the first evaluation instant where
-//! it is narrower than [`START_WIDTH`] in position and [`START_HEADING`] in heading (the
-//! initial pose is not given); until then it reports the box.
+//! dropped. The filter starts from the tracker's initial pose, its margins as standard
+//! deviations.
 
 use super::calibrate::{Bounds, ErrorBound, LAG};
 use super::load::{Odometry, Sensors, Target};
-use super::tracker::Snapshot;
 use super::truth::wrap;
 use std::time::Instant;
 
-/// Position width (m) of the tracker's box under which the filter starts.
-pub const START_WIDTH: f64 = 1.0;
-/// Heading width (rad) under which the filter starts.
-pub const START_HEADING: f64 = 0.5;
 /// The 99.9 % quantile of χ² with 2 degrees of freedom.
 const GATE: f64 = 13.815;
 /// The longest prediction step (s).
@@ -55,7 +49,6 @@ struct Filter<'a> {
     x: [f64; 3],
     p: M3,
     t: f64,
-    started: bool,
     odometry: &'a [Odometry],
     next: usize,
     seconds: f64,
@@ -210,43 +203,35 @@ impl Filter<'_> {
         self.p = p;
     }
 
-    fn start_from(&mut self, s: &Snapshot) {
-        self.x = [s.pose[0].mid(), s.pose[1].mid(), wrap(s.pose[2].mid())];
-        self.p = [[0.0; 3]; 3];
-        for d in 0..3 {
-            self.p[d][d] = (s.pose[d].wid() / 2.0).powi(2);
-        }
-        self.started = true;
-    }
-}
-
-fn box_estimate(s: &Snapshot) -> Estimate {
-    let mut cov = [[0.0; 3]; 3];
-    for (d, row) in cov.iter_mut().enumerate() {
-        row[d] = (s.pose[d].wid() / 2.0).powi(2);
-    }
-    Estimate {
-        t: s.t,
-        mean: [s.pose[0].mid(), s.pose[1].mid(), s.pose[2].mid()],
-        cov,
-    }
 }
 
 fn noise(e: &ErrorBound) -> f64 {
     e.std.powi(2)
 }
 
-/// Runs the filters over `sensors`; `boxes` are the tracker's snapshots (per robot, at the
-/// evaluation instants), used only to start each filter.
-pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<Snapshot>]) -> EkfOutput {
+/// Runs the filters over `sensors` from the poses `start` (per robot `[x, y, θ]` at time 0,
+/// with standard deviations `margin` = [position, heading]), recording the estimates at the
+/// instants `eval`.
+pub fn run(
+    sensors: &Sensors,
+    bounds: &Bounds,
+    cooperation: bool,
+    start: &[[f64; 3]],
+    margin: [f64; 2],
+    eval: &[f64],
+) -> EkfOutput {
     let mut filters: Vec<Filter> = sensors
         .robots
         .iter()
-        .map(|s| Filter {
-            x: [0.0; 3],
-            p: [[0.0; 3]; 3],
+        .zip(start)
+        .map(|(s, x)| Filter {
+            x: *x,
+            p: [
+                [margin[0].powi(2), 0.0, 0.0],
+                [0.0, margin[0].powi(2), 0.0],
+                [0.0, 0.0, margin[1].powi(2)],
+            ],
             t: 0.0,
-            started: false,
             odometry: &s.odometry,
             next: s.odometry.partition_point(|o| o.t <= 0.0),
             seconds: 0.0,
@@ -260,12 +245,12 @@ pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<S
         .flat_map(|(r, s)| s.measurements.iter().enumerate().map(move |(i, m)| (m.t, r, i)))
         .collect();
     events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
-    let n_eval = boxes.first().map_or(0, Vec::len);
+    let n_eval = eval.len();
     let mut estimates: Vec<Vec<Estimate>> = vec![Vec::with_capacity(n_eval); filters.len()];
     let mut next_eval = 0;
     let mut ev = events.iter().peekable();
     while next_eval < n_eval {
-        let te = boxes[0][next_eval].t;
+        let te = eval[next_eval];
         while let Some(&&(t, r, i)) = ev.peek() {
             if t > te {
                 break;
@@ -277,7 +262,7 @@ pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<S
                 Target::Landmark(l) => {
                     let f = &mut filters[r];
                     f.predict_to(t, bounds);
-                    if f.started {
+                    {
                         let lm = &sensors.landmarks[l];
                         let z = [m.range - bounds.landmark_range.mean, m.bearing - bounds.landmark_bearing.mean];
                         let n = [noise(&bounds.landmark_range), noise(&bounds.landmark_bearing)];
@@ -288,7 +273,7 @@ pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<S
                 Target::Robot(j) if cooperation => {
                     filters[r].predict_to(t, bounds);
                     filters[j].predict_to(t, bounds);
-                    if filters[r].started && filters[j].started {
+                    {
                         let z = [m.range - bounds.robot_range.mean, m.bearing - bounds.robot_bearing.mean];
                         let n = [noise(&bounds.robot_range), noise(&bounds.robot_bearing)];
                         let (xj, pj) = (filters[j].x, filters[j].p);
@@ -326,22 +311,8 @@ pub fn run(sensors: &Sensors, bounds: &Bounds, cooperation: bool, boxes: &[Vec<S
         }
         for (r, f) in filters.iter_mut().enumerate() {
             let clock = Instant::now();
-            let snap = &boxes[r][next_eval];
-            if !f.started
-                && snap.pose[0].wid() < START_WIDTH
-                && snap.pose[1].wid() < START_WIDTH
-                && snap.pose[2].wid() < START_HEADING
-            {
-                f.start_from(snap);
-                f.t = snap.t;
-                f.next = f.odometry.partition_point(|o| o.t <= snap.t);
-            }
-            let est = if f.started {
-                f.predict_to(te, bounds);
-                Estimate { t: te, mean: f.x, cov: f.p }
-            } else {
-                box_estimate(snap)
-            };
+            f.predict_to(te, bounds);
+            let est = Estimate { t: te, mean: f.x, cov: f.p };
             estimates[r].push(est);
             f.seconds += clock.elapsed().as_secs_f64();
         }

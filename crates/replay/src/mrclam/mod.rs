@@ -25,9 +25,9 @@ pub const CALIBRATION_END: f64 = 60.0;
 /// The evaluation rate's period (s): 10 Hz.
 pub const EVAL_PERIOD: f64 = 0.1;
 /// Measurements in each robot's window.
-pub const WINDOW: usize = 10;
+pub const WINDOW: usize = 6;
 /// Outliers tolerated per window with [`MaxOutliers::Auto`].
-pub const AUTO_OUTLIERS: usize = 2;
+pub const AUTO_OUTLIERS: usize = 1;
 /// How well the initial poses are known: position (m), heading (rad).
 pub const START_MARGIN: [f64; 2] = [0.1, 0.1];
 
@@ -103,7 +103,7 @@ pub fn run(
     let start = calibrate::start_poses(&rec.truth)
         .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
     let tracked = tracker::track(&rec.sensors, &bounds, &start, &cfg, &eval, progress);
-    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &tracked.snapshots);
+    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &start, START_MARGIN, &eval);
 
     let mut robots = Vec::with_capacity(tracked.snapshots.len());
     for (r, snaps) in tracked.snapshots.iter().enumerate() {

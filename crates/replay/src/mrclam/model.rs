@@ -26,13 +26,13 @@ pub const POSE: usize = 3;
 pub const SLOT_VARS: usize = 7;
 /// Above this heading width (rad) the window is contracted on slices of the heading: HC4
 /// alone cannot narrow a heading it knows nothing about.
-const SLICE_ABOVE: f64 = 0.4;
+const SLICE_ABOVE: f64 = 1.0;
 /// The width of one heading slice (rad), and the most slices.
 const SLICE_WIDTH: f64 = 0.2;
-const MAX_SLICES: usize = 32;
+const MAX_SLICES: usize = 8;
 /// Passes of the window contractor while it still narrows the pose by more than this ratio.
 const FIXPOINT_RATIO: f64 = 0.05;
-const MAX_PASSES: usize = 3;
+const MAX_PASSES: usize = 2;
 
 /// One measurement in the window, transported to the current time.
 #[derive(Clone, Copy, Debug)]

@@ -1,0 +1,255 @@
+//! The MR.CLAM replay on the 80 s slice of Dataset 7 in `testdata/replay/mrclam/` (60 s of
+//! calibration, 20 s evaluated): containment of the truth, the EKF beside it, the truth kept
+//! from the estimators, and clear errors for malformed files.
+
+use setloc_model::csp::MaxOutliers;
+use setloc_replay::mrclam::{self, CALIBRATION_END, MrClamRun};
+use setloc_replay::{ReplayError, ReplayOptions, RobotTrack};
+use std::path::{Path, PathBuf};
+
+fn slice() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/replay/mrclam")
+}
+
+/// A copy of the slice in a fresh temporary directory, with `edit(file name, text)` applied
+/// to every file.
+struct Copy(PathBuf);
+
+impl Copy {
+    fn new(name: &str, edit: impl Fn(&str, String) -> String) -> Copy {
+        let dir = std::env::temp_dir().join(format!("setloc-mrclam-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        for entry in std::fs::read_dir(slice()).unwrap() {
+            let path = entry.unwrap().path();
+            let file = path.file_name().unwrap().to_str().unwrap().to_owned();
+            if file.ends_with(".dat") {
+                let text = std::fs::read_to_string(&path).unwrap();
+                std::fs::write(dir.join(&file), edit(&file, text)).unwrap();
+            }
+        }
+        Copy(dir)
+    }
+}
+
+impl Drop for Copy {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn run(dir: &Path, cooperation: bool) -> MrClamRun {
+    let opts = ReplayOptions {
+        cooperation,
+        max_outliers: MaxOutliers::Auto,
+    };
+    mrclam::run(dir, &opts, &mut |_, _| {}).unwrap()
+}
+
+fn contained(t: &RobotTrack) -> usize {
+    t.points
+        .iter()
+        .filter(|p| p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1]))
+        .count()
+}
+
+fn mean_width(t: &RobotTrack) -> f64 {
+    t.points
+        .iter()
+        .map(|p| p.position[0].wid().max(p.position[1].wid()))
+        .sum::<f64>()
+        / t.points.len() as f64
+}
+
+#[test]
+fn every_robot_box_holds_the_truth_and_stays_bounded() {
+    for cooperation in [true, false] {
+        let r = run(&slice(), cooperation);
+        assert_eq!(r.replay.robots.len(), 5);
+        for t in &r.replay.robots {
+            // 20 s at 10 Hz after the calibration segment.
+            assert!(t.points.len() >= 195, "{}: {} points", t.robot, t.points.len());
+            assert!(t.points.iter().all(|p| p.t >= CALIBRATION_END));
+            // On this slice the truth is inside every box, for every robot.
+            assert_eq!(contained(t), t.points.len(), "{} (cooperation {cooperation})", t.robot);
+            let w = mean_width(t);
+            assert!(w.is_finite() && w < 6.0, "{}: mean width {w}", t.robot);
+        }
+    }
+}
+
+#[test]
+fn the_ekf_runs_beside_it_and_is_reasonable() {
+    let r = run(&slice(), true);
+    for t in &r.replay.robots {
+        let n = t.points.len() as f64;
+        let rmse = (t
+            .points
+            .iter()
+            .map(|p| (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2))
+            .sum::<f64>()
+            / n)
+            .sqrt();
+        assert!(rmse < 0.3, "{}: EKF RMSE {rmse}", t.robot);
+        for p in &t.points {
+            let c = p.ekf_cov;
+            assert!(c[0][0] > 0.0 && c[1][1] > 0.0 && c[0][0] * c[1][1] > c[0][1] * c[1][0]);
+        }
+    }
+}
+
+#[test]
+fn bounds_are_recorded_with_their_rule() {
+    let r = run(&slice(), false);
+    let names: Vec<&str> = r.replay.bounds.iter().map(|b| b.name.as_str()).collect();
+    for name in [
+        "landmark_range_error",
+        "landmark_bearing_error",
+        "robot_range_error",
+        "robot_bearing_error",
+        "velocity_error",
+        "yaw_rate_error",
+    ] {
+        assert!(names.contains(&name), "{name} missing from {names:?}");
+    }
+    for b in &r.replay.bounds {
+        assert!(b.lo < b.hi && b.rule.contains("calibration segment 0..60 s"), "{b:?}");
+    }
+}
+
+/// Garbage truth after the calibration segment: the same boxes and EKF estimates (only the
+/// evaluation's truth changes).
+#[test]
+fn truth_after_calibration_never_reaches_the_estimators() {
+    let garbage = Copy::new("garbage", |file, text| {
+        if !file.ends_with("_Groundtruth.dat") {
+            return text;
+        }
+        let t0 = 1248446182.116;
+        text.lines()
+            .map(|l| {
+                let f: Vec<&str> = l.split_whitespace().collect();
+                match f.first().and_then(|t| t.parse::<f64>().ok()) {
+                    Some(t) if t - t0 >= CALIBRATION_END => format!("{} 57.0 -31.0 2.5", f[0]),
+                    _ => l.to_owned(),
+                }
+            })
+            .collect::<Vec<_>>()
+            .join("\n")
+            + "\n"
+    });
+    let (a, b) = (run(&slice(), true), run(&garbage.0, true));
+    assert_eq!(a.bounds, b.bounds);
+    for (ta, tb) in a.replay.robots.iter().zip(&b.replay.robots) {
+        assert_eq!(ta.points.len(), tb.points.len());
+        for (pa, pb) in ta.points.iter().zip(&tb.points) {
+            assert_eq!(pa.position, pb.position);
+            assert_eq!(pa.ekf_mean, pb.ekf_mean);
+            assert_ne!(pa.truth, pb.truth);
+        }
+    }
+}
+
+/// Replaces field `col` of data row `row` (0-based, after the 4 header lines) of `target`.
+fn edit_field(target: &'static str, row: usize, col: usize, value: &'static str) -> impl Fn(&str, String) -> String {
+    move |file, text| {
+        if file != target {
+            return text;
+        }
+        let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+        let mut f: Vec<String> = lines[4 + row].split_whitespace().map(str::to_owned).collect();
+        f[col] = value.to_owned();
+        lines[4 + row] = f.join(" ");
+        lines.join("\n") + "\n"
+    }
+}
+
+fn malformed(dir: &Path) -> (PathBuf, usize, String, String) {
+    match mrclam::load::load(dir) {
+        Err(ReplayError::Malformed {
+            path,
+            line,
+            field,
+            message,
+        }) => (path, line, field, message),
+        other => panic!("expected a Malformed error, got {other:?}"),
+    }
+}
+
+#[test]
+fn malformed_files_name_file_line_field_and_value() {
+    let c = Copy::new("badrange", edit_field("Robot2_Measurement.dat", 2, 2, "1.2x"));
+    let (path, line, field, message) = malformed(&c.0);
+    assert!(path.ends_with("Robot2_Measurement.dat"));
+    assert_eq!((line, field.as_str()), (7, "range"));
+    assert!(message.contains("\"1.2x\""), "{message}");
+    let shown = mrclam::load::load(&c.0).unwrap_err().to_string();
+    assert!(shown.contains("Robot2_Measurement.dat:7: field `range`"), "{shown}");
+
+    let c = Copy::new("negrange", edit_field("Robot1_Measurement.dat", 0, 2, "-0.5"));
+    let (_, line, field, message) = malformed(&c.0);
+    assert_eq!((line, field.as_str()), (5, "range"));
+    assert!(message.contains("-0.5"), "{message}");
+
+    let c = Copy::new("badtime", edit_field("Robot3_Odometry.dat", 10, 0, "1248446100.0"));
+    let (path, line, field, message) = malformed(&c.0);
+    assert!(path.ends_with("Robot3_Odometry.dat"));
+    assert_eq!((line, field.as_str()), (15, "time"));
+    assert!(message.contains("before the previous row"), "{message}");
+
+    let c = Copy::new("badstd", edit_field("Landmark_Groundtruth.dat", 3, 4, "-0.1"));
+    let (_, line, field, _) = malformed(&c.0);
+    assert_eq!((line, field.as_str()), (8, "y_std"));
+
+    let c = Copy::new("badcode", edit_field("Barcodes.dat", 1, 1, "x14"));
+    let (path, line, field, message) = malformed(&c.0);
+    assert!(path.ends_with("Barcodes.dat"));
+    assert_eq!((line, field.as_str()), (6, "barcode"));
+    assert!(message.contains("\"x14\""));
+
+    let c = Copy::new("columns", |file, text| {
+        if file == "Robot4_Odometry.dat" {
+            text.replacen("\n1248446", "\n1248446 0.1\n1248446", 1)
+        } else {
+            text
+        }
+    });
+    let (_, line, _, message) = malformed(&c.0);
+    assert_eq!(line, 5);
+    assert!(message.contains("expected 3 columns"), "{message}");
+
+    let c = Copy::new("header", |file, text| {
+        if file == "Robot5_Groundtruth.dat" { text.replacen("# ", "", 1) } else { text }
+    });
+    let (_, line, field, _) = malformed(&c.0);
+    assert_eq!((line, field.as_str()), (1, "header"));
+}
+
+#[test]
+fn a_missing_file_is_named() {
+    let c = Copy::new("missing", |_, t| t);
+    std::fs::remove_file(c.0.join("Robot3_Measurement.dat")).unwrap();
+    match mrclam::load::load(&c.0) {
+        Err(ReplayError::Io { path, .. }) => assert!(path.ends_with("Robot3_Measurement.dat")),
+        other => panic!("expected an Io error, got {other:?}"),
+    }
+}
+
+#[test]
+fn misread_barcodes_are_dropped_and_counted() {
+    let clean = mrclam::load::load(&slice()).unwrap();
+    let c = Copy::new("misread", edit_field("Robot2_Measurement.dat", 3, 1, "99"));
+    let rec = mrclam::load::load(&c.0).unwrap();
+    let (a, b) = (&clean.sensors.robots[1], &rec.sensors.robots[1]);
+    assert_eq!(b.misreads, a.misreads + 1);
+    assert_eq!(b.measurements.len() + 1, a.measurements.len());
+    // Robot-to-robot detections are told apart from landmarks by the barcode table.
+    let robots = clean
+        .sensors
+        .robots
+        .iter()
+        .flat_map(|r| &r.measurements)
+        .filter(|m| matches!(m.target, mrclam::load::Target::Robot(_)))
+        .count();
+    assert!(robots > 0);
+}
