@@ -62,20 +62,27 @@ fn mean_width(t: &RobotTrack) -> f64 {
 }
 
 #[test]
-fn every_robot_box_holds_the_truth_and_stays_bounded() {
+fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
+    let mut widths = Vec::new();
     for cooperation in [true, false] {
         let r = run(&slice(), cooperation);
         assert_eq!(r.replay.robots.len(), 5);
+        let mut total = 0.0;
         for t in &r.replay.robots {
             // 20 s at 10 Hz after the calibration segment.
             assert!(t.points.len() >= 195, "{}: {} points", t.robot, t.points.len());
             assert!(t.points.iter().all(|p| p.t >= CALIBRATION_END));
             // On this slice the truth is inside every box, for every robot.
             assert_eq!(contained(t), t.points.len(), "{} (cooperation {cooperation})", t.robot);
+            // Bounded while the robot sees little (robot 1 sees two landmarks close together
+            // for most of the slice): the odometry bounds keep it from growing without end.
             let w = mean_width(t);
-            assert!(w.is_finite() && w < 6.0, "{}: mean width {w}", t.robot);
+            assert!(w.is_finite() && w < 12.0, "{}: mean width {w}", t.robot);
+            total += w;
         }
+        widths.push(total);
     }
+    assert!(widths[0] < widths[1], "cooperation: {} m, alone: {} m", widths[0], widths[1]);
 }
 
 #[test]

@@ -187,6 +187,9 @@ fn measurement_error(truth: &Truth, sensors: &Sensors, robot: usize, m: &Measure
 
 /// The bounds from the segment `0..end` of the recording. The truth is read only inside it.
 pub fn calibrate(sensors: &Sensors, truth: &Truth, end: f64) -> Result<Bounds, CalibrationError> {
+    // Only the samples before `end`: interpolating at an instant just before it must not
+    // reach the first sample after it.
+    let truth = &truth.before(end);
     let (mut lr, mut lb, mut rr, mut rb) = (vec![], vec![], vec![], vec![]);
     let (mut ev, mut ew, mut dv, mut dw) = (vec![], vec![], vec![], vec![]);
     for (robot, s) in sensors.robots.iter().enumerate() {

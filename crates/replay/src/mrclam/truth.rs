@@ -31,6 +31,17 @@ impl Truth {
         })
     }
 
+    /// The samples strictly before `end`.
+    pub fn before(&self, end: f64) -> Truth {
+        Truth {
+            robots: self
+                .robots
+                .iter()
+                .map(|p| p.iter().copied().take_while(|p| p.t < end).collect())
+                .collect(),
+        }
+    }
+
     /// The last instant at which every robot's truth is known.
     pub fn end(&self) -> f64 {
         self.robots
