@@ -33,7 +33,10 @@ fn main() {
     };
     let wall = clock.elapsed().as_secs_f64();
     for b in &run.replay.bounds {
-        println!("bound {:<24} [{:+.4}, {:+.4}]  {}", b.name, b.lo, b.hi, b.rule);
+        println!(
+            "bound {:<24} [{:+.4}, {:+.4}]  {}",
+            b.name, b.lo, b.hi, b.rule
+        );
     }
     println!(
         "window m = {}, q = {}, cooperation = {}",
@@ -41,7 +44,17 @@ fn main() {
     );
     println!(
         "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6}",
-        "robot", "epochs", "contain", "wid_x", "wid_y", "rmse", "ekf_rmse", "ekf_nees", "skipped", "gated", "time"
+        "robot",
+        "epochs",
+        "contain",
+        "wid_x",
+        "wid_y",
+        "rmse",
+        "ekf_rmse",
+        "ekf_nees",
+        "skipped",
+        "gated",
+        "time"
     );
     let mut all = (0usize, 0usize);
     for (r, track) in run.replay.robots.iter().enumerate() {
@@ -61,10 +74,9 @@ fn main() {
             (p.position[0].mid() - p.truth[0]).powi(2) + (p.position[1].mid() - p.truth[1]).powi(2)
         })
         .sqrt();
-        let ekf_rmse = mean(&|p| {
-            (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2)
-        })
-        .sqrt();
+        let ekf_rmse =
+            mean(&|p| (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2))
+                .sqrt();
         let nees = mean(&|p| {
             let e = [p.truth[0] - p.ekf_mean[0], p.truth[1] - p.ekf_mean[1]];
             let c = p.ekf_cov;

@@ -70,10 +70,20 @@ fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
         let mut total = 0.0;
         for t in &r.replay.robots {
             // 20 s at 10 Hz after the calibration segment.
-            assert!(t.points.len() >= 195, "{}: {} points", t.robot, t.points.len());
+            assert!(
+                t.points.len() >= 195,
+                "{}: {} points",
+                t.robot,
+                t.points.len()
+            );
             assert!(t.points.iter().all(|p| p.t >= CALIBRATION_END));
             // On this slice the truth is inside every box, for every robot.
-            assert_eq!(contained(t), t.points.len(), "{} (cooperation {cooperation})", t.robot);
+            assert_eq!(
+                contained(t),
+                t.points.len(),
+                "{} (cooperation {cooperation})",
+                t.robot
+            );
             // Bounded while the robot sees little (robot 1 sees two landmarks close together
             // for most of the slice): the odometry bounds keep it from growing without end.
             let w = mean_width(t);
@@ -82,7 +92,12 @@ fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
         }
         widths.push(total);
     }
-    assert!(widths[0] < widths[1], "cooperation: {} m, alone: {} m", widths[0], widths[1]);
+    assert!(
+        widths[0] < widths[1],
+        "cooperation: {} m, alone: {} m",
+        widths[0],
+        widths[1]
+    );
 }
 
 #[test]
@@ -120,7 +135,10 @@ fn bounds_are_recorded_with_their_rule() {
         assert!(names.contains(&name), "{name} missing from {names:?}");
     }
     for b in &r.replay.bounds {
-        assert!(b.lo < b.hi && b.rule.contains("calibration segment 0..60 s"), "{b:?}");
+        assert!(
+            b.lo < b.hi && b.rule.contains("calibration segment 0..60 s"),
+            "{b:?}"
+        );
     }
 }
 
@@ -158,13 +176,21 @@ fn truth_after_calibration_never_reaches_the_estimators() {
 }
 
 /// Replaces field `col` of data row `row` (0-based, after the 4 header lines) of `target`.
-fn edit_field(target: &'static str, row: usize, col: usize, value: &'static str) -> impl Fn(&str, String) -> String {
+fn edit_field(
+    target: &'static str,
+    row: usize,
+    col: usize,
+    value: &'static str,
+) -> impl Fn(&str, String) -> String {
     move |file, text| {
         if file != target {
             return text;
         }
         let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
-        let mut f: Vec<String> = lines[4 + row].split_whitespace().map(str::to_owned).collect();
+        let mut f: Vec<String> = lines[4 + row]
+            .split_whitespace()
+            .map(str::to_owned)
+            .collect();
         f[col] = value.to_owned();
         lines[4 + row] = f.join(" ");
         lines.join("\n") + "\n"
@@ -185,26 +211,41 @@ fn malformed(dir: &Path) -> (PathBuf, usize, String, String) {
 
 #[test]
 fn malformed_files_name_file_line_field_and_value() {
-    let c = Copy::new("badrange", edit_field("Robot2_Measurement.dat", 2, 2, "1.2x"));
+    let c = Copy::new(
+        "badrange",
+        edit_field("Robot2_Measurement.dat", 2, 2, "1.2x"),
+    );
     let (path, line, field, message) = malformed(&c.0);
     assert!(path.ends_with("Robot2_Measurement.dat"));
     assert_eq!((line, field.as_str()), (7, "range"));
     assert!(message.contains("\"1.2x\""), "{message}");
     let shown = mrclam::load::load(&c.0).unwrap_err().to_string();
-    assert!(shown.contains("Robot2_Measurement.dat:7: field `range`"), "{shown}");
+    assert!(
+        shown.contains("Robot2_Measurement.dat:7: field `range`"),
+        "{shown}"
+    );
 
-    let c = Copy::new("negrange", edit_field("Robot1_Measurement.dat", 0, 2, "-0.5"));
+    let c = Copy::new(
+        "negrange",
+        edit_field("Robot1_Measurement.dat", 0, 2, "-0.5"),
+    );
     let (_, line, field, message) = malformed(&c.0);
     assert_eq!((line, field.as_str()), (5, "range"));
     assert!(message.contains("-0.5"), "{message}");
 
-    let c = Copy::new("badtime", edit_field("Robot3_Odometry.dat", 10, 0, "1248446100.0"));
+    let c = Copy::new(
+        "badtime",
+        edit_field("Robot3_Odometry.dat", 10, 0, "1248446100.0"),
+    );
     let (path, line, field, message) = malformed(&c.0);
     assert!(path.ends_with("Robot3_Odometry.dat"));
     assert_eq!((line, field.as_str()), (15, "time"));
     assert!(message.contains("before the previous row"), "{message}");
 
-    let c = Copy::new("badstd", edit_field("Landmark_Groundtruth.dat", 3, 4, "-0.1"));
+    let c = Copy::new(
+        "badstd",
+        edit_field("Landmark_Groundtruth.dat", 3, 4, "-0.1"),
+    );
     let (_, line, field, _) = malformed(&c.0);
     assert_eq!((line, field.as_str()), (8, "y_std"));
 
@@ -226,7 +267,11 @@ fn malformed_files_name_file_line_field_and_value() {
     assert!(message.contains("expected 3 columns"), "{message}");
 
     let c = Copy::new("header", |file, text| {
-        if file == "Robot5_Groundtruth.dat" { text.replacen("# ", "", 1) } else { text }
+        if file == "Robot5_Groundtruth.dat" {
+            text.replacen("# ", "", 1)
+        } else {
+            text
+        }
     });
     let (_, line, field, _) = malformed(&c.0);
     assert_eq!((line, field.as_str()), (1, "header"));

@@ -82,7 +82,11 @@ impl Bounds {
         let hull = format!("against the hull of the commands of the last {LAG} s: ");
         [
             ("landmark_range_error", &self.landmark_range, String::new()),
-            ("landmark_bearing_error", &self.landmark_bearing, String::new()),
+            (
+                "landmark_bearing_error",
+                &self.landmark_bearing,
+                String::new(),
+            ),
             ("robot_range_error", &self.robot_range, String::new()),
             ("robot_bearing_error", &self.robot_bearing, String::new()),
             ("velocity_error", &self.velocity, hull.clone()),
@@ -120,18 +124,32 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     }
 }
 
-fn bound(mut errors: Vec<f64>, end: f64, what: &'static str) -> Result<ErrorBound, CalibrationError> {
+fn bound(
+    mut errors: Vec<f64>,
+    end: f64,
+    what: &'static str,
+) -> Result<ErrorBound, CalibrationError> {
     if errors.len() < 2 {
         return Err(CalibrationError { end, what });
     }
     errors.sort_by(f64::total_cmp);
-    let (a, b) = (quantile(&errors, QUANTILES.0), quantile(&errors, QUANTILES.1));
+    let (a, b) = (
+        quantile(&errors, QUANTILES.0),
+        quantile(&errors, QUANTILES.1),
+    );
     let pad = MARGIN * (b - a);
     let (lo, hi) = (a - pad, b + pad);
     // The EKF's statistics drop the gross errors by a rule of their own, so that they do not
     // depend on how tight the bounds are.
-    let (ga, gb) = (quantile(&errors, EKF_QUANTILES.0), quantile(&errors, EKF_QUANTILES.1));
-    let inside: Vec<f64> = errors.iter().copied().filter(|e| (ga..=gb).contains(e)).collect();
+    let (ga, gb) = (
+        quantile(&errors, EKF_QUANTILES.0),
+        quantile(&errors, EKF_QUANTILES.1),
+    );
+    let inside: Vec<f64> = errors
+        .iter()
+        .copied()
+        .filter(|e| (ga..=gb).contains(e))
+        .collect();
     let n = inside.len() as f64;
     let mean = inside.iter().sum::<f64>() / n;
     let var = inside.iter().map(|e| (e - mean).powi(2)).sum::<f64>() / (n - 1.0).max(1.0);
@@ -170,7 +188,12 @@ fn commands_during(odometry: &[Odometry], from: f64, to: f64) -> ([f64; 2], [f64
 }
 
 /// The error of one measurement against the truth: `(range error, bearing error)`.
-fn measurement_error(truth: &Truth, sensors: &Sensors, robot: usize, m: &Measurement) -> Option<(f64, f64)> {
+fn measurement_error(
+    truth: &Truth,
+    sensors: &Sensors,
+    robot: usize,
+    m: &Measurement,
+) -> Option<(f64, f64)> {
     let me = truth.at(robot, m.t)?;
     let target = match m.target {
         Target::Landmark(i) => sensors.landmarks[i].position,

@@ -10,6 +10,8 @@
 //! robots' lag). Measurements whose Mahalanobis distance exceeds the 99.9 % χ² gate are
 //! dropped. The filter starts from the tracker's initial pose, its margins as standard
 //! deviations.
+// Fixed-size matrix algebra (2×2, 3×3) reads best written with its indices.
+#![allow(clippy::needless_range_loop)]
 
 use super::calibrate::{Bounds, ErrorBound, LAG};
 use super::load::{Odometry, Sensors, Target};
@@ -93,7 +95,10 @@ fn inv2(s: &[[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
     if det.abs() < 1e-300 || !det.is_finite() {
         return None;
     }
-    Some([[s[1][1] / det, -s[0][1] / det], [-s[1][0] / det, s[0][0] / det]])
+    Some([
+        [s[1][1] / det, -s[0][1] / det],
+        [-s[1][0] / det, s[0][0] / det],
+    ])
 }
 
 impl Filter<'_> {
@@ -115,7 +120,11 @@ impl Filter<'_> {
                 self.x[0] += v * dt * c;
                 self.x[1] += v * dt * s;
                 self.x[2] = wrap(self.x[2] + w * dt);
-                let f = [[1.0, 0.0, -v * dt * s], [0.0, 1.0, v * dt * c], [0.0, 0.0, 1.0]];
+                let f = [
+                    [1.0, 0.0, -v * dt * s],
+                    [0.0, 1.0, v * dt * c],
+                    [0.0, 0.0, 1.0],
+                ];
                 let mut p = mul(&mul(&f, &self.p), &transpose(&f));
                 // G diag(sv·dt, sw·dt) Gᵀ with G = [[c, 0], [s, 0], [0, 1]]·dt / dt.
                 let (qv, qw) = (sv * dt, sw * dt);
@@ -135,7 +144,13 @@ impl Filter<'_> {
 
     /// Updates with range `z[0]` and bearing `z[1]` to a target at `target` whose own
     /// position covariance is `target_cov` (2×2, zero for a landmark).
-    fn update(&mut self, z: [f64; 2], noise: [f64; 2], target: [f64; 2], target_cov: [[f64; 2]; 2]) {
+    fn update(
+        &mut self,
+        z: [f64; 2],
+        noise: [f64; 2],
+        target: [f64; 2],
+        target_cov: [[f64; 2]; 2],
+    ) {
         let (dx, dy) = (target[0] - self.x[0], target[1] - self.x[1]);
         let q = dx * dx + dy * dy;
         if q < 1e-6 {
@@ -151,7 +166,11 @@ impl Filter<'_> {
             s[i][i] += noise[i];
             for j in 0..2 {
                 s[i][j] += (0..2)
-                    .map(|k| (0..2).map(|l| ht[i][k] * target_cov[k][l] * ht[j][l]).sum::<f64>())
+                    .map(|k| {
+                        (0..2)
+                            .map(|l| ht[i][k] * target_cov[k][l] * ht[j][l])
+                            .sum::<f64>()
+                    })
                     .sum::<f64>();
             }
         }
@@ -202,7 +221,6 @@ impl Filter<'_> {
         }
         self.p = p;
     }
-
 }
 
 fn noise(e: &ErrorBound) -> f64 {
@@ -242,7 +260,12 @@ pub fn run(
         .robots
         .iter()
         .enumerate()
-        .flat_map(|(r, s)| s.measurements.iter().enumerate().map(move |(i, m)| (m.t, r, i)))
+        .flat_map(|(r, s)| {
+            s.measurements
+                .iter()
+                .enumerate()
+                .map(move |(i, m)| (m.t, r, i))
+        })
         .collect();
     events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
     let n_eval = eval.len();
@@ -264,8 +287,14 @@ pub fn run(
                     f.predict_to(t, bounds);
                     {
                         let lm = &sensors.landmarks[l];
-                        let z = [m.range - bounds.landmark_range.mean, m.bearing - bounds.landmark_bearing.mean];
-                        let n = [noise(&bounds.landmark_range), noise(&bounds.landmark_bearing)];
+                        let z = [
+                            m.range - bounds.landmark_range.mean,
+                            m.bearing - bounds.landmark_bearing.mean,
+                        ];
+                        let n = [
+                            noise(&bounds.landmark_range),
+                            noise(&bounds.landmark_bearing),
+                        ];
                         let cov = [[lm.std[0].powi(2), 0.0], [0.0, lm.std[1].powi(2)]];
                         f.update(z, n, lm.position, cov);
                     }
@@ -274,7 +303,10 @@ pub fn run(
                     filters[r].predict_to(t, bounds);
                     filters[j].predict_to(t, bounds);
                     {
-                        let z = [m.range - bounds.robot_range.mean, m.bearing - bounds.robot_bearing.mean];
+                        let z = [
+                            m.range - bounds.robot_range.mean,
+                            m.bearing - bounds.robot_bearing.mean,
+                        ];
                         let n = [noise(&bounds.robot_range), noise(&bounds.robot_bearing)];
                         let (xj, pj) = (filters[j].x, filters[j].p);
                         let cov_j = [[pj[0][0], pj[0][1]], [pj[1][0], pj[1][1]]];
@@ -285,7 +317,10 @@ pub fn run(
                         let dir = xi[2] + z[1];
                         let (c, s) = (dir.cos(), dir.sin());
                         let seen = [xi[0] + z[0] * c, xi[1] + z[0] * s];
-                        let jac = [[1.0, 0.0, -z[0] * s, c, -z[0] * s], [0.0, 1.0, z[0] * c, s, z[0] * c]];
+                        let jac = [
+                            [1.0, 0.0, -z[0] * s, c, -z[0] * s],
+                            [0.0, 1.0, z[0] * c, s, z[0] * c],
+                        ];
                         let mut full = [[0.0f64; 5]; 5];
                         for a in 0..3 {
                             for b in 0..3 {
@@ -298,7 +333,11 @@ pub fn run(
                         for a in 0..2 {
                             for b in 0..2 {
                                 cov[a][b] = (0..5)
-                                    .map(|k| (0..5).map(|l| jac[a][k] * full[k][l] * jac[b][l]).sum::<f64>())
+                                    .map(|k| {
+                                        (0..5)
+                                            .map(|l| jac[a][k] * full[k][l] * jac[b][l])
+                                            .sum::<f64>()
+                                    })
                                     .sum();
                             }
                         }
@@ -312,7 +351,11 @@ pub fn run(
         for (r, f) in filters.iter_mut().enumerate() {
             let clock = Instant::now();
             f.predict_to(te, bounds);
-            let est = Estimate { t: te, mean: f.x, cov: f.p };
+            let est = Estimate {
+                t: te,
+                mean: f.x,
+                cov: f.p,
+            };
             estimates[r].push(est);
             f.seconds += clock.elapsed().as_secs_f64();
         }

@@ -204,7 +204,12 @@ fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayEr
 }
 
 /// Times must not go backwards (the trackers replay them in order).
-fn check_time_order(file: &DatFile, row: usize, t: f64, prev: Option<f64>) -> Result<(), ReplayError> {
+fn check_time_order(
+    file: &DatFile,
+    row: usize,
+    t: f64,
+    prev: Option<f64>,
+) -> Result<(), ReplayError> {
     match prev {
         Some(p) if t < p => Err(malformed(
             &file.path,

@@ -103,7 +103,14 @@ pub fn run(
     let start = calibrate::start_poses(&rec.truth)
         .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
     let tracked = tracker::track(&rec.sensors, &bounds, &start, &cfg, &eval, progress);
-    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &start, START_MARGIN, &eval);
+    let ekf = ekf::run(
+        &rec.sensors,
+        &bounds,
+        cfg.cooperation,
+        &start,
+        START_MARGIN,
+        &eval,
+    );
 
     let mut robots = Vec::with_capacity(tracked.snapshots.len());
     for (r, snaps) in tracked.snapshots.iter().enumerate() {

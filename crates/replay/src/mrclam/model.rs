@@ -141,7 +141,13 @@ impl Window {
         for (k, s) in slots.iter().enumerate() {
             let o = POSE + k * SLOT_VARS;
             let vals = [
-                s.range, s.bearing, s.gamma, s.b[0], s.b[1], s.target[0], s.target[1],
+                s.range,
+                s.bearing,
+                s.gamma,
+                s.b[0],
+                s.b[1],
+                s.target[0],
+                s.target[1],
             ];
             for (i, v) in vals.into_iter().enumerate() {
                 self.work[o + i] = v;

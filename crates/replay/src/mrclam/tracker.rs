@@ -91,7 +91,12 @@ fn widen(hull: [f64; 2], e: &ErrorBound) -> Interval {
 }
 
 impl<'a> Robot<'a> {
-    fn new(odometry: &'a [Odometry], bounds: &Bounds, cfg: &TrackerConfig, start: [Interval; POSE]) -> Self {
+    fn new(
+        odometry: &'a [Odometry],
+        bounds: &Bounds,
+        cfg: &TrackerConfig,
+        start: [Interval; POSE],
+    ) -> Self {
         let motion = odometry
             .iter()
             .map(|o| {
@@ -123,7 +128,11 @@ impl<'a> Robot<'a> {
     /// Propagates the pose (and the window's slots) to `t`.
     fn propagate(&mut self, t: f64) {
         while self.t < t {
-            let m = if self.next == 0 { self.before } else { self.motion[self.next - 1] };
+            let m = if self.next == 0 {
+                self.before
+            } else {
+                self.motion[self.next - 1]
+            };
             let mut end = (self.t + MAX_STEP).min(t);
             if let Some(o) = self.odometry.get(self.next) {
                 end = end.min(o.t);
@@ -213,7 +222,12 @@ pub fn track(
         .robots
         .iter()
         .enumerate()
-        .flat_map(|(r, s)| s.measurements.iter().enumerate().map(move |(i, m)| (m.t, r, i)))
+        .flat_map(|(r, s)| {
+            s.measurements
+                .iter()
+                .enumerate()
+                .map(move |(i, m)| (m.t, r, i))
+        })
         .collect();
     events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
 
@@ -227,7 +241,10 @@ pub fn track(
             for (r, rob) in robots.iter_mut().enumerate() {
                 let clock = Instant::now();
                 rob.propagate(te);
-                snapshots[r].push(Snapshot { t: te, pose: rob.pose });
+                snapshots[r].push(Snapshot {
+                    t: te,
+                    pose: rob.pose,
+                });
                 rob.seconds += clock.elapsed().as_secs_f64();
             }
             *next_eval += 1;
@@ -267,7 +284,10 @@ pub fn track(
                 rob.correct(Slot::new(range, bearing, seen));
                 // Where the observer's box and the measurement put the observed robot.
                 let dir = rob.pose[2] + bearing;
-                let pushed = [rob.pose[0] + range * dir.cos(), rob.pose[1] + range * dir.sin()];
+                let pushed = [
+                    rob.pose[0] + range * dir.cos(),
+                    rob.pose[1] + range * dir.sin(),
+                ];
                 rob.seconds += clock.elapsed().as_secs_f64();
                 let clock = Instant::now();
                 robots[j].correct(Slot::new(Interval::ZERO, Interval::ZERO, pushed));

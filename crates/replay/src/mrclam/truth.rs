@@ -22,7 +22,11 @@ impl Truth {
             return Some(poses[i - 1]);
         }
         let (a, b) = (poses[i - 1], poses[i]);
-        let s = if b.t > a.t { (t - a.t) / (b.t - a.t) } else { 0.0 };
+        let s = if b.t > a.t {
+            (t - a.t) / (b.t - a.t)
+        } else {
+            0.0
+        };
         Some(Pose {
             t,
             x: a.x + s * (b.x - a.x),
@@ -59,8 +63,18 @@ mod tests {
     fn heading_is_interpolated_across_the_wrap() {
         let truth = Truth {
             robots: vec![vec![
-                Pose { t: 0.0, x: 0.0, y: 0.0, theta: PI - 0.1 },
-                Pose { t: 1.0, x: 1.0, y: 2.0, theta: -PI + 0.1 },
+                Pose {
+                    t: 0.0,
+                    x: 0.0,
+                    y: 0.0,
+                    theta: PI - 0.1,
+                },
+                Pose {
+                    t: 1.0,
+                    x: 1.0,
+                    y: 2.0,
+                    theta: -PI + 0.1,
+                },
             ]],
         };
         let p = truth.at(0, 0.5).unwrap();
