@@ -99,6 +99,28 @@ fn main() {
             track.solve_seconds + track.ekf_seconds
         );
     }
+    // The instants where the truth is outside the box, as episodes `from..to`.
+    for track in &run.replay.robots {
+        let mut episodes: Vec<(f64, f64, usize)> = Vec::new();
+        for p in &track.points {
+            if p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1]) {
+                continue;
+            }
+            match episodes.last_mut() {
+                Some(e) if p.t - e.1 < 0.15 => {
+                    e.1 = p.t;
+                    e.2 += 1;
+                }
+                _ => episodes.push((p.t, p.t, 1)),
+            }
+        }
+        for (a, b, n) in episodes {
+            println!(
+                "  {} truth outside: {a:.1}..{b:.1} s ({n} instants)",
+                track.robot
+            );
+        }
+    }
     println!(
         "all: containment {:.2}% of {} robot-instants; {:.0} s recorded, wall {:.2} s ({:.0}x real time for 5 robots)",
         100.0 * all.0 as f64 / all.1 as f64,

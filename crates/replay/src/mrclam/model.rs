@@ -32,7 +32,7 @@ const SLICE_WIDTH: f64 = 0.2;
 const MAX_SLICES: usize = 8;
 /// Passes of the window contractor while it still narrows the pose by more than this ratio.
 const FIXPOINT_RATIO: f64 = 0.05;
-const MAX_PASSES: usize = 2;
+const MAX_PASSES: usize = 1;
 
 /// One measurement in the window, transported to the current time.
 #[derive(Clone, Copy, Debug)]

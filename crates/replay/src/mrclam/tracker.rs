@@ -134,8 +134,19 @@ impl<'a> Robot<'a> {
                 self.motion[self.next - 1]
             };
             let mut end = (self.t + MAX_STEP).min(t);
-            if let Some(o) = self.odometry.get(self.next) {
-                end = end.min(o.t);
+            // Commands whose bounds are those in force do not end the step (the hull of the
+            // last second's commands changes far less often than the commands come).
+            while let Some(o) = self.odometry.get(self.next) {
+                if o.t > end {
+                    break;
+                }
+                let after = self.motion[self.next];
+                if after.v == m.v && after.w == m.w {
+                    self.next += 1;
+                } else {
+                    end = o.t;
+                    break;
+                }
             }
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
