@@ -1,12 +1,12 @@
 //! Bounds from data: the error intervals of every sensor, chosen from its errors against the
 //! truth on the calibration segment (the start of the recording, never evaluated).
 //!
-//! The rule, per error: the 0.5th..99.5th percentile interval of the calibration errors,
-//! widened on each side by [`MARGIN`] times its width (the calibration segment is short, and
-//! what stays outside is for the relaxed intersection). The motion model's errors are taken
+//! The rule, per error: the 1st..99th percentile interval of the calibration errors, widened
+//! on each side by [`MARGIN`] times its width (zero: what stays outside is for the relaxed
+//! intersection). The motion model's errors are taken
 //! against the hull of the commands of the last [`LAG`] seconds (the robots follow a new
 //! command with a lag); the EKF's Gaussian noise is the mean and standard deviation of the
-//! errors inside these intervals.
+//! errors between their 0.5th and 99.5th percentiles.
 
 use super::load::{Measurement, Odometry, Sensors, Target, Truth};
 use super::truth::wrap;
@@ -72,9 +72,9 @@ impl Bounds {
         let seg = format!("calibration segment 0..{:.0} s", self.calibration_end);
         let rule = |what: &str, b: &ErrorBound| {
             format!(
-                "{what}{}th..{}th percentile of {} errors on the {seg}, each side widened by {:.0} % of the width",
-                QUANTILES.0 * 100.0,
-                QUANTILES.1 * 100.0,
+                "{what}{}..{} percentile of {} errors on the {seg}, each side widened by {:.0} % of the width",
+                ordinal(QUANTILES.0 * 100.0),
+                ordinal(QUANTILES.1 * 100.0),
                 b.samples,
                 MARGIN * 100.0
             )
@@ -101,6 +101,17 @@ impl Bounds {
         })
         .collect()
     }
+}
+
+/// `1` → `1st`, `99` → `99th`, `0.5` → `0.5th`.
+fn ordinal(p: f64) -> String {
+    let suffix = match (p.fract() == 0.0, p as u64 % 10, p as u64 % 100) {
+        (true, 1, n) if n != 11 => "st",
+        (true, 2, n) if n != 12 => "nd",
+        (true, 3, n) if n != 13 => "rd",
+        _ => "th",
+    };
+    format!("{p}{suffix}")
 }
 
 /// Why calibration failed.
