@@ -14,7 +14,7 @@ pub mod model;
 pub mod tracker;
 pub mod truth;
 
-use crate::{Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
+use crate::{AssumptionStats, Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
 use calibrate::Bounds;
 use setloc_model::csp::MaxOutliers;
 use std::path::Path;
@@ -134,6 +134,14 @@ pub fn run(
             points,
             solve_seconds: tracked.seconds[r],
             ekf_seconds: ekf.seconds[r],
+            // q is fixed here: a window left empty by it skips its correction (counted as
+            // `raised`) instead of raising q.
+            assumption: AssumptionStats {
+                corrections: tracked.stats[r].corrections,
+                raised: tracked.stats[r].inconsistent,
+                q_max: cfg.q,
+                q_sum: cfg.q * tracked.stats[r].corrections,
+            },
         });
     }
     Ok(MrClamRun {
