@@ -20,6 +20,7 @@ fn bench(c: &mut Criterion) {
         let opts = ReplayOptions {
             cooperation,
             max_outliers: MaxOutliers::Auto,
+            lag: None,
         };
         c.bench_function(&format!("miluv slice 31.9 s (coop {cooperation})"), |b| {
             b.iter(|| replay_run(&run, &bounds, &opts, &mut |_, _| {}))

@@ -39,6 +39,9 @@ pub struct ReplayOptions {
     pub cooperation: bool,
     /// Measurements each correction may drop (the relaxed intersection).
     pub max_outliers: MaxOutliers,
+    /// Fixed-lag smoothing (s): the box at `t` also uses the measurements up to `t + lag`
+    /// (non-causal; layouts without a smoother ignore it). `None`: causal boxes.
+    pub lag: Option<f64>,
 }
 
 impl Default for ReplayOptions {
@@ -46,6 +49,7 @@ impl Default for ReplayOptions {
         Self {
             cooperation: true,
             max_outliers: MaxOutliers::Auto,
+            lag: None,
         }
     }
 }

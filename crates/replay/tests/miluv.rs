@@ -11,9 +11,14 @@ fn slice() -> PathBuf {
 }
 
 fn run(dir: &Path, cooperation: bool, q: MaxOutliers) -> Replay {
+    run_lag(dir, cooperation, q, None)
+}
+
+fn run_lag(dir: &Path, cooperation: bool, q: MaxOutliers, lag: Option<f64>) -> Replay {
     let opts = ReplayOptions {
         cooperation,
         max_outliers: q,
+        lag,
     };
     replay(dir, &opts, &mut |_, _| {}).unwrap_or_else(|e| panic!("replay: {e}"))
 }
@@ -77,6 +82,45 @@ fn miluv_boxes_hold_the_truth_at_every_instant() {
                 }
             }
         }
+    }
+}
+
+#[test]
+fn miluv_smoothed_boxes_hold_the_truth_within_the_causal_ones() {
+    for coop in [true, false] {
+        let causal = run(&slice(), coop, MaxOutliers::Auto);
+        let smoothed = run_lag(&slice(), coop, MaxOutliers::Auto, Some(2.0));
+        assert!(
+            smoothed
+                .bounds
+                .iter()
+                .any(|b| b.name == "smoothing_lag" && b.hi == 2.0)
+        );
+        let (mut wc, mut ws) = (0.0, 0.0);
+        for (c, s) in causal.robots.iter().zip(&smoothed.robots) {
+            assert_eq!(c.points.len(), s.points.len());
+            for (pc, ps) in c.points.iter().zip(&s.points) {
+                assert_eq!(pc.t, ps.t);
+                for d in 0..2 {
+                    assert!(
+                        ps.position[d].contains(ps.truth[d]),
+                        "{} at {} s (coop {coop}): smoothed box {:?} misses the truth {:?}",
+                        s.robot,
+                        ps.t,
+                        ps.position,
+                        ps.truth
+                    );
+                    assert!(ps.position[d].is_subset(pc.position[d]));
+                    wc += pc.position[d].wid();
+                    ws += ps.position[d].wid();
+                }
+            }
+        }
+        // Measured on the slice: 12 % narrower with a 2 s lag.
+        assert!(
+            ws < 0.95 * wc,
+            "coop {coop}: smoothed {ws:.1}, causal {wc:.1}"
+        );
     }
 }
 

@@ -55,6 +55,10 @@ pub struct ReplayArgs {
     /// smallest Q giving a non-empty set at each correction.
     #[arg(long, value_name = "Q|auto", default_value = "auto")]
     pub max_outliers: MaxOutliers,
+    /// Fixed-lag smoothing: each box also uses the measurements up to S seconds later
+    /// (non-causal; MILUV only). Default: causal boxes.
+    #[arg(long, value_name = "S", value_parser = parse_lag)]
+    pub lag: Option<f64>,
     /// Output directory (summary.json, track.csv, figures).
     #[arg(long, value_name = "DIR", default_value = "replay-out")]
     pub out: PathBuf,
@@ -291,6 +295,16 @@ pub struct DemoArgs {
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
+}
+
+/// A smoothing lag: a finite number of seconds, at least 0.
+fn parse_lag(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(v) if v.is_finite() && v >= 0.0 => Ok(v),
+        _ => Err(format!(
+            "`{s}` is not a lag in seconds (a finite number >= 0)"
+        )),
+    }
 }
 
 /// Parses the process arguments (clap exits with code 2 on a syntax error, 0 on --help).

@@ -11,6 +11,7 @@ pub mod bounds;
 pub mod config;
 pub mod ekf;
 pub mod load;
+pub mod smoother;
 pub mod tracker;
 pub mod truth;
 
@@ -19,6 +20,7 @@ use bounds::{Bounds, ErrorBound, MAX_TRUTH_GAP, anchor_position, tag_owner};
 use ekf::{Ekf, EkfParams, Observation};
 use load::Run;
 use setloc_interval::Interval;
+use smoother::{Node, RingEnd, Smoother};
 use std::path::Path;
 use std::time::Instant;
 use tracker::{Constraint, Tracker, TrackerParams};
@@ -129,6 +131,40 @@ fn calibration_accel_psd(run: &Run, t1: f64) -> f64 {
     (acc.iter().map(|a| a * a).sum::<f64>() / n).max(1e-4)
 }
 
+/// Replaces each track point's box by the fixed-lag smoothed one (same instants), adding the
+/// time taken to the drones' solve time (shared equally).
+fn smooth_tracks(
+    tracks: &mut [RobotTrack],
+    nodes: &[Vec<Node>],
+    params: &TrackerParams,
+    lag: f64,
+    cooperation: bool,
+) {
+    let started = Instant::now();
+    let mut smoother = Smoother::default();
+    let mut boxes = Vec::with_capacity(nodes.len());
+    let mut next = vec![0usize; tracks.len()];
+    let mut times: Vec<f64> = tracks
+        .iter()
+        .flat_map(|tr| tr.points.iter().map(|p| p.t))
+        .collect();
+    times.sort_by(f64::total_cmp);
+    times.dedup();
+    for &t in &times {
+        smoother.boxes_at(nodes, params, t, lag, cooperation, &mut boxes);
+        for (i, tr) in tracks.iter_mut().enumerate() {
+            if let Some(p) = tr.points.get_mut(next[i]).filter(|p| p.t == t) {
+                p.position = [boxes[i][0], boxes[i][1]];
+                next[i] += 1;
+            }
+        }
+    }
+    let share = started.elapsed().as_secs_f64() / tracks.len().max(1) as f64;
+    for tr in tracks {
+        tr.solve_seconds += share;
+    }
+}
+
 /// Replays a loaded run with the given bounds.
 pub fn replay_run(
     run: &Run,
@@ -188,7 +224,15 @@ pub fn replay_run(
             assumption: Default::default(),
         })
         .collect();
-    let mut t_eval = (bounds.calibration_end * EVAL_HZ).ceil() / EVAL_HZ;
+    // Every correction of every drone, for the smoother.
+    let mut nodes: Vec<Vec<Node>> = vec![Vec::new(); n];
+    let node = |tr: &Tracker, ring: Option<(RingEnd, Interval)>, q: usize| Node {
+        t: tr.time(),
+        state: tr.state(),
+        ring: ring.filter(|_| q == 0),
+    };
+    let eval_start = (bounds.calibration_end * EVAL_HZ).ceil() / EVAL_HZ;
+    let mut t_eval = eval_start;
     let mut last_progress = t0;
     for &(t, ev) in events
         .iter()
@@ -230,6 +274,7 @@ pub fn replay_run(
                     - Interval::new(bounds.height.lo, bounds.height.hi);
                 let s = trackers[i].correct(Constraint::Height { t, z }, opts.max_outliers);
                 tracks[i].assumption.record(s.q, s.raised);
+                nodes[i].push(node(&trackers[i], None, s.q));
                 let e = Instant::now();
                 ekf.predict(t);
                 ekf.update(
@@ -259,6 +304,7 @@ pub fn replay_run(
                         opts.max_outliers,
                     );
                     tracks[i].assumption.record(s.q, s.raised);
+                    nodes[i].push(node(&trackers[i], Some((RingEnd::Anchor(a), rho)), s.q));
                     let e = Instant::now();
                     ekf.predict(t);
                     let var = bounds.anchor.std.powi(2) + norm(li).powi(2) / 3.0;
@@ -279,10 +325,15 @@ pub fn replay_run(
                     let s = trackers[i]
                         .correct(Constraint::Range { t, centre: bj, rho }, opts.max_outliers);
                     tracks[i].assumption.record(s.q, s.raised);
+                    let (ki, kj) = (nodes[i].len(), nodes[j].len());
+                    let ring = Some((RingEnd::Drone { j, k: kj }, rho));
+                    nodes[i].push(node(&trackers[i], ring, s.q));
                     let bi = trackers[i].predict(t);
                     let s = trackers[j]
                         .correct(Constraint::Range { t, centre: bi, rho }, opts.max_outliers);
                     tracks[j].assumption.record(s.q, s.raised);
+                    let ring = Some((RingEnd::Drone { j: i, k: ki }, rho));
+                    nodes[j].push(node(&trackers[j], ring, s.q));
                     let e = Instant::now();
                     ekf.predict(t);
                     let var =
@@ -297,6 +348,9 @@ pub fn replay_run(
                 tracks[i].ekf_seconds += ekf_time;
             }
         }
+    }
+    if let Some(lag) = opts.lag {
+        smooth_tracks(&mut tracks, &nodes, &params, lag, opts.cooperation);
     }
     progress(t_end - t0, t_end - t0);
     let mut records = bounds.records();
@@ -315,6 +369,14 @@ pub fn replay_run(
         hi: V_VERTICAL,
         rule: "assumed (take-off and landing reach about 1.4 m/s)".into(),
     });
+    if let Some(lag) = opts.lag {
+        records.push(BoundRecord {
+            name: "smoothing_lag".into(),
+            lo: 0.0,
+            hi: lag,
+            rule: "fixed-lag smoother (non-causal): each box also uses the measurements up to this many seconds later, carried back by the speed bound".into(),
+        });
+    }
     for (k, name) in ["prior_x", "prior_y", "prior_z"].into_iter().enumerate() {
         records.push(BoundRecord {
             name: name.into(),

@@ -133,6 +133,11 @@ impl Tracker {
         ]
     }
 
+    /// The box of the last correction.
+    pub fn state(&self) -> [Interval; 3] {
+        self.state
+    }
+
     /// Time of the last correction.
     pub fn time(&self) -> f64 {
         self.t

@@ -19,6 +19,7 @@ pub fn run(a: &ReplayArgs) -> Result<Outcome> {
     let opts = ReplayOptions {
         cooperation: !a.no_coop,
         max_outliers: a.max_outliers,
+        lag: a.lag,
     };
     let bar = if a.quiet || !std::io::stderr().is_terminal() {
         ProgressBar::hidden()
