@@ -1,5 +1,6 @@
 //! Replay of a MILUV run: loader ([`load`], [`config`]), bounds from a calibration segment
-//! ([`bounds`]), the guaranteed tracker ([`tracker`]) and the EKF beside it ([`ekf`]).
+//! ([`bounds`]), the guaranteed tracker ([`tracker`]), its fixed-lag smoother ([`smoother`],
+//! with `lag`) and the EKF beside it ([`ekf`]).
 //!
 //! Every measurement of the run is replayed once, in time order: a range between a tag and an
 //! anchor corrects the tag's drone; a range between two drones' tags corrects both, each with
