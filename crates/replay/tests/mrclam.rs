@@ -42,6 +42,7 @@ fn run(dir: &Path, cooperation: bool) -> MrClamRun {
     let opts = ReplayOptions {
         cooperation,
         max_outliers: MaxOutliers::Auto,
+        lag: None,
     };
     mrclam::run(dir, &opts, &mut |_, _| {}).unwrap()
 }
