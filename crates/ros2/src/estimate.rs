@@ -40,13 +40,41 @@ pub enum EstimateError {
     Empty(&'static str),
 }
 
-/// `up(a + b)` and `up(a · a)` through outward-rounded interval operations.
-fn add_up(a: f64, b: f64) -> f64 {
-    (Interval::point(a) + Interval::point(b)).sup()
+/// `a − b` rounded up, exactly (TwoSum recovers the rounding error of the nearest sum; only
+/// its sign matters). Tighter than interval arithmetic, whose portable mode widens by an ulp
+/// even when the result is exact, and the golden values stay round numbers.
+fn sub_up(a: f64, b: f64) -> f64 {
+    let s = a - b;
+    if !s.is_finite() {
+        return s;
+    }
+    let nb = -b;
+    let bv = s - a;
+    let err = (a - (s - bv)) + (nb - bv);
+    if err > 0.0 { s.next_up() } else { s }
 }
 
+/// `a + b` rounded up, exactly.
+fn add_up(a: f64, b: f64) -> f64 {
+    sub_up(a, -b)
+}
+
+/// `a²` rounded up, exactly (the fused multiply-add gives the rounding error of the product).
 fn sqr_up(a: f64) -> f64 {
-    Interval::point(a).sqr().sup()
+    let p = a * a;
+    if !p.is_finite() {
+        return p;
+    }
+    if a.mul_add(a, -p) > 0.0 {
+        p.next_up()
+    } else {
+        p
+    }
+}
+
+/// The largest distance from `c` to a point of the non-empty `iv`, rounded up.
+fn reach(iv: Interval, c: f64) -> f64 {
+    sub_up(c, iv.inf()).max(sub_up(iv.sup(), c))
 }
 
 /// Covers the rounding of `sin`/`cos` when the yaw becomes a quaternion (a few ulps of an
@@ -70,12 +98,17 @@ pub fn pose_message(
     let [x, y, z] = pose.position;
     let pi_sq = sqr_up(PI);
     let yaw = pose.yaw.mid();
-    let yaw_var = sqr_up(add_up(pose.yaw.rad(), QUATERNION_ROUNDING)).min(pi_sq);
+    let yaw_var = sqr_up(add_up(reach(pose.yaw, yaw), QUATERNION_ROUNDING)).min(pi_sq);
+    let centre = Point {
+        x: x.mid(),
+        y: y.mid(),
+        z: z.mid(),
+    };
     let mut covariance = [0.0; 36];
     let diagonal = [
-        sqr_up(x.rad()),
-        sqr_up(y.rad()),
-        sqr_up(z.rad()),
+        sqr_up(reach(x, centre.x)),
+        sqr_up(reach(y, centre.y)),
+        sqr_up(reach(z, centre.z)),
         pi_sq,
         pi_sq,
         yaw_var,
@@ -87,11 +120,7 @@ pub fn pose_message(
     Ok(PoseWithCovarianceStamped {
         header,
         pose: Pose {
-            position: Point {
-                x: x.mid(),
-                y: y.mid(),
-                z: z.mid(),
-            },
+            position: centre,
             orientation: Quaternion {
                 x: 0.0,
                 y: 0.0,
@@ -116,9 +145,7 @@ pub fn enclosing_side(iv: Interval) -> Option<(f64, f64)> {
         return None;
     }
     let c = f64::from(iv.mid() as f32);
-    // ≥ max |t − c| over iv: the interval difference is rounded outward.
-    let reach = (iv - Interval::point(c)).mag();
-    let half = f32_up(reach);
+    let half = f32_up(reach(iv, c));
     // Doubling an f32 is exact unless it overflows.
     let size = 2.0 * half;
     (c.is_finite() && size.is_finite()).then_some((c, f64::from(size)))

@@ -13,11 +13,12 @@
 //!   publisher GIDs; [`attachment`]: the 33-byte attachment every sample carries.
 //! * [`types`]: the RIHS01 type hashes, with where they come from.
 //!
-//! Hand-written because no maintained Rust crate covers rmw_zenoh's side of the wire: CDR
-//! crates (`cdr`, serde-based) encode the payload only, `ros2-client` / `r2r` speak DDS or
-//! link a ROS install, and `zenoh-plugin-ros2dds` bridges DDS rather than writing rmw_zenoh's
-//! tokens and attachments. The formats are small and fixed, and every constant is checked
-//! against rmw_zenoh's source in the golden tests (`tests/golden.rs`).
+//! Hand-written, and small, because no crate fits this job: `cdr` (serde CDR) covers the
+//! payload only, not rmw_zenoh's keys, tokens and attachment; `r2r` and `ros2-client` link a
+//! ROS install or speak DDS; `zenoh-plugin-ros2dds` bridges DDS; `hiroz` (0.2) is a whole
+//! ROS 2 client stack with its own node and session model, more than publishing two topics
+//! from an existing session needs. The formats are fixed and every constant is checked against
+//! rmw_zenoh's source or captures of it in the golden tests (`tests/golden.rs`).
 
 pub mod attachment;
 pub mod cdr;
