@@ -13,6 +13,8 @@
 //! * [`PeerConfig`]: peer mode, multicast scouting off, explicit `listen` / `connect` endpoints,
 //!   TCP only; by default it listens on 127.0.0.1 alone, never on every interface.
 //! * [`box_key`] / [`parse_box_key`]: key expressions `setloc/<fleet>/<id>/box`.
+//! * [`Ros2Publisher`]: the drone's pose and subpaving as ROS 2 topics over rmw_zenoh
+//!   (`docs/ros2.md`).
 //!
 //! Zenoh's API is asynchronous (tokio); the `Transport` trait is synchronous, so this crate
 //! uses Zenoh's blocking calls (`.wait()`) and a channel between the callback and `drain`.
@@ -20,10 +22,13 @@
 mod config;
 mod convert;
 mod keys;
+pub mod ros2_publisher;
 mod transport;
 
 pub use config::{ConfigError, PeerConfig};
 pub use convert::{from_report, to_report};
 pub use keys::{box_key, fleet_selector, parse_box_key};
+pub use ros2_publisher::{Ros2Error, Ros2Publisher};
+pub use setloc_ros2;
 pub use transport::{Traffic, ZenohError, ZenohTransport};
 pub use zenoh;
