@@ -11,10 +11,15 @@
 //!   domain never sees the offset.
 //! * [`cooperate`]: the synchronous, deterministic fixed point over a fleet (round `r` uses the
 //!   boxes of round `r − 1`), used by `setloc solve` and the evaluation (`setloc-eval`).
-//! * [`Transport`] and [`run_actors`]: the same protocol with each drone an independent actor
-//!   (a thread) that only sees messages, over any transport. [`ChannelBus`] is the in-process
-//!   transport, with injectable loss, duplication, reordering and delay ([`Faults`]); messages
-//!   carry their round, so the actors reproduce [`cooperate`] exactly, whatever the faults.
+//! * [`Protocol`]: one drone's side of the asynchronous cooperation as a state machine (no I/O,
+//!   no clock): messages and the time in, refinements and messages to publish out; silent
+//!   neighbours dropped and reported, boxes of earlier epochs dropped, re-publication against
+//!   loss, end at quiescence or deadline. Boxes carry their round, so it reproduces
+//!   [`cooperate`] exactly whatever the loss, duplication or reordering.
+//! * [`Transport`], [`drive`], [`run_protocol`], [`run_actors`]: the protocol over any
+//!   transport — one drone ([`drive`]: a `setloc node` process over Zenoh) or a fleet on
+//!   threads. [`ChannelBus`] is the in-process transport, with injectable loss, duplication,
+//!   reordering and delay ([`Faults`]); [`Lossy`] loses a share of any transport's messages.
 //! * [`solve_epoch`]: own solves (in parallel) then cooperation, for one scenario.
 //! * [`FaultyNeighbours`] (`CoopOptions::max_faulty_neighbours`): fault-tolerant
 //!   cooperation. Each neighbour's box with its measured distance is one constraint; with `q`
@@ -32,14 +37,18 @@ mod epoch;
 mod estimator;
 mod faulty;
 mod fleet;
+mod lossy;
 mod message;
+mod protocol;
 mod transport;
 
-pub use actor::{ActorError, run_actors};
+pub use actor::{ActorError, drive, run_actors, run_protocol};
 pub use bus::{ChannelBus, Faults};
 pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
 pub use faulty::FaultyNeighbours;
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
+pub use lossy::Lossy;
 pub use message::PositionMsg;
+pub use protocol::{Phase, Protocol, ProtocolConfig, ProtocolReport};
 pub use transport::Transport;

@@ -2,14 +2,17 @@
 
 use setloc_interval::Interval;
 
-/// A drone's position box at the end of a cooperation round.
+/// A drone's position box at the end of a cooperation round of one epoch.
 ///
 /// Rounds make the protocol indifferent to loss, duplication and reordering: a receiver keys
-/// messages by `(from, round)`, and senders re-send their latest ones until heard.
+/// messages by `(from, round)`, and senders re-send their latest ones until heard. The epoch
+/// time keeps boxes of different epochs apart (see [`crate::Protocol`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PositionMsg {
     /// Sender id.
     pub from: u32,
+    /// The epoch's time (s): the box holds for the drone's position at this time.
+    pub time: f64,
     /// Round at whose end the box holds (0 = after the own solve).
     pub round: u32,
     /// Position box `(x, y, z)`.

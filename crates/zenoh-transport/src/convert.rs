@@ -16,11 +16,13 @@ pub fn to_report(m: &PositionMsg) -> Report {
     }
 }
 
-/// The protocol message of a verified report from drone `from`. The bounds were checked by
-/// the decoder (intervals or the empty set), so the box is exactly the one sent.
-pub fn from_report(from: u32, r: &Report) -> PositionMsg {
+/// The protocol message of a verified report from drone `from` for the epoch at `time`. The
+/// bounds were checked by the decoder (intervals or the empty set), so the box is exactly the
+/// one sent.
+pub fn from_report(from: u32, time: f64, r: &Report) -> PositionMsg {
     PositionMsg {
         from,
+        time,
         round: r.round,
         pos: r.pos.map(|(lo, hi)| Interval::new(lo, hi)),
         changed: r.changed,
@@ -38,6 +40,7 @@ mod tests {
     fn messages_survive_the_conversion_bit_for_bit() {
         let m = PositionMsg {
             from: 3,
+            time: 0.25,
             round: 7,
             pos: [
                 Interval::new(0.1, 0.30000000000000004),
@@ -49,7 +52,7 @@ mod tests {
             latest_change: 7,
             done: true,
         };
-        let back = from_report(3, &to_report(&m));
+        let back = from_report(3, 0.25, &to_report(&m));
         assert_eq!(back, m);
         assert!(back.pos[1].is_empty());
         assert_eq!(

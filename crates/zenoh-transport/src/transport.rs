@@ -54,7 +54,8 @@ pub struct Traffic {
     pub received: u64,
     /// Bytes received.
     pub received_bytes: u64,
-    /// Verified frames of another epoch time than the link's (not delivered).
+    /// Verified frames of another epoch time than the link's (delivered: the protocol drops
+    /// earlier ones and learns from later ones that their sender has moved on).
     pub other_epoch: u64,
     /// Frames dropped because the queue to `drain` was full.
     pub overflow: u64,
@@ -74,9 +75,9 @@ struct Shared {
 /// One drone's link: publishes on `setloc/<fleet>/<id>/box`, receives from its neighbours'
 /// keys, verifies everything it receives.
 ///
-/// Messages of the link's epoch time ([`set_time`](Self::set_time)) are delivered; verified
-/// messages of other epochs are counted and dropped (the cooperation of one epoch uses
-/// boxes of that epoch).
+/// Every verified message is delivered with its epoch time (the protocol decides what a box
+/// of another epoch is worth); those of another time than [`set_time`](Self::set_time)'s are
+/// counted.
 pub struct ZenohTransport {
     session: Session,
     owns_session: bool,
@@ -160,7 +161,8 @@ impl ZenohTransport {
         })
     }
 
-    /// Sets the epoch time stamped on what is published and required of what is delivered.
+    /// Sets the current epoch time (messages are sealed with their own time; this one only
+    /// sorts what arrives into this epoch's and other epochs').
     pub fn set_time(&mut self, time: f64) {
         self.time = time;
     }
@@ -232,7 +234,7 @@ fn callback(
 impl Transport for ZenohTransport {
     fn publish(&mut self, msg: &PositionMsg) {
         self.sealer
-            .seal_into(self.time, &to_report(msg), &mut self.frame);
+            .seal_into(msg.time, &to_report(msg), &mut self.frame);
         match self.publisher.put(self.frame.as_slice()).wait() {
             Ok(()) => {
                 self.traffic.sent += 1;
@@ -247,8 +249,12 @@ impl Transport for ZenohTransport {
             self.traffic.received += 1;
             self.traffic.received_bytes += frame.len() as u64;
             match self.verifier.verify(&frame, channel) {
-                Ok(m) if m.time == self.time => out.push(from_report(m.sender, &m.report)),
-                Ok(_) => self.traffic.other_epoch += 1,
+                Ok(m) => {
+                    if m.time != self.time {
+                        self.traffic.other_epoch += 1;
+                    }
+                    out.push(from_report(m.sender, m.time, &m.report));
+                }
                 Err(e) => {
                     if self.recent.len() == RECENT {
                         self.recent.pop_front();

@@ -25,6 +25,7 @@ fn key() -> FleetKey {
 fn msg(from: u32, round: u32, x: f64) -> PositionMsg {
     PositionMsg {
         from,
+        time: TIME,
         round,
         pos: [
             Interval::new(x, x + 0.25),
@@ -70,14 +71,16 @@ fn two_peers_exchange_boxes_exactly() {
     a.publish(&empty);
     hear(&mut b, &mut at_b, |m| m.round == 1);
     assert!(at_b.iter().filter(|m| m.round == 1).all(|m| *m == empty));
-    // A message of another epoch is verified, counted, not delivered.
-    a.set_time(TIME + 1.0);
-    a.publish(&msg(1, 2, 0.3));
+    // A message of another epoch is verified, counted, and delivered with its own time (the
+    // protocol decides what it is worth).
+    let mut later = msg(1, 2, 0.3);
+    later.time = TIME + 1.0;
+    a.publish(&later);
     until(LIMIT, "other epoch counted", || {
         b.drain(&mut at_b);
         b.traffic().other_epoch == 1
     });
-    assert!(at_b.iter().all(|m| m.round != 2));
+    assert!(at_b.iter().filter(|m| m.round == 2).all(|m| *m == later));
     let (ta, tb) = (a.traffic(), b.traffic());
     assert_eq!(b.rejections().rejected(), 0);
     assert_eq!(b.rejections().accepted, tb.received);
