@@ -33,6 +33,11 @@ impl<T> Lossy<T> {
     pub fn inner(&self) -> &T {
         &self.inner
     }
+
+    /// The wrapped transport, mutably.
+    pub fn inner_mut(&mut self) -> &mut T {
+        &mut self.inner
+    }
 }
 
 impl<T: Transport> Transport for Lossy<T> {

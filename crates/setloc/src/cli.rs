@@ -40,6 +40,12 @@ pub enum Command {
     /// Replay a real recording (a MILUV run or an MR.CLAM dataset): guaranteed tracking with
     /// an EKF beside it; per-robot table, summary.json, track.csv and figures.
     Replay(ReplayArgs),
+    /// Run one drone of a fleet: own solve from its own measurements, cooperation with its
+    /// neighbours over Zenoh (authenticated with the fleet key), its part of the result.
+    Node(crate::cmd::node::NodeArgs),
+    /// Run a whole fleet: one `setloc node` process per drone on 127.0.0.1 (or threads with
+    /// --transport local), gathered into one result file.
+    Fleet(crate::cmd::fleet::FleetArgs),
 }
 
 /// `setloc replay`.

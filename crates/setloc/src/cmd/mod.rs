@@ -3,6 +3,8 @@
 mod demo;
 mod eval;
 mod replay;
+pub mod fleet;
+pub mod node;
 mod sim;
 mod solve;
 
@@ -28,6 +30,8 @@ pub fn dispatch(args: Args) -> Result<Outcome> {
         Command::Eval(a) => eval::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Replay(a) => replay::run(&a),
+        Command::Node(a) => node::run(&a),
+        Command::Fleet(a) => fleet::run(&a),
     }
 }
 

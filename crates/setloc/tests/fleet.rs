@@ -1,0 +1,216 @@
+//! `setloc fleet` on loopback: one `setloc node` process per drone over Zenoh (and the
+//! in-process transport) gives the in-process `solve`'s hulls within 1e-9 — on Codac's
+//! scenario, with 30 % of the messages lost, and on a simulated dataset; a node killed
+//! mid-run leaves the others finishing with the truth and naming it.
+
+use serde_json::Value;
+use setloc_model::{Dataset, ResultFile, Scenario};
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn setloc(args: &[&str]) -> Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_setloc"))
+        .args(args)
+        .output()
+        .expect("run setloc");
+    assert!(
+        o.status.success(),
+        "setloc {args:?}: {}\n{}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    o
+}
+
+fn codac() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/codac/coop_scenario.json")
+}
+
+fn temp_dir(name: &str) -> PathBuf {
+    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The in-process `setloc solve` of `scenario` at eps 0.05.
+fn solve(scenario: &Path, out: &Path) -> ResultFile {
+    setloc(&["solve", s(scenario), "--eps", "0.05", "--out", s(out)]);
+    ResultFile::from_json_str(&std::fs::read_to_string(out).unwrap(), s(out)).unwrap()
+}
+
+fn assert_same_hulls(a: &ResultFile, b: &ResultFile, what: &str) {
+    assert_eq!(a.drones.len(), b.drones.len(), "{what}");
+    assert!(a.rounds >= 1, "{what}: no cooperation to compare");
+    assert_eq!(a.rounds, b.rounds, "{what}: rounds");
+    for (x, y) in a.drones.iter().zip(&b.drones) {
+        assert_eq!((x.id, x.status), (y.id, y.status), "{what}");
+        for (h, g) in [
+            (&x.hull, &y.hull),
+            (&x.hull_before_coop, &y.hull_before_coop),
+        ] {
+            let (h, g) = (h.unwrap(), g.unwrap());
+            for (p, q) in h.iter().zip(&g) {
+                assert!(
+                    (p[0] - q[0]).abs() <= 1e-9 && (p[1] - q[1]).abs() <= 1e-9,
+                    "{what}: drone {}: {h:?} vs {g:?}",
+                    x.id
+                );
+            }
+        }
+    }
+}
+
+fn fleet(args: &[&str]) -> String {
+    let o = setloc(&[&["fleet", "--eps", "0.05"], args].concat());
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn report(p: &Path) -> Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}
+
+#[test]
+fn a_zenoh_fleet_gives_solves_hulls_with_and_without_loss_and_so_does_the_local_one() {
+    let d = temp_dir("fleet_codac");
+    let want = solve(&codac(), &d.join("solve.json"));
+    for (transport, drop) in [("zenoh", "0"), ("zenoh", "0.3"), ("local", "0.3")] {
+        let (out, rep) = (d.join("fleet.json"), d.join("report.json"));
+        let summary = fleet(&[
+            "--transport",
+            transport,
+            "--scenario",
+            s(&codac()),
+            "--drop",
+            drop,
+            "--out",
+            s(&out),
+            "--report",
+            s(&rep),
+        ]);
+        let got = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "").unwrap();
+        let what = format!("{transport}, drop {drop}");
+        assert_same_hulls(&got, &want, &what);
+        let r = report(&rep);
+        let drones = r["drones"].as_array().unwrap();
+        assert_eq!(drones.len(), 4, "{what}");
+        for dr in drones {
+            let e = &dr["epochs"][0];
+            assert!(e["published"].as_u64().unwrap() >= 2, "{what}: {e}");
+            assert!(
+                e["missing_neighbours"].as_array().unwrap().is_empty(),
+                "{what}"
+            );
+            assert_eq!(e["rejected"], 0, "{what}");
+            if transport == "zenoh" {
+                assert!(e["bytes_sent"].as_u64().unwrap() > 0, "{what}: {e}");
+                assert!(e["frames_received"].as_u64().unwrap() > 0, "{what}: {e}");
+            }
+            if drop != "0" {
+                assert!(e["dropped"].as_u64().unwrap() > 0, "{what}: {e}");
+            }
+        }
+        eprintln!("{what}:\n{summary}");
+    }
+}
+
+#[test]
+fn a_zenoh_fleet_on_a_simulated_dataset_gives_solves_hulls_every_epoch() {
+    let d = temp_dir("fleet_dataset");
+    let ds_path = d.join("ds.json");
+    setloc(&[
+        "sim",
+        "--drones",
+        "4",
+        "--duration",
+        "0.6",
+        "--seed",
+        "3",
+        "--out",
+        s(&ds_path),
+    ]);
+    let ds = Dataset::from_path(&ds_path).unwrap();
+    assert!(ds.epochs.len() >= 3);
+    let out = d.join("fleet.json");
+    fleet(&["--dataset", s(&ds_path), "--out", s(&out)]);
+    let got = report(&out);
+    let epochs = got["epochs"].as_array().unwrap();
+    assert_eq!(epochs.len(), ds.epochs.len());
+    let mut cooperated = 0;
+    for (k, (e, g)) in ds.epochs.iter().zip(epochs).enumerate() {
+        let scn_path = d.join(format!("epoch{k}.json"));
+        e.scenario.write(&scn_path).unwrap();
+        let want = solve(&scn_path, &d.join(format!("solve{k}.json")));
+        let g: ResultFile = serde_json::from_value(g["result"].clone()).unwrap();
+        if want.rounds >= 1 {
+            cooperated += 1;
+            assert_same_hulls(&g, &want, &format!("epoch {k}"));
+        }
+    }
+    assert!(cooperated >= 2, "too few epochs with cooperation");
+}
+
+#[test]
+fn a_node_killed_mid_run_leaves_the_others_finishing_with_the_truth_and_naming_it() {
+    let d = temp_dir("fleet_killed");
+    let (out, rep) = (d.join("fleet.json"), d.join("report.json"));
+    let summary = fleet(&[
+        "--scenario",
+        s(&codac()),
+        "--fail-node",
+        "3:1",
+        "--silence-ms",
+        "500",
+        "--out",
+        s(&out),
+        "--report",
+        s(&rep),
+    ]);
+    assert!(summary.contains("node 3: no result"), "{summary}");
+    let got = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "").unwrap();
+    let scn = Scenario::from_path(codac()).unwrap();
+    assert_eq!(
+        got.drones.iter().map(|d| d.id).collect::<Vec<_>>(),
+        [0, 1, 2]
+    );
+    for dr in &got.drones {
+        let t = scn.drone(dr.id).unwrap().true_pose.unwrap();
+        let inside = dr.boxes.iter().any(|b| {
+            (b[0][0]..=b[0][1]).contains(&t.x)
+                && (b[1][0]..=b[1][1]).contains(&t.y)
+                && (b[2][0]..=b[2][1]).contains(&t.yaw)
+        });
+        assert!(inside, "drone {} lost the truth", dr.id);
+    }
+    for dr in report(&rep)["drones"].as_array().unwrap() {
+        let e = &dr["epochs"][0];
+        assert_eq!(e["missing_neighbours"], serde_json::json!([3]), "{dr}");
+        assert_eq!(e["deadline_hit"], false, "{dr}");
+    }
+}
+
+#[test]
+fn fleet_flags_are_checked() {
+    for (args, want) in [
+        (vec!["--drop", "1.5"], "--drop = 1.5"),
+        (vec!["--fail-node", "9:1"], "--fail-node 9"),
+        (vec!["--fail-node", "x"], "expected ID:ROUND"),
+        (
+            vec!["--transport", "local", "--fail-node", "1:1"],
+            "needs --transport zenoh",
+        ),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_setloc"))
+            .args(["fleet", "--scenario", s(&codac()), "--out", "/dev/null"])
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}
