@@ -6,6 +6,7 @@ use crate::{
     Transport,
 };
 use setloc_ctc::PaverError;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::{Duration, Instant};
 
 /// Why an actor run failed.
@@ -41,6 +42,17 @@ pub fn drive<T: Transport + ?Sized>(
     proto: &mut Protocol,
     start: Instant,
 ) -> Result<(), PaverError> {
+    drive_until(est, t, proto, start, |p| p == Phase::Finished)
+}
+
+/// [`drive`], stopping at the first phase for which `stop` holds.
+fn drive_until<T: Transport + ?Sized>(
+    est: &mut Estimator,
+    t: &mut T,
+    proto: &mut Protocol,
+    start: Instant,
+    mut stop: impl FnMut(Phase) -> bool,
+) -> Result<(), PaverError> {
     let (mut inbox, mut outbox): (Vec<PositionMsg>, Vec<PositionMsg>) = (Vec::new(), Vec::new());
     loop {
         inbox.clear();
@@ -54,7 +66,7 @@ pub fn drive<T: Transport + ?Sized>(
         for m in &outbox {
             t.publish(m);
         }
-        if phase == Phase::Finished {
+        if stop(phase) {
             return Ok(());
         }
         if inbox.is_empty() && outbox.is_empty() {
@@ -64,7 +76,9 @@ pub fn drive<T: Transport + ?Sized>(
 }
 
 /// Runs `fleet[k]` on its own thread over `transports[k]`, each with its own [`Protocol`] for
-/// the epoch at `time`; returns each drone's report (in fleet order).
+/// the epoch at `time`; returns each drone's report (in fleet order). A drone whose domain is
+/// final keeps answering until every drone's is (all in one process, that is known: no
+/// `linger` needed).
 pub fn run_protocol<T: Transport>(
     fleet: &mut [Estimator],
     transports: Vec<T>,
@@ -72,17 +86,31 @@ pub fn run_protocol<T: Transport>(
     cfg: &ProtocolConfig,
 ) -> Result<Vec<ProtocolReport>, ActorError> {
     let start = Instant::now();
+    let n = fleet.len();
+    let converged = AtomicUsize::new(0);
     let results: Vec<Result<ProtocolReport, ActorError>> = std::thread::scope(|s| {
         let handles: Vec<_> = fleet
             .iter_mut()
             .zip(transports)
             .map(|(est, mut t)| {
+                let converged = &converged;
                 s.spawn(move || {
                     let id = est.id();
                     let nbrs: Vec<u32> = est.neighbours().iter().map(|n| n.id).collect();
                     let mut proto = Protocol::new(id, &nbrs, time, *cfg);
-                    drive(est, &mut t, &mut proto, start)
-                        .map_err(|source| ActorError::Paver { id, source })?;
+                    let mut counted = false;
+                    let r = drive_until(est, &mut t, &mut proto, start, |p| {
+                        if p != Phase::Running && !counted {
+                            counted = true;
+                            converged.fetch_add(1, Ordering::SeqCst);
+                        }
+                        p == Phase::Finished || (counted && converged.load(Ordering::SeqCst) == n)
+                    });
+                    if !counted {
+                        // Failed: the others must not wait for it.
+                        converged.fetch_add(1, Ordering::SeqCst);
+                    }
+                    r.map_err(|source| ActorError::Paver { id, source })?;
                     Ok(proto.into_report())
                 })
             })

@@ -11,3 +11,15 @@ pub trait Transport: Send {
     /// Appends every message received since the last call to `out` (non-blocking).
     fn drain(&mut self, out: &mut Vec<PositionMsg>);
 }
+
+/// A borrowed transport is one (so that a caller keeps its links, and their counters, after a
+/// run that takes transports by value).
+impl<T: Transport + ?Sized> Transport for &mut T {
+    fn publish(&mut self, msg: &PositionMsg) {
+        (**self).publish(msg)
+    }
+
+    fn drain(&mut self, out: &mut Vec<PositionMsg>) {
+        (**self).drain(out)
+    }
+}

@@ -266,18 +266,6 @@ impl Transport for ZenohTransport {
     }
 }
 
-/// Lets [`setloc_coop::run_actors`] borrow the links, so that their counts can be read after
-/// the run.
-impl Transport for &mut ZenohTransport {
-    fn publish(&mut self, msg: &PositionMsg) {
-        (**self).publish(msg)
-    }
-
-    fn drain(&mut self, out: &mut Vec<PositionMsg>) {
-        (**self).drain(out)
-    }
-}
-
 impl Drop for ZenohTransport {
     fn drop(&mut self) {
         if self.owns_session {

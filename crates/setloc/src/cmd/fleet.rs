@@ -275,16 +275,19 @@ fn local(a: &FleetArgs, ids: &[u32]) -> Result<Vec<NodePart>> {
             .iter()
             .map(|e| e.neighbours().iter().map(|n| n.id).collect())
             .collect();
-        let bus: Vec<_> = ChannelBus::fleet(&eids, &nbrs, Faults::NONE)
+        let mut bus: Vec<_> = ChannelBus::fleet(&eids, &nbrs, Faults::NONE)
             .into_iter()
             .enumerate()
-            .map(|(j, b)| Lossy::new(b, a.net.drop, (k as u64) << 32 | j as u64))
+            .map(|(j, b)| Lossy::new(b, a.net.drop, ((k as u64) << 32) | j as u64))
             .collect();
-        let reports = run_protocol(&mut fleet, bus, *t, &cfg)
+        let reports = run_protocol(&mut fleet, bus.iter_mut().collect(), *t, &cfg)
             .with_context(|| format!("cooperation at t = {t}"))?;
-        for (e, r) in fleet.into_iter().zip(reports) {
+        for ((e, r), b) in fleet.into_iter().zip(reports).zip(&bus) {
             let id = e.id();
-            let net = NetReport::of(&r, e.domain.solve_ms);
+            let net = NetReport {
+                dropped: b.dropped(),
+                ..NetReport::of(&r, e.domain.solve_ms)
+            };
             let part = parts
                 .iter_mut()
                 .find(|p| p.id == id)
