@@ -127,7 +127,9 @@ pub fn run_protocol<T: Transport>(
 /// [`Protocol`] with `max_rounds`, `diameter` (a bound on the communication graph's diameter;
 /// the fleet size always is one) and `timeout` as the deadline, no neighbour dropped before
 /// it. The result equals [`crate::cooperate`]'s, whatever the loss, duplication or
-/// reordering of the transport; a deadline reached is an error.
+/// reordering of the transport; a deadline reached is an error. The epoch time is 0: give it
+/// fresh transports per epoch, or use [`run_protocol`] with each epoch's time (a persistent
+/// link still carries the previous epoch's messages).
 pub fn run_actors<T: Transport>(
     fleet: &mut [Estimator],
     transports: Vec<T>,

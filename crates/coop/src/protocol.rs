@@ -11,7 +11,8 @@
 //!   arrival order, duplicates and loss — the same boxes, bit for bit, as [`crate::cooperate`]
 //!   (intersections being monotone, any order would give a guaranteed enclosure, but not the
 //!   same one: the tolerance and the contractor passes depend on the order).
-//! * **Loss.** While it waits, a drone re-publishes its latest messages every `resend`; a
+//! * **Loss.** While it waits, a drone re-publishes its latest messages after `resend`, then
+//!   after twice that, and so on up to `resend_max` (back to `resend` at each new message); a
 //!   finished drone re-publishes its final message until each neighbour has finished too.
 //! * **Silence.** A neighbour heard from but silent for `silence` (or never heard within
 //!   `join`) while its box is needed is not used any more — fewer constraints, still
@@ -38,8 +39,12 @@ pub struct ProtocolConfig {
     pub max_rounds: u32,
     /// A bound on the communication graph's diameter (the fleet size always is one).
     pub diameter: u32,
-    /// Re-publication period while waiting (and while finished, until the neighbours are).
+    /// First re-publication delay while waiting (and while finished, until the neighbours
+    /// are); it doubles at each re-publication without progress, up to `resend_max`.
     pub resend: Duration,
+    /// Longest re-publication delay (the backoff keeps re-sends of a large fleet from
+    /// crowding out its messages).
+    pub resend_max: Duration,
     /// A neighbour heard from, then silent this long while needed, is dropped.
     pub silence: Duration,
     /// A neighbour never heard from by this time since the epoch started is dropped (peers
@@ -58,6 +63,7 @@ impl Default for ProtocolConfig {
             max_rounds: 100,
             diameter: 100,
             resend: Duration::from_millis(2),
+            resend_max: Duration::from_millis(32),
             silence: Duration::from_secs(2),
             join: Duration::from_secs(30),
             deadline: Duration::from_secs(60),
@@ -162,6 +168,8 @@ pub struct Protocol {
     /// The last messages published (a neighbour may still need the one before the latest).
     recent: Vec<PositionMsg>,
     last_resend: Duration,
+    /// The current re-publication delay (backoff).
+    backoff: Duration,
     phase: Phase,
     started: bool,
     /// When every neighbour was first seen finished.
@@ -197,6 +205,7 @@ impl Protocol {
             latest: 0,
             recent: Vec::with_capacity(3),
             last_resend: Duration::ZERO,
+            backoff: cfg.resend,
             phase: Phase::Running,
             started: false,
             all_finished_at: None,
@@ -266,13 +275,15 @@ impl Protocol {
         }
         self.recent.push(m);
         self.last_resend = now;
+        self.backoff = self.cfg.resend;
     }
 
     fn resend_if_due(&mut self, now: Duration, out: &mut Vec<PositionMsg>) {
-        if now.saturating_sub(self.last_resend) >= self.cfg.resend {
+        if now.saturating_sub(self.last_resend) >= self.backoff {
             out.extend_from_slice(&self.recent);
             self.report.resent += self.recent.len();
             self.last_resend = now;
+            self.backoff = (self.backoff * 2).min(self.cfg.resend_max.max(self.cfg.resend));
         }
     }
 

@@ -118,14 +118,35 @@ fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
         for l in links.iter_mut() {
             l.set_time(time);
         }
-        let out = run_actors(
-            fleet,
-            links.iter_mut().collect(),
+        let cfg = ProtocolConfig {
             max_rounds,
             diameter,
-            TIMEOUT,
-        )
-        .unwrap();
+            deadline: TIMEOUT,
+            ..Default::default()
+        };
+        let reports = run_protocol(fleet, links.iter_mut().collect(), time, &cfg).unwrap();
+        if reports
+            .iter()
+            .any(|r| !r.silent.is_empty() || r.deadline_hit)
+        {
+            for (l, r) in links.iter().zip(&reports) {
+                eprintln!(
+                    "drone {}: {r:?}\n  {:?} {:?}",
+                    l.id(),
+                    l.traffic(),
+                    l.rejections()
+                );
+                for (ch, why) in l.recent_rejections() {
+                    eprintln!("  rejected on {ch}: {why}");
+                }
+            }
+            panic!("epoch at t = {time}: a neighbour went silent");
+        }
+        let out = FleetOutcome {
+            rounds: reports.iter().map(|r| r.rounds).max().unwrap_or(0),
+            messages: reports.iter().map(|r| r.published).sum(),
+            truncated: reports.iter().any(|r| r.truncated),
+        };
         let (f1, b1) = sent(&links);
         (out, f1 - f0, b1 - b0)
     };
