@@ -12,7 +12,6 @@ use setloc_coop::{ChannelBus, Faults, Lossy, run_protocol};
 use setloc_model::{DomainStatus, ResultFile, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
-use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// `setloc fleet`.
@@ -443,7 +442,7 @@ fn gather(scn: &Scenario, t: f64, parts: &[NodePart], eps: f64) -> ResultFile {
 }
 
 fn summary(
-    epochs: &[(f64, Arc<Scenario>, Vec<Option<[f64; 2]>>)],
+    epochs: &[node::EpochInput],
     parts: &[NodePart],
     ids: &[u32],
     fail: Option<(u32, u32)>,

@@ -181,9 +181,12 @@ pub struct NodePart {
     pub epochs: Vec<NodeEpoch>,
 }
 
-/// The epochs of a scenario or dataset: time, measurements, the offset a faulty drone adds
-/// to the boxes it sends (per drone index).
-pub fn epochs_of(input: &Input) -> Result<Vec<(f64, Arc<Scenario>, Vec<Option<[f64; 2]>>)>> {
+/// One epoch of the input: time, measurements, the offset a faulty drone adds to the boxes
+/// it sends (per drone index; a dataset's `wrong_boxes`).
+pub type EpochInput = (f64, Arc<Scenario>, Vec<Option<[f64; 2]>>);
+
+/// The epochs of a scenario or dataset.
+pub fn epochs_of(input: &Input) -> Result<Vec<EpochInput>> {
     if let Some(p) = &input.scenario {
         let scn = Scenario::from_path(p)?;
         let n = scn.drones.len();
