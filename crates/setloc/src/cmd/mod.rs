@@ -2,9 +2,9 @@
 
 mod demo;
 mod eval;
-mod replay;
 pub mod fleet;
 pub mod node;
+mod replay;
 mod sim;
 mod solve;
 
