@@ -106,9 +106,9 @@ fn tiled(cell: &Scenario, cells: usize, seed: u64) -> Arc<Scenario> {
             }
             d.prior.x = d.prior.x + dx;
             d.prior.y = d.prior.y + dy;
-            let b = scn.base_station;
+            let b = scn.base_stations[0].pos;
             let r = ((t.x - b[0]).powi(2) + (t.y - b[1]).powi(2) + (t.z - b[2]).powi(2)).sqrt();
-            d.base_dist = Some(noisy(&mut rng, r));
+            d.base_ranges[0].d = noisy(&mut rng, r);
             truths.push((d.id, t));
             scn.drones.push(d);
         }

@@ -82,9 +82,8 @@ fn cooperation_keeps_the_truth_at_any_width() {
                         widest = widest.max(a);
                     }
                 }
-                if let Some(b) = d.base_dist {
-                    d.base_dist =
-                        Some(widen(b, amount(c[3], s[3], 0.05, false)) & Interval::POSITIVE);
+                for r in &mut d.base_ranges {
+                    r.d = widen(r.d, amount(c[3], s[3], 0.05, false)) & Interval::POSITIVE;
                 }
                 for o in &mut d.image {
                     let by = amount(c[4], s[4], 0.5, false);

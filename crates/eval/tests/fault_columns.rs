@@ -42,11 +42,13 @@ fn bad_own(s: &Scenario, k: usize) -> usize {
     .filter(|&&held| !held)
     .count();
     let q = p.position();
-    let base = (0..3)
-        .map(|a| (q[a] - s.base_station[a]).powi(2))
-        .sum::<f64>()
-        .sqrt();
-    bad += usize::from(!d.base_dist.unwrap().contains(base));
+    for r in &d.base_ranges {
+        let base = (0..3)
+            .map(|a| (q[a] - s.station_pos(r)[a]).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        bad += usize::from(!r.d.contains(base));
+    }
     for o in &d.image {
         let (tu, tv) = o.true_uv.unwrap();
         bad += usize::from(!(o.u.contains(tu) && o.v.contains(tv)));

@@ -5,7 +5,7 @@
 //! the scenario's own: `true_pose` for the altimeter, the IMU, the compass prior and the room
 //! prior; the `true` pixel of an image point (its landmark's true projection, also for a
 //! wrong association); the `true` distance of an inter-drone range; and for the range to the
-//! base, the distance from `true_pose` to the base station computed as the simulator computes
+//! base, the distance from `true_pose` to its base station computed as the simulator computes
 //! it (same formula, same bits, so the test is exact). An image point's `u` and `v` are one
 //! measurement, held when both are.
 
@@ -27,8 +27,8 @@ pub enum Measurement {
     PriorX,
     /// `prior.y`.
     PriorY,
-    /// The range to the base station, `meas.base_dist`.
-    BaseDist,
+    /// A range to a base station, `meas.base_ranges[n]` (`meas.base_dist` in revision 1.0).
+    BaseRange(usize),
     /// `meas.image[n]` (u and v together).
     Image(usize),
     /// `inter_dist[n]`, a range this drone takes part in.
@@ -60,9 +60,9 @@ pub fn violated_bounds(scn: &Scenario, index: usize) -> Option<Vec<Measurement>>
     check(yaw_held, Measurement::Yaw);
     check(d.prior.x.contains(p.x), Measurement::PriorX);
     check(d.prior.y.contains(p.y), Measurement::PriorY);
-    if let Some(b) = d.base_dist {
-        let truth = dist3(p.position(), scn.base_station);
-        check(b.contains(truth), Measurement::BaseDist);
+    for (n, r) in d.base_ranges.iter().enumerate() {
+        let truth = dist3(p.position(), scn.station_pos(r));
+        check(r.d.contains(truth), Measurement::BaseRange(n));
     }
     for (n, o) in d.image.iter().enumerate() {
         let (tu, tv) = o.true_uv?;

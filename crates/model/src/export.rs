@@ -5,13 +5,17 @@
 //! wider one as `[lo, hi]`. JSON has no infinities, NaN or empty sets, so an empty or unbounded
 //! interval is an error ([`DataError::Invalid`] naming the field), as is a camera that is not a
 //! [`Camera::tilted_down`](crate::Camera::tilted_down) mounting (schema v1 only has the tilt).
+//! Base stations are written in revision 1.0's form (`base_station`, `meas.base_dist`) when
+//! that form can hold them — one station, of id 0, at most one range per drone — so that
+//! single-station files read and write as before; otherwise in revision 1.1's
+//! (`base_stations`, `meas.base_ranges`).
 
 use setloc_interval::Interval;
 
 use crate::error::{Ctx, DataError};
 use crate::interchange::{
-    Coord, RawCamera, RawDrone, RawImageObs, RawInterDist, RawLandmark, RawMeas, RawPrior, RawRoom,
-    RawScenario, RawValue,
+    Coord, RawBaseRange, RawBaseStation, RawCamera, RawDrone, RawImageObs, RawInterDist,
+    RawLandmark, RawMeas, RawPrior, RawRoom, RawScenario, RawValue,
 };
 use crate::scenario::{DroneMeas, Scenario};
 
@@ -73,11 +77,24 @@ pub(crate) fn to_raw(s: &Scenario, file: &str) -> R<RawScenario> {
         }
         landmarks.push(RawLandmark { id: l.id, pos });
     }
+    let old_form = matches!(s.base_stations.as_slice(), [b] if b.id == 0)
+        && s.drones.iter().all(|d| d.base_ranges.len() <= 1);
+    let (base_station, base_stations) = if old_form {
+        (Some(s.base_stations[0].pos), None)
+    } else {
+        let list = (s.base_stations.iter())
+            .map(|b| RawBaseStation {
+                id: b.id,
+                pos: b.pos,
+            })
+            .collect();
+        (None, Some(list))
+    };
     let drones = s
         .drones
         .iter()
         .enumerate()
-        .map(|(k, d)| drone(&ctx, k, d))
+        .map(|(k, d)| drone(&ctx, k, d, old_form))
         .collect::<R<Vec<_>>>()?;
     let mut inter_dist = Vec::with_capacity(s.inter_dist.len());
     for (k, m) in s.inter_dist.iter().enumerate() {
@@ -107,19 +124,35 @@ pub(crate) fn to_raw(s: &Scenario, file: &str) -> R<RawScenario> {
         },
         room,
         bounds: s.bounds,
-        base_station: s.base_station,
+        base_station,
+        base_stations,
         landmarks,
         drones,
         inter_dist,
     })
 }
 
-fn drone(ctx: &Ctx, k: usize, d: &DroneMeas) -> R<RawDrone> {
+/// Drone `k`; its base ranges as `base_dist` if `old_form` (revision 1.0), else as
+/// `base_ranges`.
+fn drone(ctx: &Ctx, k: usize, d: &DroneMeas, old_form: bool) -> R<RawDrone> {
     let p = format!("drones[{k}]");
-    let base_dist = match d.base_dist {
-        Some(b) => Some(meas(ctx, &format!("{p}.meas.base_dist"), b, None)?),
-        None => None,
-    };
+    let (mut base_dist, mut base_ranges) = (None, Vec::new());
+    if old_form {
+        if let Some(r) = d.base_ranges.first() {
+            base_dist = Some(meas(ctx, &format!("{p}.meas.base_dist"), r.d, None)?);
+        }
+    } else {
+        for (n, r) in d.base_ranges.iter().enumerate() {
+            let v = meas(ctx, &format!("{p}.meas.base_ranges[{n}]"), r.d, None)?;
+            base_ranges.push(RawBaseRange {
+                station: r.station_id,
+                truth: None,
+                value: v.value,
+                lo: v.lo,
+                hi: v.hi,
+            });
+        }
+    }
     let mut image = Vec::with_capacity(d.image.len());
     for (n, o) in d.image.iter().enumerate() {
         let q = format!("{p}.meas.image[{n}]");
@@ -138,6 +171,7 @@ fn drone(ctx: &Ctx, k: usize, d: &DroneMeas) -> R<RawDrone> {
             roll: meas(ctx, &format!("{p}.meas.roll"), d.roll, None)?,
             pitch: meas(ctx, &format!("{p}.meas.pitch"), d.pitch, None)?,
             base_dist,
+            base_ranges,
             image,
         },
         prior: RawPrior {

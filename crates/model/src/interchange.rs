@@ -1,5 +1,10 @@
 //! Raw serde types of the scenario format (`schema_version: 1`, `docs/interchange.md`).
 //!
+//! Revision 1.0 has one `base_station` and per drone one `meas.base_dist`; revision 1.1 has a
+//! list `base_stations` of stations with ids and per drone `meas.base_ranges`, each naming its
+//! station. A file has one form or the other ([`crate::validate`] says which mixtures are
+//! errors).
+//!
 //! These mirror the JSON one to one and carry no invariants; [`crate::Scenario`] is the
 //! validated native form. Unknown fields are ignored (a superset is allowed, e.g. the dataset's
 //! per-drone `tracking_failure`); optional fields are written only when present.
@@ -24,7 +29,12 @@ pub struct RawScenario {
     pub camera: RawCamera,
     pub room: RawRoom,
     pub bounds: Bounds,
-    pub base_station: [f64; 3],
+    /// Revision 1.0: the one base station (its id is 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_station: Option<[f64; 3]>,
+    /// Revision 1.1: every base station, with its id.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_stations: Option<Vec<RawBaseStation>>,
     pub landmarks: Vec<RawLandmark>,
     pub drones: Vec<RawDrone>,
     #[serde(default)]
@@ -51,6 +61,14 @@ pub struct RawRoom {
     pub x: [f64; 2],
     pub y: [f64; 2],
     pub z: [f64; 2],
+}
+
+/// `base_stations[k]` (revision 1.1).
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RawBaseStation {
+    pub id: i64,
+    pub pos: [f64; 3],
 }
 
 /// `landmarks[k]`.
@@ -126,10 +144,27 @@ pub struct RawMeas {
     pub z: RawValue,
     pub roll: RawValue,
     pub pitch: RawValue,
+    /// Revision 1.0: the range to `base_station`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base_dist: Option<RawValue>,
+    /// Revision 1.1: ranges to stations of `base_stations`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub base_ranges: Vec<RawBaseRange>,
     #[serde(default)]
     pub image: Vec<RawImageObs>,
+}
+
+/// `drones[k].meas.base_ranges[m]` (revision 1.1): the range to station `station` (an id).
+#[allow(missing_docs)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RawBaseRange {
+    pub station: i64,
+    #[serde(rename = "true", default, skip_serializing_if = "Option::is_none")]
+    pub truth: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    pub lo: f64,
+    pub hi: f64,
 }
 
 /// A measured quantity `{"true"?, "value"?, "lo", "hi"}`; only `lo`, `hi` are used to solve.

@@ -53,7 +53,9 @@ pub use dataset::{Dataset, Epoch, WrongBox};
 pub use error::DataError;
 pub use frames::{Pose, RigidTransform, rot_wb};
 pub use result::{Box3, DomainStatus, DroneResult, ResultFile};
-pub use scenario::{Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
+pub use scenario::{
+    BaseRange, BaseStation, Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario,
+};
 pub use sim::{SimLimits, simulate, simulate_within};
 pub use simconfig::{FailureEpisode, FailureKind, FaultConfig, RandomFailures, SimConfig};
 pub use simconfig_file::read_sim_config;

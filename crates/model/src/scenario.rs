@@ -2,7 +2,7 @@
 //! [`setloc_interval::Interval`].
 //!
 //! Read from and written to the interchange format `schema_version: 1` (see
-//! [`crate::interchange`] and `docs/interchange.md`). Measurement intervals are the file's
+//! [`crate::interchange`] and `docs/interchange.md`; revision 1.1 adds several base stations). Measurement intervals are the file's
 //! `lo`/`hi` doubles exactly (`Interval::new(lo, hi)`), never recomputed from `value ± bound`.
 
 use std::path::Path;
@@ -25,8 +25,9 @@ pub struct Scenario {
     /// The half-widths the measurements were generated with (informational only: solving
     /// uses the intervals).
     pub bounds: Bounds,
-    /// Position of the UWB base station in W (m).
-    pub base_station: [f64; 3],
+    /// The UWB base stations (possibly none); a revision 1.0 file's single `base_station` is
+    /// the station of id 0.
+    pub base_stations: Vec<BaseStation>,
     /// Georeferenced landmarks; an exact landmark has degenerate intervals.
     pub landmarks: Vec<Landmark>,
     /// One entry per drone, in file order (at least one).
@@ -76,6 +77,26 @@ pub struct Landmark {
     pub pos: [Interval; 3],
 }
 
+/// A UWB base station: file id and position in W (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseStation {
+    /// Id named by the drones' ranges (unique in the scenario).
+    pub id: i64,
+    /// Position `[x, y, z]` (m).
+    pub pos: [f64; 3],
+}
+
+/// A measured UWB range from a drone to a base station, `‖p − station‖` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BaseRange {
+    /// The station's file id.
+    pub station_id: i64,
+    /// Index of the station in [`Scenario::base_stations`].
+    pub station: usize,
+    /// Measured distance interval (`lo >= 0`).
+    pub d: Interval,
+}
+
 /// One drone's measurements in one epoch.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DroneMeas {
@@ -89,8 +110,8 @@ pub struct DroneMeas {
     pub roll: Interval,
     /// IMU pitch (rad).
     pub pitch: Interval,
-    /// UWB range to the base station (m); `None` without one.
-    pub base_dist: Option<Interval>,
+    /// UWB ranges to base stations (m), in file order (possibly none).
+    pub base_ranges: Vec<BaseRange>,
     /// Landmark observations (possibly none).
     pub image: Vec<ImageObs>,
     /// Initial box over `(x, y, yaw)`.
@@ -150,6 +171,11 @@ impl Scenario {
     /// Validates raw interchange data (see [`crate::interchange`]); `origin` names it in errors.
     pub fn from_raw(raw: &RawScenario, origin: &str) -> Result<Self, DataError> {
         crate::validate::validate(raw, &Ctx::new(origin))
+    }
+
+    /// The position of the station `r` measures.
+    pub fn station_pos(&self, r: &BaseRange) -> [f64; 3] {
+        self.base_stations[r.station].pos
     }
 
     /// The drone with this id.

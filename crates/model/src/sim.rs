@@ -32,7 +32,9 @@ use crate::camera::Camera;
 use crate::dataset::{Dataset, Epoch, WrongBox};
 use crate::error::{Ctx, DataError};
 use crate::frames::Pose;
-use crate::scenario::{DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
+use crate::scenario::{
+    BaseRange, BaseStation, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario,
+};
 use crate::simconfig::{FailureEpisode, FailureKind, FaultConfig, SimConfig};
 use crate::simfaults::{DroneDraws, PointDraws, RangeDraws, biased_range, fault_stream};
 use crate::trajectory::{Trajectory, uniform};
@@ -354,7 +356,10 @@ impl World<'_> {
             camera: self.camera,
             room: cfg.room.map(|[lo, hi]| Interval::new(lo, hi)),
             bounds: cfg.bounds,
-            base_station: cfg.base_station,
+            base_stations: vec![BaseStation {
+                id: 0,
+                pos: cfg.base_station,
+            }],
             landmarks: (self.landmarks.iter().enumerate())
                 .map(|(id, p)| Landmark {
                     id: id as i64,
@@ -434,8 +439,14 @@ impl World<'_> {
             });
         }
         let base = dist3(pose.position(), cfg.base_station);
-        let base_dist = (!cfg.no_base_dist.contains(&k))
-            .then(|| range(rng, faults, &cfg.faults, base, b.base_dist));
+        let base_ranges = (!cfg.no_base_dist.contains(&k))
+            .then(|| BaseRange {
+                station_id: 0,
+                station: 0,
+                d: range(rng, faults, &cfg.faults, base, b.base_dist),
+            })
+            .into_iter()
+            .collect();
         let compass = pose.yaw + uniform(rng, [-b.yaw_prior / 2.0, b.yaw_prior / 2.0]);
         let yaw = Interval::centered(compass, b.yaw_prior).convex_hull(Interval::point(pose.yaw));
         let [rx, ry, _] = cfg.room;
@@ -445,7 +456,7 @@ impl World<'_> {
             z: bounded(rng, pose.z, b.z),
             roll: bounded(rng, pose.roll, b.roll),
             pitch: bounded(rng, pose.pitch, b.pitch),
-            base_dist,
+            base_ranges,
             image,
             prior: Prior {
                 x: Interval::new(rx[0], rx[1]),

@@ -5,7 +5,10 @@
 //! drone, drone ids unique; image observations name known landmarks; distance intervals
 //! (`base_dist`, `inter_dist`) have `lo >= 0` (a range is never negative: a producer whose
 //! `value − b` falls below 0 must clamp `lo` to 0, which keeps the truth inside);
-//! `inter_dist` names two different known drones.
+//! `inter_dist` names two different known drones. Base stations: exactly one of
+//! `base_station` (revision 1.0, with per-drone `meas.base_dist`) and `base_stations`
+//! (revision 1.1, ids unique, with per-drone `meas.base_ranges` naming known station ids);
+//! a range of one form in a file of the other is an error.
 
 use std::collections::HashMap;
 
@@ -14,7 +17,9 @@ use setloc_interval::Interval;
 use crate::camera::Camera;
 use crate::error::{Ctx, DataError};
 use crate::interchange::{Coord, RawDrone, RawScenario, RawValue};
-use crate::scenario::{DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario};
+use crate::scenario::{
+    BaseRange, BaseStation, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario,
+};
 
 type R<T> = Result<T, DataError>;
 
@@ -117,9 +122,12 @@ pub(crate) fn validate(raw: &RawScenario, ctx: &Ctx) -> R<Scenario> {
             return Err(ctx.invalid(format!("bounds.{name}"), v, "a half-width must be >= 0"));
         }
     }
-    for (k, v) in raw.base_station.iter().enumerate() {
-        ctx.finite(&format!("base_station[{k}]"), *v)?;
-    }
+    let base_stations = stations(raw, ctx)?;
+    let station_index: Option<HashMap<i64, usize>> = raw.base_stations.as_ref().map(|_| {
+        (base_stations.iter().enumerate())
+            .map(|(k, s)| (s.id, k))
+            .collect()
+    });
     let mut landmark_index = HashMap::new();
     let mut landmarks = Vec::with_capacity(raw.landmarks.len());
     for (k, l) in raw.landmarks.iter().enumerate() {
@@ -142,7 +150,7 @@ pub(crate) fn validate(raw: &RawScenario, ctx: &Ctx) -> R<Scenario> {
         if drones.iter().any(|o| o.id == d.id) {
             return Err(ctx.invalid(format!("drones[{k}].id"), d.id, "duplicate drone id"));
         }
-        drones.push(drone(ctx, k, d, &landmark_index)?);
+        drones.push(drone(ctx, k, d, &landmark_index, station_index.as_ref())?);
     }
     let mut inter_dist = Vec::with_capacity(raw.inter_dist.len());
     for (k, m) in raw.inter_dist.iter().enumerate() {
@@ -173,13 +181,110 @@ pub(crate) fn validate(raw: &RawScenario, ctx: &Ctx) -> R<Scenario> {
         camera,
         room,
         bounds: raw.bounds,
-        base_station: raw.base_station,
+        base_stations,
         landmarks,
         drones,
         inter_dist,
         seed: raw.seed,
         generator: raw.generator.clone(),
     })
+}
+
+/// The stations of either form: `base_station` is the station of id 0.
+fn stations(raw: &RawScenario, ctx: &Ctx) -> R<Vec<BaseStation>> {
+    let finite_pos = |path: &str, pos: [f64; 3]| -> R<[f64; 3]> {
+        for (a, v) in pos.iter().enumerate() {
+            ctx.finite(&format!("{path}[{a}]"), *v)?;
+        }
+        Ok(pos)
+    };
+    match (&raw.base_station, &raw.base_stations) {
+        (Some(_), Some(_)) => Err(ctx.invalid(
+            "base_stations",
+            "(a list)",
+            "give base_station (revision 1.0) or base_stations (1.1), not both",
+        )),
+        (None, None) => Err(ctx.invalid(
+            "base_station",
+            "(missing)",
+            "a scenario needs base_station or base_stations (possibly [])",
+        )),
+        (Some(pos), None) => Ok(vec![BaseStation {
+            id: 0,
+            pos: finite_pos("base_station", *pos)?,
+        }]),
+        (None, Some(list)) => {
+            let mut out: Vec<BaseStation> = Vec::with_capacity(list.len());
+            for (k, s) in list.iter().enumerate() {
+                if out.iter().any(|o| o.id == s.id) {
+                    return Err(ctx.invalid(
+                        format!("base_stations[{k}].id"),
+                        s.id,
+                        "duplicate base station id",
+                    ));
+                }
+                out.push(BaseStation {
+                    id: s.id,
+                    pos: finite_pos(&format!("base_stations[{k}].pos"), s.pos)?,
+                });
+            }
+            Ok(out)
+        }
+    }
+}
+
+/// The drone's base ranges: `base_dist` (to station 0) in a revision 1.0 file,
+/// `base_ranges` in a 1.1 file (`station_index`: the 1.1 stations' ids).
+fn base_ranges(
+    ctx: &Ctx,
+    p: &str,
+    d: &RawDrone,
+    station_index: Option<&HashMap<i64, usize>>,
+) -> R<Vec<BaseRange>> {
+    let m = &d.meas;
+    let Some(index) = station_index else {
+        if !m.base_ranges.is_empty() {
+            return Err(ctx.invalid(
+                format!("{p}.meas.base_ranges"),
+                "(a list)",
+                "base_ranges name stations of base_stations; this file has base_station: use base_dist",
+            ));
+        }
+        return match &m.base_dist {
+            Some(b) => Ok(vec![BaseRange {
+                station_id: 0,
+                station: 0,
+                d: ctx.distance(&format!("{p}.meas.base_dist"), b)?,
+            }]),
+            None => Ok(Vec::new()),
+        };
+    };
+    if m.base_dist.is_some() {
+        return Err(ctx.invalid(
+            format!("{p}.meas.base_dist"),
+            "(a range)",
+            "this file has base_stations: name the station in base_ranges",
+        ));
+    }
+    let mut out = Vec::with_capacity(m.base_ranges.len());
+    for (n, r) in m.base_ranges.iter().enumerate() {
+        let q = format!("{p}.meas.base_ranges[{n}]");
+        let Some(&station) = index.get(&r.station) else {
+            return Err(ctx.invalid(format!("{q}.station"), r.station, "unknown base station id"));
+        };
+        let rv = RawValue {
+            truth: r.truth,
+            value: r.value,
+            lo: r.lo,
+            hi: r.hi,
+        };
+        out.push(BaseRange {
+            station_id: r.station,
+            station,
+            d: ctx.distance(&q, &rv)?,
+        });
+    }
+    Ok(out)
 }
 
 fn coord(ctx: &Ctx, path: &str, c: Coord) -> R<Interval> {
@@ -189,7 +294,13 @@ fn coord(ctx: &Ctx, path: &str, c: Coord) -> R<Interval> {
     }
 }
 
-fn drone(ctx: &Ctx, k: usize, d: &RawDrone, landmark_index: &HashMap<i64, usize>) -> R<DroneMeas> {
+fn drone(
+    ctx: &Ctx,
+    k: usize,
+    d: &RawDrone,
+    landmark_index: &HashMap<i64, usize>,
+    station_index: Option<&HashMap<i64, usize>>,
+) -> R<DroneMeas> {
     let p = format!("drones[{k}]");
     if let Some(t) = &d.true_pose
         && !t.is_finite()
@@ -197,10 +308,7 @@ fn drone(ctx: &Ctx, k: usize, d: &RawDrone, landmark_index: &HashMap<i64, usize>
         return Err(ctx.invalid(format!("{p}.true_pose"), format!("{t:?}"), "must be finite"));
     }
     let m = &d.meas;
-    let base_dist = match &m.base_dist {
-        Some(b) => Some(ctx.distance(&format!("{p}.meas.base_dist"), b)?),
-        None => None,
-    };
+    let base_ranges = base_ranges(ctx, &p, d, station_index)?;
     let mut image = Vec::with_capacity(m.image.len());
     for (n, o) in m.image.iter().enumerate() {
         let q = format!("{p}.meas.image[{n}]");
@@ -229,7 +337,7 @@ fn drone(ctx: &Ctx, k: usize, d: &RawDrone, landmark_index: &HashMap<i64, usize>
         z: ctx.meas(&format!("{p}.meas.z"), &m.z)?,
         roll: ctx.meas(&format!("{p}.meas.roll"), &m.roll)?,
         pitch: ctx.meas(&format!("{p}.meas.pitch"), &m.pitch)?,
-        base_dist,
+        base_ranges,
         image,
         prior,
     })

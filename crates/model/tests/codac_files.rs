@@ -38,7 +38,7 @@ fn coop_scenario_parses() {
     );
     let seen: Vec<usize> = s.drones.iter().map(|d| d.image.len()).collect();
     assert_eq!(seen, [5, 3, 1, 0]);
-    assert!(s.drones.iter().all(|d| d.base_dist.is_some()));
+    assert!(s.drones.iter().all(|d| d.base_ranges.len() == 1));
     for m in &s.inter_dist {
         assert!(m.d.contains(m.truth.unwrap()));
     }
@@ -122,7 +122,7 @@ fn bounds_are_read_bit_for_bit() {
     let mut push =
         |i: setloc_interval::Interval| native.extend([i.inf().to_bits(), i.sup().to_bits()]);
     for d in &s.drones {
-        [d.z, d.roll, d.pitch, d.base_dist.unwrap()]
+        [d.z, d.roll, d.pitch, d.base_ranges[0].d]
             .into_iter()
             .for_each(&mut push);
         d.image

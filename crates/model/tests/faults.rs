@@ -55,8 +55,8 @@ fn wrong_associations_at_their_rate_violate_their_bounds_and_nothing_else_change
         assert!(b.wrong_boxes.is_empty());
         for (k, (da, db)) in a.scenario.drones.iter().zip(&b.scenario.drones).enumerate() {
             assert_eq!(
-                (da.z, da.base_dist, da.prior),
-                (db.z, db.base_dist, db.prior)
+                (da.z, &da.base_ranges, da.prior),
+                (db.z, &db.base_ranges, db.prior)
             );
             assert_eq!(da.image.len(), db.image.len());
             let bad = violated_bounds(&b.scenario, k).unwrap();
@@ -117,11 +117,13 @@ fn nlos_ranges_at_their_rate_carry_a_positive_bias_beyond_the_bound() {
         assert_eq!(a.tracking_failure, b.tracking_failure);
         for (k, (da, db)) in a.scenario.drones.iter().zip(&b.scenario.drones).enumerate() {
             assert_eq!(da.image, db.image);
-            let truth = dist(db.true_pose.unwrap().position(), b.scenario.base_station);
-            check(da.base_dist.unwrap(), db.base_dist.unwrap(), truth);
             let bad = violated_bounds(&b.scenario, k).unwrap();
-            let base_bad = da.base_dist != db.base_dist;
-            assert_eq!(base_bad, bad.contains(&Measurement::BaseDist));
+            for (n, (ra, rb)) in da.base_ranges.iter().zip(&db.base_ranges).enumerate() {
+                let truth = dist(db.true_pose.unwrap().position(), b.scenario.station_pos(rb));
+                check(ra.d, rb.d, truth);
+                let base_bad = ra.d != rb.d;
+                assert_eq!(base_bad, bad.contains(&Measurement::BaseRange(n)));
+            }
         }
         assert_eq!(a.scenario.inter_dist.len(), b.scenario.inter_dist.len());
         for (ma, mb) in a.scenario.inter_dist.iter().zip(&b.scenario.inter_dist) {
@@ -245,13 +247,10 @@ fn every_flag_agrees_with_the_truth_recomputed_from_the_poses() {
             let is_bad = |m| bad.contains(&m);
             agree(d.z, p.z, 0.0, is_bad(Measurement::Z));
             agree(d.prior.yaw, p.yaw, 0.0, is_bad(Measurement::Yaw));
-            let base = dist(p.position(), s.base_station);
-            agree(
-                d.base_dist.unwrap(),
-                base,
-                1e-9,
-                is_bad(Measurement::BaseDist),
-            );
+            for (n, r) in d.base_ranges.iter().enumerate() {
+                let base = dist(p.position(), s.station_pos(r));
+                agree(r.d, base, 1e-9, is_bad(Measurement::BaseRange(n)));
+            }
             for (n, o) in d.image.iter().enumerate() {
                 let l = s.landmarks[o.landmark].pos.map(|i| i.mid());
                 let (tu, tv) = cam.project(&p, l).unwrap();

@@ -78,7 +78,7 @@ fn optional_fields_may_be_absent() {
     let v = edit(v, "/inter_dist", None);
     let v = edit(v, "/drones/1/true_pose", None);
     let s = Scenario::from_json_str(&v.to_string(), "opt").unwrap();
-    assert_eq!(s.drones[2].base_dist, None);
+    assert!(s.drones[2].base_ranges.is_empty());
     assert!(s.drones[0].image.is_empty() && s.inter_dist.is_empty());
     assert_eq!(s.drones[1].true_pose, None);
 }

@@ -129,7 +129,9 @@ proptest! {
             let d = &mut scn.drones[0];
             match f {
                 Fault::Nlos(b) => {
-                    d.base_dist = d.base_dist.map(|r| r + Interval::from(b));
+                    for r in &mut d.base_ranges {
+                        r.d += Interval::from(b);
+                    }
                     wrong.insert(n);
                 }
                 Fault::Swap => {

@@ -10,7 +10,8 @@ use setloc_interval::Interval;
 use setloc_model::csp::{AttitudeModel, ProjectionForm, SolveOptions, solve_drone};
 use setloc_model::frames::{mat_t_vec, mat_vec};
 use setloc_model::{
-    Bounds, Camera, DomainStatus, DroneMeas, ImageObs, Landmark, Pose, Prior, Scenario,
+    BaseRange, BaseStation, Bounds, Camera, DomainStatus, DroneMeas, ImageObs, Landmark, Pose,
+    Prior, Scenario,
 };
 
 const PX: f64 = 0.5;
@@ -121,7 +122,11 @@ fn scenario(
         z: noisy(pose.z, wd.z, noise[10]),
         roll: noisy(pose.roll, wd.roll, noise[11]),
         pitch: noisy(pose.pitch, wd.pitch, noise[12]),
-        base_dist: Some(noisy(d, wd.range, noise[13]) & Interval::POSITIVE),
+        base_ranges: vec![BaseRange {
+            station_id: 0,
+            station: 0,
+            d: noisy(d, wd.range, noise[13]) & Interval::POSITIVE,
+        }],
         image: if image { obs } else { Vec::new() },
         prior: Prior {
             x: xy,
@@ -146,7 +151,7 @@ fn scenario(
             pitch: finite(wd.pitch),
             yaw_prior: finite(wd.yaw_prior),
         },
-        base_station: base,
+        base_stations: vec![BaseStation { id: 0, pos: base }],
         landmarks,
         drones: vec![drone],
         inter_dist: Vec::new(),

@@ -146,7 +146,7 @@ fn scenario(rng: &mut Rng, pose: Pose, classes: &[Width; 5]) -> Scenario {
         z: around(rng, pose.z, classes[0], 0.0),
         roll: around(rng, pose.roll, classes[1], 0.0),
         pitch: around(rng, pose.pitch, classes[2], 0.0),
-        base_dist: None,
+        base_ranges: Vec::new(),
         image: vec![ImageObs {
             landmark_id: 0,
             landmark: 0,
@@ -180,7 +180,7 @@ fn scenario(rng: &mut Rng, pose: Pose, classes: &[Width; 5]) -> Scenario {
             pitch: ang,
             yaw_prior: 0.2,
         },
-        base_station: [0.0; 3],
+        base_stations: Vec::new(),
         landmarks: vec![Landmark {
             id: 0,
             pos: l.map(Interval::point),

@@ -37,11 +37,14 @@ fn truth_is_inside_every_interval_unless_tracking_failed() {
                 d.prior.x.contains(p.x) && d.prior.y.contains(p.y) && d.prior.yaw.contains(p.yaw)
             );
             let base = p.position();
-            let bd = (0..3)
-                .map(|k| (base[k] - s.base_station[k]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            assert!(d.base_dist.unwrap().contains(bd));
+            assert!(!d.base_ranges.is_empty());
+            for r in &d.base_ranges {
+                let bd = (0..3)
+                    .map(|k| (base[k] - s.station_pos(r)[k]).powi(2))
+                    .sum::<f64>()
+                    .sqrt();
+                assert!(r.d.contains(bd));
+            }
             let inside = d.image.iter().all(|o| {
                 let (tu, tv) = o.true_uv.unwrap();
                 o.u.contains(tu) && o.v.contains(tv)

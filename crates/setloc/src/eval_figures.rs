@@ -74,7 +74,9 @@ pub fn draw(
             .iter()
             .map(|l| [l.pos[0].mid(), l.pos[1].mid()])
             .collect(),
-        base: [scn0.base_station[0], scn0.base_station[1]],
+        bases: (scn0.base_stations.iter())
+            .map(|b| [b.pos[0], b.pos[1]])
+            .collect(),
     };
     let full = *fleet_sizes.last().expect("at least one fleet size");
     let mut files = Vec::new();

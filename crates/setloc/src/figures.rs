@@ -54,8 +54,8 @@ pub struct MapScene {
     pub room: [[f64; 2]; 2],
     /// Landmark positions `(x, y)`.
     pub landmarks: Vec<[f64; 2]>,
-    /// Base station `(x, y)`.
-    pub base: [f64; 2],
+    /// Base stations `(x, y)`.
+    pub bases: Vec<[f64; 2]>,
 }
 
 /// One drone in a map panel.
@@ -260,9 +260,8 @@ fn draw_map<DB: DrawingBackend>(
                 .map(|&[x, y]| TriangleMarker::new((x, y), 7, BLACK.filled())),
         )
         .map_err(draw_err)?;
-    let [bx, by] = scene.base;
     chart
-        .draw_series([Circle::new((bx, by), 6, BLACK.filled())])
+        .draw_series((scene.bases.iter()).map(|&[bx, by]| Circle::new((bx, by), 6, BLACK.filled())))
         .map_err(draw_err)?;
     chart
         .draw_series(

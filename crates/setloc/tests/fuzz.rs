@@ -438,10 +438,17 @@ fn truth_holds(scn: &Scenario, landmarks: &[(i64, [f64; 3])]) -> Result<(), Stri
             return Err(format!("drone {}: no truth", d.id));
         };
         let p = t.position();
-        let base = (0..3)
-            .map(|k| (p[k] - scn.base_station[k]).powi(2))
-            .sum::<f64>()
-            .sqrt();
+        let base = |r: &setloc_model::BaseRange| {
+            (0..3)
+                .map(|k| (p[k] - scn.station_pos(r)[k]).powi(2))
+                .sum::<f64>()
+                .sqrt()
+        };
+        for r in &d.base_ranges {
+            check(holds(r.d, base(r)), &|| {
+                format!("drone {}: base range {:?} misses {}", d.id, r.d, base(r))
+            })?;
+        }
         for (name, i, x) in [
             ("prior.x", d.prior.x, t.x),
             ("prior.y", d.prior.y, t.y),
@@ -449,7 +456,6 @@ fn truth_holds(scn: &Scenario, landmarks: &[(i64, [f64; 3])]) -> Result<(), Stri
             ("z", d.z, t.z),
             ("roll", d.roll, t.roll),
             ("pitch", d.pitch, t.pitch),
-            ("base_dist", d.base_dist.unwrap_or(Interval::ENTIRE), base),
         ] {
             check(holds(i, x), &|| {
                 format!("drone {}: {name} {i:?} misses {x}", d.id)

@@ -6,15 +6,15 @@ use setloc_ctc::{Combination, CtcCentred, CtcHc4, CtcJoint, CtcRelaxed, CtcTape,
 use setloc_interval::{Interval, IntervalBox};
 use std::ops::Range;
 
-/// The constraint-index ranges of a drone's measurements, one per image point and the base range.
+/// The constraint-index ranges of a drone's measurements, one per image point and base range.
 type MeasurementGroups = Vec<Range<usize>>;
 
 /// Which measurements enter the CSP.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Which {
-    /// Image points (projection + front) and the base range: the paper's `H_img+base`.
+    /// Image points (projection + front) and the base ranges: the paper's `H_img+base`.
     ImageAndBase,
-    /// The base range alone (with the altitude): the fallback arc `H_base`.
+    /// The base ranges alone (with the altitude): the fallback arc `H_base`.
     BaseOnly,
 }
 
@@ -92,7 +92,7 @@ impl DroneCsp {
 
     /// As [`DroneCsp::build`], relaxed: the poses consistent with all of the drone's
     /// measurements but at most `q` ([`CtcRelaxed`]). A measurement is one image point (its
-    /// u, v and front constraints together) or the base range; `extra` constraints must always
+    /// u, v and front constraints together) or one base range; `extra` constraints must always
     /// hold. Returns the contractor, the initial box and the number of measurements.
     pub fn build_relaxed(
         scn: &Scenario,
@@ -118,7 +118,7 @@ impl DroneCsp {
         } else {
             0
         };
-        image + usize::from(drone.base_dist.is_some())
+        image + drone.base_ranges.len()
     }
 
     /// Every constraint of `which` measurements and `extra`, with the ranges of the
@@ -147,9 +147,9 @@ impl DroneCsp {
                 groups.push(start..cs.len());
             }
         }
-        if let Some(d) = drone.base_dist {
+        for r in &drone.base_ranges {
             groups.push(cs.len()..cs.len() + 1);
-            cs.push(RangeToBase::constraint(&pose, scn.base_station, d));
+            cs.push(RangeToBase::constraint(&pose, scn.station_pos(r), r.d));
         }
         cs.extend(extra.iter().cloned());
         (!cs.is_empty()).then_some((cs, groups))

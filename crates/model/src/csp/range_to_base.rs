@@ -1,4 +1,4 @@
-//! [`RangeToBase`]: the UWB distance to the base station.
+//! [`RangeToBase`]: the UWB distance to a base station.
 
 use super::PoseExprs;
 use setloc_ctc::Expr;
@@ -8,7 +8,8 @@ use setloc_interval::Interval;
 pub struct RangeToBase;
 
 impl RangeToBase {
-    /// `(expression, target)` for a measured range `d` to the base station at `base`.
+    /// `(expression, target)` for a measured range `d` to the base station at `base`; one per
+    /// measured station.
     pub fn constraint(pose: &PoseExprs, base: [f64; 3], d: Interval) -> (Expr, Interval) {
         let [x, y, z] = pose.position();
         let e = (x - base[0]).sqr() + (y - base[1]).sqr() + (z - base[2]).sqr();
