@@ -45,6 +45,7 @@ pub mod sim;
 pub mod simconfig;
 pub mod simconfig_file;
 mod simfaults;
+mod simlayout;
 pub mod trajectory;
 mod validate;
 
@@ -57,5 +58,8 @@ pub use scenario::{
     BaseRange, BaseStation, Bounds, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario,
 };
 pub use sim::{SimLimits, simulate, simulate_within};
-pub use simconfig::{FailureEpisode, FailureKind, FaultConfig, RandomFailures, SimConfig};
+pub use simconfig::{
+    FailureEpisode, FailureKind, FaultConfig, Layout, RandomFailures, SimConfig,
+    TILED_BASE_RANGE_M, TILED_MAX_VIEW_M, TILED_RADIO_RANGE_M,
+};
 pub use simconfig_file::read_sim_config;

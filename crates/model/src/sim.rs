@@ -3,8 +3,12 @@
 //! World: drones hover around homes on a circle about the room centre (for 4 drones, near the
 //! corners, as in the Codac scenario), each facing the centre ([`Trajectory`]); landmarks stand
 //! on pillars and boxes near the centre (heights 0.3–1.5 m, mm-rounded), each visible from at
-//! least one home at `t = 0`. A landmark is observed when it is in front (`Zc > min_depth_m`),
-//! within `max_view_m` and projects inside the image.
+//! least two homes (one in a one-drone room) at `t = 0`. A landmark is observed when it is in
+//! front (`Zc > min_depth_m`), within `max_view_m` and projects inside the image. With
+//! [`Layout::Tiles`](crate::Layout::Tiles) the room is repeated as tiles (`simlayout.rs`),
+//! each with its drones, landmarks and base station placed as in a room of that many drones;
+//! a drone measures its range to every station within [`SimConfig::base_range_m`] (to every
+//! station without it).
 //!
 //! Noise: `value = truth + U(−b, b)`, interval `[value − b, value + b]` rounded outward and
 //! hulled with the truth (a no-op except at the last ulp), so **the truth is inside every
@@ -35,8 +39,9 @@ use crate::frames::Pose;
 use crate::scenario::{
     BaseRange, BaseStation, DroneMeas, ImageObs, InterDist, Landmark, Prior, Scenario,
 };
-use crate::simconfig::{FailureEpisode, FailureKind, FaultConfig, SimConfig};
+use crate::simconfig::{FailureEpisode, FailureKind, FaultConfig, Layout, SimConfig};
 use crate::simfaults::{DroneDraws, PointDraws, RangeDraws, biased_range, fault_stream};
+use crate::simlayout::Tiling;
 use crate::trajectory::{Trajectory, uniform};
 
 /// The `generator` name written into simulated scenarios.
@@ -82,29 +87,64 @@ mod part_bytes {
     pub const FAULTS: f64 = 400.0;
     /// One wrong broadcast box of an epoch.
     pub const WRONG_BOX: f64 = 120.0;
+    /// A base range beyond the first (which `DRONE` counts), and a base station.
+    pub const BASE_RANGE: f64 = 260.0;
 }
 
 /// An upper bound on the size (bytes) of the dataset file of `cfg`, with at most
-/// `ranges_per_epoch` inter-drone ranges per epoch (every landmark counted as seen by every
-/// drone). In `f64`: absurd configurations must not overflow the estimate.
+/// `ranges_per_epoch` inter-drone ranges per epoch (every landmark and station of the tiles
+/// within reach of a drone counted as seen by it). In `f64`: absurd configurations must not
+/// overflow the estimate.
 pub fn estimated_bytes(cfg: &SimConfig, ranges_per_epoch: usize) -> f64 {
+    let tiling = Tiling::new(cfg);
+    // Excursions are at most 0.5 m horizontally.
+    let seen_tiles = tiling.tiles_within(cfg.max_view_m + 0.5) as f64;
+    let station_tiles = cfg.base_range_m.map_or(tiling.tiles() as f64, |r| {
+        tiling.tiles_within(r + 0.5) as f64
+    });
+    let n = cfg.drones as f64;
+    bytes_of(
+        cfg,
+        EpochCounts {
+            inter_ranges: ranges_per_epoch as f64,
+            image_points: n * cfg.landmarks as f64 * seen_tiles,
+            base_ranges: n * station_tiles,
+        },
+    )
+}
+
+/// The most of each variable-size part an epoch can hold.
+#[derive(Clone, Copy, Debug)]
+struct EpochCounts {
+    inter_ranges: f64,
+    image_points: f64,
+    base_ranges: f64,
+}
+
+/// The size bound of a dataset of `cfg` whose epochs hold at most `c`.
+fn bytes_of(cfg: &SimConfig, c: EpochCounts) -> f64 {
     use part_bytes::*;
     let epochs = (cfg.duration_s * cfg.rate_hz).round();
-    let (n, m) = (cfg.drones as f64, cfg.landmarks as f64);
+    let tiles = Tiling::new(cfg).tiles() as f64;
+    let n = cfg.drones as f64;
     let items = (cfg.failures.len() + cfg.no_base_dist.len()) as f64;
     let (faults, wrong_box) = if cfg.faults.is_default() {
         (0.0, 0.0)
     } else {
         (FAULTS, WRONG_BOX)
     };
+    // `DRONE` counts one base range per drone and `EPOCH` one station.
+    let extra_base = (c.base_ranges - n).max(0.0) + (tiles - 1.0);
     CONFIG
         + faults
         + CONFIG_ITEM * items
         + epochs
             * (EPOCH
-                + LANDMARK * m
-                + n * (DRONE + IMAGE_POINT * m + wrong_box)
-                + RANGE * ranges_per_epoch as f64)
+                + LANDMARK * cfg.landmarks as f64 * tiles
+                + BASE_RANGE * extra_base
+                + n * (DRONE + wrong_box)
+                + IMAGE_POINT * c.image_points
+                + RANGE * c.inter_ranges)
 }
 
 /// Runs the simulator within the default [`SimLimits`]. Errors: an invalid config, a dataset
@@ -119,18 +159,20 @@ pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, D
     cfg.check_in(&ctx)?;
     // Before the rest of the config is allocated: a fleet too large for the limit is
     // reported without counting its pairs.
-    check_size(cfg, limits, None, &ctx)?;
+    check_size(cfg, limits, None, None, &ctx)?;
     let mut rng = ChaCha8Rng::seed_from_u64(cfg.seed);
     let c = &cfg.camera;
     let camera = Camera::tilted_down(c.px, c.py, c.u0, c.v0, c.width, c.height, c.tilt_down_rad);
-    let [rx, ry, rz] = cfg.room;
-    let centre = [(rx[0] + rx[1]) / 2.0, (ry[0] + ry[1]) / 2.0];
-    let half = f64::min(rx[1] - rx[0], ry[1] - ry[0]) / 2.0;
+    let tiling = Tiling::new(cfg);
     let n = cfg.drones;
     let trajectories: Vec<Trajectory> = (0..n)
         .map(|k| {
-            let a = 1.25 * std::f64::consts::PI + TAU * k as f64 / n as f64;
-            let r = if n == 1 { 0.55 * half } else { 0.78 * half };
+            let t = tiling.tile_of(k);
+            let (here, [rx, ry, rz]) = (tiling.drones_in(t), tiling.room(t));
+            let (slot, nt) = (k - here.start, here.len());
+            let (centre, half) = centre_and_half(tiling.room(t));
+            let a = 1.25 * std::f64::consts::PI + TAU * slot as f64 / nt as f64;
+            let r = if nt == 1 { 0.55 * half } else { 0.78 * half };
             let z = (1.5 + uniform(&mut rng, [-0.2, 0.2])).clamp(rz[0] + 0.3, rz[1] - 0.3);
             // keep 0.6 m from the walls: the excursions are at most 0.5 m
             let x = (centre[0] + r * a.cos()).clamp(rx[0] + 0.6, rx[1] - 0.6);
@@ -140,35 +182,48 @@ pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, D
         })
         .collect();
     let ranges = count_pairs_in_reach(&trajectories, cfg.comm_range_m);
-    check_size(cfg, limits, Some(ranges), &ctx)?;
+    check_size(cfg, limits, Some(ranges), None, &ctx)?;
     let pairs = pairs_in_reach(&trajectories, cfg.comm_range_m, ranges);
     let homes: Vec<Pose> = trajectories.iter().map(|t| t.pose(0.0)).collect();
-    let mut landmarks = Vec::with_capacity(cfg.landmarks);
-    for _ in 0..cfg.landmarks {
-        let placed = (0..1000).find_map(|_| {
-            let (rad, ang) = (
-                0.3 * half * rng.random::<f64>().sqrt(),
-                uniform(&mut rng, [0.0, TAU]),
-            );
-            let h = uniform(&mut rng, [0.5, 1.3]).clamp(rz[0], rz[1]);
-            let p = [centre[0] + rad * ang.cos(), centre[1] + rad * ang.sin(), h]
-                .map(|v| (v * 1000.0).round() / 1000.0);
-            (homes
-                .iter()
-                .filter(|h| sees(cfg, &camera, h, p).is_some())
-                .count()
-                >= n.min(2))
-            .then_some(p)
-        });
-        let p = placed.ok_or_else(|| {
-            ctx.invalid(
-                "landmarks",
-                cfg.landmarks,
-                "could not place a visible landmark",
-            )
-        })?;
-        landmarks.push(p);
+    let mut landmarks = Vec::with_capacity(cfg.landmarks * tiling.tiles());
+    for t in 0..tiling.tiles() {
+        let (centre, half) = centre_and_half(tiling.room(t));
+        let rz = cfg.room[2];
+        let homes = &homes[tiling.drones_in(t)];
+        for _ in 0..cfg.landmarks {
+            let placed = (0..1000).find_map(|_| {
+                let (rad, ang) = (
+                    0.3 * half * rng.random::<f64>().sqrt(),
+                    uniform(&mut rng, [0.0, TAU]),
+                );
+                let h = uniform(&mut rng, [0.5, 1.3]).clamp(rz[0], rz[1]);
+                let p = [centre[0] + rad * ang.cos(), centre[1] + rad * ang.sin(), h]
+                    .map(|v| (v * 1000.0).round() / 1000.0);
+                (homes
+                    .iter()
+                    .filter(|h| sees(cfg, &camera, h, p).is_some())
+                    .count()
+                    >= homes.len().min(2))
+                .then_some(p)
+            });
+            let p = placed.ok_or_else(|| {
+                ctx.invalid(
+                    "landmarks",
+                    cfg.landmarks,
+                    "could not place a visible landmark",
+                )
+            })?;
+            landmarks.push(p);
+        }
     }
+    let stations: Vec<[f64; 3]> = (0..tiling.tiles())
+        .map(|t| tiling.place(t, cfg.base_station))
+        .collect();
+    let in_view = in_view_candidates(cfg, &trajectories, &landmarks);
+    let in_base_range = base_candidates(cfg, &trajectories, &stations);
+    let seen = |c: &[Vec<usize>]| c.iter().map(Vec::len).sum::<usize>();
+    let counts = (seen(&in_view), seen(&in_base_range));
+    check_size(cfg, limits, Some(ranges), Some(counts), &ctx)?;
     let mut episodes = vec![Vec::new(); n];
     for e in failure_episodes(&mut rng, cfg) {
         episodes[e.drone].push(e);
@@ -176,8 +231,13 @@ pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, D
     let world = World {
         cfg,
         camera,
+        extent: tiling.extent(),
+        priors: (0..n).map(|k| tiling.room(tiling.tile_of(k))).collect(),
         landmarks,
+        stations,
         trajectories,
+        in_view,
+        in_base_range,
         episodes,
         pairs,
     };
@@ -192,14 +252,30 @@ pub fn simulate_within(cfg: &SimConfig, limits: &SimLimits) -> Result<Dataset, D
 }
 
 /// The error if the dataset of `cfg`, with `ranges` inter-drone ranges per epoch (`None`: not
-/// counted yet, taken as 0), could exceed the size limit.
+/// counted yet, taken as 0) and, in a tiled world, `seen` image points and base ranges per
+/// epoch (`None`: not known yet, taken as 0), could exceed the size limit. (A room's drones
+/// are counted as seeing every landmark: its bound does not need the homes.)
 fn check_size(
     cfg: &SimConfig,
     limits: &SimLimits,
     ranges: Option<usize>,
+    seen: Option<(usize, usize)>,
     ctx: &Ctx,
 ) -> Result<(), DataError> {
-    let estimate = estimated_bytes(cfg, ranges.unwrap_or(0));
+    let estimate = match cfg.layout {
+        Layout::Room => estimated_bytes(cfg, ranges.unwrap_or(0)),
+        Layout::Tiles => {
+            let (image_points, base_ranges) = seen.unwrap_or((0, 0));
+            bytes_of(
+                cfg,
+                EpochCounts {
+                    inter_ranges: ranges.unwrap_or(0) as f64,
+                    image_points: image_points as f64,
+                    base_ranges: base_ranges as f64,
+                },
+            )
+        }
+    };
     if estimate <= limits.max_bytes as f64 {
         return Ok(());
     }
@@ -208,22 +284,75 @@ fn check_size(
         Some(r) => format!(", up to {r} inter-drone ranges per epoch"),
         None => String::new(),
     };
+    let landmarks = Tiling::new(cfg).tiles() * cfg.landmarks;
     Err(DataError::TooLarge {
         file: ctx.file.to_string(),
         what: format!(
-            "the dataset ({epochs} epochs of {} drones and {} landmarks{ranges})",
-            cfg.drones, cfg.landmarks
+            "the dataset ({epochs} epochs of {} drones and {landmarks} landmarks{ranges})",
+            cfg.drones
         ),
         estimate: estimate.min(u64::MAX as f64) as u64,
         limit: limits.max_bytes,
     })
 }
 
+/// The centre `(x, y)` of `room` and half its smaller side.
+fn centre_and_half([rx, ry, _]: [[f64; 2]; 3]) -> ([f64; 2], f64) {
+    let centre = [(rx[0] + rx[1]) / 2.0, (ry[0] + ry[1]) / 2.0];
+    (centre, f64::min(rx[1] - rx[0], ry[1] - ry[0]) / 2.0)
+}
+
+/// True if a drone flying `tr` can ever be within `range` of the point `p`, with a margin
+/// for rounding.
+fn can_reach(tr: &Trajectory, p: [f64; 3], range: f64) -> bool {
+    let reach = range + tr.max_excursion();
+    dist3(tr.home, p) <= reach * (1.0 + 1e-9) + 1e-9
+}
+
+/// For each drone, the landmarks (indices, ascending) it can ever see: those within
+/// `max_view_m` of some point of its flight. Only they are projected in each epoch, so a
+/// drone's cost does not grow with the world.
+fn in_view_candidates(
+    cfg: &SimConfig,
+    trajectories: &[Trajectory],
+    landmarks: &[[f64; 3]],
+) -> Vec<Vec<usize>> {
+    (trajectories.iter())
+        .map(|tr| {
+            (0..landmarks.len())
+                .filter(|&n| can_reach(tr, landmarks[n], cfg.max_view_m))
+                .collect()
+        })
+        .collect()
+}
+
+/// For each drone, the base stations (indices, ascending) it can ever be within
+/// `base_range_m` of (every station without a base range; none for `no_base_dist`).
+fn base_candidates(
+    cfg: &SimConfig,
+    trajectories: &[Trajectory],
+    stations: &[[f64; 3]],
+) -> Vec<Vec<usize>> {
+    (trajectories.iter().enumerate())
+        .map(|(k, tr)| {
+            if cfg.no_base_dist.contains(&k) {
+                return Vec::new();
+            }
+            (0..stations.len())
+                .filter(|&s| {
+                    cfg.base_range_m
+                        .is_none_or(|r| can_reach(tr, stations[s], r))
+                })
+                .collect()
+        })
+        .collect()
+}
+
 /// True if drones flying `a` and `b` can ever be within `range` of each other: their homes
 /// are closer than the range plus both excursions (with a margin for rounding).
 fn in_reach(a: &Trajectory, b: &Trajectory, range: f64) -> bool {
-    let reach = range + a.max_excursion() + b.max_excursion();
-    dist3(a.home, b.home) <= reach * (1.0 + 1e-9) + 1e-9
+    // (range + a) + b, as the sum was always written: the same bits, the same pairs
+    can_reach(b, a.home, range + a.max_excursion())
 }
 
 /// The number of pairs of drones that can ever be in radio range (one pass over all pairs,
@@ -309,8 +438,18 @@ pub(crate) fn dist3(a: [f64; 3], b: [f64; 3]) -> f64 {
 struct World<'a> {
     cfg: &'a SimConfig,
     camera: Camera,
+    /// The box of every room of the world (the scenario's `room`).
+    extent: [[f64; 2]; 3],
+    /// Each drone's room, its x, y prior.
+    priors: Vec<[[f64; 2]; 3]>,
     landmarks: Vec<[f64; 3]>,
+    /// Base station positions; the id of station `s` is `s`.
+    stations: Vec<[f64; 3]>,
     trajectories: Vec<Trajectory>,
+    /// Per drone, the landmarks it can see ([`in_view_candidates`]).
+    in_view: Vec<Vec<usize>>,
+    /// Per drone, the stations it can range ([`base_candidates`]).
+    in_base_range: Vec<Vec<usize>>,
     /// Failure episodes of each drone, in the order they were drawn.
     episodes: Vec<Vec<FailureEpisode>>,
     /// The pairs of drones that can be in radio range ([`pairs_in_reach`]).
@@ -354,12 +493,11 @@ impl World<'_> {
         }
         let scenario = Scenario {
             camera: self.camera,
-            room: cfg.room.map(|[lo, hi]| Interval::new(lo, hi)),
+            room: self.extent.map(|[lo, hi]| Interval::new(lo, hi)),
             bounds: cfg.bounds,
-            base_stations: vec![BaseStation {
-                id: 0,
-                pos: cfg.base_station,
-            }],
+            base_stations: (self.stations.iter().enumerate())
+                .map(|(s, &pos)| BaseStation { id: s as i64, pos })
+                .collect(),
             landmarks: (self.landmarks.iter().enumerate())
                 .map(|(id, p)| Landmark {
                     id: id as i64,
@@ -399,8 +537,8 @@ impl World<'_> {
             Some(_) => episode_shift,
             None => draws.shift(&cfg.faults, cfg.shift_px),
         };
-        let in_view: Vec<(usize, (f64, f64))> = (self.landmarks.iter().enumerate())
-            .filter_map(|(n, l)| Some((n, sees(cfg, &self.camera, pose, *l)?)))
+        let in_view: Vec<(usize, (f64, f64))> = (self.in_view[k].iter())
+            .filter_map(|&n| Some((n, sees(cfg, &self.camera, pose, self.landmarks[n])?)))
             .collect();
         let true_pixels: Vec<(f64, f64)> = in_view.iter().map(|&(_, p)| p).collect();
         let size = (self.camera.width as f64, self.camera.height as f64);
@@ -438,18 +576,20 @@ impl World<'_> {
                 true_uv: Some((tu, tv)),
             });
         }
-        let base = dist3(pose.position(), cfg.base_station);
-        let base_ranges = (!cfg.no_base_dist.contains(&k))
-            .then(|| BaseRange {
-                station_id: 0,
-                station: 0,
-                d: range(rng, faults, &cfg.faults, base, b.base_dist),
-            })
-            .into_iter()
-            .collect();
+        let mut base_ranges = Vec::new();
+        for &s in &self.in_base_range[k] {
+            let truth = dist3(pose.position(), self.stations[s]);
+            if cfg.base_range_m.is_none_or(|r| truth <= r) {
+                base_ranges.push(BaseRange {
+                    station_id: s as i64,
+                    station: s,
+                    d: range(rng, faults, &cfg.faults, truth, b.base_dist),
+                });
+            }
+        }
         let compass = pose.yaw + uniform(rng, [-b.yaw_prior / 2.0, b.yaw_prior / 2.0]);
         let yaw = Interval::centered(compass, b.yaw_prior).convex_hull(Interval::point(pose.yaw));
-        let [rx, ry, _] = cfg.room;
+        let [rx, ry, _] = self.priors[k];
         let meas = DroneMeas {
             id: k as u32 + 1,
             true_pose: Some(*pose),

@@ -4,6 +4,10 @@
 //! ±0.5 px, ±5 cm ranges, 20 s at 5 Hz (100 epochs) in a 4 × 4 × 2.5 m room, drone R1 (index 0)
 //! without valid image tracking for half of the run (blind 5–10 s, then tracking on wrong
 //! points 10–15 s), the other drones failing occasionally (one random episode each).
+//!
+//! Large fleets: [`Layout::Tiles`] (or [`SimConfig::tiled`]) repeats that room as tiles of
+//! [`SimConfig::tile_drones`] drones, each with its landmarks and base station, so that the
+//! area, the landmarks and the stations grow with the fleet at one room's density.
 
 use serde::{Deserialize, Serialize};
 
@@ -12,8 +16,10 @@ use crate::interchange::RawCamera;
 use crate::scenario::Bounds;
 
 /// Largest fleet: neighbours in radio range are searched among all pairs of drones.
+/// (A tiled world of this many drones has up to `MAX_DRONES` landmarks per landmark of a tile.)
 pub const MAX_DRONES: usize = 10_000;
-/// Most landmarks: each is placed by up to 1000 trials against every drone's home.
+/// Most landmarks (of the room, or of each tile): each is placed by up to 1000 trials against
+/// every home of its room.
 pub const MAX_LANDMARKS: usize = 1_000;
 /// Most random failure episodes per drone.
 pub const MAX_RANDOM_FAILURES: usize = 1_000;
@@ -34,16 +40,33 @@ pub struct SimConfig {
     pub duration_s: f64,
     /// Epoch rate (Hz): epoch `k` is at `t = k / rate_hz`, `k < round(duration_s · rate_hz)`.
     pub rate_hz: f64,
-    /// Room `[lo, hi]` per world axis (m); also the x, y prior of every drone.
+    /// Room `[lo, hi]` per world axis (m); also the x, y prior of every drone (of its tile's
+    /// copy of the room with [`Layout::Tiles`]).
     pub room: [[f64; 2]; 3],
+    /// How the world grows with the fleet (absent in a file ⇒ [`Layout::Room`], and written
+    /// only when not, so room datasets are the same files as before layouts existed).
+    #[serde(default, skip_serializing_if = "Layout::is_room")]
+    pub layout: Layout,
+    /// Drones per tile with [`Layout::Tiles`] (default 4, the paper's fleet; ignored in a
+    /// room). Absent in a file ⇒ 4, written only when not 4.
+    #[serde(
+        default = "default_tile_drones",
+        skip_serializing_if = "is_default_tile_drones"
+    )]
+    pub tile_drones: usize,
     /// Camera intrinsics and downward tilt (as in the scenario format).
     pub camera: RawCamera,
     /// Measurement half-widths.
     pub bounds: Bounds,
-    /// UWB base station position (m).
+    /// UWB base station position (m) in the room (with [`Layout::Tiles`], each tile has one at
+    /// the same place in its copy of the room).
     pub base_station: [f64; 3],
     /// Inter-drone ranges exist only between drones closer than this (m).
     pub comm_range_m: f64,
+    /// Ranges to base stations exist only for stations closer than this (m); absent: to every
+    /// station (written only when given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub base_range_m: Option<f64>,
     /// Landmarks farther than this are not seen (m).
     pub max_view_m: f64,
     /// Landmarks with optical depth `Zc` below this are not seen (m).
@@ -62,6 +85,50 @@ pub struct SimConfig {
     #[serde(default, skip_serializing_if = "FaultConfig::is_default")]
     pub faults: FaultConfig,
 }
+
+/// How the simulated world grows with the fleet.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Layout {
+    /// Every drone in [`SimConfig::room`], on one circle (the paper's experiment): a large
+    /// fleet is crowded, every drone within radio range of every other.
+    #[default]
+    Room,
+    /// The room repeated as tiles on a square grid, [`SimConfig::tile_drones`] drones in each
+    /// (the last tile may have fewer), each tile with [`SimConfig::landmarks`] landmarks and a
+    /// base station of its own placed as in the room: a drone of any fleet flies in the world
+    /// a drone of a one-tile fleet flies in (its x, y prior is its tile).
+    Tiles,
+}
+
+impl Layout {
+    /// True for [`Layout::Room`].
+    pub fn is_room(&self) -> bool {
+        *self == Layout::Room
+    }
+}
+
+/// Default [`SimConfig::tile_drones`]: the paper's fleet.
+pub const DEFAULT_TILE_DRONES: usize = 4;
+
+fn default_tile_drones() -> usize {
+    DEFAULT_TILE_DRONES
+}
+
+fn is_default_tile_drones(n: &usize) -> bool {
+    *n == DEFAULT_TILE_DRONES
+}
+
+/// Inter-drone radio range of [`SimConfig::tiled`] (m): in the default 4 × 4 m tiles of 4
+/// drones (homes about 2 m apart), about 8 neighbours per drone.
+pub const TILED_RADIO_RANGE_M: f64 = 3.5;
+/// Base-station range of [`SimConfig::tiled`] (m): every drone reaches its own tile's station
+/// (at most 4.75 m away in the default room), as every drone of the room reaches its one.
+pub const TILED_BASE_RANGE_M: f64 = 5.0;
+/// Camera range of [`SimConfig::tiled`] (m): a drone sees the landmarks of its own tile (at
+/// most 2.9 m away in the default room, all of them within 8 m as in the room) and none of
+/// the other tiles', as a drone of the room sees no other landmarks.
+pub const TILED_MAX_VIEW_M: f64 = 3.5;
 
 /// Faults injected at random, each with its own rate (a probability in `[0, 1]`), drawn from
 /// a generator stream of their own: the noise of every measurement is the same at any rate,
@@ -197,6 +264,8 @@ impl Default for SimConfig {
             duration_s: 20.0,
             rate_hz: 5.0,
             room: [[0.0, 4.0], [0.0, 4.0], [0.0, 2.5]],
+            layout: Layout::Room,
+            tile_drones: DEFAULT_TILE_DRONES,
             camera: RawCamera {
                 px: 560.0,
                 py: 560.0,
@@ -217,6 +286,7 @@ impl Default for SimConfig {
             },
             base_station: [3.8, 0.2, 0.4],
             comm_range_m: 10.0,
+            base_range_m: None,
             max_view_m: 8.0,
             min_depth_m: 0.1,
             no_base_dist: Vec::new(),
@@ -246,6 +316,19 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
+    /// This configuration with the world growing with the fleet: [`Layout::Tiles`], and the
+    /// ranges that keep a drone's world its tile's and its neighbourhood bounded
+    /// ([`TILED_RADIO_RANGE_M`], [`TILED_BASE_RANGE_M`], [`TILED_MAX_VIEW_M`]).
+    pub fn tiled(self) -> SimConfig {
+        SimConfig {
+            layout: Layout::Tiles,
+            comm_range_m: TILED_RADIO_RANGE_M,
+            base_range_m: Some(TILED_BASE_RANGE_M),
+            max_view_m: TILED_MAX_VIEW_M,
+            ..self
+        }
+    }
+
     /// Number of epochs: `round(duration_s · rate_hz)`.
     pub fn epochs(&self) -> usize {
         (self.duration_s * self.rate_hz).round() as usize
@@ -309,6 +392,12 @@ impl SimConfig {
             ));
         }
         pos("comm_range_m", self.comm_range_m)?;
+        if let Some(r) = self.base_range_m {
+            pos("base_range_m", r)?;
+        }
+        if self.tile_drones == 0 {
+            return Err(ctx.invalid("tile_drones", 0, "at least one drone per tile"));
+        }
         pos("max_view_m", self.max_view_m)?;
         if !(self.min_depth_m.is_finite() && self.min_depth_m >= 0.0) {
             return Err(ctx.invalid("min_depth_m", self.min_depth_m, "must be finite and >= 0"));

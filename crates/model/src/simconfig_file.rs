@@ -33,14 +33,18 @@ pub fn sim_config_from_json_str(text: &str, origin: &str) -> Result<SimConfig, D
     Ok(cfg)
 }
 
-/// The default config as JSON, with every field (the default faults too, which a dataset
-/// file leaves out).
+/// The default config as JSON, with every field (also those a dataset file leaves out at
+/// their defaults: the faults, the layout, the tile size and the base range).
 fn defaults() -> Value {
-    let mut v = serde_json::to_value(SimConfig::default()).expect("the config serializes");
+    let d = SimConfig::default();
+    let mut v = serde_json::to_value(&d).expect("the config serializes");
+    let o = v.as_object_mut().expect("the config is an object");
     let faults = serde_json::to_value(FaultConfig::default()).expect("the faults serialize");
-    v.as_object_mut()
-        .expect("the config is an object")
-        .insert("faults".into(), faults);
+    o.insert("faults".into(), faults);
+    let layout = serde_json::to_value(d.layout).expect("the layout serializes");
+    o.insert("layout".into(), layout);
+    o.insert("tile_drones".into(), d.tile_drones.into());
+    o.insert("base_range_m".into(), Value::Null);
     v
 }
 

@@ -183,6 +183,11 @@ pub struct SimSettings {
     /// [default: 10, every pair in the 4 x 4 m room].
     #[arg(long, value_name = "M")]
     pub radio_range: Option<f64>,
+    /// Grow the world with the fleet: the room repeated as tiles of 4 drones, each with its
+    /// landmarks and base station; radio range 3.5 m (about 8 neighbours per drone at any
+    /// fleet size; --radio-range overrides), base stations within 5 m, landmarks within 3.5 m.
+    #[arg(long)]
+    pub scale_area: bool,
 }
 
 /// Injected faults of `setloc sim` (defaults: none). Rates are probabilities in [0, 1].

@@ -20,7 +20,7 @@ pub fn config(base: SimConfig, s: &SimSettings) -> Result<SimConfig> {
             bail!("{flag} = {v}: must be finite and > 0");
         }
     }
-    let mut cfg = base;
+    let mut cfg = if s.scale_area { base.tiled() } else { base };
     if let Some(n) = s.drones {
         cfg.drones = n;
         // The default explicit episodes name drone R1; keep them only if it exists.
