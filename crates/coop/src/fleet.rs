@@ -20,11 +20,16 @@ pub struct FleetOutcome {
 
 /// The neighbours of each drone (by index in `scn.drones`), from the measured inter-distances.
 /// A pair measured by both ends (`(i, j)` and `(j, i)`, or repeated) gets the intersection.
+/// Linear in the number of ranges (ids looked up once each), whatever the fleet size.
 pub fn neighbours_of(scn: &Scenario) -> Vec<Vec<Neighbour>> {
     let mut out: Vec<Vec<Neighbour>> = vec![Vec::new(); scn.drones.len()];
-    let index = |id: u32| scn.drones.iter().position(|d| d.id == id);
+    let mut index: HashMap<u32, usize> = HashMap::with_capacity(scn.drones.len());
+    for (k, d) in scn.drones.iter().enumerate() {
+        // The first drone of an id, as a search from the front finds it.
+        index.entry(d.id).or_insert(k);
+    }
     for m in &scn.inter_dist {
-        let (Some(i), Some(j)) = (index(m.i), index(m.j)) else {
+        let (Some(&i), Some(&j)) = (index.get(&m.i), index.get(&m.j)) else {
             continue;
         };
         for (a, b) in [(i, j), (j, i)] {
@@ -42,6 +47,11 @@ pub fn neighbours_of(scn: &Scenario) -> Vec<Vec<Neighbour>> {
 /// in round `r − 1` refines with the boxes of round `r − 1`; stop after a round where no box
 /// moved by more than its tolerance (or after `max_rounds`). Drones run in parallel within a
 /// round; the result does not depend on the thread count.
+///
+/// A round costs the refinements of the drones it wakes (those with a neighbour that moved),
+/// each with its own neighbours' boxes, plus a few operations per woken drone: the sent boxes
+/// are kept and recomputed only for the drones that refined, so a fleet's epoch costs its
+/// drones' neighbourhoods, not its size squared.
 pub fn cooperate(fleet: &mut [Estimator], max_rounds: u32) -> Result<FleetOutcome, PaverError> {
     let ids: Vec<u32> = fleet.iter().map(|e| e.id()).collect();
     let index: HashMap<u32, usize> = ids.iter().enumerate().map(|(k, &id)| (id, k)).collect();
@@ -54,38 +64,80 @@ pub fn cooperate(fleet: &mut [Estimator], max_rounds: u32) -> Result<FleetOutcom
                 .collect()
         })
         .collect();
-    let mut changed = vec![true; fleet.len()];
+    // listeners[j]: the drones that refine with j's box.
+    let mut listeners: Vec<Vec<usize>> = vec![Vec::new(); fleet.len()];
+    for (k, nbrs) in nbr_index.iter().enumerate() {
+        for &j in nbrs {
+            listeners[j].push(k);
+        }
+    }
+    // The box each drone sends, as of the end of the last round (only a drone that refined
+    // can have a new one).
+    let mut sent: Vec<[Interval; 3]> = fleet.iter().map(|e| e.broadcast()).collect();
+    let mut changed: Vec<usize> = (0..fleet.len()).collect();
+    let mut woken = vec![false; fleet.len()];
     let mut outcome = FleetOutcome {
         messages: fleet.len(),
         ..Default::default()
     };
     loop {
-        if !changed.iter().any(|&c| c) {
+        if changed.is_empty() {
             return Ok(outcome);
         }
         if outcome.rounds >= max_rounds {
             outcome.truncated = true;
             return Ok(outcome);
         }
-        let boxes: Vec<[Interval; 3]> = fleet.iter().map(|e| e.broadcast()).collect();
-        let next: Vec<Result<bool, PaverError>> = fleet
-            .par_iter_mut()
-            .zip(nbr_index.par_iter())
-            .map(|(e, nbrs)| {
-                // Refine only if some neighbour moved; then with all neighbours' boxes at once.
-                if !nbrs.iter().any(|&j| changed[j]) {
-                    return Ok(false);
+        let mut active: Vec<usize> = Vec::new();
+        for &j in &changed {
+            for &k in &listeners[j] {
+                if !std::mem::replace(&mut woken[k], true) {
+                    active.push(k);
                 }
+            }
+        }
+        active.sort_unstable();
+        let mut work = disjoint_mut(fleet, &active);
+        let moved: Vec<Result<bool, PaverError>> = work
+            .par_iter_mut()
+            .map(|(k, e)| {
+                // With all neighbours' boxes at once.
                 let all: Vec<(u32, [Interval; 3])> =
-                    nbrs.iter().map(|&j| (ids[j], boxes[j])).collect();
+                    nbr_index[*k].iter().map(|&j| (ids[j], sent[j])).collect();
                 e.refine(&all)
             })
             .collect();
-        let next: Vec<bool> = next.into_iter().collect::<Result<_, _>>()?;
-        if next.iter().any(|&c| c) {
+        let mut next = Vec::new();
+        for ((k, e), m) in work.iter().zip(moved) {
+            woken[*k] = false;
+            sent[*k] = e.broadcast();
+            if m? {
+                next.push(*k);
+            }
+        }
+        if !next.is_empty() {
             outcome.rounds += 1;
-            outcome.messages += next.iter().filter(|&&c| c).count();
+            outcome.messages += next.len();
         }
         changed = next;
     }
+}
+
+/// `(k, &mut fleet[k])` for each `k` of `sorted` (strictly ascending), borrowed disjointly.
+fn disjoint_mut<'a>(
+    fleet: &'a mut [Estimator],
+    sorted: &[usize],
+) -> Vec<(usize, &'a mut Estimator)> {
+    let mut out = Vec::with_capacity(sorted.len());
+    let mut rest = fleet;
+    let mut start = 0;
+    for &k in sorted {
+        let (e, tail) = std::mem::take(&mut rest)[k - start..]
+            .split_first_mut()
+            .expect("indices within the fleet");
+        out.push((k, e));
+        rest = tail;
+        start = k + 1;
+    }
+    out
 }
