@@ -8,7 +8,7 @@
 //! [`Layout::Tiles`](crate::Layout::Tiles) the room is repeated as tiles (`simlayout.rs`),
 //! each with its drones, landmarks and base station placed as in a room of that many drones;
 //! a drone measures its range to every station within [`SimConfig::base_range_m`] (to every
-//! station without it).
+//! station without it), or to the [`SimConfig::max_base_ranges`] nearest of them.
 //!
 //! Noise: `value = truth + U(−b, b)`, interval `[value − b, value + b]` rounded outward and
 //! hulled with the truth (a no-op except at the last ulp), so **the truth is inside every
@@ -99,9 +99,11 @@ pub fn estimated_bytes(cfg: &SimConfig, ranges_per_epoch: usize) -> f64 {
     let tiling = Tiling::new(cfg);
     // Excursions are at most 0.5 m horizontally.
     let seen_tiles = tiling.tiles_within(cfg.max_view_m + 0.5) as f64;
-    let station_tiles = cfg.base_range_m.map_or(tiling.tiles() as f64, |r| {
-        tiling.tiles_within(r + 0.5) as f64
-    });
+    let station_tiles = (cfg.base_range_m)
+        .map_or(tiling.tiles() as f64, |r| {
+            tiling.tiles_within(r + 0.5) as f64
+        })
+        .min(cfg.max_base_ranges.map_or(f64::INFINITY, |m| m as f64));
     let n = cfg.drones as f64;
     bytes_of(
         cfg,
@@ -576,17 +578,25 @@ impl World<'_> {
                 true_uv: Some((tu, tv)),
             });
         }
-        let mut base_ranges = Vec::new();
-        for &s in &self.in_base_range[k] {
-            let truth = dist3(pose.position(), self.stations[s]);
-            if cfg.base_range_m.is_none_or(|r| truth <= r) {
-                base_ranges.push(BaseRange {
-                    station_id: s as i64,
-                    station: s,
-                    d: range(rng, faults, &cfg.faults, truth, b.base_dist),
-                });
-            }
+        let mut in_range: Vec<(f64, usize)> = (self.in_base_range[k].iter())
+            .map(|&s| (dist3(pose.position(), self.stations[s]), s))
+            .filter(|&(truth, _)| cfg.base_range_m.is_none_or(|r| truth <= r))
+            .collect();
+        if let Some(most) = cfg.max_base_ranges
+            && in_range.len() > most
+        {
+            // The nearest, then back in station order.
+            in_range.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            in_range.truncate(most);
+            in_range.sort_by_key(|&(_, s)| s);
         }
+        let base_ranges = (in_range.into_iter())
+            .map(|(truth, s)| BaseRange {
+                station_id: s as i64,
+                station: s,
+                d: range(rng, faults, &cfg.faults, truth, b.base_dist),
+            })
+            .collect();
         let compass = pose.yaw + uniform(rng, [-b.yaw_prior / 2.0, b.yaw_prior / 2.0]);
         let yaw = Interval::centered(compass, b.yaw_prior).convex_hull(Interval::point(pose.yaw));
         let [rx, ry, _] = self.priors[k];

@@ -67,6 +67,10 @@ pub struct SimConfig {
     /// station (written only when given).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub base_range_m: Option<f64>,
+    /// A drone ranges at most this many stations of those in range, the nearest in the epoch
+    /// (ties: the lower id); absent: all of them (written only when given).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_base_ranges: Option<usize>,
     /// Landmarks farther than this are not seen (m).
     pub max_view_m: f64,
     /// Landmarks with optical depth `Zc` below this are not seen (m).
@@ -123,7 +127,9 @@ fn is_default_tile_drones(n: &usize) -> bool {
 /// drones (homes about 2 m apart), about 8 neighbours per drone.
 pub const TILED_RADIO_RANGE_M: f64 = 3.5;
 /// Base-station range of [`SimConfig::tiled`] (m): every drone reaches its own tile's station
-/// (at most 4.75 m away in the default room), as every drone of the room reaches its one.
+/// (at most 4.75 m away in the default room), as every drone of the room reaches its one; of
+/// the stations in range it ranges the nearest ([`SimConfig::max_base_ranges`] 1), one range
+/// as in the room.
 pub const TILED_BASE_RANGE_M: f64 = 5.0;
 /// Camera range of [`SimConfig::tiled`] (m): a drone sees the landmarks of its own tile (at
 /// most 2.9 m away in the default room, all of them within 8 m as in the room) and none of
@@ -287,6 +293,7 @@ impl Default for SimConfig {
             base_station: [3.8, 0.2, 0.4],
             comm_range_m: 10.0,
             base_range_m: None,
+            max_base_ranges: None,
             max_view_m: 8.0,
             min_depth_m: 0.1,
             no_base_dist: Vec::new(),
@@ -324,6 +331,7 @@ impl SimConfig {
             layout: Layout::Tiles,
             comm_range_m: TILED_RADIO_RANGE_M,
             base_range_m: Some(TILED_BASE_RANGE_M),
+            max_base_ranges: Some(1),
             max_view_m: TILED_MAX_VIEW_M,
             ..self
         }
@@ -394,6 +402,13 @@ impl SimConfig {
         pos("comm_range_m", self.comm_range_m)?;
         if let Some(r) = self.base_range_m {
             pos("base_range_m", r)?;
+        }
+        if self.max_base_ranges == Some(0) {
+            return Err(ctx.invalid(
+                "max_base_ranges",
+                0,
+                "at least 1 (no_base_dist lists drones without any)",
+            ));
         }
         if self.tile_drones == 0 {
             return Err(ctx.invalid("tile_drones", 0, "at least one drone per tile"));

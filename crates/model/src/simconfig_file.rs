@@ -34,7 +34,7 @@ pub fn sim_config_from_json_str(text: &str, origin: &str) -> Result<SimConfig, D
 }
 
 /// The default config as JSON, with every field (also those a dataset file leaves out at
-/// their defaults: the faults, the layout, the tile size and the base range).
+/// their defaults: the faults, the layout, the tile size and the base ranges' limits).
 fn defaults() -> Value {
     let d = SimConfig::default();
     let mut v = serde_json::to_value(&d).expect("the config serializes");
@@ -45,6 +45,7 @@ fn defaults() -> Value {
     o.insert("layout".into(), layout);
     o.insert("tile_drones".into(), d.tile_drones.into());
     o.insert("base_range_m".into(), Value::Null);
+    o.insert("max_base_ranges".into(), Value::Null);
     v
 }
 

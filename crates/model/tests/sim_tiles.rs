@@ -54,13 +54,17 @@ fn a_large_tiled_fleet_keeps_the_local_world_of_the_room() {
             let (x0, y0) = ((tile % 10) as f64 * 4.0, (tile / 10) as f64 * 4.0);
             assert_eq!([d.prior.x.inf(), d.prior.y.inf()], [x0, y0]);
             assert!(d.prior.x.contains(p.x) && d.prior.y.contains(p.y));
-            // Its own tile's landmarks only, and its own tile's station among those in range.
+            // Its own tile's landmarks only, and one range, to the nearest station.
             assert!(d.image.iter().all(|o| o.landmark / 5 == tile), "drone {k}");
-            assert!(d.base_ranges.iter().any(|r| r.station == tile));
-            for r in &d.base_ranges {
-                let truth = dist3(p.position(), s.station_pos(r));
-                assert!(truth <= TILED_BASE_RANGE_M && r.d.contains(truth));
-            }
+            let [r] = d.base_ranges[..] else {
+                panic!("drone {k}: {:?}", d.base_ranges)
+            };
+            let truth = dist3(p.position(), s.station_pos(&r));
+            assert!(truth <= TILED_BASE_RANGE_M && r.d.contains(truth));
+            let nearest = (s.base_stations.iter())
+                .map(|b| dist3(p.position(), b.pos))
+                .fold(f64::INFINITY, f64::min);
+            assert_eq!(truth, nearest);
             for o in d.image.iter().filter(|_| !e.tracking_failure[k]) {
                 let (tu, tv) = o.true_uv.unwrap();
                 assert!(o.u.contains(tu) && o.v.contains(tv));
@@ -121,13 +125,14 @@ fn the_tiled_camera_range_keeps_every_landmark_of_the_tile_and_no_other() {
 #[test]
 fn the_config_file_reads_and_checks_the_layout_fields() {
     let cfg = sim_config_from_json_str(
-        r#"{"layout": "tiles", "tile_drones": 3, "base_range_m": 4.5}"#,
+        r#"{"layout": "tiles", "tile_drones": 3, "base_range_m": 4.5, "max_base_ranges": 2}"#,
         "c.json",
     )
     .unwrap();
+    assert_eq!((cfg.layout, cfg.tile_drones), (Layout::Tiles, 3));
     assert_eq!(
-        (cfg.layout, cfg.tile_drones, cfg.base_range_m),
-        (Layout::Tiles, 3, Some(4.5))
+        (cfg.base_range_m, cfg.max_base_ranges),
+        (Some(4.5), Some(2))
     );
     let default = sim_config_from_json_str("{}", "c.json").unwrap();
     assert_eq!(default, SimConfig::default());
@@ -135,6 +140,7 @@ fn the_config_file_reads_and_checks_the_layout_fields() {
         (r#"{"layout": "hexagons"}"#, "layout", "hexagons"),
         (r#"{"tile_drones": 0}"#, "tile_drones", "0"),
         (r#"{"base_range_m": -1}"#, "base_range_m", "-1"),
+        (r#"{"max_base_ranges": 0}"#, "max_base_ranges", "0"),
     ] {
         let err = sim_config_from_json_str(text, "c.json").unwrap_err();
         assert_eq!(err.path(), Some(path), "{err}");

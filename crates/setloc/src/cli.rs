@@ -185,7 +185,8 @@ pub struct SimSettings {
     pub radio_range: Option<f64>,
     /// Grow the world with the fleet: the room repeated as tiles of 4 drones, each with its
     /// landmarks and base station; radio range 3.5 m (about 8 neighbours per drone at any
-    /// fleet size; --radio-range overrides), base stations within 5 m, landmarks within 3.5 m.
+    /// fleet size; --radio-range overrides), a range to the nearest base station (within 5 m),
+    /// landmarks within 3.5 m (the tile's).
     #[arg(long)]
     pub scale_area: bool,
 }
