@@ -51,9 +51,14 @@ def main(manifest):
             g["bad"].append(int(r["n_bad_meas"] or 0))
             g["bad_rng"].append(int(r["n_bad_ranges"] or 0))
             g["wrong_box"].append(int(r["sent_wrong_box"] == "true"))
+            for c in ("n_true_alarms", "n_false_alarms", "n_missed_alarms"):
+                g[c].append(int(r.get(c) or 0))
+            g["own_t"].append(int(r.get("own_alarm_true") == "true"))
+            g["own_f"].append(int(r.get("own_alarm_true") == "false"))
+            g["own_m"].append(int(r.get("own_missed") == "true"))
     head = ["fleet", "rate", "mode", "seeds", "healthy: truth inside", "h.empty",
             "faulty: truth inside", "f.empty", "h.width m", "h.own w. m", "ms/drone",
-            "bad meas", "bad rng", "w.box"]
+            "bad meas", "bad rng", "w.box", "nbr alarms t/f/m", "own t/f/m"]
     rows = []
     for key in order:
         g = groups[key]
@@ -64,6 +69,8 @@ def main(manifest):
             pct(sum(g["f_in"]), sum(g["f_n"])), str(sum(g["f_empty"])),
             mean(g["h_w"]), mean(g["h_own_w"]), f"{sum(g['ms']) / max(len(g['ms']), 1):.1f}",
             str(sum(g["bad"])), str(sum(g["bad_rng"])), str(sum(g["wrong_box"])),
+            "/".join(str(sum(g[c])) for c in ("n_true_alarms", "n_false_alarms", "n_missed_alarms")),
+            "/".join(str(sum(g[c])) for c in ("own_t", "own_f", "own_m")),
         ])
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
     print("  ".join(h.rjust(w) for h, w in zip(head, widths)))
@@ -72,7 +79,10 @@ def main(manifest):
     print("\nhealthy: drone-epochs whose own measurements (those of the own solve: z, roll, pitch, "
           "priors, base range, image points) all hold their bounds; widths: mean max(wx, wy) after cooperation, and of the own domains "
           "before it; bad meas: own measurements outside their bounds; bad rng: inter-drone ranges "
-          "outside theirs (each counted at both ends); w.box: wrong boxes sent")
+          "outside theirs (each counted at both ends); w.box: wrong boxes sent; nbr alarms: suspected "
+          "neighbours whose box or distance misses the truth (t) or holds it (f), wrong neighbours not "
+          "suspected (m); own: own-tracker suspicions with a bad own measurement (t) or none (f), wrong "
+          "own domains kept unsuspected (m)")
 
 
 if __name__ == "__main__":

@@ -7,10 +7,11 @@
 //! are not: healthy containment below 100 % is damage done by the neighbours. The width cost
 //! of robustness is the healthy mean width against the own solves' (before cooperation).
 //!
-//! Detections (true and false alarms against the injected truth: `n_faulty_neighbours`,
-//! `sent_wrong_box`, the neighbours' `own_bounds_hold`) belong here as further columns once the
-//! cooperation reports them; a drone-epoch without a truth (`own_bounds_hold = None`) is
-//! counted in neither group.
+//! The detections of fault-tolerant cooperation are counted against the injected truth
+//! ([`crate::detections`]): suspicions of neighbours whose constraint is wrong (true alarms) or
+//! holds the truth (false alarms), wrong neighbours not suspected (missed), and likewise for a
+//! drone's suspicion of its own tracker. A drone-epoch without a truth
+//! (`own_bounds_hold = None`) is counted in neither group.
 
 use std::collections::BTreeMap;
 
@@ -47,6 +48,18 @@ pub struct FaultRow {
     pub sent_wrong_box: usize,
     /// Mean time per drone and epoch: own solve + share of the cooperation (ms).
     pub mean_ms: f64,
+    /// Suspicions of a neighbour whose constraint (box and distance) is wrong.
+    pub true_alarms: usize,
+    /// Suspicions of a neighbour whose constraint holds the truth.
+    pub false_alarms: usize,
+    /// Wrong neighbour constraints not suspected.
+    pub missed_alarms: usize,
+    /// Suspicions of the own tracker by a drone whose own measurements do not all hold.
+    pub own_true_alarms: usize,
+    /// Suspicions of the own tracker by a healthy drone.
+    pub own_false_alarms: usize,
+    /// Wrong non-empty own domains kept without suspicion.
+    pub own_missed: usize,
 }
 
 #[derive(Default)]
@@ -62,6 +75,12 @@ impl Sums {
         let row = &mut self.row;
         self.ms = (self.ms.0 + r.own_ms + r.coop_ms, self.ms.1 + 1);
         row.sent_wrong_box += usize::from(r.sent_wrong_box);
+        row.true_alarms += r.true_alarms.unwrap_or(0);
+        row.false_alarms += r.false_alarms.unwrap_or(0);
+        row.missed_alarms += r.missed_alarms.unwrap_or(0);
+        row.own_true_alarms += usize::from(r.own_alarm_true == Some(true));
+        row.own_false_alarms += usize::from(r.own_alarm_true == Some(false));
+        row.own_missed += usize::from(r.own_missed == Some(true));
         let contained = usize::from(r.coop.contains_truth == Some(true));
         let empty = usize::from(r.coop.boxes == 0);
         match r.own_bounds_hold {
@@ -156,7 +175,12 @@ mod tests {
             n_faulty_neighbours: Some(0),
             sent_wrong_box: holds == Some(true) && !inside,
             suspected_neighbours: Vec::new(),
-            suspects_own_tracker: false,
+            suspects_own_tracker: holds == Some(false),
+            true_alarms: Some(2),
+            false_alarms: Some(1),
+            missed_alarms: Some(usize::from(!inside)),
+            own_alarm_true: (holds == Some(false)).then_some(true),
+            own_missed: Some(holds == Some(true) && width.is_none()),
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),
@@ -191,6 +215,11 @@ mod tests {
         assert!((r.healthy_mean_width.unwrap() - 0.3).abs() < 1e-12);
         assert_eq!(r.healthy_own_mean_width, Some(1.0));
         assert_eq!((r.sent_wrong_box, r.mean_ms), (2, 1.5));
+        assert_eq!((r.true_alarms, r.false_alarms, r.missed_alarms), (12, 6, 3));
+        assert_eq!(
+            (r.own_true_alarms, r.own_false_alarms, r.own_missed),
+            (2, 0, 1)
+        );
         let r = t.row(1).unwrap();
         assert_eq!((r.healthy, r.healthy_containment, r.faulty), (0, None, 1));
     }

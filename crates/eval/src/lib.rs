@@ -19,6 +19,8 @@
 //!   dataset's truth) apart from the faulty ones.
 //! * [`truth`]: the ground truth of the faults per drone and fleet ([`fleet_truth`]: own
 //!   measurements outside their bounds, bad ranges, faulty neighbours, wrong boxes).
+//! * [`detections`]: the suspicions of fault-tolerant cooperation against the injected truth
+//!   ([`fleet_detections`]: true and false alarms, missed wrong neighbours, own tracker).
 //! * [`report`]: Table 1 as text, `table1.csv`, `table1.json`, `epochs.csv`; Table 2 as text,
 //!   `faults.csv`, `faults.json`.
 //!
@@ -40,6 +42,7 @@
 //! print!("{}", setloc_eval::report::table1_text(&table, ds.epochs.len(), &opts.coop));
 //! ```
 
+pub mod detections;
 mod error;
 pub mod faults;
 pub mod record;
@@ -49,6 +52,7 @@ pub mod select;
 pub mod table1;
 pub mod truth;
 
+pub use detections::{Detections, OwnFacts, fleet_detections};
 pub use error::EvalError;
 pub use faults::{FaultRow, FaultSummary};
 pub use record::{DomainEval, DroneEpoch};

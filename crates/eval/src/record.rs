@@ -124,6 +124,18 @@ pub struct DroneEpoch {
     /// This drone's image domain was refuted by its neighbours: it fell back to base distance
     /// plus neighbours (`setloc_coop::Estimator::suspects_own_tracker`).
     pub suspects_own_tracker: bool,
+    /// Detections against the injected truth ([`crate::detections`]): suspected neighbours
+    /// whose constraint (box and distance) is wrong; `None` without truth.
+    pub true_alarms: Option<usize>,
+    /// Suspected neighbours whose constraint holds the truth.
+    pub false_alarms: Option<usize>,
+    /// Neighbours with a wrong constraint that were not suspected.
+    pub missed_alarms: Option<usize>,
+    /// With `suspects_own_tracker`: whether its own measurements really fail (`None` if it did
+    /// not suspect its tracker).
+    pub own_alarm_true: Option<bool>,
+    /// A wrong non-empty own domain kept without suspecting the tracker.
+    pub own_missed: Option<bool>,
 }
 
 #[cfg(test)]

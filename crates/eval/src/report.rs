@@ -189,7 +189,7 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8}",
+        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14}",
         "",
         "healthy: truth inside",
         "empty",
@@ -198,12 +198,14 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
         "faulty: truth inside",
         "empty",
         "w.box",
-        "ms/drone"
+        "ms/drone",
+        "nbr alarms t/f/m",
+        "own t/f/m"
     );
     for r in &t.rows {
         let _ = writeln!(
             s,
-            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1}",
+            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14}",
             fleet_label(r.fleet),
             share(r.healthy_contained, r.healthy),
             r.healthy_empty,
@@ -212,13 +214,22 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
             share(r.faulty_contained, r.faulty),
             r.faulty_empty,
             r.sent_wrong_box,
-            r.mean_ms
+            r.mean_ms,
+            format!("{}/{}/{}", r.true_alarms, r.false_alarms, r.missed_alarms),
+            format!(
+                "{}/{}/{}",
+                r.own_true_alarms, r.own_false_alarms, r.own_missed
+            )
         );
     }
     let _ = writeln!(
         s,
         "\n(width: mean max(wx, wy) of the healthy non-empty domains after cooperation; own w.: \
-         of their own domains before it; w.box: drone-epochs that broadcast a wrong box)\n"
+         of their own domains before it; w.box: drone-epochs that broadcast a wrong box; nbr \
+         alarms: suspected neighbours whose box or distance misses the truth (t), suspected \
+         neighbours that hold it (f), wrong neighbours not suspected (m); own: suspicions of the \
+         own tracker by a drone with a bad own measurement (t) or none (f), wrong own domains \
+         kept unsuspected (m))\n"
     );
     s
 }
@@ -254,6 +265,7 @@ pub fn write_faults(
         "own_width": "the same for the healthy drone-epochs' own domains, before cooperation",
         "sent_wrong_box": "drone-epochs that broadcast a wrong position box (injected)",
         "time": "own solve + cooperation wall time / fleet size, ms",
+        "alarms": "true_alarms: suspected neighbours whose final broadcast box misses their true position or whose measured distance misses the true one; false_alarms: suspected neighbours whose constraint holds the truth; missed_alarms: wrong neighbour constraints (non-empty box) not suspected; own_true_alarms / own_false_alarms: drones suspecting their own tracker with / without a bad own measurement; own_missed: non-empty own domains without the truth kept unsuspected",
         "rows": &t.rows,
     });
     let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises") + "\n";
@@ -294,6 +306,14 @@ struct EpochRow {
     n_bad_ranges: Option<usize>,
     n_faulty_neighbours: Option<usize>,
     sent_wrong_box: bool,
+    // Detections against the truth (crate::detections), after the fault truth.
+    n_suspected: usize,
+    n_true_alarms: Option<usize>,
+    n_false_alarms: Option<usize>,
+    n_missed_alarms: Option<usize>,
+    suspects_own_tracker: bool,
+    own_alarm_true: Option<bool>,
+    own_missed: Option<bool>,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -332,6 +352,13 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             n_bad_ranges: r.n_bad_ranges,
             n_faulty_neighbours: r.n_faulty_neighbours,
             sent_wrong_box: r.sent_wrong_box,
+            n_suspected: r.suspected_neighbours.len(),
+            n_true_alarms: r.true_alarms,
+            n_false_alarms: r.false_alarms,
+            n_missed_alarms: r.missed_alarms,
+            suspects_own_tracker: r.suspects_own_tracker,
+            own_alarm_true: r.own_alarm_true,
+            own_missed: r.own_missed,
         })
         .map_err(err)?;
     }

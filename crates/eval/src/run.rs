@@ -9,6 +9,7 @@
 //! Epochs run in parallel (rayon); records come back in epoch order, so every statistic is
 //! independent of the thread count (timings aside).
 
+use crate::detections::{OwnFacts, fleet_detections};
 use crate::record::{DomainEval, DroneEpoch};
 use crate::select::sub_fleet;
 use crate::truth::fleet_truth;
@@ -102,9 +103,18 @@ pub fn evaluate_epoch(
         let fleet_failure = (0..k).any(failed);
         // the ranges of the sub-fleet only: a drone outside it is no neighbour here
         let truths = fleet_truth(epoch, &sub);
+        let facts: Vec<OwnFacts> = (0..k)
+            .map(|i| {
+                let truth = sub.drones[i].true_pose.as_ref();
+                let hold = truths[i].bad_own.map(|n| n == 0);
+                OwnFacts::of(&own[i], truth, epoch.broadcast_offset(i), hold)
+            })
+            .collect();
+        let detections = fleet_detections(&sub, &fleet, &facts);
         for (i, (e, d)) in fleet.iter().zip(&own).enumerate() {
             let truth = sub.drones[i].true_pose.as_ref();
             let faults = truths[i];
+            let det = detections[i];
             out.records.push(DroneEpoch {
                 fleet: k,
                 epoch: index,
@@ -127,6 +137,11 @@ pub fn evaluate_epoch(
                 rounds: outcome.rounds,
                 suspected_neighbours: e.suspected_neighbours().to_vec(),
                 suspects_own_tracker: e.suspects_own_tracker(),
+                true_alarms: det.true_alarms,
+                false_alarms: det.false_alarms,
+                missed_alarms: det.missed,
+                own_alarm_true: det.own_alarm_true,
+                own_missed: det.own_missed,
             });
         }
         if keep {

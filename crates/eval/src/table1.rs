@@ -211,6 +211,11 @@ mod tests {
             rounds: 1,
             suspected_neighbours: vec![],
             suspects_own_tracker: false,
+            true_alarms: None,
+            false_alarms: None,
+            missed_alarms: None,
+            own_alarm_true: None,
+            own_missed: None,
         }
     }
 

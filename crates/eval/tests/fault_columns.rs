@@ -176,3 +176,52 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
     let text = report::faults_text(&t2, ds.epochs.len());
     assert!(text.starts_with("Table 2: fault summary"), "{text}");
 }
+
+/// With one wrong neighbour tolerated, the detection columns of `epochs.csv` split every
+/// suspicion into a true or a false alarm, and Table 2 sums them.
+#[test]
+fn detection_columns_split_the_suspicions_and_table_2_sums_them() {
+    let ds = faulty_dataset();
+    let coop = CoopOptions {
+        solve: SolveOptions {
+            eps: 0.1,
+            yaw_eps: 0.1,
+            ..Default::default()
+        },
+        max_faulty_neighbours: setloc_coop::FaultyNeighbours::Fixed(1),
+        ..Default::default()
+    };
+    let opts = EvalOptions {
+        coop,
+        fleet_sizes: vec![4],
+        snapshots: vec![],
+    };
+    let ev = evaluate_dataset(&ds, &opts, &|| ()).unwrap();
+    let dir = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join("detection_columns");
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv =
+        std::fs::read_to_string(report::write_epochs_csv(&dir, &ev.records).unwrap()).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let num = |r: &[&str], c: &str| r[col(c)].parse::<usize>().unwrap();
+    let mut sums = [0usize; 4]; // suspected, true, false, missed
+    for l in lines {
+        let r: Vec<&str> = l.split(',').collect();
+        let (s, t, f) = (
+            num(&r, "n_suspected"),
+            num(&r, "n_true_alarms"),
+            num(&r, "n_false_alarms"),
+        );
+        assert_eq!(s, t + f, "{l}");
+        for (sum, v) in sums.iter_mut().zip([s, t, f, num(&r, "n_missed_alarms")]) {
+            *sum += v;
+        }
+    }
+    assert!(sums[1] > 0, "no true alarm in a faulty flight: {sums:?}");
+    let row = FaultSummary::from_records(&ev.records).rows[0].clone();
+    assert_eq!(
+        [row.true_alarms, row.false_alarms, row.missed_alarms],
+        [sums[1], sums[2], sums[3]]
+    );
+}
