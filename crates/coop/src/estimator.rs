@@ -64,6 +64,17 @@ pub struct Estimator {
     tolerated: usize,
 }
 
+/// True if a pass shrank the position part `(x, y)` of a box by more than 0.1 % of its width
+/// in some dimension: the refine loops stop on this. The distances move the position only; a
+/// test on the widest dimension (yaw, in radians wider than the position in metres) saw no
+/// change and stopped after the first pass.
+pub(crate) fn position_shrank(before: &IntervalBox, after: &IntervalBox) -> bool {
+    [dims::X, dims::Y].into_iter().any(|d| {
+        let w = before[d].wid();
+        w - after[d].wid() > 1e-3 * w
+    })
+}
+
 impl Estimator {
     /// The estimator of drone number `index` of `scn`, starting from its own `domain`.
     /// `tol` (m) is the smallest bound movement that counts as a change worth re-sending.
@@ -267,7 +278,7 @@ impl Estimator {
                 if let Some(o) = own.as_mut() {
                     o.contract(b);
                 }
-                if b.is_empty() || before.max_wid() - b.max_wid() <= 1e-3 * before.max_wid() {
+                if b.is_empty() || !position_shrank(&before, b) {
                     break;
                 }
             }

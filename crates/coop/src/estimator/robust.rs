@@ -2,7 +2,7 @@
 //! intersection ([`CtcQInter`]), then the drone's own constraints; detection of the neighbours
 //! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
 
-use super::{Estimator, Neighbour, OwnConstraints, Refinement};
+use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
 use crate::FaultyNeighbours;
 use setloc_ctc::{Contractor, CtcFixpoint, CtcQInter, MaxOutliers, PaverError};
 use setloc_interval::{Interval, IntervalBox};
@@ -162,7 +162,7 @@ impl Estimator {
                 if let Some(o) = own.as_mut() {
                     o.contract(b);
                 }
-                if b.is_empty() || before.max_wid() - b.max_wid() <= 1e-3 * before.max_wid() {
+                if b.is_empty() || !position_shrank(&before, b) {
                     break;
                 }
             }
