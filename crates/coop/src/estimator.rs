@@ -108,10 +108,7 @@ impl Estimator {
     /// Tolerates `f` wrong neighbours (default `Fixed(0)`: the paper's method).
     pub fn with_faulty_neighbours(mut self, f: FaultyNeighbours) -> Self {
         self.faulty = f;
-        self.tolerated = match f {
-            FaultyNeighbours::Fixed(q) => q,
-            FaultyNeighbours::Auto => 0,
-        };
+        self.tolerated = f.tolerance(self.neighbours.len()).unwrap_or(0);
         self
     }
 
@@ -136,8 +133,9 @@ impl Estimator {
         self.suspects_own
     }
 
-    /// The number of wrong neighbours the final domain tolerates: `q` with `Fixed(q)`, the
-    /// largest q any refinement needed with `Auto`.
+    /// The number of wrong neighbours the final domain tolerates: `q` with `Fixed(q)`,
+    /// `⌊p·m/100⌋` of its `m` neighbours with `Percent(p)`, the largest q any refinement needed
+    /// with `Auto`.
     pub fn faulty_neighbours_tolerated(&self) -> usize {
         self.tolerated
     }

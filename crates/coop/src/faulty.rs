@@ -14,12 +14,46 @@ use std::str::FromStr;
 pub enum FaultyNeighbours {
     /// Exactly this many tolerated (0: the plain intersection of every neighbour, the default).
     Fixed(usize),
+    /// This percentage of the drone's neighbours (those with a measured distance), rounded
+    /// down: `⌊p·m/100⌋` of its `m` neighbours. A large fleet, where every drone ranges to
+    /// dozens of others, meets wrong neighbours in proportion to their number; a fixed count
+    /// is then either too small or, for a small fleet, all of them.
+    Percent(u8),
     /// Per refinement, the smallest q for which the domain stays non-empty (GOMNE-style). A
     /// drone whose own domain came from its image tries q up to half its neighbours; if more
     /// than half disagree with it, it suspects its own tracker (see
     /// [`crate::Estimator::suspects_own_tracker`]) and then tries every q. This adapts to the
     /// data but guarantees nothing: a wrong box consistent with the domain is used at q = 0.
     Auto,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_display_and_tolerance() {
+        for (s, f) in [
+            ("0", FaultyNeighbours::Fixed(0)),
+            ("3", FaultyNeighbours::Fixed(3)),
+            ("auto", FaultyNeighbours::Auto),
+            ("40%", FaultyNeighbours::Percent(40)),
+            ("100%", FaultyNeighbours::Percent(100)),
+        ] {
+            assert_eq!(s.parse::<FaultyNeighbours>(), Ok(f));
+            assert_eq!(f.to_string(), s);
+        }
+        for bad in ["-1", "1.5", "101%", "-5%", "x%", "%", ""] {
+            let e = bad.parse::<FaultyNeighbours>().unwrap_err();
+            assert!(e.contains(&format!("`{bad}`")), "{e}");
+        }
+        let p = FaultyNeighbours::Percent(40);
+        assert_eq!([p.tolerance(3), p.tolerance(99)], [Some(1), Some(39)]);
+        assert_eq!(p.tolerance(2), Some(0));
+        assert_eq!(FaultyNeighbours::Auto.tolerance(9), None);
+        assert_eq!(FaultyNeighbours::Auto.guaranteed(9), 0);
+        assert_eq!(FaultyNeighbours::Fixed(2).guaranteed(1), 2);
+    }
 }
 
 /// `Fixed(0)`: the paper's method.
@@ -34,12 +68,31 @@ impl FaultyNeighbours {
     pub fn is_plain(self) -> bool {
         self == FaultyNeighbours::Fixed(0)
     }
+
+    /// The number of wrong neighbours tolerated by a drone with `m` neighbours: `q`, or
+    /// `⌊p·m/100⌋`; `None` for `Auto` (searched per refinement).
+    pub fn tolerance(self, m: usize) -> Option<usize> {
+        match self {
+            FaultyNeighbours::Fixed(q) => Some(q),
+            FaultyNeighbours::Percent(p) => Some(usize::from(p) * m / 100),
+            FaultyNeighbours::Auto => None,
+        }
+    }
+
+    /// The number of wrong neighbours under which a drone with `m` neighbours is guaranteed
+    /// to keep its truth (its own domain holding it): the tolerance, and 0 for `Auto` (with
+    /// no wrong neighbour `Auto` keeps q = 0; with one, a lie consistent with the domain is
+    /// used at q = 0).
+    pub fn guaranteed(self, m: usize) -> usize {
+        self.tolerance(m).unwrap_or(0)
+    }
 }
 
 impl fmt::Display for FaultyNeighbours {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             FaultyNeighbours::Fixed(q) => write!(f, "{q}"),
+            FaultyNeighbours::Percent(p) => write!(f, "{p}%"),
             FaultyNeighbours::Auto => f.write_str("auto"),
         }
     }
@@ -48,14 +101,26 @@ impl fmt::Display for FaultyNeighbours {
 impl FromStr for FaultyNeighbours {
     type Err = String;
 
-    /// `auto`, or a non-negative integer.
+    /// `auto`, a non-negative integer, or a percentage `P%` (an integer 0 to 100).
     fn from_str(s: &str) -> Result<Self, String> {
         let t = s.trim();
         if t.eq_ignore_ascii_case("auto") {
             return Ok(FaultyNeighbours::Auto);
         }
+        if let Some(p) = t.strip_suffix('%') {
+            return match p.trim().parse::<u8>() {
+                Ok(p) if p <= 100 => Ok(FaultyNeighbours::Percent(p)),
+                _ => Err(format!(
+                    "`{s}`: a percentage of the neighbours must be an integer from 0% to 100%"
+                )),
+            };
+        }
         t.parse::<usize>()
             .map(FaultyNeighbours::Fixed)
-            .map_err(|_| format!("`{s}`: expected `auto` or a non-negative integer"))
+            .map_err(|_| {
+                format!(
+                    "`{s}`: expected `auto`, a non-negative integer or a percentage such as `30%`"
+                )
+            })
     }
 }

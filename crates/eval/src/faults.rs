@@ -60,6 +60,14 @@ pub struct FaultRow {
     pub own_false_alarms: usize,
     /// Wrong non-empty own domains kept without suspicion.
     pub own_missed: usize,
+    /// Drone-epochs for which the stated assumption of the guarantee holds
+    /// ([`crate::guarantee`]).
+    pub guaranteed: usize,
+    /// Of those, final domains containing the truth (all of them, by the guarantee).
+    pub guaranteed_contained: usize,
+    /// Healthy drone-epochs outside the assumption (too many untrusted neighbours, or an own
+    /// solve that fell back or used too small a q).
+    pub healthy_unguaranteed: usize,
 }
 
 #[derive(Default)]
@@ -81,6 +89,12 @@ impl Sums {
         row.own_true_alarms += usize::from(r.own_alarm_true == Some(true));
         row.own_false_alarms += usize::from(r.own_alarm_true == Some(false));
         row.own_missed += usize::from(r.own_missed == Some(true));
+        if r.guaranteed == Some(true) {
+            row.guaranteed += 1;
+            row.guaranteed_contained += usize::from(r.coop.contains_truth == Some(true));
+        }
+        row.healthy_unguaranteed +=
+            usize::from(r.own_bounds_hold == Some(true) && r.guaranteed != Some(true));
         let contained = usize::from(r.coop.contains_truth == Some(true));
         let empty = usize::from(r.coop.boxes == 0);
         match r.own_bounds_hold {
@@ -181,6 +195,8 @@ mod tests {
             missed_alarms: Some(usize::from(!inside)),
             own_alarm_true: (holds == Some(false)).then_some(true),
             own_missed: Some(holds == Some(true) && width.is_none()),
+            own_covered: holds,
+            guaranteed: holds.map(|h| h && inside),
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),

@@ -21,6 +21,8 @@
 //!   measurements outside their bounds, bad ranges, faulty neighbours, wrong boxes).
 //! * [`detections`]: the suspicions of fault-tolerant cooperation against the injected truth
 //!   ([`fleet_detections`]: true and false alarms, missed wrong neighbours, own tracker).
+//! * [`guarantee`]: the stated assumption of the cooperation's guarantee, checked per
+//!   drone-epoch against the truth ([`fleet_guarantee`], [`own_covered`]).
 //! * [`report`]: Table 1 as text, `table1.csv`, `table1.json`, `epochs.csv`; Table 2 as text,
 //!   `faults.csv`, `faults.json`.
 //!
@@ -45,6 +47,7 @@
 pub mod detections;
 mod error;
 pub mod faults;
+pub mod guarantee;
 pub mod record;
 pub mod report;
 pub mod run;
@@ -55,6 +58,7 @@ pub mod truth;
 pub use detections::{Detections, OwnFacts, fleet_detections};
 pub use error::EvalError;
 pub use faults::{FaultRow, FaultSummary};
+pub use guarantee::{fleet_guarantee, own_covered};
 pub use record::{DomainEval, DroneEpoch};
 pub use run::{
     DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,

@@ -136,6 +136,12 @@ pub struct DroneEpoch {
     pub own_alarm_true: Option<bool>,
     /// A wrong non-empty own domain kept without suspecting the tracker.
     pub own_missed: Option<bool>,
+    /// The own domain is covered by its solve's assumption: the unrelaxed measurements hold
+    /// and at most the q it used of the others are wrong ([`crate::guarantee`]).
+    pub own_covered: Option<bool>,
+    /// The stated assumption of the cooperation's guarantee holds for this drone-epoch
+    /// ([`crate::guarantee`]): its final domain must then hold the truth.
+    pub guaranteed: Option<bool>,
 }
 
 #[cfg(test)]

@@ -189,7 +189,7 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14}",
+        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>10}",
         "",
         "healthy: truth inside",
         "empty",
@@ -200,12 +200,14 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
         "w.box",
         "ms/drone",
         "nbr alarms t/f/m",
-        "own t/f/m"
+        "own t/f/m",
+        "guaranteed: truth inside",
+        "h. outside"
     );
     for r in &t.rows {
         let _ = writeln!(
             s,
-            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14}",
+            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>10}",
             fleet_label(r.fleet),
             share(r.healthy_contained, r.healthy),
             r.healthy_empty,
@@ -219,7 +221,9 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
             format!(
                 "{}/{}/{}",
                 r.own_true_alarms, r.own_false_alarms, r.own_missed
-            )
+            ),
+            share(r.guaranteed_contained, r.guaranteed),
+            r.healthy_unguaranteed
         );
     }
     let _ = writeln!(
@@ -229,7 +233,11 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
          alarms: suspected neighbours whose box or distance misses the truth (t), suspected \
          neighbours that hold it (f), wrong neighbours not suspected (m); own: suspicions of the \
          own tracker by a drone with a bad own measurement (t) or none (f), wrong own domains \
-         kept unsuspected (m))\n"
+         kept unsuspected (m); guaranteed: drone-epochs under the guarantee's assumption — its \
+         own solve's unrelaxed measurements hold and at most its q of the others fail, and at \
+         most its tolerated number of neighbours have a bad distance or are not themselves \
+         guaranteed senders of their true box — all must hold the truth; h. outside: healthy \
+         drone-epochs for which that assumption fails)\n"
     );
     s
 }
@@ -265,6 +273,9 @@ pub fn write_faults(
         "own_width": "the same for the healthy drone-epochs' own domains, before cooperation",
         "sent_wrong_box": "drone-epochs that broadcast a wrong position box (injected)",
         "time": "own solve + cooperation wall time / fleet size, ms",
+        "max_outliers": coop.solve.max_outliers.to_string(),
+        "max_faulty_neighbours": coop.max_faulty_neighbours.to_string(),
+        "assumption": "guaranteed: the drone's own measurements that no solve relaxes (z, roll, pitch, priors) hold, at most the q its own solve used (max_outliers, or the q auto found) of its image points and base range are wrong (after a base-only fallback: the base range holds), and at most its tolerated number of wrong neighbours (max_faulty_neighbours of its neighbour count; 0 with auto) have a distance outside its bound or are not trusted senders (a trusted sender is guaranteed itself and broadcasts its true box, the largest such set). Under this assumption the final domain holds the truth; guaranteed_contained must equal guaranteed. healthy_unguaranteed: healthy drone-epochs for which it fails",
         "alarms": "true_alarms: suspected neighbours whose final broadcast box misses their true position or whose measured distance misses the true one; false_alarms: suspected neighbours whose constraint holds the truth; missed_alarms: wrong neighbour constraints (non-empty box) not suspected; own_true_alarms / own_false_alarms: drones suspecting their own tracker with / without a bad own measurement; own_missed: non-empty own domains without the truth kept unsuspected",
         "rows": &t.rows,
     });
@@ -314,6 +325,9 @@ struct EpochRow {
     suspects_own_tracker: bool,
     own_alarm_true: Option<bool>,
     own_missed: Option<bool>,
+    // The guarantee's assumption (crate::guarantee).
+    own_covered: Option<bool>,
+    guaranteed: Option<bool>,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -359,6 +373,8 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             suspects_own_tracker: r.suspects_own_tracker,
             own_alarm_true: r.own_alarm_true,
             own_missed: r.own_missed,
+            own_covered: r.own_covered,
+            guaranteed: r.guaranteed,
         })
         .map_err(err)?;
     }

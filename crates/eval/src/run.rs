@@ -10,6 +10,7 @@
 //! independent of the thread count (timings aside).
 
 use crate::detections::{OwnFacts, fleet_detections};
+use crate::guarantee::{fleet_guarantee, own_covered};
 use crate::record::{DomainEval, DroneEpoch};
 use crate::select::sub_fleet;
 use crate::truth::fleet_truth;
@@ -111,6 +112,15 @@ pub fn evaluate_epoch(
             })
             .collect();
         let detections = fleet_detections(&sub, &fleet, &facts);
+        let covered: Vec<Option<bool>> = (0..k).map(|i| own_covered(&own[i], &truths[i])).collect();
+        let wrong_box: Vec<bool> = truths.iter().map(|t| t.sent_wrong_box).collect();
+        let guaranteed = fleet_guarantee(
+            &sub,
+            &fleet,
+            opts.coop.max_faulty_neighbours,
+            &covered,
+            &wrong_box,
+        );
         for (i, (e, d)) in fleet.iter().zip(&own).enumerate() {
             let truth = sub.drones[i].true_pose.as_ref();
             let faults = truths[i];
@@ -142,6 +152,8 @@ pub fn evaluate_epoch(
                 missed_alarms: det.missed,
                 own_alarm_true: det.own_alarm_true,
                 own_missed: det.own_missed,
+                own_covered: covered[i],
+                guaranteed: guaranteed[i],
             });
         }
         if keep {

@@ -216,6 +216,8 @@ mod tests {
             missed_alarms: None,
             own_alarm_true: None,
             own_missed: None,
+            own_covered: None,
+            guaranteed: None,
         }
     }
 

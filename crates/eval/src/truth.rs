@@ -16,6 +16,10 @@ use setloc_model::{Epoch, Scenario};
 pub struct DroneTruth {
     /// Own measurements outside their bounds.
     pub bad_own: Option<usize>,
+    /// Of those, the ones no solve relaxes (z, roll, pitch, the priors: the initial box).
+    pub bad_fixed: Option<usize>,
+    /// The range to the base is outside its bound.
+    pub bad_base: Option<bool>,
     /// Its ranges to drones of the fleet outside their bounds.
     pub bad_ranges: Option<usize>,
     /// Neighbours in the fleet (with a measured range) that are faulty for it.
@@ -61,10 +65,18 @@ pub fn fleet_truth(epoch: &Epoch, sub: &Scenario) -> Vec<DroneTruth> {
                 faulty.dedup();
                 Some(faulty.len())
             });
+            let fixed = |m: &&Measurement| {
+                !matches!(
+                    m,
+                    Measurement::InterDist(_) | Measurement::Image(_) | Measurement::BaseDist
+                )
+            };
             DroneTruth {
                 bad_own: b
                     .as_ref()
                     .map(|b| b.iter().filter(|m| !is_range(m)).count()),
+                bad_fixed: b.as_ref().map(|b| b.iter().filter(fixed).count()),
+                bad_base: b.as_ref().map(|b| b.contains(&Measurement::BaseDist)),
                 bad_ranges: b.as_ref().map(|b| b.iter().filter(|m| is_range(m)).count()),
                 faulty_neighbours,
                 sent_wrong_box: wrong_box[i],

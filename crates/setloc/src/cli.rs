@@ -118,9 +118,10 @@ pub struct SolverArgs {
     /// Wrong neighbours (a box missing its drone, a range beyond its bound) each drone
     /// tolerates in cooperation: it keeps the poses consistent with all but Q of its
     /// neighbours, reports those inconsistent with its domain, and falls back to base distance
-    /// plus neighbours when more than Q disagree with its image. `auto`: per refinement the
-    /// smallest Q that keeps the domain non-empty. 0: the paper's method.
-    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
+    /// plus neighbours when more than Q disagree with its image. `P%`: Q is P percent of the
+    /// drone's neighbours, rounded down. `auto`: per refinement the smallest Q that keeps the
+    /// domain non-empty. 0: the paper's method.
+    #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
 }
 
@@ -301,8 +302,9 @@ pub struct DemoArgs {
     /// How many of each drone's own measurements may be wrong (`Q` or `auto`, as for `solve`).
     #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
     pub max_outliers: MaxOutliers,
-    /// Wrong neighbours each drone tolerates in cooperation, as for `solve`.
-    #[arg(long, value_name = "Q|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
+    /// Wrong neighbours each drone tolerates in cooperation (`Q`, `P%` or `auto`), as for
+    /// `solve`.
+    #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
     /// No progress bar.
     #[arg(long, short)]

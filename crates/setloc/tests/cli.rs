@@ -374,7 +374,7 @@ fn inconsistent_data_exit_1_with_result() {
 #[test]
 fn bad_max_faulty_neighbours_exit_2_and_name_the_value() {
     let scn = shared("coop_scenario.json");
-    for bad in ["x", "-1", "1.5", ""] {
+    for bad in ["x", "-1", "1.5", "", "101%", "-5%", "0.3%"] {
         for cmd in [
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],

@@ -3,7 +3,6 @@
 //! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
 
 use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
-use crate::FaultyNeighbours;
 use setloc_ctc::{Contractor, CtcFixpoint, CtcQInter, MaxOutliers, PaverError};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::DomainStatus;
@@ -21,8 +20,10 @@ impl Estimator {
         known: &[(Neighbour, [Interval; 3])],
     ) -> Result<(), PaverError> {
         let m = known.len();
-        let flags = match self.faulty {
-            FaultyNeighbours::Fixed(q) => {
+        // A fixed tolerance counts all the drone's neighbours, not only those heard in this
+        // refinement: the q stays the same whichever boxes arrive (the actors may deliver a few).
+        let flags = match self.faulty.tolerance(self.neighbours.len()) {
+            Some(q) => {
                 let mut flags = self.relaxed_step(known, q)?;
                 if self.domain.paving.is_empty() && self.domain.status == DomainStatus::Ok {
                     self.fall_back()?;
@@ -30,7 +31,7 @@ impl Estimator {
                 }
                 flags
             }
-            FaultyNeighbours::Auto => {
+            None => {
                 // Tolerating more than half of the neighbours would let a majority overrule
                 // the image: beyond that the image is the suspect.
                 let ceiling = if self.domain.status == DomainStatus::Ok {

@@ -1,0 +1,108 @@
+//! The guarantee of fault-tolerant cooperation exactly under its stated assumption
+//! (`setloc_eval::guarantee`): on simulated flights with wrong associations, NLOS ranges and
+//! wrong boxes, every drone-epoch the assumption covers holds its truth after cooperation, in
+//! every mode (own q = 0, 1, auto; neighbours 0, 1, a percentage, auto). The assumption is
+//! not vacuous (most healthy drone-epochs meet it at these rates) and not loose: without
+//! protection, healthy drones lose their truth, each of them outside the assumption.
+
+use setloc_coop::{CoopOptions, FaultyNeighbours};
+use setloc_eval::{DroneEpoch, EvalOptions, evaluate_dataset};
+use setloc_model::csp::{MaxOutliers, SolveOptions};
+use setloc_model::{Dataset, FaultConfig, SimConfig, simulate};
+
+fn dataset(drones: usize, seed: u64) -> Dataset {
+    simulate(&SimConfig {
+        drones,
+        duration_s: 2.0,
+        seed,
+        faults: FaultConfig {
+            wrong_association_rate: 0.1,
+            nlos_rate: 0.1,
+            wrong_box_rate: 0.1,
+            ..FaultConfig::default()
+        },
+        ..SimConfig::default()
+    })
+    .unwrap()
+}
+
+fn records(ds: &Dataset, own: MaxOutliers, nbrs: FaultyNeighbours) -> Vec<DroneEpoch> {
+    let coop = CoopOptions {
+        solve: SolveOptions {
+            eps: 0.05,
+            yaw_eps: 0.05,
+            max_outliers: own,
+            ..Default::default()
+        },
+        max_faulty_neighbours: nbrs,
+        ..Default::default()
+    };
+    let k = ds.epochs[0].scenario.drones.len();
+    let opts = EvalOptions {
+        coop,
+        fleet_sizes: vec![k],
+        snapshots: vec![],
+    };
+    evaluate_dataset(ds, &opts, &|| ()).unwrap().records
+}
+
+#[test]
+fn every_guaranteed_drone_epoch_holds_its_truth() {
+    let modes = [
+        (MaxOutliers::Fixed(0), FaultyNeighbours::Fixed(0)),
+        (MaxOutliers::Fixed(1), FaultyNeighbours::Fixed(1)),
+        (MaxOutliers::Auto, FaultyNeighbours::Percent(50)),
+        (MaxOutliers::Fixed(1), FaultyNeighbours::Auto),
+    ];
+    let mut covered = [0; 4]; // guaranteed drone-epochs per mode
+    for (drones, seed) in [(4, 1), (4, 2), (4, 3), (10, 4)] {
+        let ds = dataset(drones, seed);
+        for (m, &(own, nbrs)) in modes.iter().enumerate() {
+            let recs = records(&ds, own, nbrs);
+            let healthy = recs.iter().filter(|r| r.own_bounds_hold == Some(true));
+            let guaranteed: Vec<&DroneEpoch> =
+                recs.iter().filter(|r| r.guaranteed == Some(true)).collect();
+            eprintln!(
+                "{drones} drones, seed {seed}, own {own}, nbrs {nbrs}: {} guaranteed of {} \
+                 ({} healthy)",
+                guaranteed.len(),
+                recs.len(),
+                healthy.count()
+            );
+            for r in &guaranteed {
+                assert_eq!(
+                    r.coop.contains_truth,
+                    Some(true),
+                    "{drones} drones seed {seed} own {own} nbrs {nbrs}: epoch {} drone {} \
+                     guaranteed but lost its truth",
+                    r.epoch,
+                    r.id
+                );
+            }
+            covered[m] += guaranteed.len();
+        }
+    }
+    assert!(
+        covered.iter().all(|&n| n >= 10),
+        "the assumption covers too little to test: {covered:?}"
+    );
+}
+
+#[test]
+fn without_protection_healthy_drones_lose_their_truth_outside_the_assumption() {
+    let (mut lost, mut lost_guaranteed) = (0, 0);
+    for seed in 1..=3 {
+        let ds = dataset(4, seed);
+        for r in records(&ds, MaxOutliers::Fixed(0), FaultyNeighbours::Fixed(0)) {
+            if r.own_bounds_hold == Some(true) && r.coop.contains_truth == Some(false) {
+                lost += 1;
+                lost_guaranteed += usize::from(r.guaranteed == Some(true));
+            }
+        }
+    }
+    assert!(
+        lost > 0,
+        "no healthy drone lost its truth without protection"
+    );
+    assert_eq!(lost_guaranteed, 0);
+}
