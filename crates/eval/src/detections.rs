@@ -8,9 +8,10 @@
 //! (its own domain's, before cooperation) and its final one: a domain only shrinks, except
 //! when a drone suspects its own tracker and restarts from its base range — then its first
 //! box may be wrong and its final one right, and a suspicion of the first is a true alarm.
-//! (A box that shrinks from right to wrong and is then replaced by a right one again would
-//! turn a true alarm into a false one: not seen in the tests.) A neighbour that never sent a
-//! non-empty box (both empty) is neither suspected nor missed.
+//! A neighbour whose domain ended empty (it lost the truth on the way) or fell back, with a
+//! right first and last box, sent boxes in between that cannot be judged: it is *unclear*,
+//! neither alarm nor miss (and counts as wrong for [`crate::guarantee::local_guarantee`]). A
+//! neighbour that never sent a non-empty box is neither suspected nor missed.
 //!
 //! A drone's suspicion of its **own** tracker is a true alarm when its own measurements do not
 //! all hold their bounds, a false one when they do; it is *missed* when the drone kept a
@@ -29,6 +30,8 @@ pub struct Detections {
     pub false_alarms: Option<usize>,
     /// Neighbours with a wrong constraint that were not suspected.
     pub missed: Option<usize>,
+    /// Neighbours whose boxes cannot be judged from the first and last (suspected or not).
+    pub unclear: Option<usize>,
     /// The drone suspected its own tracker and its own measurements do not all hold (`true`)
     /// or do (`false`); `None` if it did not suspect it (or without truth).
     pub own_alarm_true: Option<bool>,
@@ -38,6 +41,39 @@ pub struct Detections {
 
 fn contains(b: &[Interval; 3], p: [f64; 3]) -> bool {
     b.iter().zip(p).all(|(i, x)| i.contains(x))
+}
+
+fn is_empty(b: &[Interval; 3]) -> bool {
+    b.iter().any(|i| i.is_empty())
+}
+
+/// What a drone's boxes over the rounds were, judged from the first and the last.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Sent {
+    /// Nothing usable (an empty own domain).
+    Nothing,
+    /// Every box held the truth: the first and the last did, and the domain only shrank
+    /// in between (no fallback).
+    Right,
+    /// A box sent (the first or the last) missed the truth.
+    Wrong,
+    /// The first box held the truth and the boxes in between are unknown: the domain ended
+    /// empty (it lost the truth on the way) or was replaced by a fallback.
+    Unclear,
+}
+
+fn judge(first: &[Interval; 3], last: &[Interval; 3], fell_back: bool, t: [f64; 3]) -> Sent {
+    if is_empty(first) {
+        return Sent::Nothing; // a domain never grows back from empty
+    }
+    if !contains(first, t) || (!is_empty(last) && !contains(last, t)) {
+        return Sent::Wrong;
+    }
+    if is_empty(last) || fell_back {
+        Sent::Unclear
+    } else {
+        Sent::Right
+    }
 }
 
 /// What is known of one drone before cooperation, for [`fleet_detections`].
@@ -89,21 +125,17 @@ pub fn fleet_detections(
         .iter()
         .map(|d| d.true_pose.map(|p| p.position()))
         .collect();
-    // Per drone: did every box it sent hold its true position? `None`: it never sent a
-    // non-empty box (both empty), or no truth.
-    let box_holds: Vec<Option<bool>> = fleet
+    let sent: Vec<Option<Sent>> = fleet
         .iter()
         .zip(&truth)
         .zip(facts)
         .map(|((e, t), f)| {
-            let sent: Vec<[Interval; 3]> = [f.first_box, e.broadcast()]
-                .into_iter()
-                .filter(|b| b.iter().all(|i| !i.is_empty()))
-                .collect();
-            if sent.is_empty() {
-                return None;
-            }
-            t.map(|t| sent.iter().all(|b| contains(b, t)))
+            Some(judge(
+                &f.first_box,
+                &e.broadcast(),
+                e.suspects_own_tracker(),
+                (*t)?,
+            ))
         })
         .collect();
     let index = |id: u32| fleet.iter().position(|e| e.id() == id);
@@ -114,26 +146,28 @@ pub fn fleet_detections(
             let suspected = e.suspected_neighbours();
             let neighbours = (|| {
                 let me = truth[i]?;
-                let (mut t, mut f, mut m) = (0, 0, 0);
+                let (mut t, mut f, mut m, mut u) = (0, 0, 0, 0);
                 for n in e.neighbours() {
                     let j = index(n.id)?;
                     let other = truth[j]?;
-                    let Some(holds) = box_holds[j] else {
-                        continue; // nothing usable was sent
-                    };
                     let d = (0..3)
                         .map(|a| (me[a] - other[a]).powi(2))
                         .sum::<f64>()
                         .sqrt();
-                    let wrong = !holds || !n.d.contains(d);
-                    match (suspected.contains(&n.id), wrong) {
-                        (true, true) => t += 1,
-                        (true, false) => f += 1,
-                        (false, true) => m += 1,
-                        (false, false) => {}
+                    let state = match sent[j]? {
+                        Sent::Nothing => continue,
+                        _ if !n.d.contains(d) => Sent::Wrong,
+                        s => s,
+                    };
+                    match (suspected.contains(&n.id), state) {
+                        (true, Sent::Wrong) => t += 1,
+                        (true, Sent::Right) => f += 1,
+                        (false, Sent::Wrong) => m += 1,
+                        (_, Sent::Unclear) => u += 1,
+                        _ => {}
                     }
                 }
-                Some((t, f, m))
+                Some((t, f, m, u))
             })();
             let own_alarm_true = if e.suspects_own_tracker() {
                 facts[i].own_hold.map(|h| !h)
@@ -144,6 +178,7 @@ pub fn fleet_detections(
                 true_alarms: neighbours.map(|n| n.0),
                 false_alarms: neighbours.map(|n| n.1),
                 missed: neighbours.map(|n| n.2),
+                unclear: neighbours.map(|n| n.3),
                 own_alarm_true,
                 own_missed: facts[i].own_misses.map(|m| m && !e.suspects_own_tracker()),
             }

@@ -65,6 +65,11 @@ pub struct FaultRow {
     pub guaranteed: usize,
     /// Of those, final domains containing the truth (all of them, by the guarantee).
     pub guaranteed_contained: usize,
+    /// Drone-epochs under the local guarantee (covered, at most the tolerated number of
+    /// wrong constraints received).
+    pub guaranteed_local: usize,
+    /// Of those, final domains containing the truth (all of them).
+    pub guaranteed_local_contained: usize,
     /// Healthy drone-epochs outside the assumption (too many untrusted neighbours, or an own
     /// solve that fell back or used too small a q).
     pub healthy_unguaranteed: usize,
@@ -92,6 +97,10 @@ impl Sums {
         if r.guaranteed == Some(true) {
             row.guaranteed += 1;
             row.guaranteed_contained += usize::from(r.coop.contains_truth == Some(true));
+        }
+        if r.guaranteed_local == Some(true) {
+            row.guaranteed_local += 1;
+            row.guaranteed_local_contained += usize::from(r.coop.contains_truth == Some(true));
         }
         row.healthy_unguaranteed +=
             usize::from(r.own_bounds_hold == Some(true) && r.guaranteed != Some(true));
@@ -193,10 +202,12 @@ mod tests {
             true_alarms: Some(2),
             false_alarms: Some(1),
             missed_alarms: Some(usize::from(!inside)),
+            unclear_neighbours: Some(0),
             own_alarm_true: (holds == Some(false)).then_some(true),
             own_missed: Some(holds == Some(true) && width.is_none()),
             own_covered: holds,
             guaranteed: holds.map(|h| h && inside),
+            guaranteed_local: holds,
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),

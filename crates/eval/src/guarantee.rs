@@ -20,12 +20,35 @@
 //! and injected boxes), not on the outcome; `epochs.csv` records it per drone-epoch
 //! (`guaranteed`) and Table 2 counts the guaranteed drone-epochs holding the truth (all of
 //! them, or the implementation is wrong) and the healthy ones outside the assumption.
+//!
+//! **Locally** ([`local_guarantee`]): a covered drone that received at most `t` wrong
+//! neighbour constraints (counted against the truth, [`crate::detections`]: the boxes its
+//! neighbours actually sent, and the distances) keeps its truth — the relaxed intersection's
+//! own promise. It needs no assumption about why a neighbour's box was right, so it covers
+//! the drones the recursive rule leaves out when many neighbours are not covered by their own
+//! solves but send right boxes all the same (a relaxed or fallback domain often still holds
+//! the truth).
 
 use setloc_coop::{Estimator, FaultyNeighbours};
 use setloc_model::csp::DroneDomain;
 use setloc_model::{DomainStatus, Scenario};
 
+use crate::detections::Detections;
 use crate::truth::DroneTruth;
+
+/// The local guarantee of a drone with `m` neighbours tolerating `faulty`: covered, and at
+/// most its tolerated number of wrong constraints received (`det`: true alarms + misses +
+/// unclear senders).
+pub fn local_guarantee(
+    covered: Option<bool>,
+    det: &Detections,
+    faulty: FaultyNeighbours,
+    m: usize,
+) -> Option<bool> {
+    // unclear senders may have sent a wrong box between their first and last
+    let wrong = det.true_alarms? + det.missed? + det.unclear?;
+    Some(covered? && wrong <= faulty.guaranteed(m))
+}
 
 /// Whether drone `own`'s own domain is covered by its own solve's assumption (`None`: some
 /// truth is missing).

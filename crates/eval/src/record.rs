@@ -131,6 +131,8 @@ pub struct DroneEpoch {
     pub false_alarms: Option<usize>,
     /// Neighbours with a wrong constraint that were not suspected.
     pub missed_alarms: Option<usize>,
+    /// Neighbours whose boxes cannot be judged (ended empty or fell back).
+    pub unclear_neighbours: Option<usize>,
     /// With `suspects_own_tracker`: whether its own measurements really fail (`None` if it did
     /// not suspect its tracker).
     pub own_alarm_true: Option<bool>,
@@ -142,6 +144,10 @@ pub struct DroneEpoch {
     /// The stated assumption of the cooperation's guarantee holds for this drone-epoch
     /// ([`crate::guarantee`]): its final domain must then hold the truth.
     pub guaranteed: Option<bool>,
+    /// Covered, and at most the tolerated number of the neighbour constraints it received
+    /// were wrong ([`crate::guarantee::local_guarantee`]): its final domain must hold the
+    /// truth.
+    pub guaranteed_local: Option<bool>,
 }
 
 #[cfg(test)]

@@ -189,7 +189,7 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>10}",
+        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>22} {:>10}",
         "",
         "healthy: truth inside",
         "empty",
@@ -202,12 +202,13 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
         "nbr alarms t/f/m",
         "own t/f/m",
         "guaranteed: truth inside",
+        "locally: truth inside",
         "h. outside"
     );
     for r in &t.rows {
         let _ = writeln!(
             s,
-            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>10}",
+            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>22} {:>10}",
             fleet_label(r.fleet),
             share(r.healthy_contained, r.healthy),
             r.healthy_empty,
@@ -223,6 +224,7 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
                 r.own_true_alarms, r.own_false_alarms, r.own_missed
             ),
             share(r.guaranteed_contained, r.guaranteed),
+            share(r.guaranteed_local_contained, r.guaranteed_local),
             r.healthy_unguaranteed
         );
     }
@@ -236,8 +238,10 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
          kept unsuspected (m); guaranteed: drone-epochs under the guarantee's assumption — its \
          own solve's unrelaxed measurements hold and at most its q of the others fail, and at \
          most its tolerated number of neighbours have a bad distance or are not themselves \
-         guaranteed senders of their true box — all must hold the truth; h. outside: healthy \
-         drone-epochs for which that assumption fails)\n"
+         guaranteed senders of their true box — all must hold the truth; locally: own solve as \
+         above and at most the tolerated number of wrong constraints received (boxes actually \
+         sent, distances) — all must hold the truth; h. outside: healthy drone-epochs outside \
+         the first assumption)\n"
     );
     s
 }
@@ -275,7 +279,7 @@ pub fn write_faults(
         "time": "own solve + cooperation wall time / fleet size, ms",
         "max_outliers": coop.solve.max_outliers.to_string(),
         "max_faulty_neighbours": coop.max_faulty_neighbours.to_string(),
-        "assumption": "guaranteed: the drone's own measurements that no solve relaxes (z, roll, pitch, priors) hold, at most the q its own solve used (max_outliers, or the q auto found) of its image points and base range are wrong (after a base-only fallback: the base range holds), and at most its tolerated number of wrong neighbours (max_faulty_neighbours of its neighbour count; 0 with auto) have a distance outside its bound or are not trusted senders (a trusted sender is guaranteed itself and broadcasts its true box, the largest such set). Under this assumption the final domain holds the truth; guaranteed_contained must equal guaranteed. healthy_unguaranteed: healthy drone-epochs for which it fails",
+        "assumption": "guaranteed: the drone's own measurements that no solve relaxes (z, roll, pitch, priors) hold, at most the q its own solve used (max_outliers, or the q auto found) of its image points and base range are wrong (after a base-only fallback: the base range holds), and at most its tolerated number of wrong neighbours (max_faulty_neighbours of its neighbour count; 0 with auto) have a distance outside its bound or are not trusted senders (a trusted sender is guaranteed itself and broadcasts its true box, the largest such set). Under this assumption the final domain holds the truth; guaranteed_contained must equal guaranteed. healthy_unguaranteed: healthy drone-epochs for which it fails. guaranteed_local: the own solve's part as above and at most the tolerated number of the neighbour constraints actually received wrong (a box sent that misses the sender's truth, or a distance outside its bound); guaranteed_local_contained must equal guaranteed_local",
         "alarms": "true_alarms: suspected neighbours whose final broadcast box misses their true position or whose measured distance misses the true one; false_alarms: suspected neighbours whose constraint holds the truth; missed_alarms: wrong neighbour constraints (non-empty box) not suspected; own_true_alarms / own_false_alarms: drones suspecting their own tracker with / without a bad own measurement; own_missed: non-empty own domains without the truth kept unsuspected",
         "rows": &t.rows,
     });
@@ -322,12 +326,14 @@ struct EpochRow {
     n_true_alarms: Option<usize>,
     n_false_alarms: Option<usize>,
     n_missed_alarms: Option<usize>,
+    n_unclear: Option<usize>,
     suspects_own_tracker: bool,
     own_alarm_true: Option<bool>,
     own_missed: Option<bool>,
     // The guarantee's assumption (crate::guarantee).
     own_covered: Option<bool>,
     guaranteed: Option<bool>,
+    guaranteed_local: Option<bool>,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -370,11 +376,13 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             n_true_alarms: r.true_alarms,
             n_false_alarms: r.false_alarms,
             n_missed_alarms: r.missed_alarms,
+            n_unclear: r.unclear_neighbours,
             suspects_own_tracker: r.suspects_own_tracker,
             own_alarm_true: r.own_alarm_true,
             own_missed: r.own_missed,
             own_covered: r.own_covered,
             guaranteed: r.guaranteed,
+            guaranteed_local: r.guaranteed_local,
         })
         .map_err(err)?;
     }

@@ -10,7 +10,7 @@
 //! independent of the thread count (timings aside).
 
 use crate::detections::{OwnFacts, fleet_detections};
-use crate::guarantee::{fleet_guarantee, own_covered};
+use crate::guarantee::{fleet_guarantee, local_guarantee, own_covered};
 use crate::record::{DomainEval, DroneEpoch};
 use crate::select::sub_fleet;
 use crate::truth::fleet_truth;
@@ -150,10 +150,17 @@ pub fn evaluate_epoch(
                 true_alarms: det.true_alarms,
                 false_alarms: det.false_alarms,
                 missed_alarms: det.missed,
+                unclear_neighbours: det.unclear,
                 own_alarm_true: det.own_alarm_true,
                 own_missed: det.own_missed,
                 own_covered: covered[i],
                 guaranteed: guaranteed[i],
+                guaranteed_local: local_guarantee(
+                    covered[i],
+                    &det,
+                    opts.coop.max_faulty_neighbours,
+                    e.neighbours().len(),
+                ),
             });
         }
         if keep {

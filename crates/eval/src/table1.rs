@@ -214,10 +214,12 @@ mod tests {
             true_alarms: None,
             false_alarms: None,
             missed_alarms: None,
+            unclear_neighbours: None,
             own_alarm_true: None,
             own_missed: None,
             own_covered: None,
             guaranteed: None,
+            guaranteed_local: None,
         }
     }
 

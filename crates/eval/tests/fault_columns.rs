@@ -177,8 +177,8 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
     assert!(text.starts_with("Table 2: fault summary"), "{text}");
 }
 
-/// With one wrong neighbour tolerated, the detection columns of `epochs.csv` split every
-/// suspicion into a true or a false alarm, and Table 2 sums them.
+/// With one wrong neighbour tolerated, the detection columns of `epochs.csv` split the
+/// suspicions into true and false alarms (beside the unclear neighbours), and Table 2 sums them.
 #[test]
 fn detection_columns_split_the_suspicions_and_table_2_sums_them() {
     let ds = faulty_dataset();
@@ -213,7 +213,8 @@ fn detection_columns_split_the_suspicions_and_table_2_sums_them() {
             num(&r, "n_true_alarms"),
             num(&r, "n_false_alarms"),
         );
-        assert_eq!(s, t + f, "{l}");
+        // the rest of the suspicions are of neighbours whose boxes cannot be judged
+        assert!(t + f <= s && s <= t + f + num(&r, "n_unclear"), "{l}");
         for (sum, v) in sums.iter_mut().zip([s, t, f, num(&r, "n_missed_alarms")]) {
             *sum += v;
         }

@@ -55,6 +55,7 @@ fn every_guaranteed_drone_epoch_holds_its_truth() {
         (MaxOutliers::Fixed(1), FaultyNeighbours::Auto),
     ];
     let mut covered = [0; 4]; // guaranteed drone-epochs per mode
+    let mut covered_local = [0; 4];
     for (drones, seed) in [(4, 1), (4, 2), (4, 3), (10, 4)] {
         let ds = dataset(drones, seed);
         for (m, &(own, nbrs)) in modes.iter().enumerate() {
@@ -69,6 +70,22 @@ fn every_guaranteed_drone_epoch_holds_its_truth() {
                 recs.len(),
                 healthy.count()
             );
+            let local: Vec<&DroneEpoch> = recs
+                .iter()
+                .filter(|r| r.guaranteed_local == Some(true))
+                .collect();
+            eprintln!("  locally guaranteed: {}", local.len());
+            for r in local {
+                assert_eq!(
+                    r.coop.contains_truth,
+                    Some(true),
+                    "{drones} drones seed {seed} own {own} nbrs {nbrs}: epoch {} drone {} \
+                     locally guaranteed but lost its truth",
+                    r.epoch,
+                    r.id
+                );
+                covered_local[m] += 1;
+            }
             for r in &guaranteed {
                 assert_eq!(
                     r.coop.contains_truth,
@@ -85,6 +102,10 @@ fn every_guaranteed_drone_epoch_holds_its_truth() {
     assert!(
         covered.iter().all(|&n| n >= 10),
         "the assumption covers too little to test: {covered:?}"
+    );
+    assert!(
+        covered_local.iter().zip(&covered).all(|(l, g)| l >= g),
+        "the local guarantee covers less than the recursive one: {covered_local:?} {covered:?}"
     );
 }
 
