@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The fault table of bench/faults_table.sh from the runs' epochs.csv files.
 
-Usage: faults_table.py MANIFEST.tsv
+Usage: faults_table.py MANIFEST.tsv [CSV]   (CSV: also write the table there)
 MANIFEST: one run per line, tab-separated: fleet, rate, mode, seed, path of its epochs.csv.
 One row per (fleet, rate, mode), summed over the seeds: healthy drone-epochs (own_bounds_hold)
 with the truth inside their final domain, their empty domains, the faulty ones likewise, the
@@ -22,7 +22,7 @@ def mean(xs):
     return f"{sum(xs) / len(xs):.3f}" if xs else "-"
 
 
-def main(manifest):
+def main(manifest, csv_out=None):
     groups = defaultdict(lambda: defaultdict(list))
     order = []
     seeds = defaultdict(set)
@@ -56,9 +56,15 @@ def main(manifest):
             g["own_t"].append(int(r.get("own_alarm_true") == "true"))
             g["own_f"].append(int(r.get("own_alarm_true") == "false"))
             g["own_m"].append(int(r.get("own_missed") == "true"))
+            for c in ("guaranteed", "guaranteed_local"):
+                if r.get(c) == "true":
+                    g[c + "_n"].append(1)
+                    g[c + "_in"].append(int(inside))
+            g["h_out"].append(int(healthy and r.get("guaranteed") != "true"))
     head = ["fleet", "rate", "mode", "seeds", "healthy: truth inside", "h.empty",
             "faulty: truth inside", "f.empty", "h.width m", "h.own w. m", "ms/drone",
-            "bad meas", "bad rng", "w.box", "nbr alarms t/f/m", "own t/f/m"]
+            "bad meas", "bad rng", "w.box", "nbr alarms t/f/m", "own t/f/m",
+            "guaranteed: truth inside", "locally: truth inside", "h.outside"]
     rows = []
     for key in order:
         g = groups[key]
@@ -71,7 +77,15 @@ def main(manifest):
             str(sum(g["bad"])), str(sum(g["bad_rng"])), str(sum(g["wrong_box"])),
             "/".join(str(sum(g[c])) for c in ("n_true_alarms", "n_false_alarms", "n_missed_alarms")),
             "/".join(str(sum(g[c])) for c in ("own_t", "own_f", "own_m")),
+            pct(sum(g["guaranteed_in"]), sum(g["guaranteed_n"])),
+            pct(sum(g["guaranteed_local_in"]), sum(g["guaranteed_local_n"])),
+            str(sum(g["h_out"])),
         ])
+    if csv_out:
+        with open(csv_out, "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(head)
+            w.writerows(rows)
     widths = [max(len(h), *(len(r[i]) for r in rows)) for i, h in enumerate(head)]
     print("  ".join(h.rjust(w) for h, w in zip(head, widths)))
     for r in rows:
@@ -82,10 +96,15 @@ def main(manifest):
           "outside theirs (each counted at both ends); w.box: wrong boxes sent; nbr alarms: suspected "
           "neighbours whose box or distance misses the truth (t) or holds it (f), wrong neighbours not "
           "suspected (m); own: own-tracker suspicions with a bad own measurement (t) or none (f), wrong "
-          "own domains kept unsuspected (m)")
+          "own domains kept unsuspected (m); guaranteed: drone-epochs under the stated assumption "
+          "(own solve: unrelaxed measurements hold, at most its q of the others wrong; at most the "
+          "tolerated number of neighbours with a bad distance or not guaranteed senders of their "
+          "true box; eval faults.json 'assumption'); locally: own solve as above and at most the "
+          "tolerated number of wrong constraints actually received; h.outside: healthy drone-epochs "
+          "outside the first assumption")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 2:
+    if len(sys.argv) not in (2, 3):
         sys.exit(__doc__)
-    main(sys.argv[1])
+    main(*sys.argv[1:])

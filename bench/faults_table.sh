@@ -6,21 +6,25 @@
 # Usage: bash bench/faults_table.sh [options]          (from anywhere)
 #   --seeds N          seeds 1..N                                   [default 10]
 #   --rates "R ..."    fault rates (probabilities)                  [default "0 0.05 0.1 0.2"]
-#   --fleets "K ..."   fleet sizes: 4 flies 20 s with 5 landmarks (100 epochs), any other
-#                      size 4 s with 8 landmarks (20 epochs)        [default "4 100"]
+#   --fleets "K ..."   fleet sizes: 4 flies --small-duration with 5 landmarks, any other
+#                      size --large-duration with 8 landmarks       [default "4 100"]
+#   --small-duration S flight of the 4-drone fleet (s, 5 epochs/s)  [default 20]
+#   --large-duration S flight of the other fleets (s)               [default 4]
 #   --fault FLAG       the sim flag the rate goes to; repeat for several [default --outlier-rate:
 #                      wrong associations and NLOS ranges, per measurement]
 #   --sim-flags "..."  extra flags for every `setloc sim` (e.g. "--config my.json")
 #   --eval-flags "..." extra flags for every `setloc eval` (e.g. "--eps 0.05")
 #   --mode NAME=FLAGS  an evaluation mode: extra eval flags, one table row each; repeat
-#                      [default: one mode, plain=""]. The robust modes, once they exist:
-#                      --mode plain= --mode q1="--max-outliers 1" --mode auto="--max-outliers auto"
+#                      [default: one mode, plain=""]. E.g. --mode q0= --mode
+#                      q1="--max-outliers 1 --max-faulty-neighbours 1" --mode
+#                      robust="--max-outliers auto --max-faulty-neighbours 50%"
 #   --room-scale       rooms of proportional area (4 m² per drone, i.e. sqrt(K) m a side;
 #                      the 4 x 4 m default for 4 drones) instead of the default room
 #   --out DIR          work directory                               [default target/faults-table]
 # Env: SETLOC, a setloc binary to use instead of building target/release/setloc.
 # Datasets and figures are deleted once evaluated (a 100-drone dataset is ~30 MB); each run's
-# epochs.csv, faults.json and table1.* stay in DIR/<fleet>-<rate>-s<seed>/<mode>/.
+# epochs.csv, faults.json and table1.* stay in DIR/<fleet>-<rate>-s<seed>/<mode>/; the table
+# also goes to DIR/table.csv.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SEEDS=10
@@ -31,6 +35,8 @@ SIM_FLAGS=""
 EVAL_FLAGS=""
 MODES=()
 ROOM_SCALE=0
+SMALL_DURATION=20
+LARGE_DURATION=4
 OUT=target/faults-table
 die() { echo "faults_table.sh: $*" >&2; exit 2; }
 while [ $# -gt 0 ]; do
@@ -43,8 +49,10 @@ while [ $# -gt 0 ]; do
     --eval-flags) EVAL_FLAGS=$2; shift 2 ;;
     --mode) [[ $2 == *=* ]] || die "--mode needs NAME=FLAGS, not '$2'"; MODES+=("$2"); shift 2 ;;
     --room-scale) ROOM_SCALE=1; shift ;;
+    --small-duration) SMALL_DURATION=$2; shift 2 ;;
+    --large-duration) LARGE_DURATION=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
-    -h|--help) sed -n '2,25p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -63,7 +71,11 @@ FAILED="$OUT/failed.txt"
 read -r -a SIM_EXTRA <<< "$SIM_FLAGS"
 read -r -a EVAL_EXTRA <<< "$EVAL_FLAGS"
 for k in $FLEETS; do
-  if [ "$k" = 4 ]; then shape=(--drones 4); else shape=(--drones "$k" --landmarks 8 --duration 4); fi
+  if [ "$k" = 4 ]; then
+    shape=(--drones 4 --duration "$SMALL_DURATION")
+  else
+    shape=(--drones "$k" --landmarks 8 --duration "$LARGE_DURATION")
+  fi
   room=()
   if [ $ROOM_SCALE = 1 ]; then
     side=$(python3 -c "import math; print(2 * math.sqrt($k))")
@@ -99,9 +111,10 @@ for k in $FLEETS; do
     done
   done
 done
-echo "sim: ${FAULTS[*]} RATE ${SIM_FLAGS} | eval: ${EVAL_FLAGS:-defaults} | seeds 1..$SEEDS" \
+echo "sim: ${FAULTS[*]} RATE ${SIM_FLAGS} | durations: 4 drones ${SMALL_DURATION} s, others" \
+  "${LARGE_DURATION} s | eval: ${EVAL_FLAGS:-defaults} | seeds 1..$SEEDS" \
   "$([ $ROOM_SCALE = 1 ] && echo '| rooms of 4 m² per drone')"
-python3 bench/faults_table.py "$MANIFEST"
+python3 bench/faults_table.py "$MANIFEST" "$OUT/table.csv"
 if [ -s "$FAILED" ]; then
   echo; echo "runs left out (their logs are in $OUT):"; cat "$FAILED"
 fi
