@@ -113,7 +113,7 @@ pub struct SolverArgs {
     /// together, or the base range): the domain is the set of poses consistent with all but at
     /// most Q of them. `auto`: the smallest Q for which the domain is non-empty (reported per
     /// drone). Default 0: all must hold (the paper's CSP).
-    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
+    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0), allow_hyphen_values = true)]
     pub max_outliers: MaxOutliers,
     /// Wrong neighbours (a box missing its drone, a range beyond its bound) each drone
     /// tolerates in cooperation: it keeps the poses consistent with all but Q of its
@@ -300,7 +300,7 @@ pub struct DemoArgs {
     #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
     pub max_boxes: usize,
     /// How many of each drone's own measurements may be wrong (`Q` or `auto`, as for `solve`).
-    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0))]
+    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0), allow_hyphen_values = true)]
     pub max_outliers: MaxOutliers,
     /// Wrong neighbours each drone tolerates in cooperation (`Q`, `P%` or `auto`), as for
     /// `solve`.

@@ -83,6 +83,38 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
     ));
     assert!(json["assumption"].as_str().unwrap().contains("guaranteed"));
     assert_eq!(json["max_faulty_neighbours"], "0");
+
+    // Robust mode from the command line: the modes are recorded, the guarantee holds.
+    let out = dir.join("eval-robust");
+    let o = setloc(&[
+        "eval",
+        s(&ds),
+        "--eps",
+        "0.1",
+        "--figures-at",
+        "0",
+        "--quiet",
+        "--max-outliers",
+        "auto",
+        "--max-faulty-neighbours",
+        "50%",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("faults.json")).unwrap()).unwrap();
+    assert_eq!(
+        (&json["max_outliers"], &json["max_faulty_neighbours"]),
+        (&"auto".into(), &"50%".into())
+    );
+    for r in json["rows"].as_array().unwrap() {
+        assert_eq!(r["guaranteed_contained"], r["guaranteed"], "{r}");
+        assert_eq!(
+            r["guaranteed_local_contained"], r["guaranteed_local"],
+            "{r}"
+        );
+    }
 }
 
 #[test]
@@ -158,4 +190,30 @@ fn bad_fault_flags_and_config_files_exit_2_naming_them() {
         assert!(e.contains(s(&cfg)) && e.contains(expect), "{text}: {e}");
     }
     assert!(!out.exists());
+}
+
+/// `--max-outliers` takes a non-negative integer or `auto`: anything else exits 2 on every
+/// command that solves, naming the flag and the value (negative numbers reach the parser's
+/// message rather than being taken for a flag).
+#[test]
+fn bad_max_outliers_exit_2_and_name_the_value() {
+    let scn = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testdata/codac/coop_scenario.json");
+    for bad in ["x", "-1", "1.5", "", "Auto1"] {
+        for cmd in [
+            vec!["solve", s(&scn)],
+            vec!["eval", "/nonexistent/ds.json"],
+            vec!["demo"],
+        ] {
+            let mut args = cmd.clone();
+            args.extend(["--max-outliers", bad]);
+            let o = setloc(&args);
+            assert_eq!(o.status.code(), Some(2), "{args:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains("--max-outliers") && e.contains(&format!("'{bad}'")),
+                "{args:?}: {e}"
+            );
+        }
+    }
 }
