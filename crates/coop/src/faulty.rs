@@ -27,35 +27,6 @@ pub enum FaultyNeighbours {
     Auto,
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn parse_display_and_tolerance() {
-        for (s, f) in [
-            ("0", FaultyNeighbours::Fixed(0)),
-            ("3", FaultyNeighbours::Fixed(3)),
-            ("auto", FaultyNeighbours::Auto),
-            ("40%", FaultyNeighbours::Percent(40)),
-            ("100%", FaultyNeighbours::Percent(100)),
-        ] {
-            assert_eq!(s.parse::<FaultyNeighbours>(), Ok(f));
-            assert_eq!(f.to_string(), s);
-        }
-        for bad in ["-1", "1.5", "101%", "-5%", "x%", "%", ""] {
-            let e = bad.parse::<FaultyNeighbours>().unwrap_err();
-            assert!(e.contains(&format!("`{bad}`")), "{e}");
-        }
-        let p = FaultyNeighbours::Percent(40);
-        assert_eq!([p.tolerance(3), p.tolerance(99)], [Some(1), Some(39)]);
-        assert_eq!(p.tolerance(2), Some(0));
-        assert_eq!(FaultyNeighbours::Auto.tolerance(9), None);
-        assert_eq!(FaultyNeighbours::Auto.guaranteed(9), 0);
-        assert_eq!(FaultyNeighbours::Fixed(2).guaranteed(1), 2);
-    }
-}
-
 /// `Fixed(0)`: the paper's method.
 impl Default for FaultyNeighbours {
     fn default() -> Self {
@@ -122,5 +93,34 @@ impl FromStr for FaultyNeighbours {
                     "`{s}`: expected `auto`, a non-negative integer or a percentage such as `30%`"
                 )
             })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parse_display_and_tolerance() {
+        for (s, f) in [
+            ("0", FaultyNeighbours::Fixed(0)),
+            ("3", FaultyNeighbours::Fixed(3)),
+            ("auto", FaultyNeighbours::Auto),
+            ("40%", FaultyNeighbours::Percent(40)),
+            ("100%", FaultyNeighbours::Percent(100)),
+        ] {
+            assert_eq!(s.parse::<FaultyNeighbours>(), Ok(f));
+            assert_eq!(f.to_string(), s);
+        }
+        for bad in ["-1", "1.5", "101%", "-5%", "x%", "%", ""] {
+            let e = bad.parse::<FaultyNeighbours>().unwrap_err();
+            assert!(e.contains(&format!("`{bad}`")), "{e}");
+        }
+        let p = FaultyNeighbours::Percent(40);
+        assert_eq!([p.tolerance(3), p.tolerance(99)], [Some(1), Some(39)]);
+        assert_eq!(p.tolerance(2), Some(0));
+        assert_eq!(FaultyNeighbours::Auto.tolerance(9), None);
+        assert_eq!(FaultyNeighbours::Auto.guaranteed(9), 0);
+        assert_eq!(FaultyNeighbours::Fixed(2).guaranteed(1), 2);
     }
 }
