@@ -62,6 +62,7 @@ pub struct Estimator {
     suspected: Vec<u32>,
     suspects_own: bool,
     tolerated: usize,
+    rejected: bool,
 }
 
 /// True if a pass shrank the position part `(x, y)` of a box by more than 0.1 % of its width
@@ -102,6 +103,7 @@ impl Estimator {
             suspected: Vec::new(),
             suspects_own: false,
             tolerated: 0,
+            rejected: false,
         }
     }
 
@@ -131,6 +133,13 @@ impl Estimator {
     /// base distance and the neighbours (status `base_only`).
     pub fn suspects_own_tracker(&self) -> bool {
         self.suspects_own
+    }
+
+    /// True if, in some refinement, the neighbours' boxes left no pose even after the fallback
+    /// (more of them wrong than tolerated): they were dropped and the domain kept as it was.
+    /// Only with wrong neighbours tolerated (not with `Fixed(0)`, which ends empty instead).
+    pub fn rejected_neighbours(&self) -> bool {
+        self.rejected
     }
 
     /// The number of wrong neighbours the final domain tolerates: `q` with `Fixed(q)`,

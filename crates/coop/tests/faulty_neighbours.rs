@@ -341,3 +341,51 @@ fn actors_reproduce_the_fault_tolerant_fixed_point() {
         assert!(sync[0].suspected_neighbours().contains(&2), "{faulty:?}");
     }
 }
+
+/// Drones 1 and 2 broadcast boxes 3 m off in opposite directions: two wrong neighbours of
+/// three for drones 0 and 3, more than the one tolerated, so nothing is promised for them —
+/// and indeed they lose their truth (the two lies outvote the image, which is suspected). But
+/// no domain ends empty, where the plain method empties all four: a refinement that leaves no
+/// pose drops the neighbours' boxes and keeps the domain it had (reported), and drones 1 and 2,
+/// whose own domains are right and who meet one wrong box each, keep their truth.
+#[test]
+fn more_wrong_neighbours_than_tolerated_empty_no_domain() {
+    let scn = Arc::new(scenario());
+    let run = |faulty| {
+        let o = opts(faulty, Refinement::Contract);
+        let mut fleet = solve_epoch(
+            &scn,
+            &CoopOptions {
+                cooperate: false,
+                ..o.clone()
+            },
+        )
+        .unwrap()
+        .drones;
+        fleet[1].set_broadcast_offset(Some([3.0, 0.0]));
+        fleet[2].set_broadcast_offset(Some([-3.0, 0.0]));
+        cooperate(&mut fleet, o.max_rounds).unwrap();
+        report(&format!("two wrong boxes, {faulty}"), &scn, &fleet);
+        for e in &fleet {
+            eprintln!("  drone {}: rejected {}", e.id(), e.rejected_neighbours());
+        }
+        fleet
+    };
+    let plain = run(FaultyNeighbours::Fixed(0));
+    assert!(plain.iter().all(|e| e.domain.paving.is_empty()));
+    assert!(plain.iter().all(|e| !e.rejected_neighbours()));
+    let robust = run(FaultyNeighbours::Fixed(1));
+    for (k, e) in robust.iter().enumerate() {
+        assert!(!e.domain.paving.is_empty(), "drone {k} empty");
+    }
+    for k in [1, 2] {
+        assert!(
+            truth_inside(&robust[k], &scn, k),
+            "drone {k} lost its truth"
+        );
+    }
+    assert!(
+        robust.iter().any(|e| e.rejected_neighbours()),
+        "no refinement was left without a pose"
+    );
+}

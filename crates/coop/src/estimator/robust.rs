@@ -15,10 +15,22 @@ impl Estimator {
     /// more neighbours disagree with it than are tolerated: the drone suspects its own tracker
     /// and, as on an inconsistent image, falls back to the base distance (re-paved alone, status
     /// `base_only`) and contracts that with the neighbours.
+    ///
+    /// If the domain is still empty, more neighbours are wrong than tolerated (or the base
+    /// range is): their boxes are dropped for this refinement and the domain is left as it
+    /// was ([`Estimator::rejected_neighbours`]). That domain is sound under the drone's own
+    /// assumption, so a drone whose own measurements hold never ends empty — where the plain
+    /// method would report an empty domain, it reports the conflict and keeps what it had.
     pub(super) fn refine_robust(
         &mut self,
         known: &[(Neighbour, [Interval; 3])],
     ) -> Result<(), PaverError> {
+        let kept = (
+            self.domain.clone(),
+            self.suspected.clone(),
+            self.suspects_own,
+            self.tolerated,
+        );
         let m = known.len();
         // A fixed tolerance counts all the drone's neighbours, not only those heard in this
         // refinement: the q stays the same whichever boxes arrive (the actors may deliver a few).
@@ -54,11 +66,23 @@ impl Estimator {
                 }
             }
         };
-        if !self.domain.paving.is_empty() {
-            for ((n, _), _) in known.iter().zip(&flags).filter(|(_, f)| **f) {
-                if let Err(at) = self.suspected.binary_search(&n.id) {
-                    self.suspected.insert(at, n.id);
-                }
+        if self.domain.paving.is_empty() {
+            let fell_back = self.domain.status != kept.0.status;
+            (
+                self.domain,
+                self.suspected,
+                self.suspects_own,
+                self.tolerated,
+            ) = kept;
+            if fell_back {
+                self.own = None; // built for the base-only fallback: rebuilt for the domain kept
+            }
+            self.rejected = true;
+            return Ok(());
+        }
+        for ((n, _), _) in known.iter().zip(&flags).filter(|(_, f)| **f) {
+            if let Err(at) = self.suspected.binary_search(&n.id) {
+                self.suspected.insert(at, n.id);
             }
         }
         Ok(())
