@@ -208,6 +208,7 @@ mod tests {
             own_covered: holds,
             guaranteed: holds.map(|h| h && inside),
             guaranteed_local: holds,
+            rejected_neighbours: false,
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),

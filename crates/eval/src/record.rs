@@ -148,6 +148,9 @@ pub struct DroneEpoch {
     /// were wrong ([`crate::guarantee::local_guarantee`]): its final domain must hold the
     /// truth.
     pub guaranteed_local: Option<bool>,
+    /// In some refinement its neighbours left no pose, so their boxes were dropped
+    /// (`setloc_coop::Estimator::rejected_neighbours`).
+    pub rejected_neighbours: bool,
 }
 
 #[cfg(test)]

@@ -334,6 +334,7 @@ struct EpochRow {
     own_covered: Option<bool>,
     guaranteed: Option<bool>,
     guaranteed_local: Option<bool>,
+    rejected_neighbours: bool,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -383,6 +384,7 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
             own_covered: r.own_covered,
             guaranteed: r.guaranteed,
             guaranteed_local: r.guaranteed_local,
+            rejected_neighbours: r.rejected_neighbours,
         })
         .map_err(err)?;
     }

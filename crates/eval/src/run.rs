@@ -161,6 +161,7 @@ pub fn evaluate_epoch(
                     opts.coop.max_faulty_neighbours,
                     e.neighbours().len(),
                 ),
+                rejected_neighbours: e.rejected_neighbours(),
             });
         }
         if keep {

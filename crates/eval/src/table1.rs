@@ -220,6 +220,7 @@ mod tests {
             own_covered: None,
             guaranteed: None,
             guaranteed_local: None,
+            rejected_neighbours: false,
         }
     }
 

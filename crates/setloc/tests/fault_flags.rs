@@ -79,7 +79,7 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
     assert!(header.ends_with(
         ",rounds,own_bounds_hold,n_bad_meas,n_bad_ranges,n_faulty_neighbours,sent_wrong_box,\
          n_suspected,n_true_alarms,n_false_alarms,n_missed_alarms,n_unclear,suspects_own_tracker,\
-         own_alarm_true,own_missed,own_covered,guaranteed,guaranteed_local"
+         own_alarm_true,own_missed,own_covered,guaranteed,guaranteed_local,rejected_neighbours"
     ));
     assert!(json["assumption"].as_str().unwrap().contains("guaranteed"));
     assert_eq!(json["max_faulty_neighbours"], "0");
