@@ -68,7 +68,7 @@ pub fn fleet_truth(epoch: &Epoch, sub: &Scenario) -> Vec<DroneTruth> {
             let fixed = |m: &&Measurement| {
                 !matches!(
                     m,
-                    Measurement::InterDist(_) | Measurement::Image(_) | Measurement::BaseDist
+                    Measurement::InterDist(_) | Measurement::Image(_) | Measurement::BaseRange(_)
                 )
             };
             DroneTruth {
@@ -76,7 +76,9 @@ pub fn fleet_truth(epoch: &Epoch, sub: &Scenario) -> Vec<DroneTruth> {
                     .as_ref()
                     .map(|b| b.iter().filter(|m| !is_range(m)).count()),
                 bad_fixed: b.as_ref().map(|b| b.iter().filter(fixed).count()),
-                bad_base: b.as_ref().map(|b| b.contains(&Measurement::BaseDist)),
+                bad_base: b
+                    .as_ref()
+                    .map(|b| b.iter().any(|m| matches!(m, Measurement::BaseRange(_)))),
                 bad_ranges: b.as_ref().map(|b| b.iter().filter(|m| is_range(m)).count()),
                 faulty_neighbours,
                 sent_wrong_box: wrong_box[i],
