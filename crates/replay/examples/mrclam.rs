@@ -39,11 +39,15 @@ fn main() {
         );
     }
     println!(
-        "window m = {}, q = {}, cooperation = {}",
-        run.config.window, run.config.q, run.config.cooperation
+        "window m = {}, q = {}, cooperation = {}; start: arena ± {} m, heading in {} sectors",
+        run.config.window,
+        run.config.q,
+        run.config.cooperation,
+        run.config.arena_margin,
+        run.config.sectors
     );
     println!(
-        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6}",
+        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6} {:>9}",
         "robot",
         "epochs",
         "contain",
@@ -54,7 +58,8 @@ fn main() {
         "ekf_nees",
         "skipped",
         "gated",
-        "time"
+        "time",
+        "converged"
     );
     let mut all = (0usize, 0usize);
     for (r, track) in run.replay.robots.iter().enumerate() {
@@ -85,7 +90,7 @@ fn main() {
         });
         let c = run.corrections[r];
         println!(
-            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2}",
+            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2} {:>9}",
             track.robot,
             n,
             100.0 * inside as f64 / n as f64,
@@ -96,7 +101,8 @@ fn main() {
             nees,
             format!("{}/{}", c.inconsistent, c.corrections),
             run.ekf_gated[r],
-            track.solve_seconds + track.ekf_seconds
+            track.solve_seconds + track.ekf_seconds,
+            run.converged_at[r].map_or("never".to_string(), |t| format!("{t:.1} s"))
         );
     }
     // The instants where the truth is outside the box, as episodes `from..to`.

@@ -285,17 +285,3 @@ pub fn command_at(odometry: &[Odometry], t: f64) -> (f64, f64) {
         i => (odometry[i - 1].v, odometry[i - 1].w),
     }
 }
-
-/// The initial poses: every robot's truth at time 0, the start of the calibration segment
-/// (MR.CLAM gives no other; the tracker widens them by its start margin).
-pub fn start_poses(truth: &Truth) -> Result<Vec<[f64; 3]>, CalibrationError> {
-    (0..truth.robots.len())
-        .map(|r| {
-            let p = truth.robots[r].first().ok_or(CalibrationError {
-                end: 0.0,
-                what: "ground-truth pose at the start",
-            })?;
-            Ok([p.x, p.y, p.theta])
-        })
-        .collect()
-}

@@ -8,8 +8,9 @@
 //! noise is the mean and standard deviation of the calibration errors inside the bounds, the
 //! rate noise a white noise of density `σ²·LAG` (the commands' errors are correlated over the
 //! robots' lag). Measurements whose Mahalanobis distance exceeds the 99.9 % χ² gate are
-//! dropped. The filter starts from the tracker's initial pose, its margins as standard
-//! deviations.
+//! dropped. Each filter starts from the tracker's first single box (when the tracker's heading
+//! sectors merged): its centre as the mean, the variance of the uniform distribution on it
+//! (width²/12) as the diagonal covariance ([`Start::from_box`]); never from the truth.
 // Fixed-size matrix algebra (2×2, 3×3) reads best written with its indices.
 #![allow(clippy::needless_range_loop)]
 
@@ -24,6 +25,43 @@ const GATE: f64 = 13.815;
 const MAX_STEP: f64 = 0.05;
 
 type M3 = [[f64; 3]; 3];
+
+/// Where and when a filter starts.
+#[derive(Clone, Copy, Debug)]
+pub struct Start {
+    /// Time (s since the start).
+    pub t: f64,
+    /// Mean `[x, y, θ]`.
+    pub mean: [f64; 3],
+    /// Covariance.
+    pub cov: M3,
+}
+
+impl From<Start> for Estimate {
+    fn from(s: Start) -> Estimate {
+        Estimate {
+            t: s.t,
+            mean: s.mean,
+            cov: s.cov,
+        }
+    }
+}
+
+impl Start {
+    /// The start at `t` from a box `[x, y, θ]`: its centre, and the uniform distribution's
+    /// variance on each side.
+    pub fn from_box(t: f64, b: &[setloc_interval::Interval; 3]) -> Start {
+        let mut cov = [[0.0; 3]; 3];
+        for d in 0..3 {
+            cov[d][d] = b[d].wid().powi(2) / 12.0;
+        }
+        Start {
+            t,
+            mean: [b[0].mid(), b[1].mid(), wrap(b[2].mid())],
+            cov,
+        }
+    }
+}
 
 /// One robot's estimate at one evaluation instant.
 #[derive(Clone, Copy, Debug)]
@@ -227,31 +265,25 @@ fn noise(e: &ErrorBound) -> f64 {
     e.std.powi(2)
 }
 
-/// Runs the filters over `sensors` from the poses `start` (per robot `[x, y, θ]` at time 0,
-/// with standard deviations `margin` = [position, heading]), recording the estimates at the
-/// instants `eval`.
+/// Runs the filters over `sensors`, robot `r`'s from `start[r]` (the measurements before its
+/// start are ignored, by it and about it), recording the estimates at the instants `eval`.
 pub fn run(
     sensors: &Sensors,
     bounds: &Bounds,
     cooperation: bool,
-    start: &[[f64; 3]],
-    margin: [f64; 2],
+    start: &[Start],
     eval: &[f64],
 ) -> EkfOutput {
     let mut filters: Vec<Filter> = sensors
         .robots
         .iter()
         .zip(start)
-        .map(|(s, x)| Filter {
-            x: *x,
-            p: [
-                [margin[0].powi(2), 0.0, 0.0],
-                [0.0, margin[0].powi(2), 0.0],
-                [0.0, 0.0, margin[1].powi(2)],
-            ],
-            t: 0.0,
+        .map(|(s, st)| Filter {
+            x: st.mean,
+            p: st.cov,
+            t: st.t,
             odometry: &s.odometry,
-            next: s.odometry.partition_point(|o| o.t <= 0.0),
+            next: s.odometry.partition_point(|o| o.t <= st.t),
             seconds: 0.0,
             gated: 0,
         })
@@ -280,6 +312,10 @@ pub fn run(
             }
             ev.next();
             let m = sensors.robots[r].measurements[i];
+            let started = |k: usize| filters[k].t <= t;
+            if !started(r) || matches!(m.target, Target::Robot(j) if !started(j)) {
+                continue;
+            }
             let clock = Instant::now();
             match m.target {
                 Target::Landmark(l) => {

@@ -28,8 +28,11 @@ pub const EVAL_PERIOD: f64 = 0.1;
 pub const WINDOW: usize = 6;
 /// Outliers tolerated per window with [`MaxOutliers::Auto`].
 pub const AUTO_OUTLIERS: usize = 1;
-/// How well the initial poses are known: position (m), heading (rad).
-pub const START_MARGIN: [f64; 2] = [0.1, 0.1];
+/// The robots start at most this far (m) outside the landmarks' bounding box (Dataset 7's
+/// start poses are inside it; its robots roam up to 1.1 m outside it).
+pub const ARENA_MARGIN: f64 = 2.0;
+/// Sectors the unknown initial heading is cut into (0.2 rad each).
+pub const HEADING_SECTORS: usize = 32;
 
 /// A replay with what only MR.CLAM has: the typed bounds and per-robot counts.
 #[derive(Clone, Debug)]
@@ -46,6 +49,8 @@ pub struct MrClamRun {
     pub ekf_gated: Vec<usize>,
     /// Per robot, misread barcodes dropped by the loader.
     pub misreads: Vec<usize>,
+    /// Per robot, when the tracker's heading sectors merged into one box (s; `None`: never).
+    pub converged_at: Vec<Option<f64>>,
 }
 
 /// The tracker's configuration for `opts`.
@@ -57,7 +62,8 @@ pub fn config(opts: &ReplayOptions) -> TrackerConfig {
             MaxOutliers::Auto => AUTO_OUTLIERS,
         },
         cooperation: opts.cooperation,
-        start_margin: START_MARGIN,
+        arena_margin: ARENA_MARGIN,
+        sectors: HEADING_SECTORS,
     }
 }
 
@@ -100,17 +106,18 @@ pub fn run(
     }
     let cfg = config(opts);
     let eval = instants(end);
-    let start = calibrate::start_poses(&rec.truth)
-        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
-    let tracked = tracker::track(&rec.sensors, &bounds, &start, &cfg, &eval, progress);
-    let ekf = ekf::run(
-        &rec.sensors,
-        &bounds,
-        cfg.cooperation,
-        &start,
-        START_MARGIN,
-        &eval,
-    );
+    let tracked = tracker::track(&rec.sensors, &bounds, &cfg, &eval, progress);
+    // The EKF starts from the tracker's first single box (or, if the sectors never merged,
+    // its initial box at t = 0): never from the truth.
+    let start: Vec<ekf::Start> = tracked
+        .converged
+        .iter()
+        .map(|c| match c {
+            Some((t, b)) => ekf::Start::from_box(*t, b),
+            None => ekf::Start::from_box(0.0, &tracked.start),
+        })
+        .collect();
+    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &start, &eval);
 
     let mut robots = Vec::with_capacity(tracked.snapshots.len());
     for (r, snaps) in tracked.snapshots.iter().enumerate() {
@@ -120,6 +127,13 @@ pub fn run(
             .filter(|(s, _)| s.t >= CALIBRATION_END)
             .filter_map(|(s, e)| {
                 let truth = rec.truth.at(r, s.t)?;
+                // Before its start the EKF has no estimate of its own: report the prior it
+                // would start from now (the tracker's box), not the later start (the future).
+                let e = if s.t < start[r].t {
+                    &ekf::Estimate::from(ekf::Start::from_box(s.t, &s.pose))
+                } else {
+                    e
+                };
                 Some(TrackPoint {
                     t: s.t,
                     position: [s.pose[0], s.pose[1]],
@@ -157,5 +171,10 @@ pub fn run(
         corrections: tracked.stats,
         ekf_gated: ekf.gated,
         misreads: rec.sensors.robots.iter().map(|r| r.misreads).collect(),
+        converged_at: tracked
+            .converged
+            .iter()
+            .map(|c| c.map(|(t, _)| t))
+            .collect(),
     })
 }

@@ -8,6 +8,13 @@
 //! The box is then a guaranteed enclosure; when a window has no pose left satisfying all but
 //! `q` (an assumption is broken), the correction is skipped and counted, and the propagated
 //! box goes on.
+//!
+//! **Start without a pose.** Each robot starts anywhere in the arena (the landmarks' extent
+//! widened by [`TrackerConfig::arena_margin`]) with its heading unknown: the domain is a union
+//! of boxes, one per heading sector of `[−π, π]` ([`TrackerConfig::sectors`] of them), each
+//! propagated and contracted on its own; a sector the window empties holds no pose consistent
+//! with the assumptions and is dropped. When the survivors' headings (unwrapped to one turn)
+//! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
 use super::load::{Odometry, Sensors, Target};
@@ -20,6 +27,8 @@ use std::time::Instant;
 const MAX_STEP: f64 = 0.05;
 /// Landmark survey: the position is known to ± this many standard deviations.
 pub const SURVEY_SIGMAS: f64 = 3.0;
+/// The sectors merge into one box once their headings' hull is at most this wide (rad).
+pub const MERGE_BELOW: f64 = 1.0;
 
 /// How the tracker runs.
 #[derive(Clone, Copy, Debug)]
@@ -30,8 +39,10 @@ pub struct TrackerConfig {
     pub q: usize,
     /// Use the robot-to-robot measurements.
     pub cooperation: bool,
-    /// The initial pose is known to ± this much: position (m), heading (rad).
-    pub start_margin: [f64; 2],
+    /// The robots start at most this far (m) outside the landmarks' bounding box.
+    pub arena_margin: f64,
+    /// Heading sectors the unknown initial heading is cut into.
+    pub sectors: usize,
 }
 
 /// One robot's box at one evaluation instant.
@@ -61,6 +72,10 @@ pub struct TrackerOutput {
     pub seconds: Vec<f64>,
     /// Per robot, the correction counts.
     pub stats: Vec<CorrectionStats>,
+    /// Per robot, when its sectors merged into one box, and that box (`None`: never).
+    pub converged: Vec<Option<(f64, [Interval; POSE])>>,
+    /// The initial box (the arena, heading `[−π, π]`), the same for every robot.
+    pub start: [Interval; POSE],
 }
 
 /// The motion bounds in force after one command: speed and yaw rate intervals.
@@ -72,7 +87,13 @@ struct Motion {
 
 /// One robot's tracking state.
 struct Robot<'a> {
+    /// The hull of `sectors`: what is reported and what others see.
     pose: [Interval; POSE],
+    /// The domain: a union of boxes (one while converged).
+    sectors: Vec<[Interval; POSE]>,
+    /// Scratch: which sectors the last correction kept.
+    kept: Vec<bool>,
+    converged: Option<(f64, [Interval; POSE])>,
     t: f64,
     odometry: &'a [Odometry],
     /// `motion[i]`: the bounds while command `i` is the latest; `before`: before the first.
@@ -95,7 +116,7 @@ impl<'a> Robot<'a> {
         odometry: &'a [Odometry],
         bounds: &Bounds,
         cfg: &TrackerConfig,
-        start: [Interval; POSE],
+        start: &[[Interval; POSE]],
     ) -> Self {
         let motion = odometry
             .iter()
@@ -107,8 +128,11 @@ impl<'a> Robot<'a> {
                 }
             })
             .collect();
-        Robot {
-            pose: start,
+        let mut rob = Robot {
+            pose: start[0],
+            sectors: start.to_vec(),
+            kept: vec![false; start.len()],
+            converged: None,
             t: 0.0,
             odometry,
             motion,
@@ -122,6 +146,34 @@ impl<'a> Robot<'a> {
             window: Window::new(cfg.window, cfg.q),
             seconds: 0.0,
             stats: CorrectionStats::default(),
+        };
+        rob.merge();
+        rob
+    }
+
+    /// Updates the hull and, if the sectors' headings fit in [`MERGE_BELOW`], merges them.
+    fn merge(&mut self) {
+        // Headings are equal modulo 2π (the model reads them through cos and sin only): shift
+        // every sector by whole turns next to the first one, outward-rounded.
+        let turn = Interval::PI * Interval::point(2.0);
+        let reference = self.sectors[0][2].mid();
+        let mut hull = self.sectors[0];
+        for s in &mut self.sectors[1..] {
+            let k = ((s[2].mid() - reference) / turn.mid()).round();
+            if k != 0.0 {
+                s[2] = s[2] - Interval::point(k) * turn;
+            }
+            for d in 0..POSE {
+                hull[d] = hull[d] | s[d];
+            }
+        }
+        self.pose = hull;
+        if self.sectors.len() > 1 && hull[2].wid() <= MERGE_BELOW {
+            self.sectors.truncate(1);
+            self.sectors[0] = hull;
+        }
+        if self.sectors.len() == 1 && self.converged.is_none() {
+            self.converged = Some((self.t, hull));
         }
     }
 
@@ -150,17 +202,19 @@ impl<'a> Robot<'a> {
             }
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
-                let [x, y, th] = &mut self.pose;
-                let next = *th + m.w * dt;
-                let during = *th | next;
                 let step = m.v * dt;
-                *x += step * during.cos();
-                *y += step * during.sin();
-                *th = keep_one_turn(next);
+                for [x, y, th] in &mut self.sectors {
+                    let next = *th + m.w * dt;
+                    let during = *th | next;
+                    *x += step * during.cos();
+                    *y += step * during.sin();
+                    *th = keep_one_turn(next);
+                }
                 for s in &mut self.slots {
                     s.transport(m.v, m.w, dt);
                 }
                 self.t = end;
+                self.update_hull();
             }
             if self.odometry.get(self.next).is_some_and(|o| o.t <= self.t) {
                 self.next += 1;
@@ -173,9 +227,33 @@ impl<'a> Robot<'a> {
         self.slots[self.oldest] = slot;
         self.oldest = (self.oldest + 1) % self.slots.len();
         self.stats.corrections += 1;
-        if !self.window.contract(&mut self.pose, &self.slots) {
-            self.stats.inconsistent += 1;
+        let mut any = false;
+        for (s, kept) in self.sectors.iter_mut().zip(&mut self.kept) {
+            *kept = self.window.contract(s, &self.slots);
+            any |= *kept;
         }
+        if !any {
+            // No sector has a pose consistent with the assumptions: skip the correction.
+            self.stats.inconsistent += 1;
+            return;
+        }
+        let mut i = 0;
+        self.sectors.retain(|_| {
+            i += 1;
+            self.kept[i - 1]
+        });
+        self.merge();
+    }
+
+    /// The hull of the sectors into `pose` (headings as they are: no merge).
+    fn update_hull(&mut self) {
+        let mut hull = self.sectors[0];
+        for s in &self.sectors[1..] {
+            for d in 0..POSE {
+                hull[d] = hull[d] | s[d];
+            }
+        }
+        self.pose = hull;
     }
 }
 
@@ -195,29 +273,58 @@ fn true_value(measured: f64, e: &ErrorBound) -> Interval {
     Interval::point(measured) - Interval::new(e.lo, e.hi)
 }
 
-/// Runs the tracker over `sensors` with `bounds`, from the initial poses `start` (per robot
-/// `[x, y, θ]` at time 0, known to ± `cfg.start_margin`), recording every robot's box at the
-/// instants `eval` (increasing); `progress(t, end)` is called as it goes.
+/// The initial domain: the landmarks' bounding box widened by `margin`, and the heading
+/// `[−π, π]` cut into `sectors` sectors (at least one).
+pub fn arena_sectors(sensors: &Sensors, margin: f64, sectors: usize) -> Vec<[Interval; POSE]> {
+    let extent = |d: usize| {
+        let lo = sensors
+            .landmarks
+            .iter()
+            .map(|l| l.position[d])
+            .fold(f64::INFINITY, f64::min);
+        let hi = sensors
+            .landmarks
+            .iter()
+            .map(|l| l.position[d])
+            .fold(f64::NEG_INFINITY, f64::max);
+        Interval::new(lo, hi) + Interval::new(-margin, margin)
+    };
+    let (x, y) = (extent(0), extent(1));
+    let heading = Interval::new(-Interval::PI.sup(), Interval::PI.sup());
+    let n = sectors.max(1);
+    (0..n)
+        .map(|i| {
+            // Sector i ends where sector i + 1 starts (the same expression): they cover it.
+            let cut = |k: usize| heading.inf() + heading.wid() * (k as f64 / n as f64);
+            let lo = if i == 0 { heading.inf() } else { cut(i) };
+            let hi = if i + 1 == n {
+                heading.sup()
+            } else {
+                cut(i + 1)
+            };
+            [x, y, Interval::new(lo, hi)]
+        })
+        .collect()
+}
+
+/// Runs the tracker over `sensors` with `bounds`, every robot starting anywhere in the arena
+/// with its heading unknown ([`arena_sectors`]), recording every robot's box at the instants
+/// `eval` (increasing); `progress(t, end)` is called as it goes.
 pub fn track(
     sensors: &Sensors,
     bounds: &Bounds,
-    start: &[[f64; 3]],
     cfg: &TrackerConfig,
     eval: &[f64],
     progress: &mut dyn FnMut(f64, f64),
 ) -> TrackerOutput {
     let lm = &sensors.landmarks;
+    let start = arena_sectors(sensors, cfg.arena_margin, cfg.sectors);
     let mut robots: Vec<Robot> = sensors
         .robots
         .iter()
-        .zip(start)
-        .map(|(s, p)| {
-            let around = |c: f64, m: f64| Interval::point(c) + Interval::new(-m, m);
-            let [dp, dh] = cfg.start_margin;
-            let pose = [around(p[0], dp), around(p[1], dp), around(p[2], dh)];
-            Robot::new(&s.odometry, bounds, cfg, pose)
-        })
+        .map(|s| Robot::new(&s.odometry, bounds, cfg, &start))
         .collect();
+    let start_hull = robots.first().map_or(start[0], |r| r.pose);
     let targets: Vec<[Interval; 2]> = lm
         .iter()
         .map(|l| {
@@ -313,5 +420,7 @@ pub fn track(
         snapshots,
         seconds: robots.iter().map(|r| r.seconds).collect(),
         stats: robots.iter().map(|r| r.stats).collect(),
+        converged: robots.iter().map(|r| r.converged).collect(),
+        start: start_hull,
     }
 }
