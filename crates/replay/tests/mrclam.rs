@@ -85,11 +85,27 @@ fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
                 "{} (cooperation {cooperation})",
                 t.robot
             );
-            // Bounded while the robot sees little (robot 1 sees two landmarks close together
-            // for most of the slice): the odometry bounds keep it from growing without end.
+            // Bounded: never wider than the arena it started in (the landmarks' extent, 9 m in
+            // y, ± the arena margin), while the robot's heading is still ambiguous.
             let w = mean_width(t);
-            assert!(w.is_finite() && w < 12.0, "{}: mean width {w}", t.robot);
+            let arena = 8.99 + 2.0 * mrclam::ARENA_MARGIN;
+            assert!(w.is_finite() && w <= arena, "{}: mean width {w}", t.robot);
             total += w;
+        }
+        // Started with no pose knowledge, the heading sectors of every robot but robot 1 (it
+        // sees two landmarks close together for most of the slice) merge into one box within
+        // the calibration segment; the converged boxes are narrow.
+        for (k, (t, c)) in r.replay.robots.iter().zip(&r.converged_at).enumerate() {
+            if k == 0 {
+                continue;
+            }
+            assert!(
+                c.is_some_and(|c| c < CALIBRATION_END),
+                "{} converged at {c:?} (cooperation {cooperation})",
+                t.robot
+            );
+            let w = mean_width(t);
+            assert!(w < 6.0, "{}: mean width {w} after convergence", t.robot);
         }
         widths.push(total);
     }
