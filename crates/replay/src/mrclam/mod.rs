@@ -31,8 +31,8 @@ pub const AUTO_OUTLIERS: usize = 1;
 /// The robots start at most this far (m) outside the landmarks' bounding box (Dataset 7's
 /// start poses are inside it; its robots roam up to 1.1 m outside it).
 pub const ARENA_MARGIN: f64 = 2.0;
-/// Sectors the unknown initial heading is cut into (0.2 rad each).
-pub const HEADING_SECTORS: usize = 32;
+/// Sectors the unknown initial heading is cut into (0.39 rad each).
+pub const HEADING_SECTORS: usize = 16;
 
 /// A replay with what only MR.CLAM has: the typed bounds and per-robot counts.
 #[derive(Clone, Debug)]
