@@ -26,10 +26,10 @@ pub const POSE: usize = 3;
 pub const SLOT_VARS: usize = 7;
 /// Above this heading width (rad) the window is contracted on slices of the heading: HC4
 /// alone cannot narrow a heading it knows nothing about.
-const SLICE_ABOVE: f64 = 1.0;
+const SLICE_ABOVE: f64 = 0.3;
 /// The width of one heading slice (rad), and the most slices.
-const SLICE_WIDTH: f64 = 0.2;
-const MAX_SLICES: usize = 8;
+const SLICE_WIDTH: f64 = 0.1;
+const MAX_SLICES: usize = 4;
 /// Passes of the window contractor while it still narrows the pose by more than this ratio.
 const FIXPOINT_RATIO: f64 = 0.05;
 const MAX_PASSES: usize = 1;
