@@ -29,7 +29,7 @@ pub const WINDOW: usize = 6;
 /// Outliers tolerated per window with [`MaxOutliers::Auto`].
 pub const AUTO_OUTLIERS: usize = 1;
 /// The robots start at most this far (m) outside the landmarks' bounding box (Dataset 7's
-/// start poses are inside it; its robots roam up to 1.1 m outside it).
+/// robots start within 0.3 m of it and roam up to 1.4 m outside it).
 pub const ARENA_MARGIN: f64 = 2.0;
 /// Sectors the unknown initial heading is cut into (0.39 rad each).
 pub const HEADING_SECTORS: usize = 16;

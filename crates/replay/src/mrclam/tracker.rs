@@ -161,7 +161,7 @@ impl<'a> Robot<'a> {
         for s in &mut self.sectors[1..] {
             let k = ((s[2].mid() - reference) / turn.mid()).round();
             if k != 0.0 {
-                s[2] = s[2] - Interval::point(k) * turn;
+                s[2] -= Interval::point(k) * turn;
             }
             for d in 0..POSE {
                 hull[d] = hull[d] | s[d];
