@@ -324,3 +324,47 @@ fn misread_barcodes_are_dropped_and_counted() {
         .count();
     assert!(robots > 0);
 }
+
+#[test]
+fn the_arena_start_holds_the_truth_before_and_after_convergence() {
+    // The tracker alone from t = 0, every 0.1 s: the union of heading sectors (reported as
+    // its hull) must hold the truth from the start, not only once it has merged into a box.
+    // On the calibration segment the bounds leave 2 % of each error outside by construction,
+    // so not every instant: robot 5 loses the truth (by 5 cm in y) for 12 instants from
+    // 43.0 s (778 of 790 inside), the others keep it throughout.
+    let rec = mrclam::load::load(&slice()).unwrap();
+    let bounds = mrclam::calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END).unwrap();
+    let opts = ReplayOptions {
+        cooperation: true,
+        max_outliers: MaxOutliers::Auto,
+        lag: None,
+    };
+    let cfg = mrclam::config(&opts);
+    let eval: Vec<f64> = (1..=790).map(|k| k as f64 * 0.1).collect();
+    let out = mrclam::tracker::track(&rec.sensors, &bounds, &cfg, &eval, &mut |_, _| {});
+    for (r, snaps) in out.snapshots.iter().enumerate() {
+        let (mut inside, mut n) = (0, 0);
+        for s in snaps {
+            let Some(truth) = rec.truth.at(r, s.t) else {
+                continue;
+            };
+            n += 1;
+            if s.pose[0].contains(truth.x) && s.pose[1].contains(truth.y) {
+                inside += 1;
+            }
+        }
+        assert!(
+            n > 700 && inside as f64 >= 0.98 * n as f64,
+            "robot{}: truth inside at {inside} of {n} instants from t = 0",
+            r + 1
+        );
+        // It started knowing nothing: the first box is about the arena's size.
+        assert!(
+            snaps[0].pose[1].wid() > 8.0,
+            "robot{}: {:?}",
+            r + 1,
+            snaps[0].pose
+        );
+    }
+    assert!(out.converged.iter().skip(1).all(|c| c.is_some()));
+}
