@@ -12,7 +12,8 @@ use setloc_coop::{
 use setloc_model::csp::solve_drone;
 use setloc_model::{Dataset, DroneResult, Scenario};
 use setloc_wire::{FleetId, FleetKey};
-use setloc_zenoh::{PeerConfig, ZenohTransport};
+use setloc_zenoh::setloc_ros2::PoseBox;
+use setloc_zenoh::{PeerConfig, Ros2Publisher, ZenohTransport};
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
@@ -46,6 +47,11 @@ pub struct NodeArgs {
     /// Write this drone's part of the result here.
     #[arg(long, value_name = "PART.json")]
     pub out: PathBuf,
+    /// Also publish each epoch's result for ROS 2 tools over rmw_zenoh, on this ROS domain id:
+    /// node /setloc/drone_<K>, topics ~/pose (PoseWithCovarianceStamped) and ~/boxes
+    /// (MarkerArray of the subpaving's cubes), frame "world" (docs/ros2.md).
+    #[arg(long, value_name = "DOMAIN")]
+    pub ros2: Option<u32>,
     #[command(flatten)]
     pub solver: SolverArgs,
     #[command(flatten)]
@@ -324,6 +330,19 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
         ..Default::default()
     };
     let link = ZenohTransport::open(&peer, fleet, a.id, key, Some(&hear))?;
+    let mut ros = match a.ros2 {
+        Some(domain) => Some(
+            Ros2Publisher::new(
+                link.session(),
+                domain,
+                "/setloc",
+                &format!("drone_{}", a.id),
+                "world",
+            )
+            .with_context(|| format!("--ros2 {domain}"))?,
+        ),
+        None => None,
+    };
     let mut link = Lossy::new(link, a.net.drop, 0x5e7_10c ^ u64::from(a.id));
     let mut part = NodePart {
         schema: PART_SCHEMA.into(),
@@ -384,6 +403,9 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
                 format!(", missing neighbours {:?}", net.missing_neighbours)
             }
         );
+        if let Some(ros) = ros.as_mut() {
+            publish_ros2(ros, *t, &est).with_context(|| format!("--ros2: epoch t = {t}"))?;
+        }
         part.epochs.push(NodeEpoch {
             t: *t,
             drone: drone_result(est, opts.solve.eps),
@@ -394,4 +416,21 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
     let json = serde_json::to_string_pretty(&part).context("encoding the part file")?;
     std::fs::write(&a.out, json).with_context(|| format!("writing {}", a.out.display()))?;
     Ok(Outcome::Solved)
+}
+
+/// Publishes a drone's domain for ROS 2 tools: the position hull and yaw as the pose, each box
+/// of the subpaving (x, y with the domain's z) as a cube. An empty domain publishes nothing.
+fn publish_ros2(ros: &mut Ros2Publisher, t: f64, est: &Estimator) -> Result<()> {
+    let paving = &est.domain.paving;
+    if paving.boxes().is_empty() {
+        return Ok(());
+    }
+    let z = est.domain.z;
+    let boxes: Vec<_> = paving.iter().map(|b| [b[0], b[1], z]).collect();
+    let pose = PoseBox {
+        position: est.position(),
+        yaw: paving.hull()[2],
+    };
+    ros.publish(t, &pose, &boxes)?;
+    Ok(())
 }
