@@ -11,8 +11,9 @@
 //!   arrival order, duplicates and loss — the same boxes, bit for bit, as [`crate::cooperate`]
 //!   (intersections being monotone, any order would give a guaranteed enclosure, but not the
 //!   same one: the tolerance and the contractor passes depend on the order).
-//! * **Loss.** While it waits, a drone re-publishes its latest messages after `resend`, then
-//!   after twice that, and so on up to `resend_max` (back to `resend` at each new message); a
+//! * **Loss.** While it waits, a drone re-publishes its latest messages after `resend` or, if
+//!   longer, as long as its previous round took, then after twice that, and so on up to
+//!   `resend_max` (starting again at each new message); a
 //!   finished drone re-publishes its final message until each neighbour has finished too.
 //! * **Silence.** A neighbour heard from but silent for `silence` (or never heard within
 //!   `join`) while its box is needed is not used any more — fewer constraints, still
@@ -39,8 +40,9 @@ pub struct ProtocolConfig {
     pub max_rounds: u32,
     /// A bound on the communication graph's diameter (the fleet size always is one).
     pub diameter: u32,
-    /// First re-publication delay while waiting (and while finished, until the neighbours
-    /// are); it doubles at each re-publication without progress, up to `resend_max`.
+    /// Shortest first re-publication delay while waiting (and while finished, until the
+    /// neighbours are); the first delay is the previous round's duration if longer, and it
+    /// doubles at each re-publication without progress, up to `resend_max`.
     pub resend: Duration,
     /// Longest re-publication delay (the backoff keeps re-sends of a large fleet from
     /// crowding out its messages).
@@ -69,6 +71,44 @@ impl Default for ProtocolConfig {
             deadline: Duration::from_secs(60),
             linger: Duration::from_millis(50),
         }
+    }
+}
+
+impl ProtocolConfig {
+    /// The diameter of the communication graph where drone `ids[k]` hears `neighbours[k]`:
+    /// the longest shortest path a box change travels to a drone it can reach (at least 1).
+    /// It is the tightest valid `diameter`: quiescence is declared `diameter` rounds after the
+    /// latest change, each of which costs a network round trip, so the fleet size (always a
+    /// bound) makes a 16-drone full mesh wait 16 rounds where 1 suffices.
+    pub fn hop_diameter(ids: &[u32], neighbours: &[Vec<u32>]) -> u32 {
+        let index: HashMap<u32, usize> = ids.iter().enumerate().map(|(k, &id)| (id, k)).collect();
+        // hears[s]: the drones that receive the boxes of drone s.
+        let mut hears = vec![Vec::new(); ids.len()];
+        for (k, nb) in neighbours.iter().enumerate() {
+            for j in nb.iter().filter_map(|j| index.get(j)) {
+                if *j != k {
+                    hears[*j].push(k);
+                }
+            }
+        }
+        let mut longest = 1;
+        let mut dist = vec![u32::MAX; ids.len()];
+        let mut queue = std::collections::VecDeque::new();
+        for s in 0..ids.len() {
+            dist.fill(u32::MAX);
+            dist[s] = 0;
+            queue.push_back(s);
+            while let Some(u) = queue.pop_front() {
+                for &v in &hears[u] {
+                    if dist[v] == u32::MAX {
+                        dist[v] = dist[u] + 1;
+                        longest = longest.max(dist[v]);
+                        queue.push_back(v);
+                    }
+                }
+            }
+        }
+        longest
     }
 }
 
@@ -168,6 +208,8 @@ pub struct Protocol {
     /// The last messages published (a neighbour may still need the one before the latest).
     recent: Vec<PositionMsg>,
     last_resend: Duration,
+    /// When the latest fresh message was published.
+    last_publish: Option<Duration>,
     /// The current re-publication delay (backoff).
     backoff: Duration,
     phase: Phase,
@@ -205,6 +247,7 @@ impl Protocol {
             latest: 0,
             recent: Vec::with_capacity(3),
             last_resend: Duration::ZERO,
+            last_publish: None,
             backoff: cfg.resend,
             phase: Phase::Running,
             started: false,
@@ -275,7 +318,13 @@ impl Protocol {
         }
         self.recent.push(m);
         self.last_resend = now;
-        self.backoff = self.cfg.resend;
+        // A copy is presumed lost only once it is overdue: the first re-send waits as long as
+        // the previous round took (over a network, rounds outlast `resend`, and re-sends every
+        // `resend` would multiply the traffic that slows the rounds down).
+        let round = self.last_publish.map_or(Duration::ZERO, |t| now.saturating_sub(t));
+        let longest = self.cfg.resend_max.max(self.cfg.resend);
+        self.backoff = round.clamp(self.cfg.resend, longest);
+        self.last_publish = Some(now);
     }
 
     fn resend_if_due(&mut self, now: Duration, out: &mut Vec<PositionMsg>) {
@@ -409,5 +458,25 @@ impl Protocol {
             return;
         }
         self.resend_if_due(now, out);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hop_diameter_follows_who_hears_whom() {
+        let mesh: Vec<Vec<u32>> = (1..=4).map(|i| (1..=4).filter(|&j| j != i).collect()).collect();
+        assert_eq!(ProtocolConfig::hop_diameter(&[1, 2, 3, 4], &mesh), 1);
+        // A chain 1 - 2 - 3 - 4: a change at 1 needs 3 rounds to reach 4.
+        let chain = vec![vec![2], vec![1, 3], vec![2, 4], vec![3]];
+        assert_eq!(ProtocolConfig::hop_diameter(&[1, 2, 3, 4], &chain), 3);
+        // Two separate pairs, and a stranger id ignored: changes never cross.
+        let pairs = vec![vec![2, 99], vec![1], vec![4], vec![3]];
+        assert_eq!(ProtocolConfig::hop_diameter(&[1, 2, 3, 4], &pairs), 1);
+        // One-way: 1 hears 2, 2 hears 3: a change at 3 reaches 1 in 2 rounds.
+        let oneway = vec![vec![2], vec![3], vec![]];
+        assert_eq!(ProtocolConfig::hop_diameter(&[1, 2, 3], &oneway), 2);
     }
 }

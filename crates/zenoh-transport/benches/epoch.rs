@@ -72,9 +72,9 @@ fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
         .iter()
         .map(|e| e.neighbours().iter().map(|n| n.id).collect())
         .collect();
-    let (max_rounds, diameter) = (opts().max_rounds, ids.len() as u32);
+    // The graph's own diameter: quiescence is declared that many rounds after the last change.
+    let (max_rounds, diameter) = (opts().max_rounds, ProtocolConfig::hop_diameter(&ids, &nbrs));
     let mut g = c.benchmark_group(name);
-    // A 16-drone epoch over Zenoh takes most of a second (see the crate's commit log).
     g.sample_size(if ids.len() > 4 { 10 } else { 20 });
 
     let run_bus = |fleet: &mut Vec<Estimator>| {
