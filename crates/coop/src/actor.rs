@@ -34,6 +34,12 @@ pub enum ActorError {
     },
 }
 
+/// Polling pause of an idle drone: it doubles while nothing happens, so that a fleet of
+/// threads waiting on a network does not take the CPU from the network stack's own threads
+/// (16 drones polling every 50 us made each Zenoh delivery cost milliseconds).
+const IDLE_MIN: Duration = Duration::from_micros(50);
+const IDLE_MAX: Duration = Duration::from_millis(1);
+
 /// Runs `proto` for drone `est` over `t` until the epoch ends for it. `start` is the epoch's
 /// start on the caller's clock (the protocol's times are measured from it).
 pub fn drive<T: Transport + ?Sized>(
@@ -54,6 +60,7 @@ fn drive_until<T: Transport + ?Sized>(
     mut stop: impl FnMut(Phase) -> bool,
 ) -> Result<(), PaverError> {
     let (mut inbox, mut outbox): (Vec<PositionMsg>, Vec<PositionMsg>) = (Vec::new(), Vec::new());
+    let mut idle = IDLE_MIN;
     loop {
         inbox.clear();
         t.drain(&mut inbox);
@@ -70,7 +77,10 @@ fn drive_until<T: Transport + ?Sized>(
             return Ok(());
         }
         if inbox.is_empty() && outbox.is_empty() {
-            std::thread::sleep(Duration::from_micros(50));
+            std::thread::sleep(idle);
+            idle = (idle * 2).min(IDLE_MAX);
+        } else {
+            idle = IDLE_MIN;
         }
     }
 }

@@ -54,6 +54,16 @@ fn mesh(n: usize) -> Vec<PeerConfig> {
         .collect()
 }
 
+/// CPU time of this process so far (user + system, from /proc; 10 ms ticks).
+fn cpu() -> Duration {
+    let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
+    let after = stat.rsplit(')').next().unwrap_or("");
+    let f: Vec<u64> = after.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    // Fields 14 and 15 (utime, stime) are the 12th and 13th after the command name.
+    let ticks = f.get(10).copied().unwrap_or(0) + f.get(11).copied().unwrap_or(0);
+    Duration::from_millis(ticks * 10)
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let drones: usize = args.get(1).map_or(16, |s| s.parse().unwrap());
@@ -103,7 +113,13 @@ fn main() {
             deadline: Duration::from_secs(30),
             ..Default::default()
         };
+        // The same epoch in-process, for its CPU time.
+        let (c0, t0) = (cpu(), Instant::now());
+        let bus = ChannelBus::fleet(&ids, &nbrs, Faults::NONE);
+        run_protocol(&mut own.clone(), bus, time, &cfg).unwrap();
+        let (bus_wall, bus_cpu) = (t0.elapsed(), cpu() - c0);
         let log: Log = Arc::default();
+        let c0 = cpu();
         let start = Instant::now();
         let ts: Vec<Logged> = links
             .iter_mut()
@@ -113,6 +129,8 @@ fn main() {
         let mut fleet = own.clone();
         let reports = run_protocol(&mut fleet, ts, time, &cfg).unwrap();
         let wall = start.elapsed();
+        let zcpu = cpu() - c0;
+        println!("   in-process: {:.1} ms wall, {:?} CPU; zenoh: {:?} CPU", bus_wall.as_secs_f64() * 1e3, bus_cpu, zcpu);
         let resent: usize = reports.iter().map(|r| r.resent).sum();
         println!("== epoch {e}: {:.1} ms, rounds {}, resent {resent}", wall.as_secs_f64() * 1e3, reports[0].rounds);
         if quiet { continue; }
