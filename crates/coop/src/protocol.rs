@@ -321,7 +321,9 @@ impl Protocol {
         // A copy is presumed lost only once it is overdue: the first re-send waits as long as
         // the previous round took (over a network, rounds outlast `resend`, and re-sends every
         // `resend` would multiply the traffic that slows the rounds down).
-        let round = self.last_publish.map_or(Duration::ZERO, |t| now.saturating_sub(t));
+        let round = self
+            .last_publish
+            .map_or(Duration::ZERO, |t| now.saturating_sub(t));
         let longest = self.cfg.resend_max.max(self.cfg.resend);
         self.backoff = round.clamp(self.cfg.resend, longest);
         self.last_publish = Some(now);
@@ -467,7 +469,9 @@ mod tests {
 
     #[test]
     fn hop_diameter_follows_who_hears_whom() {
-        let mesh: Vec<Vec<u32>> = (1..=4).map(|i| (1..=4).filter(|&j| j != i).collect()).collect();
+        let mesh: Vec<Vec<u32>> = (1..=4)
+            .map(|i| (1..=4).filter(|&j| j != i).collect())
+            .collect();
         assert_eq!(ProtocolConfig::hop_diameter(&[1, 2, 3, 4], &mesh), 1);
         // A chain 1 - 2 - 3 - 4: a change at 1 needs 3 rounds to reach 4.
         let chain = vec![vec![2], vec![1, 3], vec![2, 4], vec![3]];

@@ -68,19 +68,26 @@ fn the_protocol_reaches_cooperates_fixed_point_with_and_without_loss() {
     for (name, scn) in [("codac", codac()), ("simulated", simulated())] {
         let sync = solve_epoch(&scn, &opts(true)).unwrap();
         assert!(sync.outcome.rounds >= 1, "{name}: nothing to cooperate on");
-        for drop in [0.0, 0.3] {
+        // The fleet size bounds the diameter; the graph's own diameter is the tightest bound.
+        for (drop, tight) in [(0.0, false), (0.3, false), (0.0, true), (0.3, true)] {
             let mut fleet = solve_epoch(&scn, &opts(false)).unwrap().drones;
             let (ids, nbrs) = links(&fleet);
+            let diameter = if tight {
+                ProtocolConfig::hop_diameter(&ids, &nbrs)
+            } else {
+                ids.len() as u32
+            };
             let bus: Vec<Lossy<ChannelBus>> = ChannelBus::fleet(&ids, &nbrs, Faults::NONE)
                 .into_iter()
                 .enumerate()
                 .map(|(k, b)| Lossy::new(b, drop, 11 + k as u64))
                 .collect();
             let cfg = ProtocolConfig {
-                diameter: ids.len() as u32,
+                diameter,
                 ..Default::default()
             };
             let reports = run_protocol(&mut fleet, bus, 1.5, &cfg).unwrap();
+            let name = format!("{name}, diameter {diameter}");
             assert!(
                 same_hulls(&fleet, &sync.drones),
                 "{name}, drop {drop}: hulls differ from cooperate"

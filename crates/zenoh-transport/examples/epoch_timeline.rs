@@ -41,7 +41,10 @@ fn mesh(n: usize) -> Vec<PeerConfig> {
     let held: Vec<TcpListener> = (0..n)
         .map(|_| TcpListener::bind("127.0.0.1:0").unwrap())
         .collect();
-    let ports: Vec<u16> = held.iter().map(|l| l.local_addr().unwrap().port()).collect();
+    let ports: Vec<u16> = held
+        .iter()
+        .map(|l| l.local_addr().unwrap().port())
+        .collect();
     drop(held);
     let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
     (0..n)
@@ -58,7 +61,10 @@ fn mesh(n: usize) -> Vec<PeerConfig> {
 fn cpu() -> Duration {
     let stat = std::fs::read_to_string("/proc/self/stat").unwrap_or_default();
     let after = stat.rsplit(')').next().unwrap_or("");
-    let f: Vec<u64> = after.split_whitespace().filter_map(|x| x.parse().ok()).collect();
+    let f: Vec<u64> = after
+        .split_whitespace()
+        .filter_map(|x| x.parse().ok())
+        .collect();
     // Fields 14 and 15 (utime, stime) are the 12th and 13th after the command name.
     let ticks = f.get(10).copied().unwrap_or(0) + f.get(11).copied().unwrap_or(0);
     Duration::from_millis(ticks * 10)
@@ -99,7 +105,9 @@ fn main() {
         .iter()
         .zip(&ids)
         .zip(&nbrs)
-        .map(|((p, &id), n)| ZenohTransport::open(p, fleet_id.clone(), id, key.clone(), Some(n)).unwrap())
+        .map(|((p, &id), n)| {
+            ZenohTransport::open(p, fleet_id.clone(), id, key.clone(), Some(n)).unwrap()
+        })
         .collect();
     for e in 1..=epochs {
         let time = e as f64;
@@ -108,7 +116,11 @@ fn main() {
         }
         let cfg = ProtocolConfig {
             max_rounds: opts.max_rounds,
-            diameter: if diameter_arg == 0 { ProtocolConfig::hop_diameter(&ids, &nbrs) } else { diameter_arg },
+            diameter: if diameter_arg == 0 {
+                ProtocolConfig::hop_diameter(&ids, &nbrs)
+            } else {
+                diameter_arg
+            },
             resend: Duration::from_millis(resend_ms),
             deadline: Duration::from_secs(30),
             ..Default::default()
@@ -124,21 +136,43 @@ fn main() {
         let ts: Vec<Logged> = links
             .iter_mut()
             .zip(&ids)
-            .map(|(l, &id)| Logged { inner: l, id, start, log: log.clone() })
+            .map(|(l, &id)| Logged {
+                inner: l,
+                id,
+                start,
+                log: log.clone(),
+            })
             .collect();
         let mut fleet = own.clone();
         let reports = run_protocol(&mut fleet, ts, time, &cfg).unwrap();
         let wall = start.elapsed();
         let zcpu = cpu() - c0;
-        println!("   in-process: {:.1} ms wall, {:?} CPU; zenoh: {:?} CPU", bus_wall.as_secs_f64() * 1e3, bus_cpu, zcpu);
+        println!(
+            "   in-process: {:.1} ms wall, {:?} CPU; zenoh: {:?} CPU",
+            bus_wall.as_secs_f64() * 1e3,
+            bus_cpu,
+            zcpu
+        );
         let resent: usize = reports.iter().map(|r| r.resent).sum();
-        println!("== epoch {e}: {:.1} ms, rounds {}, resent {resent}", wall.as_secs_f64() * 1e3, reports[0].rounds);
-        if quiet { continue; }
+        println!(
+            "== epoch {e}: {:.1} ms, rounds {}, resent {resent}",
+            wall.as_secs_f64() * 1e3,
+            reports[0].rounds
+        );
+        if quiet {
+            continue;
+        }
         for (id, r) in ids.iter().zip(&reports) {
             println!(
                 "drone {id:2}: rounds {} pub {} resent {} recv {} dup {} conv {:.1} ms fin {:.1} ms silent {:?}",
-                r.rounds, r.published, r.resent, r.received, r.duplicates,
-                r.converged_at.as_secs_f64() * 1e3, r.finished_at.as_secs_f64() * 1e3, r.silent
+                r.rounds,
+                r.published,
+                r.resent,
+                r.received,
+                r.duplicates,
+                r.converged_at.as_secs_f64() * 1e3,
+                r.finished_at.as_secs_f64() * 1e3,
+                r.silent
             );
         }
         let log = log.lock().unwrap();
@@ -149,18 +183,28 @@ fn main() {
             let mut seen_round = std::collections::HashSet::new();
             for (t, d, k, m) in log.iter() {
                 if *d == id && *k == 'P' && seen_round.insert((m.round, m.done)) {
-                    line += &format!(" r{}{}@{:.1}", m.round, if m.done { "F" } else { "" }, t.as_secs_f64() * 1e3);
+                    line += &format!(
+                        " r{}{}@{:.1}",
+                        m.round,
+                        if m.done { "F" } else { "" },
+                        t.as_secs_f64() * 1e3
+                    );
                 }
             }
             println!("{line}");
         }
         // First arrival at each receiver of each (sender, round): the gaps.
-        let mut first: std::collections::HashMap<(u32, u32, u32, bool), Duration> = Default::default();
+        let mut first: std::collections::HashMap<(u32, u32, u32, bool), Duration> =
+            Default::default();
         let mut sent: std::collections::HashMap<(u32, u32, bool), Duration> = Default::default();
         for (t, d, k, m) in log.iter() {
             match k {
-                'P' => { sent.entry((m.from, m.round, m.done)).or_insert(*t); }
-                _ => { first.entry((*d, m.from, m.round, m.done)).or_insert(*t); }
+                'P' => {
+                    sent.entry((m.from, m.round, m.done)).or_insert(*t);
+                }
+                _ => {
+                    first.entry((*d, m.from, m.round, m.done)).or_insert(*t);
+                }
             }
         }
         let mut lat: Vec<(Duration, (u32, u32, u32, bool))> = first
@@ -170,8 +214,16 @@ fn main() {
         lat.sort();
         let n = lat.len();
         if n > 0 {
-            println!("first-delivery latency: median {:?} p90 {:?} max {:?} ({:?} recv, from, round, done)", lat[n / 2].0, lat[n * 9 / 10].0, lat[n - 1].0, lat[n - 1].1);
-            for x in lat.iter().rev().take(8) { println!("  slow: {:?} {:?}", x.0, x.1); }
+            println!(
+                "first-delivery latency: median {:?} p90 {:?} max {:?} ({:?} recv, from, round, done)",
+                lat[n / 2].0,
+                lat[n * 9 / 10].0,
+                lat[n - 1].0,
+                lat[n - 1].1
+            );
+            for x in lat.iter().rev().take(8) {
+                println!("  slow: {:?} {:?}", x.0, x.1);
+            }
         }
         for l in &links {
             let tr = l.traffic();
