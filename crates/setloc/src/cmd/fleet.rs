@@ -8,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use rand::RngCore;
 use serde::Serialize;
-use setloc_coop::{ChannelBus, Faults, Lossy, run_protocol};
+use setloc_coop::{ChannelBus, Faults, Lossy, ProtocolConfig, run_protocol};
 use setloc_model::{DomainStatus, ResultFile, Scenario};
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
@@ -279,6 +279,10 @@ fn local(a: &FleetArgs, ids: &[u32]) -> Result<Vec<NodePart>> {
             .enumerate()
             .map(|(j, b)| Lossy::new(b, a.net.drop, ((k as u64) << 32) | j as u64))
             .collect();
+        let cfg = ProtocolConfig {
+            diameter: ProtocolConfig::hop_diameter(&eids, &nbrs),
+            ..cfg
+        };
         let reports = run_protocol(&mut fleet, bus.iter_mut().collect(), *t, &cfg)
             .with_context(|| format!("cooperation at t = {t}"))?;
         for ((e, r), b) in fleet.into_iter().zip(reports).zip(&bus) {

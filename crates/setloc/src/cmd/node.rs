@@ -357,6 +357,19 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
         let mut est = own_estimator(scn, a.id, &opts, offsets[index])?;
         let solve_ms = est.domain.solve_ms;
         let nbrs: Vec<u32> = est.neighbours().iter().map(|n| n.id).collect();
+        // Every node reads the same file, so all agree on the graph's hop diameter, which
+        // ends the epoch as soon as no box can move any more (the fleet size also bounds it,
+        // but costs that many idle rounds).
+        let graph = setloc_coop::neighbours_of(scn);
+        let ids: Vec<u32> = scn.drones.iter().map(|d| d.id).collect();
+        let hears: Vec<Vec<u32>> = graph
+            .iter()
+            .map(|n| n.iter().map(|n| n.id).collect())
+            .collect();
+        let cfg = ProtocolConfig {
+            diameter: ProtocolConfig::hop_diameter(&ids, &hears),
+            ..cfg
+        };
         let mut proto = Protocol::new(a.id, &nbrs, *t, cfg);
         let (traffic, counts, lost) = (
             link.inner().traffic(),
