@@ -10,9 +10,19 @@ use std::ops::{Index, IndexMut};
 const INLINE: usize = 7;
 
 /// A box `[x₁] × … × [xₙ]`. It is empty as soon as one component is empty.
-#[derive(Clone)]
 pub struct IntervalBox {
     c: Repr,
+}
+
+impl Clone for IntervalBox {
+    fn clone(&self) -> Self {
+        IntervalBox { c: self.c.clone() }
+    }
+
+    /// Reuses a heap box's buffer: contractors keep scratch copies of boxes of any dimension.
+    fn clone_from(&mut self, source: &Self) {
+        self.c.assign(&source.c);
+    }
 }
 
 /// Up to [`INLINE`] components in a fixed array (unused entries are [`Interval::ZERO`]), so a
@@ -29,6 +39,16 @@ pub struct IntervalBox {
 enum Repr {
     Inline { len: usize, c: [Interval; INLINE] },
     Heap(Vec<Interval>),
+}
+
+impl Repr {
+    /// `clone_from` that copies a heap box into the existing buffer (the derived one allocates).
+    fn assign(&mut self, source: &Self) {
+        match (self, source) {
+            (Repr::Heap(a), Repr::Heap(b)) => a.clone_from(b),
+            (a, b) => *a = b.clone(),
+        }
+    }
 }
 
 impl Default for IntervalBox {
@@ -281,6 +301,12 @@ mod tests {
             let mut c = IntervalBox::default();
             c.clone_from(&b);
             assert_eq!(c, b);
+            // Into a box of every other size, inline or heap (the heap one keeps its buffer).
+            for m in [0, 3, INLINE, INLINE + 1, 12] {
+                let mut d = IntervalBox::entire(m);
+                d.clone_from(&b);
+                assert_eq!(d, b);
+            }
             if n > 0 {
                 let (l, r) = b.bisect(n - 1, 0.5);
                 assert_eq!(l.len(), n);
