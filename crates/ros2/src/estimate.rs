@@ -60,12 +60,14 @@ fn add_up(a: f64, b: f64) -> f64 {
 }
 
 /// `a²` rounded up, exactly (the fused multiply-add gives the rounding error of the product).
+/// Below 2⁻⁹⁶⁰ that error may underflow to 0, so the step is taken unconditionally there.
 fn sqr_up(a: f64) -> f64 {
+    const TINY: f64 = f64::from_bits(((1023 - 960) as u64) << 52); // 2⁻⁹⁶⁰
     let p = a * a;
-    if !p.is_finite() {
+    if !p.is_finite() || a == 0.0 {
         return p;
     }
-    if a.mul_add(a, -p) > 0.0 {
+    if p < TINY || a.mul_add(a, -p) > 0.0 {
         p.next_up()
     } else {
         p
@@ -96,7 +98,8 @@ pub fn pose_message(
         return Err(EstimateError::Empty("yaw"));
     }
     let [x, y, z] = pose.position;
-    let pi_sq = sqr_up(PI);
+    // `PI` is π rounded down: its successor bounds π from above.
+    let pi_sq = sqr_up(PI.next_up());
     let yaw = pose.yaw.mid();
     let yaw_var = sqr_up(add_up(reach(pose.yaw, yaw), QUATERNION_ROUNDING)).min(pi_sq);
     let centre = Point {

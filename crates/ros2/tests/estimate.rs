@@ -172,7 +172,8 @@ fn covariance_bounds_the_squared_error_of_the_centre() {
                     prop_assert_eq!(*v, 0.0);
                 }
             }
-            prop_assert!(m.covariance[21] >= PI * PI && m.covariance[21] == m.covariance[28]);
+            // Strictly above: `PI * PI` (π rounded down, squared) is below π².
+            prop_assert!(m.covariance[21] > PI * PI && m.covariance[21] == m.covariance[28]);
             let r = yaw.rad();
             prop_assert!(
                 m.covariance[35] >= (r * r).min(PI * PI) && m.covariance[35] <= m.covariance[21]
@@ -226,6 +227,28 @@ fn covariance_of_a_known_box() {
     };
     let m = pose_message(Header::default(), &lost).unwrap();
     assert_eq!(m.covariance[35], m.covariance[21]);
+}
+
+#[test]
+fn tiny_boxes_whose_squared_radius_underflows_keep_a_positive_variance() {
+    // r² below the smallest subnormal: rounding to nearest gives 0, an underestimate.
+    for r in [1e-170, 3e-163, 1e-155] {
+        let iv = Interval::new(-r, r);
+        let pose = PoseBox {
+            position: [iv; 3],
+            yaw: Interval::point(0.0),
+        };
+        let m = pose_message(Header::default(), &pose).unwrap();
+        let c = m.pose.position.x;
+        // The big-float check takes no subnormal: scale by 2³⁰⁰ (exact for these values).
+        let s = 2f64.powi(300);
+        let scaled = Interval::new(iv.inf() * s, iv.sup() * s);
+        assert!(
+            variance_bounds_error(scaled, c * s, m.covariance[0] * s * s),
+            "radius {r}: variance {} below the squared error",
+            m.covariance[0]
+        );
+    }
 }
 
 #[test]
