@@ -192,7 +192,8 @@ fn q_one_with_few_groups() {
     let mut x = whole();
     one.contract(&mut x);
     assert_eq!(x, whole());
-    let mut two = relaxed(&[near, far], 1, 2);
+    let pair = [near, far];
+    let mut two = relaxed(&pair, 1, 2);
     let sp = Paver::new(Eps::uniform(0.05, 2))
         .pave(&whole(), &mut two)
         .unwrap();
@@ -200,21 +201,7 @@ fn q_one_with_few_groups() {
     let h = sp.hull();
     assert!(h[0].inf() <= -2.49 && h[0].sup() >= 2.49, "{h:?}");
     // And q = 0: nothing satisfies both.
-    let near = Group {
-        a: -2.0,
-        b: 0.0,
-        lo: 0.0,
-        hi: 0.5,
-        half_plane: None,
-    };
-    let far = Group {
-        a: 2.0,
-        b: 0.0,
-        lo: 0.0,
-        hi: 0.5,
-        half_plane: None,
-    };
-    let mut strict = relaxed(&[near, far], 0, 2);
+    let mut strict = relaxed(&pair, 0, 2);
     assert!(
         Paver::new(Eps::uniform(0.05, 2))
             .pave(&whole(), &mut strict)
