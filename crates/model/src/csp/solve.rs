@@ -2,7 +2,7 @@
 
 use super::{AttitudeModel, Contraction, CspForm, DroneCsp, ProjectionForm, Which, dims};
 use crate::{DomainStatus, DroneMeas, Scenario};
-use setloc_ctc::{Combination, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
+use setloc_ctc::{Combination, Contractor, CtcFixpoint, Eps, Expr, Paver, PaverError, Subpaving};
 use setloc_interval::{Interval, IntervalBox};
 use std::time::Instant;
 
@@ -290,20 +290,27 @@ pub fn pave_relaxed(
     };
     if q > 0 {
         return match DroneCsp::build_relaxed(scn, drone, which, form, extra, q) {
-            Some((mut ctc, b0, _)) if fixpoint_ratio > 0.0 => {
-                let mut ctc = CtcFixpoint::new(&mut ctc, fixpoint_ratio).max_iter(8);
-                opts.paver().pave(x0.unwrap_or(&b0), &mut ctc)
-            }
-            Some((mut ctc, b0, _)) => opts.paver().pave(x0.unwrap_or(&b0), &mut ctc),
+            Some((mut ctc, b0, _)) => pave_with(opts, x0.unwrap_or(&b0), &mut ctc, fixpoint_ratio),
             None => unconstrained(),
         };
     }
     match DroneCsp::build(scn, drone, which, form, extra) {
-        Some(mut csp) if fixpoint_ratio > 0.0 => {
-            let mut ctc = CtcFixpoint::new(&mut csp.ctc, fixpoint_ratio).max_iter(8);
-            opts.paver().pave(x0.unwrap_or(&csp.x0), &mut ctc)
-        }
-        Some(mut csp) => opts.paver().pave(x0.unwrap_or(&csp.x0), &mut csp.ctc),
+        Some(mut csp) => pave_with(opts, x0.unwrap_or(&csp.x0), &mut csp.ctc, fixpoint_ratio),
         None => unconstrained(),
+    }
+}
+
+/// Paves `x0` with `ctc`, wrapped in the fixpoint when `fixpoint_ratio > 0`.
+fn pave_with(
+    opts: &SolveOptions,
+    x0: &IntervalBox,
+    ctc: &mut impl Contractor,
+    fixpoint_ratio: f64,
+) -> Result<Subpaving, PaverError> {
+    if fixpoint_ratio > 0.0 {
+        let mut ctc = CtcFixpoint::new(ctc, fixpoint_ratio).max_iter(8);
+        opts.paver().pave(x0, &mut ctc)
+    } else {
+        opts.paver().pave(x0, ctc)
     }
 }
