@@ -30,9 +30,6 @@ const SLICE_ABOVE: f64 = 0.3;
 /// The width of one heading slice (rad), and the most slices.
 const SLICE_WIDTH: f64 = 0.1;
 const MAX_SLICES: usize = 4;
-/// Passes of the window contractor while it still narrows the pose by more than this ratio.
-const FIXPOINT_RATIO: f64 = 0.05;
-const MAX_PASSES: usize = 1;
 
 /// One measurement in the window, transported to the current time.
 #[derive(Clone, Copy, Debug)]
@@ -177,7 +174,7 @@ impl Window {
                     .as_mut_slice()
                     .copy_from_slice(self.work.as_slice());
                 self.slice[2] = Interval::new(lo, hi);
-                contract_to_fixpoint(&mut self.ctc, &mut self.slice);
+                self.ctc.contract(&mut self.slice);
                 if !self.slice.is_empty() {
                     if any {
                         self.hull.hull_with(&self.slice);
@@ -194,7 +191,7 @@ impl Window {
             }
             std::mem::swap(&mut self.work, &mut self.hull);
         } else {
-            contract_to_fixpoint(&mut self.ctc, &mut self.work);
+            self.ctc.contract(&mut self.work);
             if self.work.is_empty() {
                 return false;
             }
@@ -203,20 +200,5 @@ impl Window {
             *p = self.work[d];
         }
         true
-    }
-}
-
-/// Runs `ctc` on `b` until the pose stops narrowing by more than [`FIXPOINT_RATIO`].
-fn contract_to_fixpoint(ctc: &mut CtcQInter, b: &mut IntervalBox) {
-    for _ in 0..MAX_PASSES {
-        let before = [b[0].wid(), b[1].wid(), b[2].wid()];
-        ctc.contract(b);
-        if b.is_empty() {
-            return;
-        }
-        let narrowed = (0..POSE).any(|d| b[d].wid() < (1.0 - FIXPOINT_RATIO) * before[d]);
-        if !narrowed {
-            return;
-        }
     }
 }
