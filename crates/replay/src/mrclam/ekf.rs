@@ -217,47 +217,14 @@ impl Filter<'_> {
             self.gated += 1;
             return;
         };
-        let d2 = (0..2)
-            .map(|i| (0..2).map(|j| nu[i] * si[i][j] * nu[j]).sum::<f64>())
-            .sum::<f64>();
-        if d2 > GATE {
-            self.gated += 1;
-            return;
-        }
-        // K = P Hᵀ S⁻¹ (3×2).
+        // P Hᵀ (3×2).
         let mut pht = [[0.0; 2]; 3];
         for i in 0..3 {
             for j in 0..2 {
                 pht[i][j] = (0..3).map(|k| self.p[i][k] * h[j][k]).sum();
             }
         }
-        let mut k = [[0.0; 2]; 3];
-        for i in 0..3 {
-            for j in 0..2 {
-                k[i][j] = (0..2).map(|l| pht[i][l] * si[l][j]).sum();
-            }
-        }
-        for i in 0..3 {
-            self.x[i] += k[i][0] * nu[0] + k[i][1] * nu[1];
-        }
-        self.x[2] = wrap(self.x[2]);
-        // P ← P − K S Kᵀ (symmetrised).
-        let mut p = self.p;
-        for i in 0..3 {
-            for j in 0..3 {
-                p[i][j] -= (0..2)
-                    .map(|a| (0..2).map(|b| k[i][a] * s[a][b] * k[j][b]).sum::<f64>())
-                    .sum::<f64>();
-            }
-        }
-        for i in 0..3 {
-            for j in 0..i {
-                let m = 0.5 * (p[i][j] + p[j][i]);
-                p[i][j] = m;
-                p[j][i] = m;
-            }
-        }
-        self.p = p;
+        self.gated_step(&pht, &s, &si, nu);
     }
 }
 
@@ -288,18 +255,7 @@ pub fn run(
             gated: 0,
         })
         .collect();
-    let mut events: Vec<(f64, usize, usize)> = sensors
-        .robots
-        .iter()
-        .enumerate()
-        .flat_map(|(r, s)| {
-            s.measurements
-                .iter()
-                .enumerate()
-                .map(move |(i, m)| (m.t, r, i))
-        })
-        .collect();
-    events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let events = sensors.measurement_events();
     let n_eval = eval.len();
     let mut estimates: Vec<Vec<Estimate>> = vec![Vec::with_capacity(n_eval); filters.len()];
     let mut next_eval = 0;
@@ -419,6 +375,21 @@ impl Filter<'_> {
             return;
         };
         let nu = [z[0] - self.x[0], z[1] - self.x[1]];
+        // H selects the position: P Hᵀ is P's first two columns.
+        let pht = self.p.map(|row| [row[0], row[1]]);
+        self.gated_step(&pht, &s, &si, nu);
+    }
+
+    /// The gated Kalman step of both updates, from `pht` = P Hᵀ, the innovation `nu`, its
+    /// covariance `s` and `si` = S⁻¹: a measurement past [`GATE`] is counted and dropped;
+    /// otherwise K = P Hᵀ S⁻¹, x ← x + K ν and P ← P − K S Kᵀ (symmetrised).
+    fn gated_step(
+        &mut self,
+        pht: &[[f64; 2]; 3],
+        s: &[[f64; 2]; 2],
+        si: &[[f64; 2]; 2],
+        nu: [f64; 2],
+    ) {
         let d2 = (0..2)
             .map(|i| (0..2).map(|j| nu[i] * si[i][j] * nu[j]).sum::<f64>())
             .sum::<f64>();
@@ -429,7 +400,7 @@ impl Filter<'_> {
         let mut k = [[0.0; 2]; 3];
         for i in 0..3 {
             for j in 0..2 {
-                k[i][j] = (0..2).map(|l| self.p[i][l] * si[l][j]).sum();
+                k[i][j] = (0..2).map(|l| pht[i][l] * si[l][j]).sum();
             }
         }
         for i in 0..3 {
