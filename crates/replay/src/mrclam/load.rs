@@ -76,6 +76,26 @@ pub struct Sensors {
     pub t0: f64,
 }
 
+impl Sensors {
+    /// Every robot's measurements as `(time, robot, index)`, in time order (ties by robot,
+    /// then index): the order both estimators process them in.
+    pub fn measurement_events(&self) -> Vec<(f64, usize, usize)> {
+        let mut events: Vec<(f64, usize, usize)> = self
+            .robots
+            .iter()
+            .enumerate()
+            .flat_map(|(r, s)| {
+                s.measurements
+                    .iter()
+                    .enumerate()
+                    .map(move |(i, m)| (m.t, r, i))
+            })
+            .collect();
+        events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+        events
+    }
+}
+
 /// One ground-truth pose sample.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pose {

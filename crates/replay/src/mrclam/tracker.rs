@@ -336,18 +336,7 @@ pub fn track(
         })
         .collect();
 
-    let mut events: Vec<(f64, usize, usize)> = sensors
-        .robots
-        .iter()
-        .enumerate()
-        .flat_map(|(r, s)| {
-            s.measurements
-                .iter()
-                .enumerate()
-                .map(move |(i, m)| (m.t, r, i))
-        })
-        .collect();
-    events.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)).then(a.2.cmp(&b.2)));
+    let events = sensors.measurement_events();
 
     let end = eval.last().copied().unwrap_or(0.0);
     let mut snapshots: Vec<Vec<Snapshot>> = vec![Vec::with_capacity(eval.len()); robots.len()];
