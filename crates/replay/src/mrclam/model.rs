@@ -12,7 +12,7 @@
 //!
 //! With `θₖ = θ − γ` and `pₖ = p − R(θₖ)·b` the pose at `tₖ`, the measurement says
 //! `L = pₖ + r·(cos(θₖ + β), sin(θₖ + β))`: two constraints per slot, one group of the
-//! relaxed intersection ([`CtcRelaxed`]), which keeps the poses consistent with all but `q`
+//! relaxed intersection ([`CtcQInter`]), which keeps the poses consistent with all but `q`
 //! of the window's measurements. The reverse constraint of a robot-to-robot measurement (on
 //! the observed robot) is a slot with `r = 0`: `pₖ ∈ L`, `L` the observer's box pushed by
 //! the measurement. An unused slot has `L = ℝ²`: every pose satisfies it.
