@@ -168,20 +168,14 @@ impl Window {
                 } else {
                     heading.inf() + heading.wid() * ((i + 1) as f64 / n as f64)
                 };
-                // A copy into the scratch box, not `clone_from`: the box is past the inline
-                // size, and `IntervalBox::clone_from` allocates a new `Vec` every time.
-                self.slice
-                    .as_mut_slice()
-                    .copy_from_slice(self.work.as_slice());
+                self.slice.clone_from(&self.work);
                 self.slice[2] = Interval::new(lo, hi);
                 self.ctc.contract(&mut self.slice);
                 if !self.slice.is_empty() {
                     if any {
                         self.hull.hull_with(&self.slice);
                     } else {
-                        self.hull
-                            .as_mut_slice()
-                            .copy_from_slice(self.slice.as_slice());
+                        self.hull.clone_from(&self.slice);
                         any = true;
                     }
                 }
