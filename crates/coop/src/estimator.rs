@@ -175,8 +175,15 @@ impl Estimator {
     /// The box `(x, y, z)` this drone sends its neighbours: [`Estimator::position`], moved by
     /// the broadcast offset if one is set (an empty box stays empty).
     pub fn broadcast(&self) -> [Interval; 3] {
-        let [x, y, z] = self.position();
-        match self.broadcast_offset {
+        Self::offset_box(self.position(), self.broadcast_offset)
+    }
+
+    /// The box `(x, y, z)` moved by `offset` `[dx, dy]` (m) as a faulty drone would send it;
+    /// an empty box, or `None`, is returned unchanged. Shared with the evaluation, which must
+    /// judge the very box the estimator sends.
+    pub fn offset_box(b: [Interval; 3], offset: Option<[f64; 2]>) -> [Interval; 3] {
+        let [x, y, z] = b;
+        match offset {
             Some([dx, dy]) if !x.is_empty() && !y.is_empty() => {
                 [x + Interval::point(dx), y + Interval::point(dy), z]
             }

@@ -98,13 +98,7 @@ impl OwnFacts {
         own_hold: Option<bool>,
     ) -> Self {
         let e = crate::DomainEval::of(own.boxes3(), truth);
-        let [x, y, z] = own.position_hull();
-        let first_box = match offset {
-            Some([dx, dy]) if !x.is_empty() && !y.is_empty() => {
-                [x + Interval::point(dx), y + Interval::point(dy), z]
-            }
-            _ => [x, y, z],
-        };
+        let first_box = Estimator::offset_box(own.position_hull(), offset);
         OwnFacts {
             own_hold,
             own_misses: e.contains_truth.map(|c| !c && e.boxes > 0),
@@ -120,11 +114,7 @@ pub fn fleet_detections(
     fleet: &[Estimator],
     facts: &[OwnFacts],
 ) -> Vec<Detections> {
-    let truth: Vec<Option<[f64; 3]>> = sub
-        .drones
-        .iter()
-        .map(|d| d.true_pose.map(|p| p.position()))
-        .collect();
+    let truth = crate::truth::true_positions(sub);
     let sent: Vec<Option<Sent>> = fleet
         .iter()
         .zip(&truth)
@@ -150,10 +140,7 @@ pub fn fleet_detections(
                 for n in e.neighbours() {
                     let j = index(n.id)?;
                     let other = truth[j]?;
-                    let d = (0..3)
-                        .map(|a| (me[a] - other[a]).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
+                    let d = crate::truth::distance(me, other);
                     let state = match sent[j]? {
                         Sent::Nothing => continue,
                         _ if !n.d.contains(d) => Sent::Wrong,

@@ -75,11 +75,7 @@ pub fn fleet_guarantee(
     covered: &[Option<bool>],
     wrong_box: &[bool],
 ) -> Vec<Option<bool>> {
-    let truth: Vec<Option<[f64; 3]>> = sub
-        .drones
-        .iter()
-        .map(|d| d.true_pose.map(|p| p.position()))
-        .collect();
+    let truth = crate::truth::true_positions(sub);
     let index = |id: u32| fleet.iter().position(|e| e.id() == id);
     // Per drone: its neighbours' indices, and whether their distance holds its bound.
     let links: Vec<Option<Vec<(usize, bool)>>> = fleet
@@ -92,10 +88,7 @@ pub fn fleet_guarantee(
                 .map(|n| {
                     let j = index(n.id)?;
                     let other = truth[j]?;
-                    let d = (0..3)
-                        .map(|a| (me[a] - other[a]).powi(2))
-                        .sum::<f64>()
-                        .sqrt();
+                    let d = crate::truth::distance(me, other);
                     Some((j, n.d.contains(d)))
                 })
                 .collect()

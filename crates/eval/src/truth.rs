@@ -86,3 +86,17 @@ pub fn fleet_truth(epoch: &Epoch, sub: &Scenario) -> Vec<DroneTruth> {
         })
         .collect()
 }
+
+/// The true position of every drone of `sub` (`None` without a true pose).
+pub(crate) fn true_positions(sub: &Scenario) -> Vec<Option<[f64; 3]>> {
+    sub.drones
+        .iter()
+        .map(|d| d.true_pose.map(|p| p.position()))
+        .collect()
+}
+
+/// The Euclidean distance between two true positions: the value a range's bound must hold
+/// (a judgement of the data, not an enclosure).
+pub(crate) fn distance(a: [f64; 3], b: [f64; 3]) -> f64 {
+    (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt()
+}
