@@ -137,17 +137,7 @@ pub fn write_table1(
     coop: &CoopOptions,
 ) -> Result<Vec<PathBuf>, EvalError> {
     let csv_path = dir.join("table1.csv");
-    let csv_err = |source| EvalError::Csv {
-        path: csv_path.clone(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&csv_path).map_err(csv_err)?;
-    for (_, cells) in &t.rows {
-        for c in cells {
-            w.serialize(c).map_err(csv_err)?;
-        }
-    }
-    w.flush().map_err(|e| csv_err(e.into()))?;
+    write_csv(&csv_path, t.rows.iter().flat_map(|(_, cells)| cells))?;
     let json_path = dir.join("table1.json");
     let json = serde_json::json!({
         "schema": "setloc-table1/1",
@@ -162,13 +152,34 @@ pub fn write_table1(
         "time": "own solve + cooperation wall time / fleet size, ms",
         "rows": t.rows.iter().map(|(k, cells)| serde_json::json!({"fleet": k, "drones": cells})).collect::<Vec<_>>(),
     });
-    // A `Value` of strings and finite numbers always serialises.
-    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises") + "\n";
-    std::fs::write(&json_path, text).map_err(|source| EvalError::Write {
-        path: json_path.clone(),
-        source,
-    })?;
+    write_json(&json_path, &json)?;
     Ok(vec![csv_path, json_path])
+}
+
+/// Writes `rows` as CSV to `path` (a header from the first row's fields).
+fn write_csv<R: Serialize>(
+    path: &Path,
+    rows: impl IntoIterator<Item = R>,
+) -> Result<(), EvalError> {
+    let err = |source| EvalError::Csv {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut w = csv::Writer::from_path(path).map_err(err)?;
+    for r in rows {
+        w.serialize(r).map_err(err)?;
+    }
+    w.flush().map_err(|e| err(e.into()))
+}
+
+/// Writes `json` pretty-printed, with a final newline, to `path`.
+fn write_json(path: &Path, json: &serde_json::Value) -> Result<(), EvalError> {
+    // A `Value` of strings and finite numbers always serialises.
+    let text = serde_json::to_string_pretty(json).expect("a JSON value serialises") + "\n";
+    std::fs::write(path, text).map_err(|source| EvalError::Write {
+        path: path.to_path_buf(),
+        source,
+    })
 }
 
 fn share(n: usize, of: usize) -> String {
@@ -255,15 +266,7 @@ pub fn write_faults(
     coop: &CoopOptions,
 ) -> Result<Vec<PathBuf>, EvalError> {
     let csv_path = dir.join("faults.csv");
-    let csv_err = |source| EvalError::Csv {
-        path: csv_path.clone(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&csv_path).map_err(csv_err)?;
-    for r in &t.rows {
-        w.serialize(r).map_err(csv_err)?;
-    }
-    w.flush().map_err(|e| csv_err(e.into()))?;
+    write_csv(&csv_path, &t.rows)?;
     let json_path = dir.join("faults.json");
     let json = serde_json::json!({
         "schema": "setloc-faults/1",
@@ -283,11 +286,7 @@ pub fn write_faults(
         "alarms": "true_alarms: suspected neighbours whose final broadcast box misses their true position or whose measured distance misses the true one; false_alarms: suspected neighbours whose constraint holds the truth; missed_alarms: wrong neighbour constraints (non-empty box) not suspected; own_true_alarms / own_false_alarms: drones suspecting their own tracker with / without a bad own measurement; own_missed: non-empty own domains without the truth kept unsuspected",
         "rows": &t.rows,
     });
-    let text = serde_json::to_string_pretty(&json).expect("a JSON value serialises") + "\n";
-    std::fs::write(&json_path, text).map_err(|source| EvalError::Write {
-        path: json_path.clone(),
-        source,
-    })?;
+    write_json(&json_path, &json)?;
     Ok(vec![csv_path, json_path])
 }
 
@@ -340,54 +339,46 @@ struct EpochRow {
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
 pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, EvalError> {
     let path = dir.join("epochs.csv");
-    let err = |source| EvalError::Csv {
-        path: path.clone(),
-        source,
-    };
-    let mut w = csv::Writer::from_path(&path).map_err(err)?;
-    for r in records {
-        w.serialize(EpochRow {
-            fleet: r.fleet,
-            epoch: r.epoch,
-            t: r.t,
-            drone: r.id,
-            status: r.status.name(),
-            tracking_failure: r.tracking_failure,
-            fleet_failure: r.fleet_failure,
-            blind: r.blind,
-            own_boxes: r.own.boxes,
-            own_wx: r.own.wx,
-            own_wy: r.own.wy,
-            own_err: r.own.err,
-            own_contains_truth: r.own.contains_truth,
-            boxes: r.coop.boxes,
-            wx: r.coop.wx,
-            wy: r.coop.wy,
-            err: r.coop.err,
-            contains_truth: r.coop.contains_truth,
-            own_ms: r.own_ms,
-            coop_ms: r.coop_ms,
-            rounds: r.rounds,
-            own_bounds_hold: r.own_bounds_hold,
-            n_bad_meas: r.n_bad_meas,
-            n_bad_ranges: r.n_bad_ranges,
-            n_faulty_neighbours: r.n_faulty_neighbours,
-            sent_wrong_box: r.sent_wrong_box,
-            n_suspected: r.suspected_neighbours.len(),
-            n_true_alarms: r.true_alarms,
-            n_false_alarms: r.false_alarms,
-            n_missed_alarms: r.missed_alarms,
-            n_unclear: r.unclear_neighbours,
-            suspects_own_tracker: r.suspects_own_tracker,
-            own_alarm_true: r.own_alarm_true,
-            own_missed: r.own_missed,
-            own_covered: r.own_covered,
-            guaranteed: r.guaranteed,
-            guaranteed_local: r.guaranteed_local,
-            rejected_neighbours: r.rejected_neighbours,
-        })
-        .map_err(err)?;
-    }
-    w.flush().map_err(|e| err(e.into()))?;
+    let rows = records.iter().map(|r| EpochRow {
+        fleet: r.fleet,
+        epoch: r.epoch,
+        t: r.t,
+        drone: r.id,
+        status: r.status.name(),
+        tracking_failure: r.tracking_failure,
+        fleet_failure: r.fleet_failure,
+        blind: r.blind,
+        own_boxes: r.own.boxes,
+        own_wx: r.own.wx,
+        own_wy: r.own.wy,
+        own_err: r.own.err,
+        own_contains_truth: r.own.contains_truth,
+        boxes: r.coop.boxes,
+        wx: r.coop.wx,
+        wy: r.coop.wy,
+        err: r.coop.err,
+        contains_truth: r.coop.contains_truth,
+        own_ms: r.own_ms,
+        coop_ms: r.coop_ms,
+        rounds: r.rounds,
+        own_bounds_hold: r.own_bounds_hold,
+        n_bad_meas: r.n_bad_meas,
+        n_bad_ranges: r.n_bad_ranges,
+        n_faulty_neighbours: r.n_faulty_neighbours,
+        sent_wrong_box: r.sent_wrong_box,
+        n_suspected: r.suspected_neighbours.len(),
+        n_true_alarms: r.true_alarms,
+        n_false_alarms: r.false_alarms,
+        n_missed_alarms: r.missed_alarms,
+        n_unclear: r.unclear_neighbours,
+        suspects_own_tracker: r.suspects_own_tracker,
+        own_alarm_true: r.own_alarm_true,
+        own_missed: r.own_missed,
+        own_covered: r.own_covered,
+        guaranteed: r.guaranteed,
+        guaranteed_local: r.guaranteed_local,
+        rejected_neighbours: r.rejected_neighbours,
+    });
+    write_csv(&path, rows)?;
     Ok(path)
 }
