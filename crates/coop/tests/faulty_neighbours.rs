@@ -389,3 +389,48 @@ fn more_wrong_neighbours_than_tolerated_empty_no_domain() {
         "no refinement was left without a pose"
     );
 }
+
+/// Every neighbour of drone 0 sends a box 50 m off, each in its own direction: no two of them
+/// can hold together, so no pose survives with one tolerated, even after the base-only
+/// fallback. The refinement must then leave the domain exactly as it was (no wrong box
+/// narrows it) and keep its status and the own tracker's standing, whichever the method.
+#[test]
+fn a_refinement_leaving_no_pose_leaves_the_domain_untouched() {
+    let scn = Arc::new(scenario());
+    for method in [Refinement::Contract, Refinement::Repave] {
+        let o = opts(FaultyNeighbours::Fixed(1), method);
+        let mut fleet = solve_epoch(
+            &scn,
+            &CoopOptions {
+                cooperate: false,
+                ..o.clone()
+            },
+        )
+        .unwrap()
+        .drones;
+        let shifts = [[50.0, 0.0], [-50.0, 0.0], [0.0, 50.0], [0.0, -50.0]];
+        let lies: Vec<(u32, [Interval; 3])> = fleet[0]
+            .neighbours()
+            .iter()
+            .zip(shifts.iter().cycle())
+            .map(|(n, &[dx, dy])| {
+                let e = fleet.iter().find(|e| e.id() == n.id).unwrap();
+                (n.id, Estimator::offset_box(e.position(), Some([dx, dy])))
+            })
+            .collect();
+        assert!(lies.len() >= 2, "drone 0 has {} neighbours", lies.len());
+        let before = fleet[0].domain.clone();
+        fleet[0].refine(&lies).unwrap();
+        let e = &fleet[0];
+        assert!(e.rejected_neighbours(), "{method:?}: the lies were used");
+        assert_eq!(e.domain.status, before.status, "{method:?}");
+        assert_eq!(
+            e.domain.paving.boxes(),
+            before.paving.boxes(),
+            "{method:?}: the domain changed"
+        );
+        assert!(!e.suspects_own_tracker(), "{method:?}");
+        assert!(e.suspected_neighbours().is_empty(), "{method:?}");
+        assert!(truth_inside(e, &scn, 0), "{method:?}");
+    }
+}
