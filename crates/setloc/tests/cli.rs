@@ -1,19 +1,11 @@
 //! End-to-end tests of the `setloc` binary.
 
+mod common;
+use common::*;
+
 use setloc_model::{DomainStatus, ResultFile, Scenario};
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn setloc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_setloc"))
-        .args(args)
-        .output()
-        .expect("run setloc")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
+use std::process::Command;
 
 fn shared(file: &str) -> PathBuf {
     let p = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -25,18 +17,6 @@ fn shared(file: &str) -> PathBuf {
         p.display()
     );
     p
-}
-
-/// A fresh empty directory under the target dir, named after the test.
-fn temp_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 #[test]

@@ -2,31 +2,8 @@
 //! fault flags and config files exit 2 naming the flag or field and the value; without fault
 //! flags the dataset is the one without faults, byte for byte.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn setloc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_setloc"))
-        .args(args)
-        .output()
-        .expect("run setloc")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// A fresh empty directory under the target dir, named after the test.
-fn temp_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
+mod common;
+use common::*;
 
 #[test]
 fn sim_with_faults_then_eval_prints_and_writes_table_2() {

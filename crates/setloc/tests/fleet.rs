@@ -3,6 +3,9 @@
 //! scenario, with 30 % of the messages lost, and on a simulated dataset; a node killed
 //! mid-run leaves the others finishing with the truth and naming it.
 
+mod common;
+use common::*;
+
 use serde_json::Value;
 use setloc_model::{Dataset, ResultFile, Scenario};
 use std::path::{Path, PathBuf};
@@ -24,17 +27,6 @@ fn setloc(args: &[&str]) -> Output {
 
 fn codac() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/codac/coop_scenario.json")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// The in-process `setloc solve` of `scenario` at eps 0.05.

@@ -3,6 +3,9 @@
 //! with its heap capped (`ulimit -d`), so a run that hangs or balloons fails instead of passing.
 //! Budgets are made small where the default would only cost time.
 
+mod common;
+use common::*;
+
 use serde_json::{Value, json};
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -74,17 +77,6 @@ fn codac(file: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testdata/codac")
         .join(file)
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 /// `scenario.json` (one drone) edited by `f`, written to a fresh directory.

@@ -1,28 +1,12 @@
 //! `setloc replay` end to end on the MILUV slice in `testdata/replay/miluv/`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
+use common::*;
 
-fn setloc(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_setloc"))
-        .args(args)
-        .output()
-        .expect("run setloc")
-}
+use std::path::{Path, PathBuf};
 
 fn slice_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/replay/miluv")
-}
-
-fn temp_dir(name: &str) -> PathBuf {
-    let d = Path::new(env!("CARGO_TARGET_TMPDIR")).join(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
 }
 
 #[test]
