@@ -80,13 +80,21 @@ pub fn prior_box(run: &Run) -> [Interval; 3] {
     ]
 }
 
+/// `|v|` in plain f64: for the EKF's variances only (statistics, not a bound).
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
 }
 
-/// `range − [lo, hi] ± slack`, cut at 0 (a distance).
-fn distance_interval(range: f64, b: &ErrorBound, slack: f64) -> Interval {
-    let r = Interval::point(range) - Interval::new(b.lo, b.hi) + Interval::new(-slack, slack);
+/// An upper bound of `|l|`, rounded up (it widens an enclosure, so it must not be short).
+fn lever_reach(l: [f64; 3]) -> Interval {
+    let [x, y, z] = l.map(|c| Interval::point(c).sqr());
+    (x + y + z).sqrt()
+}
+
+/// `range − [lo, hi] ± slack`, cut at 0 (a distance); `slack` is widened to its upper bound.
+fn distance_interval(range: f64, b: &ErrorBound, slack: Interval) -> Interval {
+    let s = slack.sup();
+    let r = Interval::point(range) - Interval::new(b.lo, b.hi) + Interval::new(-s, s);
     r & Interval::POSITIVE
 }
 
@@ -295,7 +303,7 @@ pub fn replay_run(
                     continue;
                 };
                 if let Some(a) = anchor_position(run, r.to) {
-                    let rho = distance_interval(r.range, &bounds.anchor, norm(li));
+                    let rho = distance_interval(r.range, &bounds.anchor, lever_reach(li));
                     let s = trackers[i].correct(
                         Constraint::Range {
                             t,
@@ -320,7 +328,11 @@ pub fn replay_run(
                     if !opts.cooperation || i == j {
                         continue;
                     }
-                    let rho = distance_interval(r.range, &bounds.inter, norm(li) + norm(lj));
+                    let rho = distance_interval(
+                        r.range,
+                        &bounds.inter,
+                        lever_reach(li) + lever_reach(lj),
+                    );
                     // Each end is corrected with the other's box at this instant.
                     let bj = trackers[j].predict(t);
                     let s = trackers[i]
