@@ -1,51 +1,14 @@
 //! The guaranteed tracker on synthetic flights where the truth is known exactly: every box
 //! holds the truth whenever at most q parts are wrong; with more, the check can bite.
 
+mod common;
+
+use common::{ANCHORS, ERR, Rng, V, dist, params};
 use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
-use setloc_replay::miluv::tracker::{Constraint, Tracker, TrackerParams};
+use setloc_replay::miluv::tracker::{Constraint, Tracker};
 
-/// A small deterministic generator (xorshift), uniform in [0, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
-
-const ANCHORS: [[f64; 3]; 4] = [
-    [3.0, 3.0, 1.8],
-    [3.0, -3.0, 1.6],
-    [-3.0, -3.0, 1.9],
-    [-3.0, 3.0, 1.7],
-];
-const V: f64 = 1.0;
 const LEVER: f64 = 0.2;
-const ERR: (f64, f64) = (-0.1, 0.3);
-
-fn params() -> TrackerParams {
-    TrackerParams {
-        v_horizontal: V,
-        v_vertical: V,
-        window: 8,
-        max_age: 4.0,
-        prior: [
-            Interval::new(-3.0, 3.0),
-            Interval::new(-3.0, 3.0),
-            Interval::new(0.0, 2.0),
-        ],
-    }
-}
-
-fn dist(a: [f64; 3], b: [f64; 3]) -> f64 {
-    ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2) + (a[2] - b[2]).powi(2)).sqrt()
-}
 
 /// Flies a random bounded-speed path for `steps` measurements; every `outlier_every`-th range
 /// gets +3 m (none if 0). Returns (instants checked, misses).
