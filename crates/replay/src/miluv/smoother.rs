@@ -12,7 +12,7 @@
 //! the next one's carried back. An empty intersection (an assumption failed) falls back to the
 //! causal box, so the smoothed box is never wider than the causal one and never empty.
 
-use super::tracker::TrackerParams;
+use super::tracker::{TrackerParams, grow};
 use setloc_ctc::{Contractor, CtcDist, Term};
 use setloc_interval::{Interval, IntervalBox};
 
@@ -49,18 +49,6 @@ pub struct Smoother {
     swept: Vec<Vec<[Interval; 3]>>,
     previous: Vec<Vec<[Interval; 3]>>,
     scratch: Option<IntervalBox>,
-}
-
-fn grow(b: &[Interval; 3], p: &TrackerParams, t_from: f64, t_to: f64) -> [Interval; 3] {
-    // The speed bound holds backwards as forwards: `|p(s) − p(t)| ≤ v · |s − t|` per axis.
-    let dt = ((Interval::point(t_to) - Interval::point(t_from)).abs()).sup();
-    let h = (Interval::point(p.v_horizontal) * Interval::point(dt)).sup();
-    let v = (Interval::point(p.v_vertical) * Interval::point(dt)).sup();
-    [
-        b[0] + Interval::new(-h, h),
-        b[1] + Interval::new(-h, h),
-        b[2] + Interval::new(-v, v),
-    ]
 }
 
 fn meet(a: &[Interval; 3], b: &[Interval; 3]) -> [Interval; 3] {

@@ -73,15 +73,16 @@ impl Contractor for Within {
     }
 }
 
-/// The interval `[−v·dt, v·dt]`, rounded outward (`dt ≥ 0` from the data's clock).
+/// The interval `[−v·|dt|, v·|dt|]`, rounded outward. The speed bound holds backwards as
+/// forwards (`|p(s) − p(t)| ≤ v · |s − t|` per axis), which the smoother uses.
 fn reach(v: f64, t_from: f64, t_to: f64) -> Interval {
-    let dt = (Interval::point(t_to) - Interval::point(t_from)) & Interval::POSITIVE;
+    let dt = (Interval::point(t_to) - Interval::point(t_from)).abs();
     let r = (Interval::point(v) * dt).sup();
     Interval::new(-r, r)
 }
 
-/// The box grown by the speed bound from `t_from` to `t_to`.
-fn grow(b: &[Interval; 3], p: &TrackerParams, t_from: f64, t_to: f64) -> [Interval; 3] {
+/// The box grown by the speed bound from `t_from` to `t_to` (either way in time).
+pub(crate) fn grow(b: &[Interval; 3], p: &TrackerParams, t_from: f64, t_to: f64) -> [Interval; 3] {
     let h = reach(p.v_horizontal, t_from, t_to);
     let v = reach(p.v_vertical, t_from, t_to);
     [b[0] + h, b[1] + h, b[2] + v]
