@@ -1,7 +1,7 @@
 //! Per-robot figures of merit of a [`Replay`]: containment of the truth in the guaranteed box,
 //! its widths, the error of its centre, and the EKF's error and consistency beside it.
 
-use crate::{Layout, Replay, RobotTrack};
+use crate::{BoundRecord, Layout, Replay, RobotTrack};
 use serde::Serialize;
 
 /// One robot's record in `summary.json`.
@@ -41,19 +41,6 @@ pub struct RobotSummary {
     pub q_mean: f64,
 }
 
-/// A bound in `summary.json`.
-#[derive(Clone, Debug, Serialize, PartialEq)]
-pub struct BoundSummary {
-    /// What it bounds.
-    pub name: String,
-    /// Lower end.
-    pub lo: f64,
-    /// Upper end.
-    pub hi: f64,
-    /// How it was chosen.
-    pub rule: String,
-}
-
 /// `summary.json`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
 pub struct Summary {
@@ -70,7 +57,7 @@ pub struct Summary {
     /// Recording seconds per wall-clock second.
     pub real_time_factor: f64,
     /// The bounds used.
-    pub bounds: Vec<BoundSummary>,
+    pub bounds: Vec<BoundRecord>,
     /// One record per robot.
     pub robots: Vec<RobotSummary>,
 }
@@ -138,16 +125,7 @@ pub fn summarize(replay: &Replay, wall_seconds: f64) -> Summary {
         recording_seconds: replay.recording_seconds,
         wall_seconds,
         real_time_factor: replay.recording_seconds / wall_seconds.max(1e-9),
-        bounds: replay
-            .bounds
-            .iter()
-            .map(|b| BoundSummary {
-                name: b.name.clone(),
-                lo: b.lo,
-                hi: b.hi,
-                rule: b.rule.clone(),
-            })
-            .collect(),
+        bounds: replay.bounds.clone(),
         robots: replay.robots.iter().map(robot_summary).collect(),
     }
 }

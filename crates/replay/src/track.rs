@@ -57,8 +57,8 @@ impl AssumptionStats {
     }
 }
 
-/// A measurement bound chosen from the data.
-#[derive(Clone, Debug)]
+/// A measurement bound chosen from the data (as written in `summary.json`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct BoundRecord {
     /// What it bounds, e.g. `anchor_range_error`.
     pub name: String,
