@@ -220,20 +220,13 @@ pub fn epochs_of(input: &Input) -> Result<Vec<EpochInput>> {
 /// [`setloc_coop::neighbours_of`] gives them (the order of the contractions). `None` if `id`
 /// is no drone of `scn`.
 pub fn own_view(scn: &Scenario, id: u32) -> Option<(Arc<Scenario>, Vec<Neighbour>)> {
-    let me = scn.drones.iter().find(|d| d.id == id)?.clone();
+    let index = scn.drones.iter().position(|d| d.id == id)?;
     let member = |j: u32| scn.drones.iter().any(|d| d.id == j);
     let mut view = scn.clone();
-    view.drones = vec![me];
+    view.drones = vec![scn.drones[index].clone()];
     view.inter_dist
         .retain(|m| (m.i == id && member(m.j)) || (m.j == id && member(m.i)));
-    let mut nbrs: Vec<Neighbour> = Vec::new();
-    for m in &view.inter_dist {
-        let other = if m.i == id { m.j } else { m.i };
-        match nbrs.iter_mut().find(|n| n.id == other) {
-            Some(n) => n.d = n.d & m.d,
-            None => nbrs.push(Neighbour { id: other, d: m.d }),
-        }
-    }
+    let nbrs = setloc_coop::neighbours_of(scn).swap_remove(index);
     Some((Arc::new(view), nbrs))
 }
 
@@ -356,13 +349,12 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
         };
         let mut est = own_estimator(scn, a.id, &opts, offsets[index])?;
         let solve_ms = est.domain.solve_ms;
-        let nbrs: Vec<u32> = est.neighbours().iter().map(|n| n.id).collect();
         // Every node reads the same file, so all agree on the graph's hop diameter, which
         // ends the epoch as soon as no box can move any more (the fleet size also bounds it,
-        // but costs that many idle rounds).
-        let graph = setloc_coop::neighbours_of(scn);
+        // but costs that many idle rounds). Row `index` is this drone's own neighbours, as
+        // `own_view` gave them to the estimator.
         let ids: Vec<u32> = scn.drones.iter().map(|d| d.id).collect();
-        let hears: Vec<Vec<u32>> = graph
+        let hears: Vec<Vec<u32>> = setloc_coop::neighbours_of(scn)
             .iter()
             .map(|n| n.iter().map(|n| n.id).collect())
             .collect();
@@ -370,7 +362,7 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
             diameter: ProtocolConfig::hop_diameter(&ids, &hears),
             ..cfg
         };
-        let mut proto = Protocol::new(a.id, &nbrs, *t, cfg);
+        let mut proto = Protocol::new(a.id, &hears[index], *t, cfg);
         let (traffic, counts, lost) = (
             link.inner().traffic(),
             link.inner().rejections(),
