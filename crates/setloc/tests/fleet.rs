@@ -1,7 +1,8 @@
 //! `setloc fleet` on loopback: one `setloc node` process per drone over Zenoh (and the
 //! in-process transport) gives the in-process `solve`'s hulls within 1e-9 — on Codac's
 //! scenario, with 30 % of the messages lost, and on a simulated dataset; a node killed
-//! mid-run leaves the others finishing with the truth and naming it.
+//! mid-run leaves the others finishing with the truth and naming it; Ctrl-C on the launcher
+//! leaves no node running.
 
 mod common;
 use common::*;
@@ -205,4 +206,106 @@ fn fleet_flags_are_checked() {
         assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
         assert!(err.contains(want), "{args:?}: {err}");
     }
+}
+
+/// The pids of the live processes whose parent is `parent` (from /proc; zombies count as
+/// gone).
+#[cfg(target_os = "linux")]
+fn children_of(parent: u32) -> Vec<u32> {
+    let mut kids = Vec::new();
+    for e in std::fs::read_dir("/proc").unwrap().flatten() {
+        let Some(pid) = e.file_name().to_str().and_then(|n| n.parse::<u32>().ok()) else {
+            continue;
+        };
+        let Ok(stat) = std::fs::read_to_string(format!("/proc/{pid}/stat")) else {
+            continue;
+        };
+        // "pid (comm) state ppid ...": comm may hold spaces, so split after its ')'.
+        let rest: Vec<&str> = stat[stat.rfind(')').unwrap() + 1..]
+            .split_whitespace()
+            .collect();
+        if rest[0] != "Z" && rest[1] == parent.to_string() {
+            kids.push(pid);
+        }
+    }
+    kids
+}
+
+#[cfg(target_os = "linux")]
+fn alive(pid: u32) -> bool {
+    std::fs::read_to_string(format!("/proc/{pid}/stat")).is_ok_and(|st| {
+        !st[st.rfind(')').unwrap() + 1..]
+            .trim_start()
+            .starts_with('Z')
+    })
+}
+
+#[test]
+#[cfg(target_os = "linux")]
+fn ctrl_c_on_the_fleet_leaves_no_node_running() {
+    use std::time::{Duration, Instant};
+    let d = temp_dir("fleet_sigint");
+    let ds_path = d.join("ds.json");
+    // 600 epochs: the whole run takes about 40 s here, four times the wait below.
+    setloc(&[
+        "sim",
+        "--drones",
+        "4",
+        "--duration",
+        "120",
+        "--seed",
+        "5",
+        "--out",
+        s(&ds_path),
+    ]);
+    let mut fleet = Command::new(env!("CARGO_BIN_EXE_setloc"))
+        .args(["fleet", "--dataset", s(&ds_path), "--out"])
+        .arg(d.join("fleet.json"))
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let started = Instant::now();
+    let nodes = loop {
+        let kids = children_of(fleet.id());
+        if kids.len() == 4 {
+            break kids;
+        }
+        assert!(
+            fleet.try_wait().unwrap().is_none(),
+            "the fleet ended before its 4 nodes were seen running"
+        );
+        assert!(
+            started.elapsed() < Duration::from_secs(60),
+            "4 nodes never ran at once: {kids:?}"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    };
+    std::thread::sleep(Duration::from_millis(500));
+    // What Ctrl-C does to the launcher alone (a terminal would signal the nodes too).
+    let k = Command::new("kill")
+        .args(["-INT", &fleet.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(k.success());
+    let status = fleet.wait().unwrap();
+    assert!(!status.success(), "an interrupted fleet reported success");
+    let t = Instant::now();
+    while nodes.iter().any(|&p| alive(p)) && t.elapsed() < Duration::from_secs(10) {
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let orphans: Vec<u32> = nodes.into_iter().filter(|&p| alive(p)).collect();
+    for p in &orphans {
+        let _ = Command::new("kill")
+            .args(["-KILL", &p.to_string()])
+            .status();
+    }
+    assert!(
+        orphans.is_empty(),
+        "nodes still running 10 s after Ctrl-C: {orphans:?}"
+    );
+    assert!(
+        !d.join("fleet.json").exists(),
+        "an interrupted fleet wrote a result file"
+    );
 }
