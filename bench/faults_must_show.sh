@@ -5,8 +5,12 @@
 #   q1      --max-outliers 1 --max-faulty-neighbours 1
 #   auto    --max-outliers auto --max-faulty-neighbours auto (GOMNE-style, no margin)
 #   robust  --max-outliers auto --max-faulty-neighbours 50%
-# at eps 0.05 (q = 1 at 10 % outliers exceeds the box budget at the default 0.01), with short
-# flights to fit 2 busy cores: 4 drones 10 s (50 epochs), 100 drones 0.2 s (1 epoch).
+# at eps 0.05 (q = 1 at 10 % outliers exceeds the box budget at the default 0.01). 4 drones fly
+# 10 s in the default room (50 epochs); 100 drones fly 10 s in the tiled world (--scale-area:
+# about 8 neighbours each, as issue 14 builds it) with an epoch every 2 s (--rate 0.5: 5
+# epochs, to fit 2 busy cores). The flight length matters: each drone has one tracking
+# failure episode of 0.6-2 s per flight, so a 0.2 s flight (the previous table) shifted the
+# tracker of every drone whose episode was a shift, half the fleet, all flight long.
 # Writes bench/faults/TABLE.md and bench/faults/table.csv (OUT_DIR=dir: there instead). Extra
 # arguments go to faults_table.sh after these and override them (e.g. --seeds 2 for a look).
 set -euo pipefail
@@ -14,7 +18,8 @@ cd "$(dirname "$0")/.."
 OUT_DIR=${OUT_DIR:-bench/faults}
 work=${WORK:-target/faults-must-show} # the runs (WORK=dir: elsewhere)
 args=(--seeds 10 --rates "0 0.05 0.1 0.2" --fleets "4 100" --small-duration 10
-  --large-duration 0.2 --eval-flags "--eps 0.05" --out "$work"
+  --large-duration 10 --large-sim-flags "--scale-area --rate 0.5" --eval-flags "--eps 0.05"
+  --out "$work"
   --mode q0= --mode q1="--max-outliers 1 --max-faulty-neighbours 1"
   --mode auto="--max-outliers auto --max-faulty-neighbours auto"
   --mode robust="--max-outliers auto --max-faulty-neighbours 50%")

@@ -13,6 +13,8 @@
 #   --fault FLAG       the sim flag the rate goes to; repeat for several [default --outlier-rate:
 #                      wrong associations and NLOS ranges, per measurement]
 #   --sim-flags "..."  extra flags for every `setloc sim` (e.g. "--config my.json")
+#   --large-sim-flags "..."  extra flags for the sims of the fleets other than 4 (e.g.
+#                      "--scale-area --rate 0.5": a tiled world, epochs 2 s apart)
 #   --eval-flags "..." extra flags for every `setloc eval` (e.g. "--eps 0.05")
 #   --mode NAME=FLAGS  an evaluation mode: extra eval flags, one table row each; repeat
 #                      [default: one mode, plain=""]. E.g. --mode q0= --mode
@@ -32,6 +34,7 @@ RATES="0 0.05 0.1 0.2"
 FLEETS="4 100"
 FAULTS=()
 SIM_FLAGS=""
+LARGE_SIM_FLAGS=""
 EVAL_FLAGS=""
 MODES=()
 ROOM_SCALE=0
@@ -46,13 +49,14 @@ while [ $# -gt 0 ]; do
     --fleets) FLEETS=$2; shift 2 ;;
     --fault) FAULTS+=("$2"); shift 2 ;;
     --sim-flags) SIM_FLAGS=$2; shift 2 ;;
+    --large-sim-flags) LARGE_SIM_FLAGS=$2; shift 2 ;;
     --eval-flags) EVAL_FLAGS=$2; shift 2 ;;
     --mode) [[ $2 == *=* ]] || die "--mode needs NAME=FLAGS, not '$2'"; MODES+=("$2"); shift 2 ;;
     --room-scale) ROOM_SCALE=1; shift ;;
     --small-duration) SMALL_DURATION=$2; shift 2 ;;
     --large-duration) LARGE_DURATION=$2; shift 2 ;;
     --out) OUT=$2; shift 2 ;;
-    -h|--help) sed -n '2,28p' "$0"; exit 0 ;;
+    -h|--help) sed -n '2,30p' "$0"; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -70,11 +74,12 @@ FAILED="$OUT/failed.txt"
 : > "$FAILED"
 read -r -a SIM_EXTRA <<< "$SIM_FLAGS"
 read -r -a EVAL_EXTRA <<< "$EVAL_FLAGS"
+read -r -a LARGE_SIM_EXTRA <<< "$LARGE_SIM_FLAGS"
 for k in $FLEETS; do
   if [ "$k" = 4 ]; then
     shape=(--drones 4 --duration "$SMALL_DURATION")
   else
-    shape=(--drones "$k" --landmarks 8 --duration "$LARGE_DURATION")
+    shape=(--drones "$k" --landmarks 8 --duration "$LARGE_DURATION" "${LARGE_SIM_EXTRA[@]}")
   fi
   room=()
   if [ $ROOM_SCALE = 1 ]; then
@@ -112,7 +117,7 @@ for k in $FLEETS; do
   done
 done
 echo "sim: ${FAULTS[*]} RATE ${SIM_FLAGS} | durations: 4 drones ${SMALL_DURATION} s, others" \
-  "${LARGE_DURATION} s | eval: ${EVAL_FLAGS:-defaults} | seeds 1..$SEEDS" \
+  "${LARGE_DURATION} s${LARGE_SIM_FLAGS:+ with ${LARGE_SIM_FLAGS}} | eval: ${EVAL_FLAGS:-defaults} | seeds 1..$SEEDS" \
   "$([ $ROOM_SCALE = 1 ] && echo '| rooms of 4 m² per drone')"
 python3 bench/faults_table.py "$MANIFEST" "$OUT/table.csv"
 if [ -s "$FAILED" ]; then
