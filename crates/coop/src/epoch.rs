@@ -77,6 +77,7 @@ impl EpochResult {
                 suspects_own_tracker: e.suspects_own_tracker(),
                 faulty_neighbours_tolerated: (!e.faulty_neighbours().is_plain())
                     .then(|| e.faulty_neighbours_tolerated()),
+                rejected_neighbours: e.rejected_neighbours(),
             })
             .collect();
         r

@@ -388,6 +388,23 @@ fn more_wrong_neighbours_than_tolerated_empty_no_domain() {
         robust.iter().any(|e| e.rejected_neighbours()),
         "no refinement was left without a pose"
     );
+    // The result file says which drones dropped a round's boxes.
+    let flags: Vec<bool> = robust.iter().map(Estimator::rejected_neighbours).collect();
+    let file = EpochResult {
+        drones: robust,
+        outcome: FleetOutcome::default(),
+        own_ms: 0.0,
+        coop_ms: 0.0,
+    }
+    .to_result(0.05);
+    let written: Vec<bool> = file.drones.iter().map(|d| d.rejected_neighbours).collect();
+    assert_eq!(written, flags);
+    let json = file.to_json().unwrap();
+    assert_eq!(
+        json.matches("\"rejected_neighbours\": true").count(),
+        flags.iter().filter(|f| **f).count(),
+        "{json}"
+    );
 }
 
 /// Every neighbour of drone 0 sends a box 50 m off, each in its own direction: no two of them

@@ -81,6 +81,11 @@ pub struct DroneResult {
     /// when fault-tolerant cooperation ran).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faulty_neighbours_tolerated: Option<usize>,
+    /// Revision 1.1: in some cooperation round the neighbours' boxes left no pose even after
+    /// the fallback (more of them wrong than tolerated), so that round's boxes were dropped and
+    /// the domain kept as it was. Written only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub rejected_neighbours: bool,
 }
 
 /// A whole `setloc-result/1` file.
@@ -233,6 +238,7 @@ mod tests {
             suspected_neighbours: vec![],
             suspects_own_tracker: false,
             faulty_neighbours_tolerated: None,
+            rejected_neighbours: false,
         });
         r.drones.push(DroneResult {
             id: 1,
@@ -245,6 +251,7 @@ mod tests {
             suspected_neighbours: vec![3],
             suspects_own_tracker: true,
             faulty_neighbours_tolerated: Some(1),
+            rejected_neighbours: true,
         });
         r
     }
@@ -264,6 +271,7 @@ mod tests {
             "suspected_neighbours",
             "suspects_own_tracker",
             "faulty_neighbours_tolerated",
+            "rejected_neighbours",
         ] {
             assert!(v["drones"][0].get(key).is_none(), "{key}");
         }
@@ -273,6 +281,7 @@ mod tests {
         );
         assert_eq!(v["drones"][1]["suspects_own_tracker"], true);
         assert_eq!(v["drones"][1]["faulty_neighbours_tolerated"], 1);
+        assert_eq!(v["drones"][1]["rejected_neighbours"], true);
         assert_eq!(ResultFile::from_json_str(&text, "r").unwrap(), r);
         for st in [
             DomainStatus::Ok,
