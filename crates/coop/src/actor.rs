@@ -1,9 +1,10 @@
-//! The runtime of [`Protocol`]: [`drive`] one drone over its transport (a thread, a process),
-//! [`run_protocol`] a whole fleet on threads, [`run_actors`] the older interface.
+//! The runtime of either protocol mode ([`EpochProtocol`]): [`drive`] one drone over its
+//! transport (a thread, a process), [`run_protocol`] a whole fleet on threads ([`run_fleet`]
+//! with any protocol), [`run_actors`] the older interface.
 
 use crate::{
-    Estimator, FleetOutcome, Phase, PositionMsg, Protocol, ProtocolConfig, ProtocolReport,
-    Transport,
+    AnyProtocol, EpochProtocol, Estimator, FleetOutcome, Phase, PositionMsg, ProtocolConfig,
+    ProtocolReport, Transport,
 };
 use setloc_ctc::PaverError;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -42,20 +43,20 @@ const IDLE_MAX: Duration = Duration::from_millis(1);
 
 /// Runs `proto` for drone `est` over `t` until the epoch ends for it. `start` is the epoch's
 /// start on the caller's clock (the protocol's times are measured from it).
-pub fn drive<T: Transport + ?Sized>(
+pub fn drive<T: Transport + ?Sized, P: EpochProtocol + ?Sized>(
     est: &mut Estimator,
     t: &mut T,
-    proto: &mut Protocol,
+    proto: &mut P,
     start: Instant,
 ) -> Result<(), PaverError> {
     drive_until(est, t, proto, start, |p| p == Phase::Finished)
 }
 
 /// [`drive`], stopping at the first phase for which `stop` holds.
-fn drive_until<T: Transport + ?Sized>(
+fn drive_until<T: Transport + ?Sized, P: EpochProtocol + ?Sized>(
     est: &mut Estimator,
     t: &mut T,
-    proto: &mut Protocol,
+    proto: &mut P,
     start: Instant,
     mut stop: impl FnMut(Phase) -> bool,
 ) -> Result<(), PaverError> {
@@ -85,16 +86,35 @@ fn drive_until<T: Transport + ?Sized>(
     }
 }
 
-/// Runs `fleet[k]` on its own thread over `transports[k]`, each with its own [`Protocol`] for
-/// the epoch at `time`; returns each drone's report (in fleet order). A drone whose domain is
-/// final keeps answering until every drone's is (all in one process, that is known: no
-/// `linger` needed).
+/// Runs `fleet[k]` on its own thread over `transports[k]`, each with its own protocol for
+/// the epoch at `time` in `cfg.mode` ([`AnyProtocol`]); returns each drone's report (in fleet
+/// order). A drone whose domain is final keeps answering until every drone's is (all in one
+/// process, that is known: no `linger` needed).
 pub fn run_protocol<T: Transport>(
     fleet: &mut [Estimator],
     transports: Vec<T>,
     time: f64,
     cfg: &ProtocolConfig,
 ) -> Result<Vec<ProtocolReport>, ActorError> {
+    run_fleet(fleet, transports, |e: &Estimator, nbrs: &[u32]| {
+        AnyProtocol::new(e.id(), nbrs, time, *cfg)
+    })
+}
+
+/// [`run_protocol`] with the protocol `make(estimator, neighbour ids)` builds for each drone
+/// (e.g. one wrapped to simulate a slow drone). The fleet stops once every drone is past
+/// [`Phase::Running`] at the same time (an eager drone may go back to running when a box
+/// still moves it) or has finished.
+pub fn run_fleet<T, P, F>(
+    fleet: &mut [Estimator],
+    transports: Vec<T>,
+    make: F,
+) -> Result<Vec<ProtocolReport>, ActorError>
+where
+    T: Transport,
+    P: EpochProtocol + Send,
+    F: Fn(&Estimator, &[u32]) -> P + Sync,
+{
     let start = Instant::now();
     let n = fleet.len();
     let converged = AtomicUsize::new(0);
@@ -103,25 +123,30 @@ pub fn run_protocol<T: Transport>(
             .iter_mut()
             .zip(transports)
             .map(|(est, mut t)| {
-                let converged = &converged;
+                let (converged, make) = (&converged, &make);
                 s.spawn(move || {
                     let id = est.id();
                     let nbrs: Vec<u32> = est.neighbours().iter().map(|n| n.id).collect();
-                    let mut proto = Protocol::new(id, &nbrs, time, *cfg);
+                    let mut proto = make(est, &nbrs);
                     let mut counted = false;
                     let r = drive_until(est, &mut t, &mut proto, start, |p| {
-                        if p != Phase::Running && !counted {
-                            counted = true;
-                            converged.fetch_add(1, Ordering::SeqCst);
+                        let past = p != Phase::Running;
+                        if past != counted {
+                            counted = past;
+                            if past {
+                                converged.fetch_add(1, Ordering::SeqCst);
+                            } else {
+                                converged.fetch_sub(1, Ordering::SeqCst);
+                            }
                         }
                         p == Phase::Finished || (counted && converged.load(Ordering::SeqCst) == n)
                     });
                     if !counted {
-                        // Failed: the others must not wait for it.
+                        // Failed, or finished while running: the others must not wait for it.
                         converged.fetch_add(1, Ordering::SeqCst);
                     }
                     r.map_err(|source| ActorError::Paver { id, source })?;
-                    Ok(proto.into_report())
+                    Ok(proto.report().clone())
                 })
             })
             .collect();
@@ -134,7 +159,7 @@ pub fn run_protocol<T: Transport>(
 }
 
 /// Runs `fleet[k]` as an actor on its own thread, talking only through `transports[k]`: the
-/// [`Protocol`] with `max_rounds`, `diameter` (a bound on the communication graph's diameter;
+/// [`crate::Protocol`] (round mode) with `max_rounds`, `diameter` (a bound on the communication graph's diameter;
 /// the fleet size always is one) and `timeout` as the deadline, no neighbour dropped before
 /// it. The result equals [`crate::cooperate`]'s, whatever the loss, duplication or
 /// reordering of the transport; a deadline reached is an error. The epoch time is 0: give it

@@ -154,6 +154,11 @@ impl Estimator {
         self.domain.id
     }
 
+    /// The smallest bound movement (m) that counts as a change worth re-sending.
+    pub fn tol(&self) -> f64 {
+        self.tol
+    }
+
     /// Neighbours with a measured distance.
     pub fn neighbours(&self) -> &[Neighbour] {
         &self.neighbours

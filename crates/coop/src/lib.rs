@@ -16,6 +16,11 @@
 //!   neighbours dropped and reported, boxes of earlier epochs dropped, re-publication against
 //!   loss, end at quiescence or deadline. Boxes carry their round, so it reproduces
 //!   [`cooperate`] exactly whatever the loss, duplication or reordering.
+//! * [`EagerProtocol`]: the same interface ([`EpochProtocol`]) without rounds — refine on
+//!   each arrival with the intersection of every box each neighbour sent, publish when the
+//!   own box moved, finish at quiescence; nobody waits for a slow neighbour, and the result,
+//!   as guaranteed, depends on the arrival order. [`ProtocolMode`] in [`ProtocolConfig`]
+//!   chooses ([`AnyProtocol`]); rounds are the default.
 //! * [`Transport`], [`drive`], [`run_protocol`], [`run_actors`]: the protocol over any
 //!   transport — one drone ([`drive`]: a `setloc node` process over Zenoh) or a fleet on
 //!   threads. [`ChannelBus`] is the in-process transport, with injectable loss, duplication,
@@ -33,19 +38,25 @@
 
 mod actor;
 mod bus;
+mod eager;
 mod epoch;
+mod epoch_protocol;
 mod estimator;
 mod faulty;
 mod fleet;
+mod liveness;
 mod lossy;
 mod message;
 mod protocol;
+mod republish;
 mod transport;
 
-pub use actor::{ActorError, drive, run_actors, run_protocol};
+pub use actor::{ActorError, drive, run_actors, run_fleet, run_protocol};
 pub use bus::{ChannelBus, Faults};
+pub use eager::EagerProtocol;
 pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
 pub use estimator::{Estimator, Neighbour, Refinement};
+pub use epoch_protocol::{AnyProtocol, EpochProtocol, ProtocolMode};
 pub use faulty::FaultyNeighbours;
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
 pub use lossy::Lossy;

@@ -27,7 +27,9 @@
 //!   `diameter` rounds old), at `max_rounds`, or at the `deadline` (what the domain is then is
 //!   still guaranteed; [`ProtocolReport::deadline_hit`] says so).
 
-use crate::{Estimator, PositionMsg};
+use crate::liveness::{EpochOrder, Liveness};
+use crate::republish::Republisher;
+use crate::{EpochProtocol, Estimator, PositionMsg, ProtocolMode};
 use setloc_ctc::PaverError;
 use setloc_interval::Interval;
 use std::collections::HashMap;
@@ -56,7 +58,14 @@ pub struct ProtocolConfig {
     pub deadline: Duration,
     /// Once every neighbour has finished, the final box is still re-published this long: a
     /// neighbour may have lost the copies so far, and nothing tells (there are no acks).
+    /// In eager mode the drone also keeps refining with what arrives meanwhile.
     pub linger: Duration,
+    /// Rounds ([`Protocol`], the default: equals [`crate::cooperate`]) or eager
+    /// ([`crate::EagerProtocol`]: refine on each arrival).
+    pub mode: ProtocolMode,
+    /// Eager mode: a drone with nothing new for this long says it is settled (`done`).
+    /// Unused in round mode.
+    pub settle: Duration,
 }
 
 impl Default for ProtocolConfig {
@@ -70,6 +79,8 @@ impl Default for ProtocolConfig {
             join: Duration::from_secs(30),
             deadline: Duration::from_secs(60),
             linger: Duration::from_millis(50),
+            mode: ProtocolMode::Rounds,
+            settle: Duration::from_millis(5),
         }
     }
 }
@@ -165,10 +176,7 @@ struct Neighbour {
     boxes: HashMap<u32, PositionMsg>,
     /// Its final message, once heard: its box holds from `last_change` on.
     fin: Option<PositionMsg>,
-    last_heard: Option<Duration>,
-    /// Sent a message of a later epoch: it has finished this one.
-    left: bool,
-    dropped: bool,
+    live: Liveness,
 }
 
 impl Neighbour {
@@ -183,15 +191,7 @@ impl Neighbour {
     }
 
     fn finished(&self) -> bool {
-        self.fin.is_some() || self.left || self.dropped
-    }
-
-    /// True if it has been quiet too long by `now`.
-    fn quiet(&self, now: Duration, cfg: &ProtocolConfig) -> bool {
-        match self.last_heard {
-            Some(t) => now.saturating_sub(t) > cfg.silence,
-            None => now > cfg.join,
-        }
+        self.fin.is_some() || self.live.left || self.live.dropped
     }
 }
 
@@ -205,13 +205,9 @@ pub struct Protocol {
     round: u32,
     last_change: u32,
     latest: u32,
-    /// The last messages published (a neighbour may still need the one before the latest).
-    recent: Vec<PositionMsg>,
-    last_resend: Duration,
-    /// When the latest fresh message was published.
-    last_publish: Option<Duration>,
-    /// The current re-publication delay (backoff).
-    backoff: Duration,
+    /// The last two messages published (a neighbour may still need the one before the
+    /// latest) and when to re-publish them.
+    repub: Republisher,
     phase: Phase,
     started: bool,
     /// When every neighbour was first seen finished.
@@ -237,18 +233,13 @@ impl Protocol {
                     id,
                     boxes: HashMap::new(),
                     fin: None,
-                    last_heard: None,
-                    left: false,
-                    dropped: false,
+                    live: Liveness::default(),
                 })
                 .collect(),
             round: 0,
             last_change: 0,
             latest: 0,
-            recent: Vec::with_capacity(3),
-            last_resend: Duration::ZERO,
-            last_publish: None,
-            backoff: cfg.resend,
+            repub: Republisher::new(&cfg, 2),
             phase: Phase::Running,
             started: false,
             all_finished_at: None,
@@ -274,7 +265,8 @@ impl Protocol {
 
     /// Takes in one received message (any epoch, any sender, any order, any number of times).
     pub fn receive(&mut self, m: &PositionMsg, now: Duration) {
-        if m.time < self.time {
+        let order = EpochOrder::of(m.time, self.time);
+        if order == EpochOrder::Earlier {
             self.report.stale += 1;
             return;
         }
@@ -282,13 +274,13 @@ impl Protocol {
             self.report.strangers += 1;
             return;
         };
-        if m.time > self.time {
+        if order == EpochOrder::Later {
             self.report.later += 1;
-            n.left = true;
+            n.live.left = true;
             return;
         }
         self.report.received += 1;
-        n.last_heard = Some(now);
+        n.live.last_heard = Some(now);
         if m.done && n.fin.is_none() {
             n.fin = Some(*m);
         }
@@ -311,31 +303,12 @@ impl Protocol {
     }
 
     fn publish(&mut self, m: PositionMsg, now: Duration, out: &mut Vec<PositionMsg>) {
-        out.push(m);
         self.report.published += 1;
-        if self.recent.len() == 2 {
-            self.recent.remove(0);
-        }
-        self.recent.push(m);
-        self.last_resend = now;
-        // A copy is presumed lost only once it is overdue: the first re-send waits as long as
-        // the previous round took (over a network, rounds outlast `resend`, and re-sends every
-        // `resend` would multiply the traffic that slows the rounds down).
-        let round = self
-            .last_publish
-            .map_or(Duration::ZERO, |t| now.saturating_sub(t));
-        let longest = self.cfg.resend_max.max(self.cfg.resend);
-        self.backoff = round.clamp(self.cfg.resend, longest);
-        self.last_publish = Some(now);
+        self.repub.publish(m, now, out);
     }
 
     fn resend_if_due(&mut self, now: Duration, out: &mut Vec<PositionMsg>) {
-        if now.saturating_sub(self.last_resend) >= self.backoff {
-            out.extend_from_slice(&self.recent);
-            self.report.resent += self.recent.len();
-            self.last_resend = now;
-            self.backoff = (self.backoff * 2).min(self.cfg.resend_max.max(self.cfg.resend));
-        }
+        self.report.resent += self.repub.resend_if_due(now, out);
     }
 
     /// Advances as far as the messages received allow at time `now` (since the epoch started),
@@ -376,9 +349,9 @@ impl Protocol {
                 self.report.deadline_hit = !quiescent && !self.report.truncated;
                 if self.report.deadline_hit {
                     // Whoever had not sent the box of this round in time was not used for it.
-                    for n in self.nbrs.iter_mut().filter(|n| !n.dropped) {
+                    for n in self.nbrs.iter_mut().filter(|n| !n.live.dropped) {
                         if n.heard(self.round).is_none() {
-                            n.dropped = true;
+                            n.live.dropped = true;
                             self.report.silent.push(n.id);
                         }
                     }
@@ -390,7 +363,7 @@ impl Protocol {
             self.scratch.clear();
             let (mut any_changed, mut missing) = (false, false);
             let r = self.round;
-            for n in self.nbrs.iter_mut().filter(|n| !n.dropped) {
+            for n in self.nbrs.iter_mut().filter(|n| !n.live.dropped) {
                 match n.heard(r) {
                     Some((pos, changed, latest)) => {
                         self.scratch.push((n.id, pos));
@@ -398,8 +371,8 @@ impl Protocol {
                         self.latest = self.latest.max(latest);
                     }
                     // One that moved on to a later epoch will not send this one's boxes any more.
-                    None if n.left || n.quiet(now, &self.cfg) => {
-                        n.dropped = true;
+                    None if n.live.left || n.live.quiet(now, &self.cfg) => {
+                        n.live.dropped = true;
                         self.report.silent.push(n.id);
                     }
                     None => missing = true,
@@ -442,8 +415,8 @@ impl Protocol {
 
     fn linger(&mut self, now: Duration, out: &mut Vec<PositionMsg>) {
         for n in self.nbrs.iter_mut().filter(|n| !n.finished()) {
-            if n.quiet(now, &self.cfg) {
-                n.dropped = true;
+            if n.live.quiet(now, &self.cfg) {
+                n.live.dropped = true;
                 self.report.silent_after_finish.push(n.id);
             }
         }
@@ -460,6 +433,25 @@ impl Protocol {
             return;
         }
         self.resend_if_due(now, out);
+    }
+}
+
+impl EpochProtocol for Protocol {
+    fn receive(&mut self, m: &PositionMsg, now: Duration) {
+        Protocol::receive(self, m, now)
+    }
+
+    fn poll(
+        &mut self,
+        est: &mut Estimator,
+        now: Duration,
+        out: &mut Vec<PositionMsg>,
+    ) -> Result<Phase, PaverError> {
+        Protocol::poll(self, est, now, out)
+    }
+
+    fn report(&self) -> &ProtocolReport {
+        &self.report
     }
 }
 
