@@ -11,33 +11,39 @@
 //!   refinement, the drone refines with all the kept boxes ([`Estimator::refine`], as in round
 //!   mode). It publishes when its broadcast box moved by more than the estimator's tolerance
 //!   since its last publication.
-//! * **Messages.** [`PositionMsg`] as in round mode, with `round` the sender's sequence
-//!   number (0 = after the own solve, +1 per publication), `last_change` (= `latest_change`)
-//!   the sequence number of its latest box change, `changed` true on a publication of a moved
-//!   box, and `done` true when the sender is settled. Only the latest message is re-sent:
-//!   it supersedes every earlier one.
+//! * **Messages.** [`PositionMsg`] as in round mode, read differently: `round` is the sender's
+//!   sequence number (0 = after the own solve, +1 per publication), `last_change` the sequence
+//!   number of its latest box change, `changed` true on the message of a box change, `done`
+//!   true when the sender is *settled*, and `latest_change` 1 when it is *converged* (else 0).
+//!   A message is published on a box change and on each change of those two states; only the
+//!   latest one is re-sent (it supersedes every earlier one).
 //! * **Quiescence.** A drone is *settled* once it has had nothing new (no kept box shrank, its
-//!   own box did not move) for `settle`; it then publishes its box with `done`. It is
-//!   *converged* (phase [`Phase::Lingering`]) when it is settled and every live neighbour's
-//!   latest message says `done`: it then holds every neighbour's final box (a `done` message
-//!   carries it) and has refined with it without moving. This is reached: every publication of
-//!   a new box follows a move of one of its bounds by more than the tolerance, inward (a
-//!   domain only shrinks), and a kept box shrinks only when its sender publishes, so a drone
-//!   publishes finitely many boxes and, after the last one in the fleet, every drone settles
-//!   within `settle` and hears the others' `done` (re-sent against loss).
-//! * **Linger.** A converged drone still takes boxes in for `linger`, re-publishing its final
-//!   one; a box that still moves it makes it refine and publish again without `done` (back to
-//!   [`Phase::Running`]; monotone, hence always safe). It finishes after `linger` converged.
-//! * **Silence, time, deadline.** As in round mode: a neighbour not `done` and heard, then
-//!   silent for `silence` (or never heard by `join`), is not waited for any more and is
-//!   reported ([`ProtocolReport::silent`]); the boxes it sent stay used, being enclosures of
-//!   its position at this epoch's time. Boxes of an earlier epoch are dropped; one of a later
-//!   epoch tells its sender has finished this one. At the deadline the drone finishes with its
-//!   current (guaranteed) domain, reporting the neighbours not `done` as silent.
+//!   own box did not move) for `settle`. It is *converged* (phase [`Phase::Lingering`]) when it
+//!   is settled and every live neighbour's latest message says `done`: it then holds every
+//!   neighbour's final box (a `done` message carries it) and has refined with it without
+//!   moving. Both are reached: every publication of a new box follows a move of one of its
+//!   bounds by more than the tolerance, inward (a domain only shrinks), and a kept box shrinks
+//!   only when its sender publishes one, so a drone publishes finitely many boxes and, after
+//!   the last one in the fleet, every drone settles within `settle` and hears the others'
+//!   `done` (re-sent against loss). Being converged is the acknowledgement that the own `done`
+//!   arrived: a converged drone finishes once every live neighbour's latest message says it is
+//!   converged too, and it has stayed so for `linger` (a neighbour that lost every copy of its
+//!   final message would otherwise wait for it until `silence`).
+//! * **Linger.** A converged drone still takes boxes in and re-publishes its latest message; a
+//!   box that still moves it makes it refine and publish again (back to [`Phase::Running`];
+//!   monotone, hence always safe).
+//! * **Silence, time, deadline.** As in round mode: a neighbour heard, then silent for
+//!   `silence` (or never heard by `join`), is not waited for any more and is reported — in
+//!   [`ProtocolReport::silent`] if it had not said `done`, in
+//!   [`ProtocolReport::silent_after_finish`] if only its convergence was missing (harmless:
+//!   its final box is in). The boxes it sent stay used, being enclosures of its position at
+//!   this epoch's time. Boxes of an earlier epoch are dropped; one of a later epoch tells its
+//!   sender has finished this one. At the deadline the drone finishes with its current
+//!   (guaranteed) domain, reporting the neighbours not `done` as silent.
 //!
 //! Report fields read per mode: `rounds` is the number of times the own box moved by more
 //! than the tolerance, `duplicates` counts the messages not newer than one already held,
-//! `truncated` and `silent_after_finish` stay empty (no round cap: quiescence always comes).
+//! `truncated` stays false (no round cap: quiescence always comes).
 
 use crate::liveness::{EpochOrder, Liveness};
 use crate::republish::Republisher;
@@ -51,15 +57,20 @@ struct Neighbour {
     id: u32,
     /// The intersection of every box it sent this epoch.
     kept: Option<[Interval; 3]>,
-    /// The sequence number of its latest message, and whether that one says `done`.
-    latest: Option<(u32, bool)>,
+    /// Its latest message: sequence number, settled (`done`), converged.
+    latest: Option<(u32, bool, bool)>,
     live: Liveness,
 }
 
 impl Neighbour {
-    /// Nothing more to wait for from it.
+    /// No box to wait for from it any more.
     fn settled(&self) -> bool {
-        self.latest.is_some_and(|(_, done)| done) || self.live.left || self.live.dropped
+        self.latest.is_some_and(|(_, done, _)| done) || self.live.left || self.live.dropped
+    }
+
+    /// Nothing at all to wait for from it: it holds this drone's final box too.
+    fn finished(&self) -> bool {
+        self.latest.is_some_and(|(_, _, conv)| conv) || self.live.left || self.live.dropped
     }
 }
 
@@ -80,10 +91,14 @@ pub struct EagerProtocol {
     pending: bool,
     /// When something last happened (a refinement, a publication of a moved box).
     news_at: Duration,
-    /// `done` published, nothing new since.
+    /// Nothing new for `settle`.
     settled: bool,
-    /// When the drone last became converged.
-    converged_at: Option<Duration>,
+    /// Settled and every live neighbour settled.
+    converged: bool,
+    /// The (settled, converged) of the latest publication.
+    said: (bool, bool),
+    /// Since when it has been converged with every live neighbour converged too.
+    all_finished_at: Option<Duration>,
     repub: Republisher,
     phase: Phase,
     started: bool,
@@ -118,7 +133,9 @@ impl EagerProtocol {
             pending: false,
             news_at: Duration::ZERO,
             settled: false,
-            converged_at: None,
+            converged: false,
+            said: (false, false),
+            all_finished_at: None,
             repub: Republisher::new(&cfg, 1),
             phase: Phase::Running,
             started: false,
@@ -160,8 +177,8 @@ impl EagerProtocol {
         self.report.received += 1;
         n.live.last_heard = Some(now);
         match n.latest {
-            Some((seq, _)) if m.round <= seq => self.report.duplicates += 1,
-            _ => n.latest = Some((m.round, m.done)),
+            Some((seq, _, _)) if m.round <= seq => self.report.duplicates += 1,
+            _ => n.latest = Some((m.round, m.done, m.done && m.latest_change == 1)),
         }
         let kept = match n.kept {
             Some(k) => [k[0] & m.pos[0], k[1] & m.pos[1], k[2] & m.pos[2]],
@@ -173,27 +190,29 @@ impl EagerProtocol {
         }
     }
 
-    fn publish(&mut self, est: &Estimator, done: bool, now: Duration, out: &mut Vec<PositionMsg>) {
+    /// Publishes the current box with the current states.
+    fn publish(&mut self, est: &Estimator, now: Duration, out: &mut Vec<PositionMsg>) {
         let pos = est.broadcast();
-        let changed = self.started && pos != self.sent;
+        let changed = !self.started || pos != self.sent;
         if self.started {
             self.seq += 1;
+            if changed {
+                self.last_change = self.seq;
+                self.report.rounds += 1;
+            }
         }
-        if changed {
-            self.last_change = self.seq;
-            self.report.rounds += 1;
-        }
-        self.sent = pos;
         self.started = true;
+        self.sent = pos;
+        self.said = (self.settled, self.converged);
         let m = PositionMsg {
             from: self.id,
             time: self.time,
             round: self.seq,
             pos,
-            changed: changed || self.seq == 0,
+            changed,
             last_change: self.last_change,
-            latest_change: self.last_change,
-            done,
+            latest_change: u32::from(self.converged),
+            done: self.settled,
         };
         self.report.published += 1;
         self.repub.publish(m, now, out);
@@ -221,7 +240,7 @@ impl EagerProtocol {
             return Ok(self.phase);
         }
         if !self.started {
-            self.publish(est, false, now, out);
+            self.publish(est, now, out);
             self.news_at = now;
         }
         if now >= self.cfg.deadline {
@@ -229,13 +248,19 @@ impl EagerProtocol {
             return Ok(self.phase);
         }
         // A neighbour that still has something to say but has gone quiet is not waited for.
-        for n in self.nbrs.iter_mut().filter(|n| !n.settled()) {
+        for n in self.nbrs.iter_mut().filter(|n| !n.finished()) {
             if n.live.quiet(now, &self.cfg) {
                 n.live.dropped = true;
-                self.report.silent.push(n.id);
-                self.report.silent.sort_unstable();
+                if n.latest.is_some_and(|(_, done, _)| done) {
+                    self.report.silent_after_finish.push(n.id);
+                    self.report.silent_after_finish.sort_unstable();
+                } else {
+                    self.report.silent.push(n.id);
+                    self.report.silent.sort_unstable();
+                }
             }
         }
+        let mut moved = false;
         if self.pending {
             self.pending = false;
             self.scratch.clear();
@@ -244,38 +269,42 @@ impl EagerProtocol {
             self.report.refinements += 1;
             est.refine(&self.scratch)?;
             self.news_at = now;
-            if self.moved(est) {
-                self.publish(est, false, now, out);
-                self.settled = false;
-                self.converged_at = None;
-            }
+            moved = self.moved(est);
         }
-        if !self.settled && now.saturating_sub(self.news_at) >= self.cfg.settle {
-            self.publish(est, true, now, out);
-            self.settled = true;
-        }
-        let converged = self.settled && self.nbrs.iter().all(Neighbour::settled);
-        if !converged {
-            self.converged_at = None;
-        } else if self.converged_at.is_none() {
-            self.converged_at = Some(now);
+        self.settled =
+            !moved && (self.settled || now.saturating_sub(self.news_at) >= self.cfg.settle);
+        let was_converged = self.converged;
+        self.converged = self.settled && self.nbrs.iter().all(Neighbour::settled);
+        if self.converged && !was_converged {
             self.report.converged_at = now;
         }
-        match self.converged_at {
-            Some(t) if now.saturating_sub(t) >= self.cfg.linger => {
-                self.report.finished_at = now;
-                self.phase = Phase::Finished;
-                return Ok(self.phase);
-            }
-            Some(_) => self.phase = Phase::Lingering,
-            None => self.phase = Phase::Running,
+        if moved || self.said != (self.settled, self.converged) {
+            self.publish(est, now, out);
         }
+        if !(self.converged && self.nbrs.iter().all(Neighbour::finished)) {
+            self.all_finished_at = None;
+        } else if self.all_finished_at.is_none() {
+            self.all_finished_at = Some(now);
+        }
+        if self
+            .all_finished_at
+            .is_some_and(|t| now.saturating_sub(t) >= self.cfg.linger)
+        {
+            self.report.finished_at = now;
+            self.phase = Phase::Finished;
+            return Ok(self.phase);
+        }
+        self.phase = if self.converged {
+            Phase::Lingering
+        } else {
+            Phase::Running
+        };
         self.report.resent += self.repub.resend_if_due(now, out);
         Ok(self.phase)
     }
 
     fn end_at_deadline(&mut self, est: &Estimator, now: Duration, out: &mut Vec<PositionMsg>) {
-        if self.converged_at.is_none() {
+        if !self.converged {
             self.report.deadline_hit = true;
             self.report.converged_at = now;
             for n in self.nbrs.iter_mut().filter(|n| !n.settled()) {
@@ -284,9 +313,10 @@ impl EagerProtocol {
             }
             self.report.silent.sort_unstable();
         }
-        if !self.settled {
-            self.publish(est, true, now, out);
-            self.settled = true;
+        // The final box, said settled: the neighbours stop waiting for this drone.
+        self.settled = true;
+        if self.said.0 != self.settled {
+            self.publish(est, now, out);
         }
         self.report.finished_at = now;
         self.phase = Phase::Finished;

@@ -1,8 +1,8 @@
 //! [`EpochProtocol`]: the driving interface both protocol modes share, [`ProtocolMode`] to
 //! choose one, and [`AnyProtocol`], the one a [`crate::ProtocolConfig`] asks for.
 
-use crate::{EagerProtocol, Estimator, Phase, PositionMsg, Protocol, ProtocolConfig};
 use crate::ProtocolReport;
+use crate::{EagerProtocol, Estimator, Phase, PositionMsg, Protocol, ProtocolConfig};
 use setloc_ctc::PaverError;
 use std::time::Duration;
 
