@@ -2,7 +2,9 @@
 //! in-process transport) gives the in-process `solve`'s hulls within 1e-9 — on Codac's
 //! scenario, with 30 % of the messages lost, and on a simulated dataset; a node killed
 //! mid-run leaves the others finishing with the truth and naming it; Ctrl-C on the launcher
-//! leaves no node running.
+//! leaves no node running. With `--protocol eager` the zenoh fleet keeps the truth and comes
+//! within 1e-3 m of `solve`'s hulls (the bound of `crates/coop/tests/eager.rs`, where eager
+//! over a lossy, reordering bus measured 0 difference to `cooperate`).
 
 mod common;
 use common::*;
@@ -184,6 +186,59 @@ fn a_node_killed_mid_run_leaves_the_others_finishing_with_the_truth_and_naming_i
         assert_eq!(e["missing_neighbours"], serde_json::json!([3]), "{dr}");
         assert_eq!(e["deadline_hit"], false, "{dr}");
     }
+}
+
+#[test]
+fn an_eager_zenoh_fleet_keeps_the_truth_close_to_solves_hulls() {
+    let d = temp_dir("fleet_eager");
+    let want = solve(&codac(), &d.join("solve.json"));
+    let (out, rep) = (d.join("fleet.json"), d.join("report.json"));
+    let summary = fleet(&[
+        "--transport",
+        "zenoh",
+        "--protocol",
+        "eager",
+        "--scenario",
+        s(&codac()),
+        "--out",
+        s(&out),
+        "--report",
+        s(&rep),
+    ]);
+    let got = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "").unwrap();
+    let scn = Scenario::from_path(codac()).unwrap();
+    assert_eq!(got.drones.len(), want.drones.len());
+    for (dr, w) in got.drones.iter().zip(&want.drones) {
+        assert_eq!((dr.id, dr.status), (w.id, w.status));
+        let t = scn.drone(dr.id).unwrap().true_pose.unwrap();
+        let inside = dr.boxes.iter().any(|b| {
+            (b[0][0]..=b[0][1]).contains(&t.x)
+                && (b[1][0]..=b[1][1]).contains(&t.y)
+                && (b[2][0]..=b[2][1]).contains(&t.yaw)
+        });
+        assert!(inside, "drone {} lost the truth", dr.id);
+        let (h, g) = (dr.hull.unwrap(), w.hull.unwrap());
+        for (p, q) in h.iter().zip(&g) {
+            assert!(
+                (p[0] - q[0]).abs() <= 1e-3 && (p[1] - q[1]).abs() <= 1e-3,
+                "drone {}: {h:?} vs solve's {g:?}",
+                dr.id
+            );
+        }
+    }
+    // Cooperation happened: some hull is narrower than before it.
+    assert!(got.drones.iter().any(|dr| dr.hull != dr.hull_before_coop));
+    let r = report(&rep);
+    assert_eq!(r["protocol"], "eager", "{r}");
+    for dr in r["drones"].as_array().unwrap() {
+        let e = &dr["epochs"][0];
+        assert!(
+            e["missing_neighbours"].as_array().unwrap().is_empty(),
+            "{dr}"
+        );
+        assert_eq!(e["deadline_hit"], false, "{dr}");
+    }
+    eprintln!("eager:\n{summary}");
 }
 
 #[test]

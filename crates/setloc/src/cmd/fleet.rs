@@ -175,6 +175,7 @@ fn over_zenoh(a: &FleetArgs, ids: &[u32], fail: Option<(u32, u32)>) -> Result<Ve
             .args(["--drop", &a.net.drop.to_string()])
             .args(["--silence-ms", &a.net.silence_ms.to_string()])
             .args(["--deadline-ms", &a.net.deadline_ms.to_string()])
+            .args(["--protocol", a.net.protocol.mode().name()])
             .arg("--stdin-lifeline")
             .stdin(Stdio::piped())
             .stdout(Stdio::null());
@@ -227,7 +228,16 @@ fn over_zenoh(a: &FleetArgs, ids: &[u32], fail: Option<(u32, u32)>) -> Result<Ve
         if fail.is_some_and(|f| f.0 == id) {
             continue;
         }
-        parts.push(read_part(&p, id)?);
+        let part = read_part(&p, id)?;
+        let want = a.net.protocol.mode().name();
+        if part.protocol != want {
+            bail!(
+                "node {id}: {}: protocol {:?}, the fleet runs {want:?}",
+                p.display(),
+                part.protocol
+            );
+        }
+        parts.push(part);
     }
     Ok(parts)
 }
@@ -259,6 +269,7 @@ fn local(a: &FleetArgs, ids: &[u32]) -> Result<Vec<NodePart>> {
             schema: node::PART_SCHEMA.into(),
             id,
             eps: opts.solve.eps,
+            protocol: cfg.mode.name().into(),
             epochs: Vec::new(),
         })
         .collect();
@@ -322,6 +333,7 @@ struct EpochEntry {
 struct Report<'a> {
     schema: &'static str,
     transport: &'static str,
+    protocol: &'static str,
     drones: Vec<DroneReport<'a>>,
 }
 
@@ -392,6 +404,7 @@ pub fn run(a: &FleetArgs) -> Result<Outcome> {
                 FleetTransport::Zenoh => "zenoh",
                 FleetTransport::Local => "local",
             },
+            protocol: a.net.protocol.mode().name(),
             drones: parts
                 .iter()
                 .map(|p| DroneReport {

@@ -1,13 +1,14 @@
 //! `setloc node`: one drone of a fleet as its own process — own solve from its own
-//! measurements, cooperation over Zenoh with the [`Protocol`], its part of the result.
+//! measurements, cooperation over Zenoh with the protocol of `--protocol` (rounds or eager,
+//! [`setloc_coop::ProtocolMode`]), its part of the result.
 
 use super::{Outcome, coop_options};
 use crate::cli::SolverArgs;
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use setloc_coop::{
-    CoopOptions, EpochResult, Estimator, FleetOutcome, Lossy, Neighbour, PositionMsg, Protocol,
-    ProtocolConfig, ProtocolReport, Transport, drive,
+    AnyProtocol, CoopOptions, EpochResult, Estimator, FleetOutcome, Lossy, Neighbour, PositionMsg,
+    ProtocolConfig, ProtocolMode, ProtocolReport, Transport, drive,
 };
 use setloc_model::csp::solve_drone;
 use setloc_model::{Dataset, DroneResult, Scenario};
@@ -61,7 +62,7 @@ pub struct NodeArgs {
     #[arg(long, hide = true)]
     pub stdin_lifeline: bool,
     /// Fault injection (tests): exit abruptly, writing nothing, right after publishing the box
-    /// of this cooperation round of the first epoch.
+    /// of this cooperation round (eager protocol: this sequence number) of the first epoch.
     #[arg(long, hide = true, value_name = "ROUND")]
     pub exit_after_round: Option<u32>,
 }
@@ -90,6 +91,31 @@ pub struct NetArgs {
     /// An epoch's cooperation ends after this long whatever is missing (ms).
     #[arg(long, value_name = "MS", default_value_t = 60_000)]
     pub deadline_ms: u64,
+    /// `rounds`: rounds tagged on every box, the result of `setloc solve` exactly, each drone
+    /// waiting for its slowest neighbour every round; `eager`: refine on each arrival, nobody
+    /// waits (as guaranteed; the result depends on the arrival order). Every node of a fleet
+    /// must use the same.
+    #[arg(long, value_enum, default_value_t = ProtocolArg::Rounds)]
+    pub protocol: ProtocolArg,
+}
+
+/// `--protocol`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ProtocolArg {
+    /// Rounds ([`ProtocolMode::Rounds`]).
+    Rounds,
+    /// Refine on arrival ([`ProtocolMode::Eager`]).
+    Eager,
+}
+
+impl ProtocolArg {
+    /// The protocol mode.
+    pub fn mode(self) -> ProtocolMode {
+        match self {
+            ProtocolArg::Rounds => ProtocolMode::Rounds,
+            ProtocolArg::Eager => ProtocolMode::Eager,
+        }
+    }
 }
 
 impl NetArgs {
@@ -109,6 +135,7 @@ impl NetArgs {
             silence: Duration::from_millis(self.silence_ms),
             join: deadline / 2,
             deadline,
+            mode: self.protocol.mode(),
             ..Default::default()
         })
     }
@@ -183,8 +210,15 @@ pub struct NodePart {
     pub id: u32,
     /// Paver precision used.
     pub eps: f64,
+    /// The cooperation protocol (`rounds` or `eager`; absent in older parts: `rounds`).
+    #[serde(default = "rounds")]
+    pub protocol: String,
     /// One entry per epoch, in time order.
     pub epochs: Vec<NodeEpoch>,
+}
+
+fn rounds() -> String {
+    ProtocolMode::Rounds.name().into()
 }
 
 /// One epoch of the input: time, measurements, the offset a faulty drone adds to the boxes
@@ -341,6 +375,7 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
         schema: PART_SCHEMA.into(),
         id: a.id,
         eps: opts.solve.eps,
+        protocol: cfg.mode.name().into(),
         epochs: Vec::new(),
     };
     for (k, (t, scn, offsets)) in epochs.iter().enumerate() {
@@ -362,7 +397,7 @@ pub fn run(a: &NodeArgs) -> Result<Outcome> {
             diameter: ProtocolConfig::hop_diameter(&ids, &hears),
             ..cfg
         };
-        let mut proto = Protocol::new(a.id, &hears[index], *t, cfg);
+        let mut proto = AnyProtocol::new(a.id, &hears[index], *t, cfg);
         let (traffic, counts, lost) = (
             link.inner().traffic(),
             link.inner().rejections(),
