@@ -1,7 +1,8 @@
 #![allow(missing_docs)] // criterion_group! generates undocumented items
 //! One cooperative epoch (own solves done beforehand) with every drone an actor, over the
 //! in-process `ChannelBus` and over Zenoh peers on 127.0.0.1 (full mesh, TCP): Codac's four
-//! drones and a simulated 16-drone epoch, eps 0.05. Prints messages and bytes per epoch;
+//! drones and a simulated 16-drone epoch, eps 0.05, in round and in eager mode, and with one
+//! drone slow (each of its refinements takes 20 ms more). Prints messages and bytes per epoch;
 //! criterion gives the latency. Run: `cargo bench -p setloc-zenoh --bench epoch`.
 
 use criterion::{BatchSize, Criterion, criterion_group, criterion_main};
@@ -15,6 +16,68 @@ use std::sync::Arc;
 use std::time::Duration;
 
 const TIMEOUT: Duration = Duration::from_secs(30);
+
+/// What the slow drone's refinements cost on top of their own time.
+const SLOW: Duration = Duration::from_millis(20);
+
+/// A protocol whose drone is slow: each poll that refined takes `extra` more before its
+/// messages go out (as a refinement that long would).
+struct SlowRefine {
+    inner: AnyProtocol,
+    extra: Duration,
+}
+
+impl EpochProtocol for SlowRefine {
+    fn receive(&mut self, m: &PositionMsg, now: Duration) {
+        self.inner.receive(m, now)
+    }
+
+    fn poll(
+        &mut self,
+        est: &mut Estimator,
+        now: Duration,
+        out: &mut Vec<PositionMsg>,
+    ) -> Result<Phase, setloc_ctc::PaverError> {
+        let before = self.inner.report().refinements;
+        let phase = self.inner.poll(est, now, out)?;
+        if self.inner.report().refinements > before {
+            std::thread::sleep(self.extra);
+        }
+        Ok(phase)
+    }
+
+    fn report(&self) -> &ProtocolReport {
+        self.inner.report()
+    }
+}
+
+/// One epoch of `fleet` over `links` in `mode`, the first drone slow if `slow`.
+fn epoch<T: Transport>(
+    fleet: &mut [Estimator],
+    links: Vec<T>,
+    time: f64,
+    cfg: &ProtocolConfig,
+    slow: bool,
+) -> Vec<ProtocolReport> {
+    let first = fleet[0].id();
+    run_fleet(fleet, links, |e: &Estimator, nbrs: &[u32]| SlowRefine {
+        inner: AnyProtocol::new(e.id(), nbrs, time, *cfg),
+        extra: if slow && e.id() == first {
+            SLOW
+        } else {
+            Duration::ZERO
+        },
+    })
+    .unwrap()
+}
+
+fn outcome(reports: &[ProtocolReport]) -> FleetOutcome {
+    FleetOutcome {
+        rounds: reports.iter().map(|r| r.rounds).max().unwrap_or(0),
+        messages: reports.iter().map(|r| r.published).sum(),
+        truncated: reports.iter().any(|r| r.truncated),
+    }
+}
 
 fn opts() -> CoopOptions {
     CoopOptions {
@@ -76,24 +139,6 @@ fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
     let (max_rounds, diameter) = (opts().max_rounds, ProtocolConfig::hop_diameter(&ids, &nbrs));
     let mut g = c.benchmark_group(name);
     g.sample_size(if ids.len() > 4 { 10 } else { 20 });
-
-    let run_bus = |fleet: &mut Vec<Estimator>| {
-        let bus = ChannelBus::fleet(&ids, &nbrs, Faults::NONE);
-        run_actors(fleet, bus, max_rounds, diameter, TIMEOUT).unwrap()
-    };
-    let out = run_bus(&mut own.clone());
-    eprintln!(
-        "{name}, ChannelBus: {} rounds, {} protocol messages per epoch",
-        out.rounds, out.messages
-    );
-    g.bench_function("epoch over ChannelBus", |b| {
-        b.iter_batched(
-            || own.clone(),
-            |mut f| run_bus(&mut f),
-            BatchSize::SmallInput,
-        )
-    });
-
     let fleet_id = FleetId::new("bench").unwrap();
     let key = FleetKey::from_bytes(b"benchmark fleet key, 32 bytes!!").unwrap();
     let mut links: Vec<ZenohTransport> = mesh(ids.len())
@@ -105,65 +150,91 @@ fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
         })
         .collect();
     // Each epoch has its own time: frames still in flight from the previous one are dropped.
-    // Returns the outcome and the frames and bytes the links sent during the epoch.
     let mut time = 0.0;
-    let mut run_zenoh = |fleet: &mut Vec<Estimator>| {
-        time += 1.0;
-        let sent = |links: &[ZenohTransport]| {
-            links.iter().fold((0, 0), |(f, b), l| {
-                (f + l.traffic().sent, b + l.traffic().sent_bytes)
-            })
-        };
-        let (f0, b0) = sent(&links);
-        for l in links.iter_mut() {
-            l.set_time(time);
-        }
+    for (mode, slow) in [
+        (ProtocolMode::Rounds, false),
+        (ProtocolMode::Eager, false),
+        (ProtocolMode::Rounds, true),
+        (ProtocolMode::Eager, true),
+    ] {
         let cfg = ProtocolConfig {
             max_rounds,
             diameter,
             deadline: TIMEOUT,
+            silence: TIMEOUT,
+            join: TIMEOUT,
+            mode,
             ..Default::default()
         };
-        let reports = run_protocol(fleet, links.iter_mut().collect(), time, &cfg).unwrap();
-        if reports
-            .iter()
-            .any(|r| !r.silent.is_empty() || r.deadline_hit)
-        {
-            for (l, r) in links.iter().zip(&reports) {
-                eprintln!(
-                    "drone {}: {r:?}\n  {:?} {:?}",
-                    l.id(),
-                    l.traffic(),
-                    l.rejections()
-                );
-                for (ch, why) in l.recent_rejections() {
-                    eprintln!("  rejected on {ch}: {why}");
-                }
-            }
-            panic!("epoch at t = {time}: a neighbour went silent");
-        }
-        let out = FleetOutcome {
-            rounds: reports.iter().map(|r| r.rounds).max().unwrap_or(0),
-            messages: reports.iter().map(|r| r.published).sum(),
-            truncated: reports.iter().any(|r| r.truncated),
+        let case = format!(
+            "{}{}",
+            mode.name(),
+            if slow { ", one drone slow" } else { "" }
+        );
+        let run_bus = |fleet: &mut Vec<Estimator>| {
+            let bus = ChannelBus::fleet(&ids, &nbrs, Faults::NONE);
+            outcome(&epoch(fleet, bus, 1.0, &cfg, slow))
         };
-        let (f1, b1) = sent(&links);
-        (out, f1 - f0, b1 - b0)
-    };
-    // Warm-up epoch (connections, subscriptions), then one for the traffic figures.
-    run_zenoh(&mut own.clone());
-    let (out, frames, bytes) = run_zenoh(&mut own.clone());
-    eprintln!(
-        "{name}, Zenoh: {} rounds, {} protocol messages; {frames} frames, {bytes} bytes per epoch",
-        out.rounds, out.messages
-    );
-    g.bench_function("epoch over Zenoh (loopback)", |b| {
-        b.iter_batched(
-            || own.clone(),
-            |mut f| run_zenoh(&mut f),
-            BatchSize::SmallInput,
-        )
-    });
+        let out = run_bus(&mut own.clone());
+        eprintln!(
+            "{name}, {case}, ChannelBus: {} rounds, {} protocol messages per epoch",
+            out.rounds, out.messages
+        );
+        g.bench_function(format!("{case}: epoch over ChannelBus"), |b| {
+            b.iter_batched(
+                || own.clone(),
+                |mut f| run_bus(&mut f),
+                BatchSize::SmallInput,
+            )
+        });
+        // Returns the outcome and the frames and bytes the links sent during the epoch.
+        let mut run_zenoh = |fleet: &mut Vec<Estimator>| {
+            time += 1.0;
+            let sent = |links: &[ZenohTransport]| {
+                links.iter().fold((0, 0), |(f, b), l| {
+                    (f + l.traffic().sent, b + l.traffic().sent_bytes)
+                })
+            };
+            let (f0, b0) = sent(&links);
+            for l in links.iter_mut() {
+                l.set_time(time);
+            }
+            let reports = epoch(fleet, links.iter_mut().collect(), time, &cfg, slow);
+            if reports
+                .iter()
+                .any(|r| !r.silent.is_empty() || r.deadline_hit)
+            {
+                for (l, r) in links.iter().zip(&reports) {
+                    eprintln!(
+                        "drone {}: {r:?}\n  {:?} {:?}",
+                        l.id(),
+                        l.traffic(),
+                        l.rejections()
+                    );
+                    for (ch, why) in l.recent_rejections() {
+                        eprintln!("  rejected on {ch}: {why}");
+                    }
+                }
+                panic!("epoch at t = {time}: a neighbour went silent");
+            }
+            let (f1, b1) = sent(&links);
+            (outcome(&reports), f1 - f0, b1 - b0)
+        };
+        // Warm-up epoch (connections, subscriptions), then one for the traffic figures.
+        run_zenoh(&mut own.clone());
+        let (out, frames, bytes) = run_zenoh(&mut own.clone());
+        eprintln!(
+            "{name}, {case}, Zenoh: {} rounds, {} protocol messages; {frames} frames, {bytes} bytes per epoch",
+            out.rounds, out.messages
+        );
+        g.bench_function(format!("{case}: epoch over Zenoh (loopback)"), |b| {
+            b.iter_batched(
+                || own.clone(),
+                |mut f| run_zenoh(&mut f),
+                BatchSize::SmallInput,
+            )
+        });
+    }
     g.finish();
     let rejected: u64 = links.iter().map(|l| l.rejections().rejected()).sum();
     assert_eq!(rejected, 0, "{name}: honest frames rejected");
