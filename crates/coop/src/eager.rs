@@ -190,10 +190,11 @@ impl EagerProtocol {
         }
     }
 
-    /// Publishes the current box with the current states.
-    fn publish(&mut self, est: &Estimator, now: Duration, out: &mut Vec<PositionMsg>) {
+    /// Publishes the current box with the current states; `moved`: by more than the
+    /// tolerance since the last publication.
+    fn publish(&mut self, est: &Estimator, moved: bool, now: Duration, out: &mut Vec<PositionMsg>) {
         let pos = est.broadcast();
-        let changed = !self.started || pos != self.sent;
+        let changed = !self.started || moved;
         if self.started {
             self.seq += 1;
             if changed {
@@ -240,7 +241,7 @@ impl EagerProtocol {
             return Ok(self.phase);
         }
         if !self.started {
-            self.publish(est, now, out);
+            self.publish(est, true, now, out);
             self.news_at = now;
         }
         if now >= self.cfg.deadline {
@@ -279,7 +280,7 @@ impl EagerProtocol {
             self.report.converged_at = now;
         }
         if moved || self.said != (self.settled, self.converged) {
-            self.publish(est, now, out);
+            self.publish(est, moved, now, out);
         }
         if !(self.converged && self.nbrs.iter().all(Neighbour::finished)) {
             self.all_finished_at = None;
@@ -316,7 +317,8 @@ impl EagerProtocol {
         // The final box, said settled: the neighbours stop waiting for this drone.
         self.settled = true;
         if self.said.0 != self.settled {
-            self.publish(est, now, out);
+            let moved = self.moved(est);
+            self.publish(est, moved, now, out);
         }
         self.report.finished_at = now;
         self.phase = Phase::Finished;
