@@ -196,6 +196,15 @@ fn fleet_flags_are_checked() {
             vec!["--transport", "local", "--fail-node", "1:1"],
             "needs --transport zenoh",
         ),
+        (
+            vec!["--transport", "local", "--ros2", "0"],
+            "--ros2 0: needs --transport zenoh",
+        ),
+        (
+            vec!["--transport", "local", "--connect", "tcp/127.0.0.1:7447"],
+            "--connect: needs --transport zenoh",
+        ),
+        (vec!["--connect", "udp/127.0.0.1:7447"], "tcp only"),
     ] {
         let o = Command::new(env!("CARGO_BIN_EXE_setloc"))
             .args(["fleet", "--scenario", s(&codac()), "--out", "/dev/null"])

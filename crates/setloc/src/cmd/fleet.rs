@@ -10,6 +10,7 @@ use rand::RngCore;
 use serde::Serialize;
 use setloc_coop::{ChannelBus, Faults, Lossy, ProtocolConfig, run_protocol};
 use setloc_model::{DomainStatus, ResultFile, Scenario};
+use setloc_zenoh::PeerConfig;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
@@ -44,6 +45,14 @@ pub struct FleetArgs {
     /// Give up (and stop every node) after this long (s).
     #[arg(long, value_name = "S", default_value_t = 300)]
     pub timeout_s: u64,
+    /// Also publish every drone's estimate for ROS 2 tools over rmw_zenoh on this ROS domain
+    /// id, as `setloc node --ros2` does (zenoh transport only; docs/ros2.md).
+    #[arg(long, value_name = "DOMAIN")]
+    pub ros2: Option<u32>,
+    /// Endpoints every node also connects to, e.g. rmw_zenohd's `tcp/127.0.0.1:7447`, through
+    /// which ROS 2 tools see the `--ros2` topics (zenoh transport only).
+    #[arg(long, value_name = "ENDPOINT", num_args = 1..)]
+    pub connect: Vec<String>,
     /// Fault injection (tests): node ID exits abruptly after publishing round ROUND.
     #[arg(long, hide = true, value_name = "ID:ROUND")]
     pub fail_node: Option<String>,
@@ -178,9 +187,18 @@ fn over_zenoh(a: &FleetArgs, ids: &[u32], fail: Option<(u32, u32)>) -> Result<Ve
             .arg("--stdin-lifeline")
             .stdin(Stdio::piped())
             .stdout(Stdio::null());
-        // A full mesh: each node connects to those before it.
-        if k > 0 {
-            c.arg("--connect").args(ports[..k].iter().map(|&p| ep(p)));
+        // A full mesh: each node connects to those before it, and to the extra endpoints.
+        let connect: Vec<String> = a
+            .connect
+            .iter()
+            .cloned()
+            .chain(ports[..k].iter().map(|&p| ep(p)))
+            .collect();
+        if !connect.is_empty() {
+            c.arg("--connect").args(connect);
+        }
+        if let Some(domain) = a.ros2 {
+            c.args(["--ros2", &domain.to_string()]);
         }
         if let Some(f) = &a.key_file {
             c.arg("--key-file").arg(f);
@@ -358,11 +376,28 @@ pub fn run(a: &FleetArgs) -> Result<Outcome> {
     {
         bail!("--fail-node {id}: no drone with this id");
     }
+    if !a.connect.is_empty() {
+        // Checked here, once, rather than as the first node's failure.
+        let peer = PeerConfig {
+            connect: a.connect.clone(),
+            ..Default::default()
+        };
+        peer.to_zenoh().context("--connect")?;
+    }
     let start = Instant::now();
     let parts = match a.transport {
         FleetTransport::Zenoh => over_zenoh(a, &ids, fail)?,
         FleetTransport::Local if fail.is_some() => bail!("--fail-node needs --transport zenoh"),
-        FleetTransport::Local => local(a, &ids)?,
+        FleetTransport::Local => {
+            // The threads share no Zenoh session to publish on or connect from.
+            if let Some(domain) = a.ros2 {
+                bail!("--ros2 {domain}: needs --transport zenoh (threads have no Zenoh session)");
+            }
+            if !a.connect.is_empty() {
+                bail!("--connect: needs --transport zenoh (threads have no Zenoh session)");
+            }
+            local(a, &ids)?
+        }
     };
     let wall_ms = start.elapsed().as_secs_f64() * 1e3;
     let results: Vec<(f64, ResultFile)> = epochs
