@@ -4,7 +4,8 @@
 //! and epoch the pose and the cubes must arrive, decode, and agree with the node's own part
 //! file: stamp = epoch time, position = centre of the final hull, covariance = the box bound of
 //! docs/ros2.md, cubes containing the part's boxes; attachments numbered 1, 2, ... with the
-//! GID of a liveliness token that names the node and topic. `setloc fleet --ros2` likewise.
+//! GID of a liveliness token that names the node and topic, withdrawn when the node ends.
+//! `setloc fleet --ros2 --connect` likewise.
 
 mod common;
 use common::*;
@@ -88,6 +89,7 @@ struct RosListener {
     tokens: Subscriber<FifoChannelHandler<Sample>>,
     heard: BTreeMap<(u32, Topic), Vec<Heard>>,
     declared: BTreeSet<String>,
+    withdrawn: BTreeSet<String>,
 }
 
 impl RosListener {
@@ -123,15 +125,18 @@ impl RosListener {
             tokens,
             heard: BTreeMap::new(),
             declared: BTreeSet::new(),
+            withdrawn: BTreeSet::new(),
         }
     }
 
     /// Takes in what has arrived; a data key that is none of the nodes' topics fails.
     fn poll(&mut self) {
         while let Ok(Some(s)) = self.tokens.try_recv() {
-            if s.kind() == SampleKind::Put {
-                self.declared.insert(s.key_expr().as_str().to_owned());
-            }
+            let key = s.key_expr().as_str().to_owned();
+            match s.kind() {
+                SampleKind::Put => self.declared.insert(key),
+                SampleKind::Delete => self.withdrawn.insert(key),
+            };
         }
         while let Ok(Some(s)) = self.data.try_recv() {
             let key = s.key_expr().as_str();
@@ -181,6 +186,29 @@ impl RosListener {
                 Instant::now() < deadline,
                 "timed out after {LIMIT:?} ({what}), never heard: {}",
                 missing.join("; ")
+            );
+            std::thread::sleep(Duration::from_millis(2));
+        }
+    }
+
+    /// Polls until every token of drones `ids` is withdrawn (ROS tools see the nodes leave);
+    /// fails naming those still there at `deadline`.
+    fn wait_withdrawn(&mut self, ids: &[u32], deadline: Instant) {
+        loop {
+            self.poll();
+            let left: Vec<String> = ids
+                .iter()
+                .filter_map(|&id| self.tokens_of(id))
+                .flat_map(|(node, [pose, boxes])| [node, pose, boxes])
+                .filter(|t| !self.withdrawn.contains(t))
+                .collect();
+            if left.is_empty() {
+                return;
+            }
+            assert!(
+                Instant::now() < deadline,
+                "timed out after {LIMIT:?}: tokens of ended nodes still declared: {}",
+                left.join(" ")
             );
             std::thread::sleep(Duration::from_millis(2));
         }
@@ -443,7 +471,7 @@ fn sim(dir: &Path) -> std::path::PathBuf {
         "--drones",
         "4",
         "--duration",
-        "0.4",
+        "0.5",
         "--seed",
         "7",
         "--out",
@@ -459,7 +487,7 @@ fn every_node_publishes_each_epochs_pose_and_cubes_as_its_part_file_says() {
     let dir = temp_dir("node_ros2");
     let ds_path = sim(&dir);
     let ds = Dataset::from_path(&ds_path).unwrap();
-    assert!(ds.epochs.len() >= 2, "{} epochs", ds.epochs.len());
+    assert!(ds.epochs.len() >= 3, "{} epochs", ds.epochs.len());
     let ids: Vec<u32> = ds.epochs[0].scenario.drones.iter().map(|d| d.id).collect();
 
     let mut ros = RosListener::open(DOMAIN);
@@ -540,6 +568,7 @@ fn every_node_publishes_each_epochs_pose_and_cubes_as_its_part_file_says() {
     for (&id, e) in &expected {
         check_drone(&ros, id, e, (t0, t1));
     }
+    ros.wait_withdrawn(&ids, deadline);
 }
 
 #[test]
