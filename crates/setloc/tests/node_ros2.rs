@@ -365,7 +365,7 @@ fn check_pose(payload: &[u8], e: &Expected, what: &str) -> Header {
     bound(c[14], e.z, p.z, "z");
     for (v, axis) in [(c[21], "roll"), (c[28], "pitch")] {
         assert!(
-            v >= PI * PI && v <= PI * PI * (1.0 + 1e-12),
+            (PI * PI..=PI * PI * (1.0 + 1e-12)).contains(&v),
             "{what}: {axis} variance {v}"
         );
     }
