@@ -141,3 +141,58 @@ fn tracker_boxes_shrink_with_measurements_and_stay_bounded_without() {
     let late = tr.predict(t + 60.0);
     assert_eq!(late, p.prior);
 }
+
+/// Cooperation narrows a box when the neighbour is known much better than the drone itself:
+/// two static drones 1.5 m apart: `a` ranges an anchor every 0.1 s, `b` only every second, and
+/// (with `coop`) the two range each other every 0.2 s, `b` corrected around `a`'s box then.
+/// Returns `b`'s mean `(x, y)` width after the first 5 s and its misses of the truth.
+fn pair(seed: u64, coop: bool) -> (f64, usize) {
+    let mut rng = Rng(seed);
+    let (pa, pb) = ([0.5, 0.5, 1.0], [-1.0, 0.5, 1.0]);
+    let (mut a, mut b) = (Tracker::new(params(), 0.0), Tracker::new(params(), 0.0));
+    let ring = |rng: &mut Rng, p: [f64; 3], c: [f64; 3]| {
+        let r = dist(p, c) + rng.range(ERR.0, ERR.1);
+        (Interval::point(r) - Interval::new(ERR.0, ERR.1)) & Interval::POSITIVE
+    };
+    let (mut width, mut n, mut misses) = (0.0, 0, 0);
+    for k in 1..=300 {
+        let t = k as f64 * 0.1;
+        let anchor = ANCHORS[k % 4];
+        let rho = ring(&mut rng, pa, anchor);
+        let centre = anchor.map(Interval::point);
+        a.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+        if k % 10 == 0 {
+            let anchor = ANCHORS[(k / 10) % 4];
+            let rho = ring(&mut rng, pb, anchor);
+            let centre = anchor.map(Interval::point);
+            b.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+        }
+        if coop && k % 2 == 0 {
+            let rho = ring(&mut rng, pb, pa);
+            let centre = a.predict(t);
+            b.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+        }
+        let bb = b.predict(t);
+        misses += usize::from(!(0..3).all(|i| bb[i].contains(pb[i])));
+        if t > 5.0 {
+            width += (bb[0].wid() + bb[1].wid()) / 2.0;
+            n += 1;
+        }
+    }
+    (width / n as f64, misses)
+}
+
+#[test]
+fn cooperation_with_a_well_known_neighbour_narrows_the_box() {
+    for seed in 1..=10 {
+        let (alone, miss_alone) = pair(seed, false);
+        let (coop, miss_coop) = pair(seed, true);
+        assert_eq!((miss_alone, miss_coop), (0, 0), "seed {seed}");
+        // Measured: 0.89-0.92 of the width alone over these seeds (b's window of 8 holds the
+        // inter-drone rings of the last 1.6 s, evicting its older anchor rings).
+        assert!(
+            coop < 0.95 * alone,
+            "seed {seed}: {coop:.2} m with cooperation, {alone:.2} m alone"
+        );
+    }
+}
