@@ -45,7 +45,7 @@
 //! than the tolerance, `duplicates` counts the messages not newer than one already held,
 //! `truncated` stays false (no round cap: quiescence always comes).
 
-use crate::liveness::{EpochOrder, Liveness};
+use crate::liveness::{Liveness, Peer, admit};
 use crate::republish::Republisher;
 use crate::{EpochProtocol, Estimator, Phase, PositionMsg, ProtocolConfig, ProtocolReport};
 use setloc_ctc::PaverError;
@@ -60,6 +60,16 @@ struct Neighbour {
     /// Its latest message: sequence number, settled (`done`), converged.
     latest: Option<(u32, bool, bool)>,
     live: Liveness,
+}
+
+impl Peer for Neighbour {
+    fn id(&self) -> u32 {
+        self.id
+    }
+
+    fn live(&mut self) -> &mut Liveness {
+        &mut self.live
+    }
 }
 
 impl Neighbour {
@@ -160,22 +170,9 @@ impl EagerProtocol {
 
     /// Takes in one received message (any epoch, any sender, any order, any number of times).
     pub fn receive(&mut self, m: &PositionMsg, now: Duration) {
-        let order = EpochOrder::of(m.time, self.time);
-        if order == EpochOrder::Earlier {
-            self.report.stale += 1;
-            return;
-        }
-        let Some(n) = self.nbrs.iter_mut().find(|n| n.id == m.from) else {
-            self.report.strangers += 1;
+        let Some(n) = admit(m, self.time, now, &mut self.report, &mut self.nbrs) else {
             return;
         };
-        if order == EpochOrder::Later {
-            self.report.later += 1;
-            n.live.left = true;
-            return;
-        }
-        self.report.received += 1;
-        n.live.last_heard = Some(now);
         match n.latest {
             Some((seq, _, _)) if m.round <= seq => self.report.duplicates += 1,
             _ => n.latest = Some((m.round, m.done, m.done && m.latest_change == 1)),

@@ -1,8 +1,47 @@
-//! [`Liveness`]: what both protocol modes know of whether a neighbour is still there, and
-//! [`EpochOrder`]: how a message's epoch time compares with the drone's.
+//! [`Liveness`]: what both protocol modes know of whether a neighbour is still there,
+//! [`EpochOrder`]: how a message's epoch time compares with the drone's, and [`admit`]: how
+//! both modes file a received message before reading its box.
 
-use crate::ProtocolConfig;
+use crate::{PositionMsg, ProtocolConfig, ProtocolReport};
 use std::time::Duration;
+
+/// A neighbour as a protocol mode keeps it: an id and its signs of life.
+pub(crate) trait Peer {
+    /// Its drone id.
+    fn id(&self) -> u32;
+    /// Its signs of life.
+    fn live(&mut self) -> &mut Liveness;
+}
+
+/// Files message `m`, received at `now` by a drone in the epoch at `own_time`: counts it in
+/// `report` (stale, from a stranger, of a later epoch, or received), marks a sender that has
+/// moved on to a later epoch, and returns the sender of a message of this very epoch, heard
+/// now, for the mode to read its box.
+pub(crate) fn admit<'a, N: Peer>(
+    m: &PositionMsg,
+    own_time: f64,
+    now: Duration,
+    report: &mut ProtocolReport,
+    nbrs: &'a mut [N],
+) -> Option<&'a mut N> {
+    let order = EpochOrder::of(m.time, own_time);
+    if order == EpochOrder::Earlier {
+        report.stale += 1;
+        return None;
+    }
+    let Some(n) = nbrs.iter_mut().find(|n| n.id() == m.from) else {
+        report.strangers += 1;
+        return None;
+    };
+    if order == EpochOrder::Later {
+        report.later += 1;
+        n.live().left = true;
+        return None;
+    }
+    report.received += 1;
+    n.live().last_heard = Some(now);
+    Some(n)
+}
 
 /// One neighbour's signs of life in this epoch.
 #[derive(Debug, Default)]

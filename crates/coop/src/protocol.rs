@@ -27,7 +27,7 @@
 //!   `diameter` rounds old), at `max_rounds`, or at the `deadline` (what the domain is then is
 //!   still guaranteed; [`ProtocolReport::deadline_hit`] says so).
 
-use crate::liveness::{EpochOrder, Liveness};
+use crate::liveness::{Liveness, Peer, admit};
 use crate::republish::Republisher;
 use crate::{EpochProtocol, Estimator, PositionMsg, ProtocolMode};
 use setloc_ctc::PaverError;
@@ -179,6 +179,16 @@ struct Neighbour {
     live: Liveness,
 }
 
+impl Peer for Neighbour {
+    fn id(&self) -> u32 {
+        self.id
+    }
+
+    fn live(&mut self) -> &mut Liveness {
+        &mut self.live
+    }
+}
+
 impl Neighbour {
     /// Its `(box, changed, latest_change)` for round `r`, if known.
     fn heard(&self, r: u32) -> Option<([Interval; 3], bool, u32)> {
@@ -265,22 +275,9 @@ impl Protocol {
 
     /// Takes in one received message (any epoch, any sender, any order, any number of times).
     pub fn receive(&mut self, m: &PositionMsg, now: Duration) {
-        let order = EpochOrder::of(m.time, self.time);
-        if order == EpochOrder::Earlier {
-            self.report.stale += 1;
-            return;
-        }
-        let Some(n) = self.nbrs.iter_mut().find(|n| n.id == m.from) else {
-            self.report.strangers += 1;
+        let Some(n) = admit(m, self.time, now, &mut self.report, &mut self.nbrs) else {
             return;
         };
-        if order == EpochOrder::Later {
-            self.report.later += 1;
-            n.live.left = true;
-            return;
-        }
-        self.report.received += 1;
-        n.live.last_heard = Some(now);
         if m.done && n.fin.is_none() {
             n.fin = Some(*m);
         }

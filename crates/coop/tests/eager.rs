@@ -14,20 +14,16 @@
 //! drone that missed a neighbour's box keeps a hull farther than that from `cooperate`'s on
 //! these scenarios (checked: the own solves are more than 0.05 m away).
 
+mod common;
+use common::*;
+
 use setloc_coop::*;
 use setloc_model::Scenario;
-use setloc_model::csp::SolveOptions;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The largest bound difference allowed to `cooperate`'s hulls (m or rad; see the module doc).
 const BOUND: f64 = 1e-3;
-
-fn codac() -> Arc<Scenario> {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../testdata/codac/coop_scenario.json");
-    Arc::new(Scenario::from_path(p).unwrap())
-}
 
 /// A simulated epoch without failure episodes (a shifted image leaves the truth outside the
 /// own solve, and "keeps the truth" would test the data, not the protocol).
@@ -43,27 +39,6 @@ fn simulated(drones: usize) -> Arc<Scenario> {
     })
     .unwrap();
     Arc::new(ds.epochs[0].scenario.clone())
-}
-
-fn opts(cooperate: bool) -> CoopOptions {
-    CoopOptions {
-        solve: SolveOptions {
-            eps: 0.05,
-            yaw_eps: 0.05,
-            ..Default::default()
-        },
-        cooperate,
-        ..Default::default()
-    }
-}
-
-fn links(fleet: &[Estimator]) -> (Vec<u32>, Vec<Vec<u32>>) {
-    let ids = fleet.iter().map(|e| e.id()).collect();
-    let nbrs = fleet
-        .iter()
-        .map(|e| e.neighbours().iter().map(|n| n.id).collect())
-        .collect();
-    (ids, nbrs)
 }
 
 /// The largest bound difference between the hulls of `a` and `b` (x, y, yaw).

@@ -3,18 +3,14 @@
 //! that never speaks is dropped and reported while the others finish with the truth; boxes of
 //! other epochs are not used.
 
+mod common;
+use common::*;
+
 use setloc_coop::*;
 use setloc_interval::Interval;
 use setloc_model::Scenario;
-use setloc_model::csp::SolveOptions;
 use std::sync::Arc;
 use std::time::{Duration, Instant};
-
-fn codac() -> Arc<Scenario> {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../testdata/codac/coop_scenario.json");
-    Arc::new(Scenario::from_path(p).unwrap())
-}
 
 fn simulated() -> Arc<Scenario> {
     let ds = setloc_model::simulate(&setloc_model::SimConfig {
@@ -24,27 +20,6 @@ fn simulated() -> Arc<Scenario> {
     })
     .unwrap();
     Arc::new(ds.epochs[0].scenario.clone())
-}
-
-fn opts(cooperate: bool) -> CoopOptions {
-    CoopOptions {
-        solve: SolveOptions {
-            eps: 0.05,
-            yaw_eps: 0.05,
-            ..Default::default()
-        },
-        cooperate,
-        ..Default::default()
-    }
-}
-
-fn links(fleet: &[Estimator]) -> (Vec<u32>, Vec<Vec<u32>>) {
-    let ids = fleet.iter().map(|e| e.id()).collect();
-    let nbrs = fleet
-        .iter()
-        .map(|e| e.neighbours().iter().map(|n| n.id).collect())
-        .collect();
-    (ids, nbrs)
 }
 
 fn same_hulls(a: &[Estimator], b: &[Estimator]) -> bool {
