@@ -22,7 +22,7 @@ use setloc_zenoh::zenoh::Wait;
 use setloc_zenoh::zenoh::handlers::FifoChannelHandler;
 use setloc_zenoh::zenoh::pubsub::Subscriber;
 use setloc_zenoh::zenoh::sample::{Sample, SampleKind};
-use setloc_zenoh::{PeerConfig, zenoh};
+use setloc_zenoh::{PeerConfig, free_ports, zenoh};
 use std::collections::{BTreeMap, BTreeSet};
 use std::f64::consts::PI;
 use std::io::Read;
@@ -96,10 +96,7 @@ impl RosListener {
     /// A peer listening on a free port of 127.0.0.1, multicast scouting off, subscribed before
     /// any node starts (so that nothing a node publishes is missed).
     fn open(domain: u32) -> RosListener {
-        let port = std::net::TcpListener::bind("127.0.0.1:0")
-            .and_then(|l| l.local_addr())
-            .expect("a free port on 127.0.0.1")
-            .port();
+        let port = free_ports(1).expect("a free port on 127.0.0.1")[0];
         let endpoint = format!("tcp/127.0.0.1:{port}");
         let cfg = PeerConfig {
             listen: vec![endpoint.clone()],
@@ -457,13 +454,6 @@ fn now_ns() -> i64 {
         .as_nanos() as i64
 }
 
-fn free_ports(n: usize) -> Vec<u16> {
-    let ls: Vec<_> = (0..n)
-        .map(|_| std::net::TcpListener::bind("127.0.0.1:0").unwrap())
-        .collect();
-    ls.iter().map(|l| l.local_addr().unwrap().port()).collect()
-}
-
 fn sim(dir: &Path) -> std::path::PathBuf {
     let p = dir.join("ds.json");
     let o = setloc(&[
@@ -495,7 +485,7 @@ fn every_node_publishes_each_epochs_pose_and_cubes_as_its_part_file_says() {
     let t0 = now_ns();
     // As `setloc fleet` launches them (key in the environment, a full mesh, each node
     // connecting to those before it), every node also connecting to the ROS peer.
-    let ports = free_ports(ids.len());
+    let ports = free_ports(ids.len()).expect("free ports on 127.0.0.1");
     let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
     let mut nodes = Nodes(Vec::new());
     for (k, &id) in ids.iter().enumerate() {

@@ -10,8 +10,7 @@ use setloc_coop::*;
 use setloc_model::Scenario;
 use setloc_model::csp::SolveOptions;
 use setloc_wire::{FleetId, FleetKey};
-use setloc_zenoh::{PeerConfig, ZenohTransport};
-use std::net::TcpListener;
+use setloc_zenoh::{ZenohTransport, loopback_mesh};
 use std::sync::Arc;
 use std::time::Duration;
 
@@ -107,27 +106,6 @@ fn simulated(drones: usize) -> Arc<Scenario> {
     Arc::new(ds.epochs[0].scenario.clone())
 }
 
-/// Full mesh of `n` peers on free loopback ports.
-fn mesh(n: usize) -> Vec<PeerConfig> {
-    let held: Vec<TcpListener> = (0..n)
-        .map(|_| TcpListener::bind("127.0.0.1:0").unwrap())
-        .collect();
-    let ports: Vec<u16> = held
-        .iter()
-        .map(|l| l.local_addr().unwrap().port())
-        .collect();
-    drop(held);
-    let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
-    (0..n)
-        .map(|k| PeerConfig {
-            listen: vec![ep(ports[k])],
-            connect: ports[..k].iter().map(|&p| ep(p)).collect(),
-            gossip: false,
-            ..Default::default()
-        })
-        .collect()
-}
-
 fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
     let own = solve_epoch(scn, &opts()).unwrap().drones;
     let ids: Vec<u32> = own.iter().map(|e| e.id()).collect();
@@ -141,7 +119,8 @@ fn bench_fleet(c: &mut Criterion, name: &str, scn: &Arc<Scenario>) {
     g.sample_size(if ids.len() > 4 { 10 } else { 20 });
     let fleet_id = FleetId::new("bench").unwrap();
     let key = FleetKey::from_bytes(b"benchmark fleet key, 32 bytes!!").unwrap();
-    let mut links: Vec<ZenohTransport> = mesh(ids.len())
+    let mut links: Vec<ZenohTransport> = loopback_mesh(ids.len())
+        .expect("free ports on 127.0.0.1")
         .iter()
         .zip(&ids)
         .zip(&nbrs)

@@ -5,8 +5,7 @@
 use setloc_coop::*;
 use setloc_model::csp::SolveOptions;
 use setloc_wire::{FleetId, FleetKey};
-use setloc_zenoh::{PeerConfig, ZenohTransport};
-use std::net::TcpListener;
+use setloc_zenoh::{ZenohTransport, loopback_mesh};
 use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
@@ -35,26 +34,6 @@ impl Transport for Logged<'_> {
             log.push((t, self.id, 'R', *m));
         }
     }
-}
-
-fn mesh(n: usize) -> Vec<PeerConfig> {
-    let held: Vec<TcpListener> = (0..n)
-        .map(|_| TcpListener::bind("127.0.0.1:0").unwrap())
-        .collect();
-    let ports: Vec<u16> = held
-        .iter()
-        .map(|l| l.local_addr().unwrap().port())
-        .collect();
-    drop(held);
-    let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
-    (0..n)
-        .map(|k| PeerConfig {
-            listen: vec![ep(ports[k])],
-            connect: ports[..k].iter().map(|&p| ep(p)).collect(),
-            gossip: false,
-            ..Default::default()
-        })
-        .collect()
 }
 
 /// CPU time of this process so far (user + system, from /proc; 10 ms ticks).
@@ -101,7 +80,8 @@ fn main() {
         .collect();
     let fleet_id = FleetId::new("diag").unwrap();
     let key = FleetKey::from_bytes(b"benchmark fleet key, 32 bytes!!").unwrap();
-    let mut links: Vec<ZenohTransport> = mesh(ids.len())
+    let mut links: Vec<ZenohTransport> = loopback_mesh(ids.len())
+        .expect("free ports on 127.0.0.1")
         .iter()
         .zip(&ids)
         .zip(&nbrs)

@@ -13,6 +13,7 @@
 //! * [`PeerConfig`]: peer mode, multicast scouting off, explicit `listen` / `connect` endpoints,
 //!   TCP only; by default it listens on 127.0.0.1 alone, never on every interface.
 //! * [`box_key`] / [`parse_box_key`]: key expressions `setloc/<fleet>/<id>/box`.
+//! * [`free_ports`] / [`loopback_mesh`]: free ports and a full mesh of peers on 127.0.0.1.
 //! * [`Ros2Publisher`]: the drone's pose and subpaving as ROS 2 topics over rmw_zenoh
 //!   (`docs/ros2.md`).
 //!
@@ -22,12 +23,14 @@
 mod config;
 mod convert;
 mod keys;
+mod loopback;
 pub mod ros2_publisher;
 mod transport;
 
 pub use config::{ConfigError, PeerConfig};
 pub use convert::{from_report, to_report};
 pub use keys::{box_key, fleet_selector, parse_box_key};
+pub use loopback::{free_ports, loopback_mesh};
 pub use ros2_publisher::{Ros2Error, Ros2Publisher};
 pub use setloc_ros2;
 pub use transport::{Traffic, ZenohError, ZenohTransport};

@@ -124,18 +124,6 @@ fn solver_flags(s: &SolverArgs) -> Vec<String> {
     f
 }
 
-/// `n` TCP ports free on 127.0.0.1 now (bound together, read, released).
-fn free_ports(n: usize) -> Result<Vec<u16>> {
-    let ls: Vec<std::net::TcpListener> = (0..n)
-        .map(|_| std::net::TcpListener::bind("127.0.0.1:0"))
-        .collect::<Result<_, _>>()
-        .context("choosing free ports on 127.0.0.1")?;
-    ls.iter()
-        .map(|l| Ok(l.local_addr()?.port()))
-        .collect::<Result<_, std::io::Error>>()
-        .context("choosing free ports on 127.0.0.1")
-}
-
 fn parse_fail(s: &str) -> Result<(u32, u32)> {
     let bad = || format!("--fail-node {s:?}: expected ID:ROUND (two non-negative integers)");
     let (a, b) = s.split_once(':').with_context(bad)?;
@@ -163,7 +151,7 @@ fn over_zenoh(a: &FleetArgs, ids: &[u32], fail: Option<(u32, u32)>) -> Result<Ve
         k.iter().map(|b| format!("{b:02x}")).collect::<String>()
     });
     let exe = std::env::current_exe().context("locating the setloc executable")?;
-    let ports = free_ports(ids.len())?;
+    let ports = setloc_zenoh::free_ports(ids.len()).context("choosing free ports on 127.0.0.1")?;
     let ep = |p: u16| format!("tcp/127.0.0.1:{p}");
     let (input_flag, input) = match (&a.input.scenario, &a.input.dataset) {
         (Some(s), _) => ("--scenario", s),
