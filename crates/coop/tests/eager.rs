@@ -20,7 +20,7 @@ use common::*;
 use setloc_coop::*;
 use setloc_model::Scenario;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 /// The largest bound difference allowed to `cooperate`'s hulls (m or rad; see the module doc).
 const BOUND: f64 = 1e-3;
@@ -149,21 +149,8 @@ fn a_neighbour_that_never_speaks_is_reported_and_the_others_finish_with_the_trut
         join: Duration::from_millis(300),
         ..eager()
     };
-    let start = Instant::now();
-    let reports: Vec<ProtocolReport> = std::thread::scope(|s| {
-        let hs: Vec<_> = fleet[..3]
-            .iter_mut()
-            .zip(bus)
-            .map(|(e, mut t)| {
-                s.spawn(move || {
-                    let n: Vec<u32> = e.neighbours().iter().map(|n| n.id).collect();
-                    let mut p = EagerProtocol::new(e.id(), &n, 0.0, cfg);
-                    drive(e, &mut t, &mut p, start).unwrap();
-                    p.into_report()
-                })
-            })
-            .collect();
-        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    let reports = drive_each(&mut fleet[..3], bus, |e, n| {
+        EagerProtocol::new(e.id(), n, 0.0, cfg)
     });
     let alone = solve_epoch(&scn, &opts(false)).unwrap().drones;
     for (k, r) in reports.iter().enumerate() {

@@ -10,7 +10,7 @@ use setloc_coop::*;
 use setloc_interval::Interval;
 use setloc_model::Scenario;
 use std::sync::Arc;
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 fn simulated() -> Arc<Scenario> {
     let ds = setloc_model::simulate(&setloc_model::SimConfig {
@@ -94,21 +94,8 @@ fn a_neighbour_that_never_speaks_is_dropped_reported_and_the_others_keep_the_tru
         join: Duration::from_millis(300),
         ..Default::default()
     };
-    let start = Instant::now();
-    let reports: Vec<ProtocolReport> = std::thread::scope(|s| {
-        let hs: Vec<_> = fleet[..3]
-            .iter_mut()
-            .zip(bus)
-            .map(|(e, mut t)| {
-                s.spawn(move || {
-                    let n: Vec<u32> = e.neighbours().iter().map(|n| n.id).collect();
-                    let mut p = Protocol::new(e.id(), &n, 0.0, cfg);
-                    drive(e, &mut t, &mut p, start).unwrap();
-                    p.into_report()
-                })
-            })
-            .collect();
-        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    let reports = drive_each(&mut fleet[..3], bus, |e, n| {
+        Protocol::new(e.id(), n, 0.0, cfg)
     });
     for (k, r) in reports.iter().enumerate() {
         assert_eq!(r.silent.contains(&dead), nbrs[k].contains(&dead), "{r:?}");

@@ -1,11 +1,12 @@
 //! Pieces the protocol tests share: Codac's scenario, the options they solve with, the
-//! communication graph of a fleet.
+//! communication graph of a fleet, a fleet driven drone by drone to the end of its epoch.
 #![allow(dead_code)] // each test file uses its own subset
 
-use setloc_coop::{CoopOptions, Estimator};
+use setloc_coop::{CoopOptions, EpochProtocol, Estimator, ProtocolReport, Transport, drive};
 use setloc_model::Scenario;
 use setloc_model::csp::SolveOptions;
 use std::sync::Arc;
+use std::time::Instant;
 
 /// Codac's four-drone scenario (testdata/codac).
 pub fn codac() -> Arc<Scenario> {
@@ -35,4 +36,35 @@ pub fn links(fleet: &[Estimator]) -> (Vec<u32>, Vec<Vec<u32>>) {
         .map(|e| e.neighbours().iter().map(|n| n.id).collect())
         .collect();
     (ids, nbrs)
+}
+
+/// Drives each drone of `fleet` on its own thread over its transport until its epoch ends
+/// (`Phase::Finished`), with the protocol `make(estimator, neighbour ids)` builds; the reports,
+/// in fleet order.
+pub fn drive_each<T, P>(
+    fleet: &mut [Estimator],
+    transports: Vec<T>,
+    make: impl Fn(&Estimator, &[u32]) -> P + Sync,
+) -> Vec<ProtocolReport>
+where
+    T: Transport,
+    P: EpochProtocol,
+{
+    let start = Instant::now();
+    std::thread::scope(|s| {
+        let hs: Vec<_> = fleet
+            .iter_mut()
+            .zip(transports)
+            .map(|(e, mut t)| {
+                let make = &make;
+                s.spawn(move || {
+                    let n: Vec<u32> = e.neighbours().iter().map(|n| n.id).collect();
+                    let mut p = make(e, &n);
+                    drive(e, &mut t, &mut p, start).unwrap();
+                    p.report().clone()
+                })
+            })
+            .collect();
+        hs.into_iter().map(|h| h.join().unwrap()).collect()
+    })
 }
