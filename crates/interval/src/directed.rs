@@ -217,6 +217,30 @@ pub fn add_up(a: f64, b: f64) -> f64 {
     fix_up(s, sum_err(a, b, s))
 }
 
+/// `a + b` rounded towards +∞ **exactly** (the smallest double `≥ a + b`) on every target,
+/// whatever [`EXACT_ROUNDING`] says: TwoSum's error sign, as [`add_up`] uses with an FMA. For
+/// cold code whose bounds are shown to people (a one-ulp step would turn round numbers into
+/// odd ones); hot loops use [`add_up`].
+pub fn add_up_exact(a: f64, b: f64) -> f64 {
+    let s = a + b;
+    fix_up(s, sum_err(a, b, s))
+}
+
+/// `a − b` rounded towards +∞ exactly, as [`add_up_exact`].
+pub fn sub_up_exact(a: f64, b: f64) -> f64 {
+    add_up_exact(a, -b)
+}
+
+/// `a²` rounded towards +∞ exactly on every target (the fused multiply-add gives the product's
+/// error, in software where the CPU has none); cold code, as [`add_up_exact`].
+pub fn sqr_up_exact(a: f64) -> f64 {
+    if a == 0.0 {
+        return 0.0;
+    }
+    let p = a * a;
+    fix_up(p, mul_err(a, a, p))
+}
+
 /// `a − b` rounded towards −∞.
 #[inline(always)]
 pub fn sub_down(a: f64, b: f64) -> f64 {
@@ -383,6 +407,47 @@ pub fn sqrt_up(a: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `r` is the smallest double `≥ exact` for an integer `exact` (`|exact| < 2¹²⁰`): `r ≥
+    /// exact`, and either `r == exact` or the double below `r` is `< exact`. Every double
+    /// involved is an integer (an inexact result is above 2⁵³ in magnitude), so `as i128` is
+    /// exact.
+    fn is_exact_up(r: f64, exact: i128) -> bool {
+        r as i128 >= exact && (r as i128 == exact || (down(r) as i128) < exact)
+    }
+
+    #[test]
+    fn exact_upward_roundings_are_the_smallest_double_above() {
+        let mut next = crate::test_rng::xorshift(0x2545_F491_4F6C_DD1D);
+        for k in 0..200_000 {
+            // Integer-valued doubles of every size up to 2⁶⁰, signs mixed, some near-cancelling.
+            let bits = |n: u64| (n >> (4 + n % 60)) as i64 * if n & 2 == 0 { 1 } else { -1 };
+            let (i, j) = (bits(next()), bits(next()));
+            let (a, b) = (
+                i as f64,
+                if k % 7 == 0 {
+                    -(i as f64) + 3.0
+                } else {
+                    j as f64
+                },
+            );
+            let (ia, ib) = (a as i128, b as i128);
+            assert!(is_exact_up(add_up_exact(a, b), ia + ib), "{a} + {b}");
+            assert!(is_exact_up(sub_up_exact(a, b), ia - ib), "{a} - {b}");
+            let s = (i >> 30) as f64; // squares up to 2⁶⁰
+            assert!(
+                is_exact_up(sqr_up_exact(s), (s as i128) * (s as i128)),
+                "{s}²"
+            );
+        }
+        // Overflow: no finite double is above MAX + MAX; the exact −2·MAX has −MAX above it.
+        assert_eq!(add_up_exact(f64::MAX, f64::MAX), f64::INFINITY);
+        assert_eq!(add_up_exact(-f64::MAX, -f64::MAX), -f64::MAX);
+        assert_eq!(sqr_up_exact(0.0), 0.0);
+        assert_eq!(sqr_up_exact(f64::INFINITY), f64::INFINITY);
+        // Tiny squares whose error underflows are stepped, never rounded down to 0.
+        assert!(sqr_up_exact(1e-200) > 0.0);
+    }
 
     /// Doubles of every exponent (random bit patterns, then random mantissas in each binade,
     /// subnormals included) and the special values, as `(x, -x)` pairs.

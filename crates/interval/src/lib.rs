@@ -117,7 +117,7 @@ pub use reverse::*;
 #[doc(hidden)]
 pub mod internal {
     pub use crate::bound_arrays::{IntervalSliceMasked, IntervalVec};
-    pub use crate::directed::{EXACT_ROUNDING, down, up};
+    pub use crate::directed::{EXACT_ROUNDING, add_up_exact, down, sqr_up_exact, sub_up_exact, up};
     pub use crate::rounding::{
         Avx512, PORTABLE_ENV, Portable, Rounding, RoundingTask, preferred, run_fastest,
     };

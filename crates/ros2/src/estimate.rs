@@ -21,6 +21,11 @@ use crate::msgs::{
     Vector3,
 };
 use setloc_interval::Interval;
+// Exact upward roundings (not the hot loops' one-ulp steps): the published bounds stay round
+// numbers where they are exact, which the golden messages rely on.
+use setloc_interval::internal::{
+    add_up_exact as add_up, sqr_up_exact as sqr_up, sub_up_exact as sub_up,
+};
 use std::f64::consts::PI;
 
 /// A drone's estimate: its position box and its heading interval (radians, about world z).
@@ -38,40 +43,6 @@ pub enum EstimateError {
     /// The box is empty (the drone's constraints are inconsistent): there is no centre.
     #[error("the {0} interval is empty: no pose to publish")]
     Empty(&'static str),
-}
-
-/// `a − b` rounded up, exactly (TwoSum recovers the rounding error of the nearest sum; only
-/// its sign matters). Tighter than interval arithmetic, whose portable mode widens by an ulp
-/// even when the result is exact, and the golden values stay round numbers.
-fn sub_up(a: f64, b: f64) -> f64 {
-    let s = a - b;
-    if !s.is_finite() {
-        return s;
-    }
-    let nb = -b;
-    let bv = s - a;
-    let err = (a - (s - bv)) + (nb - bv);
-    if err > 0.0 { s.next_up() } else { s }
-}
-
-/// `a + b` rounded up, exactly.
-fn add_up(a: f64, b: f64) -> f64 {
-    sub_up(a, -b)
-}
-
-/// `a²` rounded up, exactly (the fused multiply-add gives the rounding error of the product).
-/// Below 2⁻⁹⁶⁰ that error may underflow to 0, so the step is taken unconditionally there.
-fn sqr_up(a: f64) -> f64 {
-    const TINY: f64 = f64::from_bits(((1023 - 960) as u64) << 52); // 2⁻⁹⁶⁰
-    let p = a * a;
-    if !p.is_finite() || a == 0.0 {
-        return p;
-    }
-    if p < TINY || a.mul_add(a, -p) > 0.0 {
-        p.next_up()
-    } else {
-        p
-    }
 }
 
 /// The largest distance from `c` to a point of the non-empty `iv`, rounded up.
