@@ -7,6 +7,7 @@ One row per (fleet, rate, mode), summed over the seeds: healthy drone-epochs (ow
 with the truth inside their final domain, their empty domains, the faulty ones likewise, the
 mean width max(wx, wy) of the healthy non-empty domains after cooperation and of their own
 domains before it, and the mean time per drone-epoch (own solve + share of the cooperation).
+h+ranges: the healthy ones whose inter-drone ranges (n_bad_ranges) also hold.
 A column computed from further epochs.csv columns (detections, q used) goes in ROW below.
 """
 import csv
@@ -43,6 +44,9 @@ def main(manifest, csv_out=None):
             g[side + "_n"].append(1)
             g[side + "_in"].append(int(inside))
             g[side + "_empty"].append(int(empty))
+            if healthy and r["n_bad_ranges"] == "0":
+                g["hr_n"].append(1)
+                g["hr_in"].append(int(inside))
             if healthy and not empty:
                 g["h_w"].append(max(float(r["wx"]), float(r["wy"])))
             if healthy and r["own_wx"]:
@@ -62,6 +66,7 @@ def main(manifest, csv_out=None):
                     g[c + "_in"].append(int(inside))
             g["h_out"].append(int(healthy and r.get("guaranteed") != "true"))
     head = ["fleet", "rate", "mode", "seeds", "healthy: truth inside", "h.empty",
+            "h+ranges: truth inside",
             "faulty: truth inside", "f.empty", "h.width m", "h.own w. m", "ms/drone",
             "bad meas", "bad rng", "w.box", "nbr alarms t/f/m", "own t/f/m",
             "guaranteed: truth inside", "locally: truth inside", "h.outside"]
@@ -72,6 +77,7 @@ def main(manifest, csv_out=None):
         rows.append([
             str(fleet), f"{100 * rate:g}%", mode, str(len(seeds[key])),
             pct(sum(g["h_in"]), sum(g["h_n"])), str(sum(g["h_empty"])),
+            pct(sum(g["hr_in"]), sum(g["hr_n"])),
             pct(sum(g["f_in"]), sum(g["f_n"])), str(sum(g["f_empty"])),
             mean(g["h_w"]), mean(g["h_own_w"]), f"{sum(g['ms']) / max(len(g['ms']), 1):.1f}",
             str(sum(g["bad"])), str(sum(g["bad_rng"])), str(sum(g["wrong_box"])),
@@ -91,7 +97,9 @@ def main(manifest, csv_out=None):
     for r in rows:
         print("  ".join(c.rjust(w) for c, w in zip(r, widths)))
     print("\nhealthy: drone-epochs whose own measurements (those of the own solve: z, roll, pitch, "
-          "priors, base range, image points) all hold their bounds; widths: mean max(wx, wy) after cooperation, and of the own domains "
+          "priors, base range, image points) all hold their bounds; h+ranges: healthy drone-epochs whose "
+          "inter-drone ranges hold theirs too (all the drone's own measurements, its UWB ranges to "
+          "its neighbours included); widths: mean max(wx, wy) after cooperation, and of the own domains "
           "before it; bad meas: own measurements outside their bounds; bad rng: inter-drone ranges "
           "outside theirs (each counted at both ends); w.box: wrong boxes sent; nbr alarms: suspected "
           "neighbours whose box or distance misses the truth (t) or holds it (f), wrong neighbours not "
