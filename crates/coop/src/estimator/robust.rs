@@ -183,7 +183,7 @@ impl Estimator {
                 return false;
             }
             hit.iter_mut().for_each(|h| *h = false);
-            for _ in 0..4 {
+            for _ in 0..passes() {
                 before.clone_from(b);
                 nbrs.contract(b);
                 // Violated on a box holding everything kept of this one: violated on all of it.
@@ -364,4 +364,7 @@ mod tests {
                 .all(|&d| !d)
         );
     }
+}
+fn passes() -> usize {
+    std::env::var("SETLOC_PASSES").ok().and_then(|s| s.parse().ok()).unwrap_or(4)
 }
