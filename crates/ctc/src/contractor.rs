@@ -25,6 +25,15 @@ pub trait Contractor {
         true
     }
 
+    /// An inner test: true only if **every** point of `x` satisfies the constraint, so that no
+    /// contraction of `x`, or of a box inside it, can remove anything. `false` means unknown
+    /// (the default). [`crate::CtcQInter::focus`] uses it to skip the parts that hold on a
+    /// whole neighbourhood of boxes.
+    fn holds_everywhere(&self, x: &IntervalBox) -> bool {
+        let _ = x;
+        false
+    }
+
     /// Intersection `self ∩ other` (both applied in sequence).
     fn and<C: Contractor>(self, other: C) -> crate::CtcInter<Self, C>
     where
@@ -57,6 +66,9 @@ impl<C: Contractor + ?Sized> Contractor for &mut C {
     fn involves(&self, dim: usize) -> bool {
         (**self).involves(dim)
     }
+    fn holds_everywhere(&self, x: &IntervalBox) -> bool {
+        (**self).holds_everywhere(x)
+    }
 }
 
 impl<C: Contractor + ?Sized> Contractor for Box<C> {
@@ -65,6 +77,9 @@ impl<C: Contractor + ?Sized> Contractor for Box<C> {
     }
     fn involves(&self, dim: usize) -> bool {
         (**self).involves(dim)
+    }
+    fn holds_everywhere(&self, x: &IntervalBox) -> bool {
+        (**self).holds_everywhere(x)
     }
 }
 

@@ -9,7 +9,7 @@
 //! (`cargo bench -p setloc-ctc --bench engine`), so its point is the free construction.
 
 use crate::Contractor;
-use setloc_interval::internal::{Avx512, Rounding, RoundingTask, preferred, run_fastest};
+use setloc_interval::internal::{Avx512, Portable, Rounding, RoundingTask, preferred, run_fastest};
 use setloc_interval::{Interval, IntervalBox};
 
 /// Where a quantity of [`CtcDist`] lives: a box dimension, or a constant interval.
@@ -87,6 +87,31 @@ impl<const N: usize> CtcDist<N> {
         self.d = d;
     }
 
+    /// Per axis `i`, `aᵢ − bᵢ = f + e` with `f` ranging over `F` (the box dimensions' part,
+    /// enclosed outward: every value of the box is covered) and `e` over `E` (the constants'
+    /// part, enclosed *inward*: every value of it is one the constants allow); `None` if
+    /// unknown (an inward enclosure crossed, a bound not finite).
+    fn split(&self, i: usize, x: &IntervalBox) -> Option<([f64; 2], [f64; 2])> {
+        let r = Portable;
+        let (f, e) = match (self.a[i], self.b[i]) {
+            (Term::Dim(p), Term::Const(c)) => ([x[p].inf(), x[p].sup()], [-c.sup(), -c.inf()]),
+            (Term::Const(c), Term::Dim(p)) => ([-x[p].sup(), -x[p].inf()], [c.inf(), c.sup()]),
+            (Term::Dim(p), Term::Dim(q)) => (
+                [
+                    r.sub_down(x[p].inf(), x[q].sup()),
+                    r.sub_up(x[p].sup(), x[q].inf()),
+                ],
+                [0.0, 0.0],
+            ),
+            (Term::Const(c), Term::Const(k)) => (
+                [0.0, 0.0],
+                [r.sub_up(c.inf(), k.sup()), r.sub_down(c.sup(), k.inf())],
+            ),
+        };
+        let finite = f.iter().chain(&e).all(|v| v.is_finite());
+        (finite && f[0] <= f[1] && e[0] <= e[1]).then_some((f, e))
+    }
+
     #[inline(always)] // into the back-end's entry point (see `Dist`)
     fn run<R: Rounding>(&self, r: R, x: &mut IntervalBox) -> bool {
         let mut a = [Interval::EMPTY; N];
@@ -146,6 +171,37 @@ impl<const N: usize> Contractor for CtcDist<N> {
     fn involves(&self, dim: usize) -> bool {
         let hit = |t: &Term| *t == Term::Dim(dim);
         self.a.iter().any(hit) || self.b.iter().any(hit) || hit(&self.d)
+    }
+
+    /// Every point of `x` satisfies `‖a − b‖ ∈ d` for some values of the constant terms iff,
+    /// at every point, the nearest and the farthest the constants allow bracket some value of
+    /// `d`: `max over x of min over the constants of ‖a − b‖ ≤ sup d` and `min over x of max
+    /// over the constants ≥ inf d`. Both separate by axis (the terms are independent): with
+    /// `aᵢ − bᵢ = f + e`, `f ∈ F`, `e ∈ E`, the worst nearest is `max(0, F̄ + E̲, −(F̲ + Ē))`
+    /// and the worst farthest `max(F̲ + Ē, −(F̄ + E̲), (Ē − E̲)/2)`, summed squared with
+    /// rounding against the claim.
+    fn holds_everywhere(&self, x: &IntervalBox) -> bool {
+        let r = Portable;
+        let Term::Const(d) = self.d else {
+            return false;
+        };
+        if x.is_empty() || d.is_empty() || d.sup() < 0.0 {
+            return false;
+        }
+        let (mut nearest, mut farthest) = (0.0f64, 0.0f64); // squared: upper, lower bounds
+        for i in 0..N {
+            let Some(([f_lo, f_hi], [e_lo, e_hi])) = self.split(i, x) else {
+                return false;
+            };
+            let near = 0f64.max(r.add_up(f_hi, e_lo)).max(-r.add_down(f_lo, e_hi));
+            let far = 0f64
+                .max(r.add_down(f_lo, e_hi))
+                .max(-r.add_up(f_hi, e_lo))
+                .max(r.mul_down(r.sub_down(e_hi, e_lo), 0.5));
+            nearest = r.add_up(nearest, r.sqr_up(near));
+            farthest = r.add_down(farthest, r.sqr_down0(far));
+        }
+        nearest <= r.sqr_down0(d.sup()) && (d.inf() <= 0.0 || farthest >= r.sqr_up(d.inf()))
     }
 }
 

@@ -175,15 +175,22 @@ impl Estimator {
         let mut everywhere = vec![true; known.len()];
         let mut hit = vec![false; known.len()];
         let mut before = IntervalBox::default();
-        let doomed = doomed_runs(self.domain.paving.boxes(), &mut nbrs, &mut before);
+        let doomed = doomed_runs(self.domain.paving.boxes(), &mut nbrs);
+        let hulls = focus_hulls(self.domain.paving.boxes());
         let mut index = 0;
         self.domain.paving.retain_mut(|b| {
+            let k = index;
             index += 1;
-            if doomed.get(index - 1).copied().unwrap_or(false) {
+            if doomed.get(k / RUN).copied().unwrap_or(false) {
                 return false;
             }
+            if k % FOCUS == 0
+                && let Some(hull) = hulls.get(k / FOCUS)
+            {
+                nbrs.focus(hull);
+            }
             hit.iter_mut().for_each(|h| *h = false);
-            for _ in 0..passes() {
+            for _ in 0..4 {
                 before.clone_from(b);
                 nbrs.contract(b);
                 // Violated on a box holding everything kept of this one: violated on all of it.
@@ -251,28 +258,50 @@ impl Estimator {
 /// by a quarter; 8, or nested runs (64, 16, 4), cost more tests than they save.
 const RUN: usize = 32;
 
-/// Per box, true if the relaxed intersection empties the hull of its run of [`RUN`]
-/// consecutive boxes: then more than q neighbours exclude every point of the run, so of each
-/// of its boxes (the relaxed intersection is monotone), and the box can go without its own
-/// test. A box meets more than q distances before the relaxed intersection can drop it, so one
-/// test per run instead of per box is where robust cooperation among many neighbours saves
-/// most.
-fn doomed_runs(boxes: &[IntervalBox], nbrs: &mut CtcQInter, hull: &mut IntervalBox) -> Vec<bool> {
-    let mut doomed = vec![false; boxes.len()];
+/// Consecutive boxes whose tests are focused on their hull ([`CtcQInter::focus`]). Measured
+/// as [`RUN`]: 8 boxes leave fewer distances undecided than 32 for one classification per 8
+/// boxes (the cooperation 15 % faster than focusing on runs of 32; 4 is slower again).
+const FOCUS: usize = 8;
+
+/// Per run of [`RUN`] consecutive boxes, true if the relaxed intersection empties the run's
+/// hull: then more than q neighbours exclude every point of the run, so of each of its boxes
+/// (the relaxed intersection is monotone), and they can go without their own test. A box
+/// meets more than q distances before the relaxed intersection can drop it, so one test per
+/// run instead of per box saves most among many neighbours. None below two runs' worth.
+fn doomed_runs(boxes: &[IntervalBox], nbrs: &mut CtcQInter) -> Vec<bool> {
     if boxes.len() < 2 * RUN {
-        return doomed;
+        return Vec::new();
     }
-    for (run, flags) in boxes.chunks(RUN).zip(doomed.chunks_mut(RUN)) {
-        hull.clone_from(&run[0]);
-        for b in &run[1..] {
-            hull.hull_with(b);
-        }
-        nbrs.contract(hull);
-        if hull.is_empty() {
-            flags.fill(true);
-        }
-    }
+    let doomed = boxes
+        .chunks(RUN)
+        .map(|run| {
+            let mut hull = hull_of(run);
+            // Focused on itself, the test decides most distances once, as the boxes' do.
+            !nbrs.focus(&hull) || {
+                nbrs.contract(&mut hull);
+                hull.is_empty()
+            }
+        })
+        .collect();
+    nbrs.unfocus();
     doomed
+}
+
+/// The hull of each [`FOCUS`] consecutive boxes (none below two of them): the boxes' tests
+/// are focused on it, so that a distance holding or failing on all of them is decided once.
+fn focus_hulls(boxes: &[IntervalBox]) -> Vec<IntervalBox> {
+    if boxes.len() < 2 * FOCUS {
+        return Vec::new();
+    }
+    boxes.chunks(FOCUS).map(hull_of).collect()
+}
+
+fn hull_of(boxes: &[IntervalBox]) -> IntervalBox {
+    let mut hull = boxes[0].clone();
+    for b in &boxes[1..] {
+        hull.hull_with(b);
+    }
+    hull
 }
 
 #[cfg(test)]
@@ -303,8 +332,9 @@ mod tests {
 
     proptest! {
         /// A doomed box is one the relaxed intersection empties on its own, so dropping it
-        /// untested removes no point the per-box test would keep; and some runs are doomed
-        /// (the test is not vacuous: the boxes tile a 4 x 4 m square, the bands are thin).
+        /// untested removes no point the per-box test would keep; and a box's test focused
+        /// on its neighbourhood is the unfocused one, bit for bit (the boxes tile a 4 x 4 m
+        /// square, the bands are thin: runs and boxes of every kind).
         #[test]
         fn a_doomed_box_is_one_the_relaxed_intersection_empties(
             centres in prop::collection::vec((-3.0..3.0f64, -3.0..3.0f64, 0.5..3.0f64), 3..12),
@@ -323,15 +353,21 @@ mod tests {
                     ])
                 })
                 .collect();
-            let mut hull = IntervalBox::default();
-            let doomed = doomed_runs(&boxes, &mut nbrs, &mut hull);
-            prop_assert_eq!(doomed.len(), boxes.len());
-            for (b, &d) in boxes.iter().zip(&doomed) {
-                if d {
-                    let mut c = b.clone();
-                    nbrs.contract(&mut c);
+            let doomed = doomed_runs(&boxes, &mut nbrs);
+            prop_assert_eq!(doomed.len(), boxes.len().div_ceil(RUN));
+            let hulls = focus_hulls(&boxes);
+            for (k, b) in boxes.iter().enumerate() {
+                let mut c = b.clone();
+                nbrs.contract(&mut c);
+                if doomed[k / RUN] {
                     prop_assert!(c.is_empty(), "doomed box {:?} keeps {:?}", b, c);
                 }
+                // Focused on its boxes' hull, a box's test is the unfocused one, bit for bit.
+                let mut f = b.clone();
+                nbrs.focus(&hulls[k / FOCUS]);
+                nbrs.contract(&mut f);
+                nbrs.unfocus();
+                prop_assert_eq!(&f, &c);
             }
         }
     }
@@ -344,27 +380,19 @@ mod tests {
                 IntervalBox::new(&[Interval::new(x, x + 0.01), Interval::new(0.0, 0.01)])
             })
             .collect();
-        let mut hull = IntervalBox::default();
         // Every band 10 m away: every box violates all three, q = 1.
         let mut far = relaxed(
             &[(20.0, 0.0, 10.0), (-20.0, 0.0, 10.0), (0.0, 20.0, 10.0)],
             1,
         );
-        let doomed = doomed_runs(&boxes, &mut far, &mut hull);
-        assert!(doomed[..96].iter().all(|&d| d), "{doomed:?}");
+        let doomed = doomed_runs(&boxes, &mut far);
+        assert!(doomed.iter().all(|&d| d), "{doomed:?}");
         // Two of three bands hold every box (radius 10, centres 10 m below and above): with
         // one tolerated, nothing is doomed.
         let mut near = relaxed(
             &[(0.5, -10.0, 9.99), (0.5, 10.01, 9.99), (-30.0, 0.0, 1.0)],
             1,
         );
-        assert!(
-            doomed_runs(&boxes, &mut near, &mut hull)
-                .iter()
-                .all(|&d| !d)
-        );
+        assert!(doomed_runs(&boxes, &mut near).iter().all(|&d| !d));
     }
-}
-fn passes() -> usize {
-    std::env::var("SETLOC_PASSES").ok().and_then(|s| s.parse().ok()).unwrap_or(4)
 }
