@@ -1,5 +1,6 @@
 //! Replays an MR.CLAM dataset and prints the per-robot table:
-//! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N]`.
+//! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N] [--no-drift]`
+//! (`--no-drift`: the heading grows by the per-step rate bound alone).
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::{ReplayOptions, mrclam};
@@ -10,9 +11,11 @@ fn main() {
     let mut args = std::env::args().skip(1);
     let mut dir = PathBuf::from("data/mrclam/MRCLAM_Dataset7");
     let mut opts = ReplayOptions::default();
+    let mut drift = true;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--no-coop" => opts.cooperation = false,
+            "--no-drift" => drift = false,
             "--q" => {
                 let q = args.next().and_then(|q| q.parse().ok()).unwrap_or_else(|| {
                     eprintln!("--q needs a number");
@@ -24,7 +27,11 @@ fn main() {
         }
     }
     let clock = Instant::now();
-    let run = match mrclam::run(&dir, &opts, &mut |_, _| {}) {
+    let cfg = mrclam::tracker::TrackerConfig {
+        heading_drift: drift,
+        ..mrclam::config(&opts)
+    };
+    let run = match mrclam::run_with(&dir, &opts, cfg, &mut |_, _| {}) {
         Ok(r) => r,
         Err(e) => {
             eprintln!("error: {e}");
@@ -39,10 +46,11 @@ fn main() {
         );
     }
     println!(
-        "window m = {}, q = {}, cooperation = {}; start: arena ± {} m, heading in {} sectors",
+        "window m = {}, q = {}, cooperation = {}, heading drift = {}; start: arena ± {} m, heading in {} sectors",
         run.config.window,
         run.config.q,
         run.config.cooperation,
+        run.config.heading_drift,
         run.config.arena_margin,
         run.config.sectors
     );

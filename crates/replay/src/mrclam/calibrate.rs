@@ -8,6 +8,7 @@
 //! command with a lag); the EKF's Gaussian noise is the mean and standard deviation of the
 //! errors between their 0.5th and 99.5th percentiles.
 
+use super::drift::{DRIFT_SPANS, HeadingDrift, calibrate_drift};
 use super::load::{Measurement, Odometry, Sensors, Target, Truth};
 use super::truth::wrap;
 use crate::BoundRecord;
@@ -57,6 +58,8 @@ pub struct Bounds {
     pub velocity: ErrorBound,
     /// True yaw rate minus the hull of the recent commands (rad/s).
     pub yaw_rate: ErrorBound,
+    /// True heading change over a span minus the commands' hull integrated over it (rad).
+    pub heading_drift: HeadingDrift,
     /// Standard deviation of the true forward velocity minus the current command (m/s), for
     /// the EKF.
     pub velocity_std: f64,
@@ -99,6 +102,22 @@ impl Bounds {
             hi: b.hi,
             rule: rule(&pre, b),
         })
+        .chain(
+            DRIFT_SPANS
+                .iter()
+                .zip(&self.heading_drift.bounds)
+                .map(|(span, b)| BoundRecord {
+                    name: format!("heading_drift_{span}s"),
+                    lo: b.lo,
+                    hi: b.hi,
+                    rule: rule(
+                        &format!(
+                            "over any span of at most {span} s, against the commands' hull of the last {LAG} s integrated over the span: hull with the shorter spans and 0 of the "
+                        ),
+                        b,
+                    ),
+                }),
+        )
         .collect()
     }
 }
@@ -135,7 +154,7 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     }
 }
 
-fn bound(
+pub(super) fn bound(
     mut errors: Vec<f64>,
     end: f64,
     what: &'static str,
@@ -272,6 +291,15 @@ pub fn calibrate(sensors: &Sensors, truth: &Truth, end: f64) -> Result<Bounds, C
         robot_bearing: bound(rb, end, "robot-to-robot measurement")?,
         velocity: bound(ev, end, "ground-truth motion")?,
         yaw_rate: bound(ew, end, "ground-truth motion")?,
+        heading_drift: calibrate_drift(
+            &sensors
+                .robots
+                .iter()
+                .map(|r| r.odometry.as_slice())
+                .collect::<Vec<_>>(),
+            truth,
+            end,
+        )?,
         velocity_std: std(&dv),
         yaw_rate_std: std(&dw),
         calibration_end: end,

@@ -8,6 +8,7 @@
 //! [`CALIBRATION_END`], and to the evaluation. See `docs/replay-mrclam.md`.
 
 pub mod calibrate;
+pub mod drift;
 pub mod ekf;
 pub mod load;
 pub mod model;
@@ -64,6 +65,7 @@ pub fn config(opts: &ReplayOptions) -> TrackerConfig {
         cooperation: opts.cooperation,
         arena_margin: ARENA_MARGIN,
         sectors: HEADING_SECTORS,
+        heading_drift: true,
     }
 }
 
@@ -88,6 +90,17 @@ pub fn run(
     opts: &ReplayOptions,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<MrClamRun, ReplayError> {
+    run_with(dir, opts, config(opts), progress)
+}
+
+/// [`run`] with the tracker's configuration `cfg` instead of [`config`]`(opts)` (the
+/// cooperation of the EKF follows `cfg`).
+pub fn run_with(
+    dir: &Path,
+    opts: &ReplayOptions,
+    cfg: TrackerConfig,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<MrClamRun, ReplayError> {
     let rec = load::load(dir)?;
     let bounds = calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END)
         .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
@@ -104,7 +117,6 @@ pub fn run(
             dir.display()
         )));
     }
-    let cfg = config(opts);
     let eval = instants(end);
     let tracked = tracker::track(&rec.sensors, &bounds, &cfg, &eval, progress);
     // The EKF starts from the tracker's first single box (or, if the sectors never merged,

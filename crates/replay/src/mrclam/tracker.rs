@@ -17,8 +17,9 @@
 //! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
+use super::drift::HeadingDrift;
 use super::load::{Odometry, Sensors, Target};
-use super::model::{POSE, Slot, Window};
+use super::model::{POSE, Slot, StepMotion, Window, narrowed};
 use setloc_interval::Interval;
 use std::time::Instant;
 
@@ -43,6 +44,9 @@ pub struct TrackerConfig {
     pub arena_margin: f64,
     /// Heading sectors the unknown initial heading is cut into.
     pub sectors: usize,
+    /// Bound the heading change over a span by the calibrated drift as well as by the
+    /// per-step rate bound (both assumptions; see [`super::drift`]).
+    pub heading_drift: bool,
 }
 
 /// One robot's box at one evaluation instant.
@@ -78,11 +82,35 @@ pub struct TrackerOutput {
     pub start: [Interval; POSE],
 }
 
-/// The motion bounds in force after one command: speed and yaw rate intervals.
+/// How many past headings of each sector the drift bound starts from.
+const ANCHORS: usize = 4;
+
+/// A sector's heading at a past correction, for the drift bound: the true heading is now in
+/// `theta + commanded + drift(age)`. An unused anchor has `theta = ℝ`.
 #[derive(Clone, Copy, Debug)]
-struct Motion {
-    v: Interval,
-    w: Interval,
+struct Anchor {
+    theta: Interval,
+    commanded: Interval,
+    age: Interval,
+}
+
+impl Anchor {
+    const UNUSED: Anchor = Anchor::at(Interval::ENTIRE);
+
+    const fn at(theta: Interval) -> Anchor {
+        Anchor {
+            theta,
+            commanded: Interval::ZERO,
+            age: Interval::ZERO,
+        }
+    }
+
+    /// Only `at(theta)`: the others start from another representation of the heading.
+    fn only(theta: Interval) -> [Anchor; ANCHORS] {
+        let mut a = [Anchor::UNUSED; ANCHORS];
+        a[0] = Anchor::at(theta);
+        a
+    }
 }
 
 /// One robot's tracking state.
@@ -91,14 +119,18 @@ struct Robot<'a> {
     pose: [Interval; POSE],
     /// The domain: a union of boxes (one while converged).
     sectors: Vec<[Interval; POSE]>,
+    /// Per sector, its headings at its last corrections (a ring, `anchor_next` the oldest).
+    anchors: Vec<[Anchor; ANCHORS]>,
+    anchor_next: usize,
+    drift: Option<HeadingDrift>,
     /// Scratch: which sectors the last correction kept.
     kept: Vec<bool>,
     converged: Option<(f64, [Interval; POSE])>,
     t: f64,
     odometry: &'a [Odometry],
     /// `motion[i]`: the bounds while command `i` is the latest; `before`: before the first.
-    motion: Vec<Motion>,
-    before: Motion,
+    motion: Vec<StepMotion>,
+    before: StepMotion,
     next: usize,
     slots: Vec<Slot>,
     oldest: usize,
@@ -122,23 +154,28 @@ impl<'a> Robot<'a> {
             .iter()
             .map(|o| {
                 let (v, w) = command_hull(odometry, o.t);
-                Motion {
+                StepMotion {
                     v: widen(v, &bounds.velocity),
                     w: widen(w, &bounds.yaw_rate),
+                    commanded: Interval::new(w[0], w[1]),
                 }
             })
             .collect();
         let mut rob = Robot {
             pose: start[0],
             sectors: start.to_vec(),
+            anchors: start.iter().map(|s| Anchor::only(s[2])).collect(),
+            anchor_next: 1,
+            drift: cfg.heading_drift.then_some(bounds.heading_drift),
             kept: vec![false; start.len()],
             converged: None,
             t: 0.0,
             odometry,
             motion,
-            before: Motion {
+            before: StepMotion {
                 v: widen([0.0, 0.0], &bounds.velocity),
                 w: widen([0.0, 0.0], &bounds.yaw_rate),
+                commanded: Interval::ZERO,
             },
             next: odometry.partition_point(|o| o.t <= 0.0),
             slots: vec![Slot::VACANT; cfg.window],
@@ -158,10 +195,13 @@ impl<'a> Robot<'a> {
         let turn = Interval::PI * Interval::point(2.0);
         let reference = self.sectors[0][2].mid();
         let mut hull = self.sectors[0];
-        for s in &mut self.sectors[1..] {
+        for (s, a) in self.sectors[1..].iter_mut().zip(&mut self.anchors[1..]) {
             let k = ((s[2].mid() - reference) / turn.mid()).round();
             if k != 0.0 {
                 s[2] -= Interval::point(k) * turn;
+                for a in a {
+                    a.theta -= Interval::point(k) * turn;
+                }
             }
             for d in 0..POSE {
                 hull[d] = hull[d] | s[d];
@@ -171,6 +211,9 @@ impl<'a> Robot<'a> {
         if self.sectors.len() > 1 && hull[2].wid() <= MERGE_BELOW {
             self.sectors.truncate(1);
             self.sectors[0] = hull;
+            self.anchors.truncate(1);
+            self.anchors[0] = Anchor::only(hull[2]);
+            self.anchor_next = 1;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
             self.converged = Some((self.t, hull));
@@ -203,15 +246,26 @@ impl<'a> Robot<'a> {
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
                 let step = m.v * dt;
-                for [x, y, th] in &mut self.sectors {
-                    let next = *th + m.w * dt;
+                for ([x, y, th], a) in self.sectors.iter_mut().zip(&mut self.anchors) {
+                    let mut next = *th + m.w * dt;
                     let during = *th | next;
                     *x += step * during.cos();
                     *y += step * during.sin();
+                    if let Some(d) = &self.drift {
+                        for a in a.iter_mut() {
+                            a.commanded += m.commanded * dt;
+                            a.age += dt;
+                            next = narrowed(next, a.theta + a.commanded + d.over(a.age.sup()));
+                        }
+                    }
                     *th = keep_one_turn(next);
+                    if *th != next {
+                        // Cut to one turn: the anchors' unwrapped headings no longer match.
+                        *a = Anchor::only(*th);
+                    }
                 }
                 for s in &mut self.slots {
-                    s.transport(m.v, m.w, dt);
+                    s.transport(&m, dt, self.drift.as_ref());
                 }
                 self.t = end;
                 self.update_hull();
@@ -237,8 +291,18 @@ impl<'a> Robot<'a> {
             self.stats.inconsistent += 1;
             return;
         }
+        // The contracted heading starts a new drift bound, replacing the oldest.
+        for (s, a) in self.sectors.iter().zip(&mut self.anchors) {
+            a[self.anchor_next] = Anchor::at(s[2]);
+        }
+        self.anchor_next = (self.anchor_next + 1) % ANCHORS;
         let mut i = 0;
         self.sectors.retain(|_| {
+            i += 1;
+            self.kept[i - 1]
+        });
+        let mut i = 0;
+        self.anchors.retain(|_| {
             i += 1;
             self.kept[i - 1]
         });
