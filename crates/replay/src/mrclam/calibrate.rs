@@ -58,7 +58,7 @@ pub struct Bounds {
     pub velocity: ErrorBound,
     /// True yaw rate minus the hull of the recent commands (rad/s).
     pub yaw_rate: ErrorBound,
-    /// True heading change over a span minus the commands' hull integrated over it (rad).
+    /// True heading change over a span against the integrated commands (rad).
     pub heading_drift: HeadingDrift,
     /// Standard deviation of the true forward velocity minus the current command (m/s), for
     /// the EKF.
@@ -102,23 +102,48 @@ impl Bounds {
             hi: b.hi,
             rule: rule(&pre, b),
         })
-        .chain(
-            DRIFT_SPANS
-                .iter()
-                .zip(&self.heading_drift.bounds)
-                .map(|(span, b)| BoundRecord {
-                    name: format!("heading_drift_{span}s"),
-                    lo: b.lo,
-                    hi: b.hi,
-                    rule: rule(
-                        &format!(
-                            "over any span of at most {span} s, against the commands' hull of the last {LAG} s integrated over the span: hull with the shorter spans and 0 of the "
-                        ),
-                        b,
-                    ),
-                }),
-        )
+        .chain(self.drift_records(&rule))
         .collect()
+    }
+}
+
+impl Bounds {
+    /// The heading drift bounds as records, each span against both references.
+    fn drift_records(&self, rule: &dyn Fn(&str, &ErrorBound) -> String) -> Vec<BoundRecord> {
+        let d = &self.heading_drift;
+        let refs = [
+            (
+                "hull",
+                &d.hull,
+                format!("the commands' hull of the last {LAG} s integrated over the span"),
+            ),
+            (
+                "delayed",
+                &d.delayed,
+                format!(
+                    "the commands delayed by {:.1} s (of 0, 0.1, ..., {LAG} s the one with the narrowest bounds) integrated over the span",
+                    d.delay
+                ),
+            ),
+        ];
+        refs.iter()
+            .flat_map(|(name, spans, against)| {
+                DRIFT_SPANS
+                    .iter()
+                    .zip(&spans.bounds)
+                    .map(move |(span, b)| BoundRecord {
+                        name: format!("heading_drift_{name}_{span}s"),
+                        lo: b.lo,
+                        hi: b.hi,
+                        rule: rule(
+                            &format!(
+                                "true heading change over any span of at most {span} s against {against}: hull with the shorter spans and 0 of the "
+                            ),
+                            b,
+                        ),
+                    })
+            })
+            .collect()
     }
 }
 

@@ -1,18 +1,23 @@
 //! The heading drift over a span: how far the true heading change over any `T` seconds lies
-//! outside what the commands allow over it (the per-step command hull of the tracker, see
-//! [`command_hull`], integrated with zero rate error), calibrated for a few spans `T`.
+//! from what the commands say over it, calibrated for a few spans `T`, against two
+//! references:
+//! * **hull**: the tracker's per-step command hull ([`command_hull`]) integrated over the
+//!   span with zero rate error — the error is the distance outside that interval;
+//! * **delayed**: the commanded yaw rate, delayed by [`HeadingDrift::delay`], integrated over
+//!   the span (a number) — the error is the difference.
 //!
 //! The per-step yaw-rate bound, applied at every step, makes the heading grow linearly with
-//! time at its worst case; over seconds the true rate errors do not all take their extreme
-//! at once, so the drift over a span is much smaller than the rate bound times its length.
+//! time at its worst case, and so does the width of the integrated hull (the hull of the last
+//! second's commands is wide whenever they change); over seconds the true heading follows
+//! the delayed commands within a few tenths of a radian.
 //!
 //! **Assumption** (the rule of [`calibrate_drift`]): over any span of at most
-//! [`DRIFT_SPANS`]`[i]` seconds the true heading change lies in the commanded interval plus
-//! [`HeadingDrift::bounds`]`[i]`. A span longer than the last is cut into consecutive spans,
-//! whose drifts add ([`HeadingDrift::over`]). The tracker intersects this with the per-step
-//! bound: each is an enclosure of the same true heading change.
+//! [`DRIFT_SPANS`]`[i]` seconds the true heading change lies in each reference plus its
+//! bound `[i]`. A span longer than the last is cut into consecutive spans, whose drifts add
+//! ([`SpanBounds::over`]). The tracker intersects both with the per-step bound: each is an
+//! enclosure of the same true heading change.
 
-use super::calibrate::{CalibrationError, ErrorBound, bound, command_hull};
+use super::calibrate::{CalibrationError, ErrorBound, LAG, bound, command_hull};
 use super::load::{Odometry, Truth};
 use super::truth::wrap;
 use setloc_interval::Interval;
@@ -22,39 +27,118 @@ pub const DRIFT_SPANS: [f64; 7] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
 /// The grid (s) on which the truth's heading is sampled and the spans start: a divisor of
 /// every span.
 const GRID: f64 = 0.05;
+/// The candidate delays of the commands are the multiples of this (s) up to [`LAG`].
+const DELAY_STEP: f64 = 0.1;
 /// Added to a span's remainder before looking its bound up, far above the rounding error of
 /// the subtraction (an ulp of 10⁴ s is 2·10⁻¹²), so that the bound is that of a span at least
 /// as long.
 const REMAINDER_SLACK: f64 = 1e-9;
 
-/// The calibrated drift bounds, one per span of [`DRIFT_SPANS`].
+/// One bound per span of [`DRIFT_SPANS`].
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct HeadingDrift {
+pub struct SpanBounds {
     /// `bounds[i]`: the drift over any span of at most `DRIFT_SPANS[i]` s (rad). The hull of
     /// the percentile intervals of the spans up to it, and of 0: it grows with the span.
     pub bounds: [ErrorBound; DRIFT_SPANS.len()],
 }
 
-impl HeadingDrift {
+impl SpanBounds {
     /// The drift over a span of at most `age` seconds: the bound of the shortest calibrated
     /// span at least as long; beyond the longest, `n` longest spans and the rest.
     pub fn over(&self, age: f64) -> Interval {
         let last = DRIFT_SPANS.len() - 1;
         let of = |i: usize| Interval::new(self.bounds[i].lo, self.bounds[i].hi);
         if age <= DRIFT_SPANS[last] {
-            let i = DRIFT_SPANS.partition_point(|&t| t < age);
-            return of(i);
+            return of(DRIFT_SPANS.partition_point(|&t| t < age));
         }
         let n = (age / DRIFT_SPANS[last]).floor();
         let rest = (age - n * DRIFT_SPANS[last]).max(0.0) + REMAINDER_SLACK;
         let i = DRIFT_SPANS.partition_point(|&t| t < rest).min(last);
         Interval::point(n) * of(last) + of(i)
     }
+
+    /// The percentile intervals of `errors[i]` (the spans' errors), hulled as the rule says.
+    fn from_errors(errors: Vec<Vec<f64>>, end: f64) -> Result<SpanBounds, CalibrationError> {
+        let mut bounds = Vec::with_capacity(DRIFT_SPANS.len());
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        for e in errors {
+            let mut b = bound(e, end, "ground-truth motion over the drift spans")?;
+            // The bound of the spans of at most T covers the shorter spans' bounds too.
+            lo = lo.min(b.lo);
+            hi = hi.max(b.hi);
+            (b.lo, b.hi) = (lo, hi);
+            bounds.push(b);
+        }
+        Ok(SpanBounds {
+            bounds: bounds.try_into().expect("one bound per span"),
+        })
+    }
+
+    fn total_width(&self) -> f64 {
+        self.bounds.iter().map(|b| b.hi - b.lo).sum()
+    }
+}
+
+/// The calibrated drift bounds against both references.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadingDrift {
+    /// Against the command hull integrated over the span.
+    pub hull: SpanBounds,
+    /// Against the commands delayed by `delay` integrated over the span.
+    pub delayed: SpanBounds,
+    /// The commands' delay (s): of the multiples of 0.1 s up to the command lag, the one
+    /// whose `delayed` bounds are the narrowest (sum of the widths) on the calibration segment.
+    pub delay: f64,
+}
+
+/// The commanded yaw rate integrated from the first command (zero before it), in
+/// outward-rounded interval arithmetic.
+#[derive(Clone, Debug)]
+pub struct CommandedTurn<'a> {
+    odometry: &'a [Odometry],
+    /// `prefix[i]`: the integral up to command `i`.
+    prefix: Vec<Interval>,
+}
+
+impl<'a> CommandedTurn<'a> {
+    /// The prefix integrals of `odometry`.
+    pub fn new(odometry: &'a [Odometry]) -> Self {
+        let mut prefix = Vec::with_capacity(odometry.len());
+        let mut acc = Interval::ZERO;
+        for (i, o) in odometry.iter().enumerate() {
+            if i > 0 {
+                let prev = &odometry[i - 1];
+                acc += Interval::point(prev.w) * (Interval::point(o.t) - Interval::point(prev.t));
+            }
+            prefix.push(acc);
+        }
+        CommandedTurn { odometry, prefix }
+    }
+
+    /// The integral up to any instant in `t`.
+    pub fn at(&self, t: Interval) -> Interval {
+        // The integral is continuous and linear between commands: the linear pieces of both
+        // ends, each evaluated over all of `t`, enclose it wherever the cut falls.
+        let piece = |i: usize| match i {
+            0 => Interval::ZERO,
+            i => {
+                let o = &self.odometry[i - 1];
+                self.prefix[i - 1] + Interval::point(o.w) * (t - Interval::point(o.t))
+            }
+        };
+        let a = self.odometry.partition_point(|o| o.t <= t.inf());
+        let b = self.odometry.partition_point(|o| o.t <= t.sup());
+        if a == b {
+            piece(a)
+        } else {
+            piece(a) | piece(b)
+        }
+    }
 }
 
 /// `∫₀^{GRID·j} hull(s) ds` for `j = 0..n`, with `hull(s)` the yaw-rate hull (no error) the
 /// tracker uses at `s`: [`command_hull`] of the latest command, zero before the first.
-fn commanded_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
+fn hull_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
     let hulls: Vec<[f64; 2]> = odometry
         .iter()
         .map(|o| command_hull(odometry, o.t).1)
@@ -84,57 +168,117 @@ fn commanded_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
 }
 
 /// The drift bounds from the segment `0..end` (`truth` already cut to it), per robot pooled:
-/// for each span `T` of [`DRIFT_SPANS`] and each start on the grid, the truth's heading
-/// change over `[t, t + T]` outside the commanded interval over it; the 1st..99th
-/// percentile of these per `T`, then the hull with the shorter spans' bounds and with 0.
+/// for each span `T` of [`DRIFT_SPANS`] and each start `t` on a 0.05 s grid, the truth's
+/// heading change over `[t, t + T]` outside the integrated command hull, and its difference
+/// from the integrated delayed commands; the 1st..99th percentile of these per `T`, then the
+/// hull with the shorter spans' bounds and with 0.
 pub fn calibrate_drift(
     odometry: &[&[Odometry]],
     truth: &Truth,
     end: f64,
 ) -> Result<HeadingDrift, CalibrationError> {
-    let mut errors: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
     let n = (end / GRID).floor() as usize;
+    let delays: Vec<f64> = (0..)
+        .map(|k| k as f64 * DELAY_STEP)
+        .take_while(|d| *d <= LAG + 1e-9)
+        .collect();
+    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
+    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); DRIFT_SPANS.len()]; delays.len()];
     for (robot, odo) in odometry.iter().enumerate() {
-        let turn = commanded_turn(odo, n);
+        let hull = hull_turn(odo, n);
+        let turn = CommandedTurn::new(odo);
+        let delayed: Vec<Vec<f64>> = delays
+            .iter()
+            .map(|d| {
+                (0..n)
+                    .map(|j| turn.at(Interval::point(j as f64 * GRID - d)).mid())
+                    .collect()
+            })
+            .collect();
         // The truth's heading on the grid, unwrapped (it turns far less than π per step),
         // over the grid points where it is known (a contiguous run).
-        let mut heading: Vec<Option<f64>> = Vec::with_capacity(n);
         let mut prev: Option<(f64, f64)> = None;
-        for j in 0..n {
-            let h = truth.at(robot, j as f64 * GRID).map(|p| {
-                let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
-                prev = Some((p.theta, u));
-                u
-            });
-            heading.push(h);
-        }
+        let heading: Vec<Option<f64>> = (0..n)
+            .map(|j| {
+                truth.at(robot, j as f64 * GRID).map(|p| {
+                    let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
+                    prev = Some((p.theta, u));
+                    u
+                })
+            })
+            .collect();
         for (k, &span) in DRIFT_SPANS.iter().enumerate() {
             let steps = (span / GRID).round() as usize;
             for j in 0..n.saturating_sub(steps) {
                 let (Some(a), Some(b)) = (heading[j], heading[j + steps]) else {
                     continue;
                 };
-                let (lo, hi) = (
-                    turn[j + steps][0] - turn[j][0],
-                    turn[j + steps][1] - turn[j][1],
-                );
                 let change = b - a;
-                errors[k].push((change - hi).max(0.0) + (change - lo).min(0.0));
+                let (lo, hi) = (
+                    hull[j + steps][0] - hull[j][0],
+                    hull[j + steps][1] - hull[j][1],
+                );
+                outside[k].push((change - hi).max(0.0) + (change - lo).min(0.0));
+                for (d, p) in delayed.iter().enumerate() {
+                    off[d][k].push(change - (p[j + steps] - p[j]));
+                }
             }
         }
     }
-    let mut bounds = Vec::with_capacity(DRIFT_SPANS.len());
-    let mut grown: Option<ErrorBound> = None;
-    for e in errors {
-        let mut b = bound(e, end, "ground-truth motion over the drift spans")?;
-        // The bound of the spans of at most T covers the shorter spans' bounds too.
-        let (lo, hi) = grown.map_or((0.0, 0.0), |g| (g.lo, g.hi));
-        b.lo = b.lo.min(lo);
-        b.hi = b.hi.max(hi);
-        grown = Some(b);
-        bounds.push(b);
+    let mut best: Option<(f64, SpanBounds)> = None;
+    for (d, errors) in delays.iter().zip(off) {
+        let b = SpanBounds::from_errors(errors, end)?;
+        if best.is_none_or(|(_, o)| b.total_width() < o.total_width()) {
+            best = Some((*d, b));
+        }
     }
+    let (delay, delayed) = best.expect("at least the zero delay");
     Ok(HeadingDrift {
-        bounds: bounds.try_into().expect("one bound per span"),
+        hull: SpanBounds::from_errors(outside, end)?,
+        delayed,
+        delay,
     })
+}
+
+/// What the commands said since an instant, accumulated by the tracker step by step: the
+/// start of a span whose heading change the drift bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Since {
+    /// The command hull integrated since the instant (no rate error).
+    pub commanded: Interval,
+    /// The delayed commands' integral ([`CommandedTurn::at`]) at the instant minus the delay.
+    pub delayed_from: Interval,
+    /// Time since the instant (s).
+    pub age: Interval,
+}
+
+impl Since {
+    /// A span starting now, where the delayed commands' integral is `delayed_now`.
+    pub const fn start(delayed_now: Interval) -> Since {
+        Since {
+            commanded: Interval::ZERO,
+            delayed_from: delayed_now,
+            age: Interval::ZERO,
+        }
+    }
+
+    /// One more step of `dt` s with the command hull `commanded` (rad/s).
+    pub fn step(&mut self, commanded: Interval, dt: Interval) {
+        self.commanded += commanded * dt;
+        self.age += dt;
+    }
+}
+
+impl HeadingDrift {
+    /// `change`, an enclosure of the true heading change over the span from `since` to now,
+    /// narrowed by both drift bounds (`delayed_now`: the delayed commands' integral now).
+    /// Each encloses the same change, so the intersection does; if it is empty an assumption
+    /// is broken, and `change` is kept.
+    pub fn narrow(&self, change: Interval, since: &Since, delayed_now: Interval) -> Interval {
+        let age = since.age.sup();
+        let by_hull = since.commanded + self.hull.over(age);
+        let by_delayed = (delayed_now - since.delayed_from) + self.delayed.over(age);
+        let both = change & by_hull & by_delayed;
+        if both.is_empty() { change } else { both }
+    }
 }

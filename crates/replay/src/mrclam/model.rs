@@ -17,7 +17,7 @@
 //! the observed robot) is a slot with `r = 0`: `pₖ ∈ L`, `L` the observer's box pushed by
 //! the measurement. An unused slot has `L = ℝ²`: every pose satisfies it.
 
-use super::drift::HeadingDrift;
+use super::drift::{HeadingDrift, Since};
 use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr, MaxOutliers};
 use setloc_interval::{Interval, IntervalBox};
 
@@ -45,10 +45,8 @@ pub struct Slot {
     pub b: [Interval; 2],
     /// The target's position at the measurement.
     pub target: [Interval; 2],
-    /// The commands' yaw-rate hull integrated since the measurement (no rate error).
-    pub commanded: Interval,
-    /// Time since the measurement (s).
-    pub age: Interval,
+    /// What the commands said since the measurement, for the drift bound.
+    pub since: Since,
 }
 
 impl Slot {
@@ -59,8 +57,7 @@ impl Slot {
         gamma: Interval::ZERO,
         b: [Interval::ZERO, Interval::ZERO],
         target: [Interval::ENTIRE, Interval::ENTIRE],
-        commanded: Interval::ZERO,
-        age: Interval::ZERO,
+        since: Since::start(Interval::ZERO),
     };
 
     /// A measurement taken now.
@@ -76,20 +73,23 @@ impl Slot {
     /// Moves the slot on by one motion step of `dt` seconds: forward speed in `motion.v`,
     /// yaw rate in `motion.w` (the commands' hull `motion.commanded` widened by the rate
     /// bound). The heading over the step lies in the hull of its two ends, so the
-    /// displacement lies in `v·dt·(cos, sin)` of that hull. With `drift`, the heading change
-    /// since the measurement is also within the commands' hull integrated over its age plus
-    /// the drift over that age: both enclose the same true change, so `γ` is their
-    /// intersection.
-    pub fn transport(&mut self, motion: &StepMotion, dt: Interval, drift: Option<&HeadingDrift>) {
+    /// displacement lies in `v·dt·(cos, sin)` of that hull. With `drift` (the bounds and the
+    /// delayed commands' integral at the step's end), `γ` is also narrowed by the drift
+    /// since the measurement ([`HeadingDrift::narrow`]).
+    pub fn transport(
+        &mut self,
+        motion: &StepMotion,
+        dt: Interval,
+        drift: Option<(&HeadingDrift, Interval)>,
+    ) {
         let mut next = self.gamma + motion.w * dt;
         let during = self.gamma | next;
         let step = motion.v * dt;
         self.b[0] += step * during.cos();
         self.b[1] += step * during.sin();
-        self.commanded += motion.commanded * dt;
-        self.age += dt;
-        if let Some(d) = drift {
-            next = narrowed(next, self.commanded + d.over(self.age.sup()));
+        self.since.step(motion.commanded, dt);
+        if let Some((d, delayed_now)) = drift {
+            next = d.narrow(next, &self.since, delayed_now);
         }
         self.gamma = next;
     }
@@ -104,13 +104,6 @@ pub struct StepMotion {
     pub w: Interval,
     /// The commands' yaw-rate hull alone (rad/s), which the drift bound is relative to.
     pub commanded: Interval,
-}
-
-/// `a ∩ b` where both enclose the same value; `a` if they are disjoint (they never are:
-/// both contain the commanded interval, 0 being in both error bounds).
-pub fn narrowed(a: Interval, b: Interval) -> Interval {
-    let both = a & b;
-    if both.is_empty() { a } else { both }
 }
 
 /// The two constraints of slot `k` (box variables from `POSE + k·SLOT_VARS`).

@@ -17,9 +17,9 @@
 //! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
-use super::drift::HeadingDrift;
+use super::drift::{CommandedTurn, HeadingDrift, Since};
 use super::load::{Odometry, Sensors, Target};
-use super::model::{POSE, Slot, StepMotion, Window, narrowed};
+use super::model::{POSE, Slot, StepMotion, Window};
 use setloc_interval::Interval;
 use std::time::Instant;
 
@@ -85,30 +85,33 @@ pub struct TrackerOutput {
 /// How many past headings of each sector the drift bound starts from.
 const ANCHORS: usize = 4;
 
-/// A sector's heading at a past correction, for the drift bound: the true heading is now in
-/// `theta + commanded + drift(age)`. An unused anchor has `theta = ℝ`.
+/// A sector's heading at a past correction, for the drift bound: the true heading is now
+/// `theta` plus the heading change since, which the drift bounds. An unused anchor has
+/// `theta = ℝ`.
 #[derive(Clone, Copy, Debug)]
 struct Anchor {
     theta: Interval,
-    commanded: Interval,
-    age: Interval,
+    since: Since,
 }
 
 impl Anchor {
-    const UNUSED: Anchor = Anchor::at(Interval::ENTIRE);
+    const UNUSED: Anchor = Anchor {
+        theta: Interval::ENTIRE,
+        since: Since::start(Interval::ZERO),
+    };
 
-    const fn at(theta: Interval) -> Anchor {
+    fn at(theta: Interval, delayed_now: Interval) -> Anchor {
         Anchor {
             theta,
-            commanded: Interval::ZERO,
-            age: Interval::ZERO,
+            since: Since::start(delayed_now),
         }
     }
 
-    /// Only `at(theta)`: the others start from another representation of the heading.
-    fn only(theta: Interval) -> [Anchor; ANCHORS] {
+    /// Only `at(theta, delayed_now)`: the others start from another representation of the
+    /// heading (whole turns apart).
+    fn only(theta: Interval, delayed_now: Interval) -> [Anchor; ANCHORS] {
         let mut a = [Anchor::UNUSED; ANCHORS];
-        a[0] = Anchor::at(theta);
+        a[0] = Anchor::at(theta, delayed_now);
         a
     }
 }
@@ -123,6 +126,8 @@ struct Robot<'a> {
     anchors: Vec<[Anchor; ANCHORS]>,
     anchor_next: usize,
     drift: Option<HeadingDrift>,
+    /// The commanded yaw rate integrated, for the drift's delayed reference.
+    turn: CommandedTurn<'a>,
     /// Scratch: which sectors the last correction kept.
     kept: Vec<bool>,
     converged: Option<(f64, [Interval; POSE])>,
@@ -164,9 +169,13 @@ impl<'a> Robot<'a> {
         let mut rob = Robot {
             pose: start[0],
             sectors: start.to_vec(),
-            anchors: start.iter().map(|s| Anchor::only(s[2])).collect(),
+            anchors: start
+                .iter()
+                .map(|s| Anchor::only(s[2], Interval::ZERO))
+                .collect(),
             anchor_next: 1,
             drift: cfg.heading_drift.then_some(bounds.heading_drift),
+            turn: CommandedTurn::new(odometry),
             kept: vec![false; start.len()],
             converged: None,
             t: 0.0,
@@ -184,8 +193,22 @@ impl<'a> Robot<'a> {
             seconds: 0.0,
             stats: CorrectionStats::default(),
         };
+        let now = rob.delayed_now();
+        for a in &mut rob.anchors {
+            a[0] = Anchor::at(a[0].theta, now);
+        }
         rob.merge();
         rob
+    }
+
+    /// The delayed commands' integral now (zero without the drift bound: unused).
+    fn delayed_now(&self) -> Interval {
+        match &self.drift {
+            Some(d) => self
+                .turn
+                .at(Interval::point(self.t) - Interval::point(d.delay)),
+            None => Interval::ZERO,
+        }
     }
 
     /// Updates the hull and, if the sectors' headings fit in [`MERGE_BELOW`], merges them.
@@ -212,7 +235,7 @@ impl<'a> Robot<'a> {
             self.sectors.truncate(1);
             self.sectors[0] = hull;
             self.anchors.truncate(1);
-            self.anchors[0] = Anchor::only(hull[2]);
+            self.anchors[0] = Anchor::only(hull[2], self.delayed_now());
             self.anchor_next = 1;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
@@ -246,28 +269,31 @@ impl<'a> Robot<'a> {
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
                 let step = m.v * dt;
+                self.t = end;
+                let delayed_now = self.delayed_now();
                 for ([x, y, th], a) in self.sectors.iter_mut().zip(&mut self.anchors) {
                     let mut next = *th + m.w * dt;
                     let during = *th | next;
                     *x += step * during.cos();
                     *y += step * during.sin();
                     if let Some(d) = &self.drift {
-                        for a in a.iter_mut() {
-                            a.commanded += m.commanded * dt;
-                            a.age += dt;
-                            next = narrowed(next, a.theta + a.commanded + d.over(a.age.sup()));
+                        for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
+                            a.since.step(m.commanded, dt);
+                            // Now = then + the change since, which the drift narrows.
+                            let change = d.narrow(next - a.theta, &a.since, delayed_now);
+                            next = next & (a.theta + change);
                         }
                     }
                     *th = keep_one_turn(next);
                     if *th != next {
                         // Cut to one turn: the anchors' unwrapped headings no longer match.
-                        *a = Anchor::only(*th);
+                        *a = Anchor::only(*th, delayed_now);
                     }
                 }
+                let drift = self.drift.as_ref().map(|d| (d, delayed_now));
                 for s in &mut self.slots {
-                    s.transport(&m, dt, self.drift.as_ref());
+                    s.transport(&m, dt, drift);
                 }
-                self.t = end;
                 self.update_hull();
             }
             if self.odometry.get(self.next).is_some_and(|o| o.t <= self.t) {
@@ -277,7 +303,8 @@ impl<'a> Robot<'a> {
     }
 
     /// Adds `slot` to the window (replacing the oldest) and contracts the pose.
-    fn correct(&mut self, slot: Slot) {
+    fn correct(&mut self, mut slot: Slot) {
+        slot.since = Since::start(self.delayed_now());
         self.slots[self.oldest] = slot;
         self.oldest = (self.oldest + 1) % self.slots.len();
         self.stats.corrections += 1;
@@ -292,8 +319,9 @@ impl<'a> Robot<'a> {
             return;
         }
         // The contracted heading starts a new drift bound, replacing the oldest.
+        let now = self.delayed_now();
         for (s, a) in self.sectors.iter().zip(&mut self.anchors) {
-            a[self.anchor_next] = Anchor::at(s[2]);
+            a[self.anchor_next] = Anchor::at(s[2], now);
         }
         self.anchor_next = (self.anchor_next + 1) % ANCHORS;
         let mut i = 0;
