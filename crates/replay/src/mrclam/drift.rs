@@ -23,7 +23,7 @@ use super::truth::wrap;
 use setloc_interval::Interval;
 
 /// The spans (s) the drift is calibrated over, increasing.
-pub const DRIFT_SPANS: [f64; 7] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0];
+pub const DRIFT_SPANS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
 /// The grid (s) on which the truth's heading is sampled and the spans start: a divisor of
 /// every span.
 const GRID: f64 = 0.05;
@@ -167,26 +167,31 @@ fn hull_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
     out
 }
 
-/// The drift bounds from the segment `0..end` (`truth` already cut to it), per robot pooled:
-/// for each span `T` of [`DRIFT_SPANS`] and each start `t` on a 0.05 s grid, the truth's
-/// heading change over `[t, t + T]` outside the integrated command hull, and its difference
-/// from the integrated delayed commands; the 1st..99th percentile of these per `T`, then the
-/// hull with the shorter spans' bounds and with 0.
-pub fn calibrate_drift(
-    odometry: &[&[Odometry]],
-    truth: &Truth,
-    end: f64,
-) -> Result<HeadingDrift, CalibrationError> {
-    let n = (end / GRID).floor() as usize;
-    let delays: Vec<f64> = (0..)
-        .map(|k| k as f64 * DELAY_STEP)
-        .take_while(|d| *d <= LAG + 1e-9)
-        .collect();
-    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
-    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); DRIFT_SPANS.len()]; delays.len()];
-    for (robot, odo) in odometry.iter().enumerate() {
-        let hull = hull_turn(odo, n);
-        let turn = CommandedTurn::new(odo);
+/// The errors of one robot's spans: `outside[k]`, the truth's heading change over each span
+/// of `spans[k]` s starting on the 0.05 s grid in `[from, to − spans[k]]`, outside the
+/// integrated command hull; `off[d][k]`, the same change minus the commands delayed by
+/// `delays[d]` integrated over the span. `truth` is read only before `to`.
+pub struct SpanErrors {
+    /// Per span, the distance outside the integrated hull (rad).
+    pub outside: Vec<Vec<f64>>,
+    /// Per delay and span, the difference from the integrated delayed commands (rad).
+    pub off: Vec<Vec<Vec<f64>>>,
+}
+
+impl SpanErrors {
+    /// The errors of `robot` (its commands `odometry`) over `[from, to]`.
+    pub fn of(
+        odometry: &[Odometry],
+        truth: &Truth,
+        robot: usize,
+        (from, to): (f64, f64),
+        spans: &[f64],
+        delays: &[f64],
+    ) -> SpanErrors {
+        let n = (to / GRID).floor() as usize;
+        let first = (from / GRID).ceil() as usize;
+        let hull = hull_turn(odometry, n);
+        let turn = CommandedTurn::new(odometry);
         let delayed: Vec<Vec<f64>> = delays
             .iter()
             .map(|d| {
@@ -207,9 +212,11 @@ pub fn calibrate_drift(
                 })
             })
             .collect();
-        for (k, &span) in DRIFT_SPANS.iter().enumerate() {
+        let mut outside = vec![Vec::new(); spans.len()];
+        let mut off = vec![vec![Vec::new(); spans.len()]; delays.len()];
+        for (k, &span) in spans.iter().enumerate() {
             let steps = (span / GRID).round() as usize;
-            for j in 0..n.saturating_sub(steps) {
+            for j in first..n.saturating_sub(steps) {
                 let (Some(a), Some(b)) = (heading[j], heading[j + steps]) else {
                     continue;
                 };
@@ -222,6 +229,39 @@ pub fn calibrate_drift(
                 for (d, p) in delayed.iter().enumerate() {
                     off[d][k].push(change - (p[j + steps] - p[j]));
                 }
+            }
+        }
+        SpanErrors { outside, off }
+    }
+}
+
+/// The candidate delays of the commands: 0, 0.1, ..., [`LAG`] s.
+pub fn candidate_delays() -> Vec<f64> {
+    let n = (LAG / DELAY_STEP).round() as usize;
+    (0..=n).map(|k| k as f64 * DELAY_STEP).collect()
+}
+
+/// The drift bounds from the segment `0..end` (`truth` already cut to it), per robot pooled:
+/// for each span `T` of [`DRIFT_SPANS`] and each start `t` on a 0.05 s grid, the truth's
+/// heading change over `[t, t + T]` outside the integrated command hull, and its difference
+/// from the integrated delayed commands ([`SpanErrors`]); the 1st..99th percentile of these
+/// per `T`, then the hull with the shorter spans' bounds and with 0.
+pub fn calibrate_drift(
+    odometry: &[&[Odometry]],
+    truth: &Truth,
+    end: f64,
+) -> Result<HeadingDrift, CalibrationError> {
+    let delays = candidate_delays();
+    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
+    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); DRIFT_SPANS.len()]; delays.len()];
+    for (robot, odo) in odometry.iter().enumerate() {
+        let e = SpanErrors::of(odo, truth, robot, (0.0, end), &DRIFT_SPANS, &delays);
+        for (all, mine) in outside.iter_mut().zip(e.outside) {
+            all.extend(mine);
+        }
+        for (all, mine) in off.iter_mut().zip(e.off) {
+            for (a, m) in all.iter_mut().zip(mine) {
+                a.extend(m);
             }
         }
     }

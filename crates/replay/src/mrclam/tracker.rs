@@ -83,7 +83,7 @@ pub struct TrackerOutput {
 }
 
 /// How many past headings of each sector the drift bound starts from.
-const ANCHORS: usize = 4;
+const ANCHORS: usize = 16;
 
 /// A sector's heading at a past correction, for the drift bound: the true heading is now
 /// `theta` plus the heading change since, which the drift bounds. An unused anchor has
@@ -173,7 +173,7 @@ impl<'a> Robot<'a> {
                 .iter()
                 .map(|s| Anchor::only(s[2], Interval::ZERO))
                 .collect(),
-            anchor_next: 1,
+            anchor_next: 1 % ANCHORS,
             drift: cfg.heading_drift.then_some(bounds.heading_drift),
             turn: CommandedTurn::new(odometry),
             kept: vec![false; start.len()],
@@ -236,7 +236,7 @@ impl<'a> Robot<'a> {
             self.sectors[0] = hull;
             self.anchors.truncate(1);
             self.anchors[0] = Anchor::only(hull[2], self.delayed_now());
-            self.anchor_next = 1;
+            self.anchor_next = 1 % ANCHORS;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
             self.converged = Some((self.t, hull));
