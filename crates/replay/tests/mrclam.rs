@@ -1,6 +1,7 @@
 //! The MR.CLAM replay on the 80 s slice of Dataset 7 in `testdata/replay/mrclam/` (60 s of
 //! calibration, 20 s evaluated): containment of the truth, the EKF beside it, the truth kept
-//! from the estimators, and clear errors for malformed files.
+//! from the estimators, the heading drift bound narrowing the boxes, and clear errors for
+//! malformed files.
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::mrclam::{self, CALIBRATION_END, MrClamRun};
@@ -150,9 +151,22 @@ fn bounds_are_recorded_with_their_rule() {
         "robot_bearing_error",
         "velocity_error",
         "yaw_rate_error",
+        "heading_drift_hull_0.25s",
+        "heading_drift_hull_4s",
+        "heading_drift_delayed_0.25s",
+        "heading_drift_delayed_4s",
     ] {
         assert!(names.contains(&name), "{name} missing from {names:?}");
     }
+    let delayed = r
+        .replay
+        .bounds
+        .iter()
+        .find(|b| b.name == "heading_drift_delayed_4s");
+    assert!(
+        delayed.is_some_and(|b| b.rule.contains("delayed by") && b.rule.contains("at most 4 s")),
+        "{delayed:?}"
+    );
     for b in &r.replay.bounds {
         assert!(
             b.lo < b.hi && b.rule.contains("calibration segment 0..60 s"),
@@ -367,4 +381,37 @@ fn the_arena_start_holds_the_truth_before_and_after_convergence() {
         );
     }
     assert!(out.converged.iter().skip(1).all(|c| c.is_some()));
+}
+
+#[test]
+fn the_heading_drift_bound_narrows_the_boxes_and_keeps_the_truth() {
+    let opts = ReplayOptions {
+        cooperation: true,
+        max_outliers: MaxOutliers::Auto,
+        lag: None,
+    };
+    let with = mrclam::run(&slice(), &opts, &mut |_, _| {}).unwrap();
+    assert!(with.config.heading_drift, "on by default");
+    let cfg = mrclam::tracker::TrackerConfig {
+        heading_drift: false,
+        ..mrclam::config(&opts)
+    };
+    let without = mrclam::run_with(&slice(), &opts, cfg, &mut |_, _| {}).unwrap();
+    let (mut narrow, mut wide) = (0.0, 0.0);
+    for (a, b) in with.replay.robots.iter().zip(&without.replay.robots) {
+        assert_eq!(contained(a), a.points.len(), "{}", a.robot);
+        // On this slice every robot's box is 5-16 % narrower with the drift bound.
+        let (wa, wb) = (mean_width(a), mean_width(b));
+        assert!(
+            wa < wb,
+            "{}: {wa} m with the drift, {wb} m without",
+            a.robot
+        );
+        narrow += wa;
+        wide += wb;
+    }
+    assert!(
+        narrow < 0.95 * wide,
+        "{narrow} m with the drift, {wide} m without"
+    );
 }

@@ -322,3 +322,131 @@ impl HeadingDrift {
         if both.is_empty() { change } else { both }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mrclam::load::Pose;
+
+    /// One robot told to turn at +0.2 and −0.2 rad/s by turns, 2 s each, which it does
+    /// 0.3 s late, its heading also stepping up by 0.05 rad for the first second of every
+    /// two (from 0.025 s past the second, between the 0.05 s grid points): the change over any
+    /// span is the delayed commands' ± 0.05 rad exactly.
+    fn delayed_robot_with_steps() -> (Vec<Odometry>, Truth) {
+        let odometry = (0..=30)
+            .map(|k| Odometry {
+                t: 2.0 * k as f64,
+                v: 0.0,
+                w: if k % 2 == 0 { 0.2 } else { -0.2 },
+            })
+            .collect();
+        let heading = |t: f64| {
+            let step = if ((t - 0.025).floor() as i64).rem_euclid(2) == 0 {
+                0.05
+            } else {
+                0.0
+            };
+            // The commands' integral, 0.3 s late: a triangle wave of period 4 s.
+            let r = (t - 0.3).max(0.0).rem_euclid(4.0);
+            let turned = if r <= 2.0 {
+                0.2 * r
+            } else {
+                0.4 - 0.2 * (r - 2.0)
+            };
+            turned + step
+        };
+        let poses = (0..=6000)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                Pose {
+                    t,
+                    x: 0.0,
+                    y: 0.0,
+                    theta: wrap(heading(t)),
+                }
+            })
+            .collect();
+        (
+            odometry,
+            Truth {
+                robots: vec![poses],
+            },
+        )
+    }
+
+    #[test]
+    fn the_calibration_finds_the_delay_and_the_known_drift() {
+        let (odometry, truth) = delayed_robot_with_steps();
+        let d = calibrate_drift(&[&odometry], &truth.before(60.0), 60.0).unwrap();
+        assert!((d.delay - 0.3).abs() < 1e-9, "delay {}", d.delay);
+        for (span, b) in DRIFT_SPANS.iter().zip(&d.delayed.bounds) {
+            // The 1st and 99th percentiles of changes that are ±0.05 on a share of the spans
+            // well above 1 % (a quarter of the 0.25 s spans, all of the 1 s spans, and the
+            // hull with the shorter spans beyond).
+            assert!(
+                (b.lo + 0.05).abs() < 1e-9 && (b.hi - 0.05).abs() < 1e-9,
+                "{span} s: [{}, {}]",
+                b.lo,
+                b.hi
+            );
+        }
+        // Against the hull (both commands for a second after a change, then the command
+        // alone) the steps stay outside by 0.05 rad at most; the delay is inside the hull.
+        for b in &d.hull.bounds {
+            assert!(b.lo >= -0.05 - 1e-9 && b.hi <= 0.05 + 1e-9 && b.lo < -0.04 && b.hi > 0.04);
+        }
+    }
+
+    #[test]
+    fn a_span_longer_than_the_last_adds_the_drift_of_its_parts() {
+        let mut b = [ErrorBound {
+            lo: 0.0,
+            hi: 0.0,
+            mean: 0.0,
+            std: 0.0,
+            samples: 1,
+        }; DRIFT_SPANS.len()];
+        for (i, b) in b.iter_mut().enumerate() {
+            (b.lo, b.hi) = (-0.01 * (i + 1) as f64, 0.02 * (i + 1) as f64);
+        }
+        let s = SpanBounds { bounds: b };
+        let last = DRIFT_SPANS.len() - 1;
+        let of = |i: usize| Interval::new(b[i].lo, b[i].hi);
+        // Between two spans: the longer one's bound.
+        assert_eq!(s.over(0.1), of(0));
+        assert_eq!(s.over(0.3), of(1));
+        assert_eq!(s.over(DRIFT_SPANS[last]), of(last));
+        // 2.3 longest spans: two of them and the bound of the rest.
+        let age = 2.3 * DRIFT_SPANS[last];
+        let rest = DRIFT_SPANS.partition_point(|&t| t < 0.3 * DRIFT_SPANS[last]);
+        let want = Interval::point(2.0) * of(last) + of(rest);
+        assert!(want.is_subset(s.over(age)) && s.over(age).wid() < want.wid() + 1e-12);
+        // Longer spans never drift less.
+        let mut prev = Interval::ZERO;
+        for k in 1..400 {
+            let o = s.over(k as f64 * 0.1);
+            assert!(prev.is_subset(o), "{k}: {prev:?} then {o:?}");
+            prev = o;
+        }
+    }
+
+    #[test]
+    fn the_commanded_turn_is_the_integral_of_the_commands() {
+        let odometry =
+            [(0.0, 0.5), (1.0, -0.25), (3.0, 0.0)].map(|(t, w)| Odometry { t, v: 0.0, w });
+        let turn = CommandedTurn::new(&odometry);
+        for (t, want) in [
+            (-1.0, 0.0),
+            (0.5, 0.25),
+            (1.0, 0.5),
+            (2.0, 0.25),
+            (5.0, 0.0),
+        ] {
+            let got = turn.at(Interval::point(t));
+            assert!(got.contains(want) && got.wid() < 1e-12, "{t}: {got:?}");
+        }
+        // Across a command, both pieces.
+        let got = turn.at(Interval::new(0.9, 1.1));
+        assert!(got.contains(0.45) && got.contains(0.5) && got.contains(0.475));
+    }
+}

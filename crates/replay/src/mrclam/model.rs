@@ -223,3 +223,129 @@ impl Window {
         true
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mrclam::calibrate::{ErrorBound, command_hull};
+    use crate::mrclam::drift::{CommandedTurn, DRIFT_SPANS, SpanBounds};
+    use crate::mrclam::load::Odometry;
+
+    const DT: f64 = 1.0 / 64.0;
+    const DELAY: f64 = 0.3;
+    /// The true yaw rate is the command `DELAY` s late plus `WOBBLE·sin 2t`, whose integral
+    /// over any span is within ±`WOBBLE`: inside the bounds below, never at their edge.
+    const WOBBLE: f64 = 0.025;
+    const BOUND: f64 = 0.03;
+
+    /// The true heading change since 0 (the commands' integral to `t − DELAY`, exactly).
+    fn true_heading(odometry: &[Odometry], t: f64) -> f64 {
+        let until = t - DELAY;
+        let mut turned = 0.0;
+        for (i, o) in odometry.iter().enumerate() {
+            let end = odometry
+                .get(i + 1)
+                .map_or(f64::INFINITY, |n| n.t)
+                .min(until);
+            if end > o.t {
+                turned += o.w * (end - o.t);
+            }
+        }
+        turned + 0.5 * WOBBLE * (1.0 - (2.0 * t).cos())
+    }
+
+    /// A slot taken at 0 on a robot driving at 0.5 m/s with turns of ±0.3 rad/s by turns
+    /// every 0.75 s, transported for 10 s with (or without) the drift bound; also the true
+    /// heading change and displacement (in the frame at 0) at each step's end.
+    fn transported(drift: Option<&HeadingDrift>) -> Vec<(Slot, f64, [f64; 2])> {
+        let odometry: Vec<Odometry> = (0..20)
+            .map(|k| Odometry {
+                t: 0.75 * k as f64,
+                v: 0.5,
+                w: if k % 2 == 0 { 0.3 } else { -0.3 },
+            })
+            .collect();
+        let turn = CommandedTurn::new(&odometry);
+        // As the tracker does: the commands' integral at now minus the bound's delay.
+        let delay = drift.map_or(0.0, |d| d.delay);
+        let delayed = |t: f64| turn.at(Interval::point(t) - Interval::point(delay));
+        let mut slot = Slot::new(Interval::point(1.0), Interval::ZERO, [Interval::ZERO; 2]);
+        slot.since = Since::start(delayed(0.0));
+        let (mut truth_b, mut out) = ([0.0, 0.0], Vec::new());
+        for n in 0..640 {
+            let t = n as f64 * DT;
+            // The tracker's bounds: the hull of the last second's commands at the latest one.
+            let latest = odometry.partition_point(|o| o.t <= t) - 1;
+            let (_, w) = command_hull(&odometry, odometry[latest].t);
+            let hull = Interval::new(w[0], w[1]);
+            let motion = StepMotion {
+                v: Interval::new(0.49, 0.51),
+                w: hull + Interval::new(-BOUND, BOUND),
+                commanded: hull,
+            };
+            let dt = Interval::point(DT);
+            slot.transport(&motion, dt, drift.map(|d| (d, delayed(t + DT))));
+            // The true displacement, integrated finely (midpoint rule).
+            for k in 0..100 {
+                let s = t + (k as f64 + 0.5) * DT / 100.0;
+                let th = true_heading(&odometry, s);
+                truth_b[0] += 0.5 * th.cos() * DT / 100.0;
+                truth_b[1] += 0.5 * th.sin() * DT / 100.0;
+            }
+            out.push((slot, true_heading(&odometry, t + DT), truth_b));
+        }
+        out
+    }
+
+    #[test]
+    fn the_drift_narrows_the_transported_heading_change_and_keeps_the_truth() {
+        let bound = ErrorBound {
+            lo: -BOUND,
+            hi: BOUND,
+            mean: 0.0,
+            std: 0.0,
+            samples: 1,
+        };
+        let spans = SpanBounds {
+            bounds: [bound; DRIFT_SPANS.len()],
+        };
+        let drift = HeadingDrift {
+            hull: spans,
+            delayed: spans,
+            delay: DELAY,
+        };
+        let with = transported(Some(&drift));
+        let without = transported(None);
+        for ((s, gamma, b), (alone, _, _)) in with.iter().zip(&without) {
+            assert!(
+                s.gamma.contains(*gamma),
+                "{:?}: γ {:?} ∌ {gamma}",
+                s.since.age,
+                s.gamma
+            );
+            assert!(
+                s.b[0].contains(b[0]) && s.b[1].contains(b[1]),
+                "{:?} ∌ {b:?}",
+                s.b
+            );
+            assert!(alone.gamma.contains(*gamma));
+            assert!(s.gamma.is_subset(alone.gamma));
+        }
+        // After 10 s the per-step bound alone has grown γ by 0.06 rad/s and the commands'
+        // hull (0.6 rad/s wide); the drift keeps it within the delayed commands' integral
+        // and the drift of 10 s (two 4 s spans and a 2 s one: ± 0.09 rad).
+        let (s, _, _) = with.last().unwrap();
+        let (alone, _, _) = without.last().unwrap();
+        assert!(
+            s.gamma.wid() < drift.delayed.over(10.0).wid() + 1e-9,
+            "γ {:?}",
+            s.gamma
+        );
+        assert!(
+            alone.gamma.wid() > 10.0 * s.gamma.wid(),
+            "alone {:?}",
+            alone.gamma
+        );
+        assert!(s.b[1].wid() < alone.b[1].wid());
+    }
+}
