@@ -5,7 +5,8 @@
 //! on each side by [`MARGIN`] times its width (zero: what stays outside is for the relaxed
 //! intersection). The motion model's errors are taken
 //! against the hull of the commands of the last [`LAG`] seconds (the robots follow a new
-//! command with a lag); the EKF's Gaussian noise is the mean and standard deviation of the
+//! command with a lag), and the heading drift over spans against the integrated commands
+//! ([`super::drift`]); the EKF's Gaussian noise is the mean and standard deviation of the
 //! errors between their 0.5th and 99.5th percentiles.
 
 use super::drift::{DRIFT_SPANS, HeadingDrift, calibrate_drift};

@@ -22,7 +22,9 @@ use super::load::{Odometry, Truth};
 use super::truth::wrap;
 use setloc_interval::Interval;
 
-/// The spans (s) the drift is calibrated over, increasing.
+/// The spans (s) the drift is calibrated over, increasing. None longer than 4 s: the
+/// calibration segment holds too few independent longer spans for their percentiles to
+/// hold later; a longer span is composed of these.
 pub const DRIFT_SPANS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
 /// The grid (s) on which the truth's heading is sampled and the spans start: a divisor of
 /// every span.

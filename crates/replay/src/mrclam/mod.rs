@@ -1,7 +1,8 @@
 //! Replay of a UTIAS MR.CLAM dataset (five ground robots, range-bearing to 15 landmarks and
 //! to each other, commanded odometry, Vicon truth): loader ([`load`]), bounds from the
-//! calibration segment ([`calibrate`]), the range-bearing model on the engine ([`model`]),
-//! the guaranteed tracker ([`tracker`]) and the EKF beside it ([`ekf`]).
+//! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`]), the
+//! range-bearing model on the engine ([`model`]), the guaranteed tracker ([`tracker`]) and
+//! the EKF beside it ([`ekf`]).
 //!
 //! The estimators see only [`load::Sensors`] and the [`calibrate::Bounds`]; the truth
 //! ([`load::Truth`]) goes to the calibration, which reads it only before

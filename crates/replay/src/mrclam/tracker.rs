@@ -2,9 +2,12 @@
 //! propagated with its odometry (bounded errors) between measurements and contracted, at
 //! each measurement, by the relaxed intersection of its last measurements ([`Window`]).
 //!
-//! Soundness rests on two stated assumptions: (1) the true forward speed and yaw rate lie in
-//! the hull of the commands of the last [`LAG`](super::calibrate::LAG) s widened by the calibrated rate bounds; (2)
-//! in every window of a robot's last `m` measurements at most `q` break their error bounds.
+//! Soundness rests on three stated assumptions: (1) the true forward speed and yaw rate lie
+//! in the hull of the commands of the last [`LAG`](super::calibrate::LAG) s widened by the
+//! calibrated rate bounds; (2) over any span the true heading change lies within the
+//! calibrated drift of both integrated references ([`super::drift`];
+//! [`TrackerConfig::heading_drift`]); (3) in every window of a robot's last `m` measurements
+//! at most `q` break their error bounds.
 //! The box is then a guaranteed enclosure; when a window has no pose left satisfying all but
 //! `q` (an assumption is broken), the correction is skipped and counted, and the propagated
 //! box goes on.
@@ -82,7 +85,9 @@ pub struct TrackerOutput {
     pub start: [Interval; POSE],
 }
 
-/// How many past headings of each sector the drift bound starts from.
+/// How many past headings of each sector the drift bound starts from (its last corrections'):
+/// the drift grows slower than the per-step bound, so an older, wider heading may still give
+/// the narrower bound now.
 const ANCHORS: usize = 16;
 
 /// A sector's heading at a past correction, for the drift bound: the true heading is now
