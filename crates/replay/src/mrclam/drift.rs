@@ -119,8 +119,8 @@ impl<'a> CommandedTurn<'a> {
 
     /// The integral up to any instant in `t`.
     pub fn at(&self, t: Interval) -> Interval {
-        // The integral is continuous and linear between commands: the linear pieces of both
-        // ends, each evaluated over all of `t`, enclose it wherever the cut falls.
+        // The integral is continuous and linear between commands: the linear pieces that
+        // `t` meets, each evaluated over all of `t`, enclose it wherever the cuts fall.
         let piece = |i: usize| match i {
             0 => Interval::ZERO,
             i => {
@@ -130,11 +130,7 @@ impl<'a> CommandedTurn<'a> {
         };
         let a = self.odometry.partition_point(|o| o.t <= t.inf());
         let b = self.odometry.partition_point(|o| o.t <= t.sup());
-        if a == b {
-            piece(a)
-        } else {
-            piece(a) | piece(b)
-        }
+        (a + 1..=b).fold(piece(a), |acc, i| acc | piece(i))
     }
 }
 
