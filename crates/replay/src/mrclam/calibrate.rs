@@ -5,9 +5,11 @@
 //! on each side by [`MARGIN`] times its width (zero: what stays outside is for the relaxed
 //! intersection). The motion model's errors are taken
 //! against the hull of the commands of the last [`LAG`] seconds (the robots follow a new
-//! command with a lag); the EKF's Gaussian noise is the mean and standard deviation of the
+//! command with a lag), and the heading drift over spans against the integrated commands
+//! ([`super::drift`]); the EKF's Gaussian noise is the mean and standard deviation of the
 //! errors between their 0.5th and 99.5th percentiles.
 
+use super::drift::{DRIFT_SPANS, HeadingDrift, calibrate_drift};
 use super::load::{Measurement, Odometry, Sensors, Target, Truth};
 use super::truth::wrap;
 use crate::BoundRecord;
@@ -57,6 +59,8 @@ pub struct Bounds {
     pub velocity: ErrorBound,
     /// True yaw rate minus the hull of the recent commands (rad/s).
     pub yaw_rate: ErrorBound,
+    /// True heading change over a span against the integrated commands (rad).
+    pub heading_drift: HeadingDrift,
     /// Standard deviation of the true forward velocity minus the current command (m/s), for
     /// the EKF.
     pub velocity_std: f64,
@@ -99,7 +103,48 @@ impl Bounds {
             hi: b.hi,
             rule: rule(&pre, b),
         })
+        .chain(self.drift_records(&rule))
         .collect()
+    }
+}
+
+impl Bounds {
+    /// The heading drift bounds as records, each span against both references.
+    fn drift_records(&self, rule: &dyn Fn(&str, &ErrorBound) -> String) -> Vec<BoundRecord> {
+        let d = &self.heading_drift;
+        let refs = [
+            (
+                "hull",
+                &d.hull,
+                format!("the commands' hull of the last {LAG} s integrated over the span"),
+            ),
+            (
+                "delayed",
+                &d.delayed,
+                format!(
+                    "the commands delayed by {:.1} s (of 0, 0.1, ..., {LAG} s the one with the narrowest bounds) integrated over the span",
+                    d.delay
+                ),
+            ),
+        ];
+        refs.iter()
+            .flat_map(|(name, spans, against)| {
+                DRIFT_SPANS
+                    .iter()
+                    .zip(&spans.bounds)
+                    .map(move |(span, b)| BoundRecord {
+                        name: format!("heading_drift_{name}_{span}s"),
+                        lo: b.lo,
+                        hi: b.hi,
+                        rule: rule(
+                            &format!(
+                                "true heading change over any span of at most {span} s against {against}: hull with the shorter spans and 0 of the "
+                            ),
+                            b,
+                        ),
+                    })
+            })
+            .collect()
     }
 }
 
@@ -135,7 +180,7 @@ fn quantile(v: &[f64], q: f64) -> f64 {
     }
 }
 
-fn bound(
+pub(super) fn bound(
     mut errors: Vec<f64>,
     end: f64,
     what: &'static str,
@@ -272,6 +317,15 @@ pub fn calibrate(sensors: &Sensors, truth: &Truth, end: f64) -> Result<Bounds, C
         robot_bearing: bound(rb, end, "robot-to-robot measurement")?,
         velocity: bound(ev, end, "ground-truth motion")?,
         yaw_rate: bound(ew, end, "ground-truth motion")?,
+        heading_drift: calibrate_drift(
+            &sensors
+                .robots
+                .iter()
+                .map(|r| r.odometry.as_slice())
+                .collect::<Vec<_>>(),
+            truth,
+            end,
+        )?,
         velocity_std: std(&dv),
         yaw_rate_std: std(&dw),
         calibration_end: end,

@@ -1,13 +1,15 @@
 //! Replay of a UTIAS MR.CLAM dataset (five ground robots, range-bearing to 15 landmarks and
 //! to each other, commanded odometry, Vicon truth): loader ([`load`]), bounds from the
-//! calibration segment ([`calibrate`]), the range-bearing model on the engine ([`model`]),
-//! the guaranteed tracker ([`tracker`]) and the EKF beside it ([`ekf`]).
+//! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`]), the
+//! range-bearing model on the engine ([`model`]), the guaranteed tracker ([`tracker`]) and
+//! the EKF beside it ([`ekf`]).
 //!
 //! The estimators see only [`load::Sensors`] and the [`calibrate::Bounds`]; the truth
 //! ([`load::Truth`]) goes to the calibration, which reads it only before
 //! [`CALIBRATION_END`], and to the evaluation. See `docs/replay-mrclam.md`.
 
 pub mod calibrate;
+pub mod drift;
 pub mod ekf;
 pub mod load;
 pub mod model;
@@ -64,6 +66,7 @@ pub fn config(opts: &ReplayOptions) -> TrackerConfig {
         cooperation: opts.cooperation,
         arena_margin: ARENA_MARGIN,
         sectors: HEADING_SECTORS,
+        heading_drift: true,
     }
 }
 
@@ -88,6 +91,17 @@ pub fn run(
     opts: &ReplayOptions,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<MrClamRun, ReplayError> {
+    run_with(dir, opts, config(opts), progress)
+}
+
+/// [`run`] with the tracker's configuration `cfg` instead of [`config`]`(opts)` (the
+/// cooperation of the EKF follows `cfg`).
+pub fn run_with(
+    dir: &Path,
+    opts: &ReplayOptions,
+    cfg: TrackerConfig,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<MrClamRun, ReplayError> {
     let rec = load::load(dir)?;
     let bounds = calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END)
         .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
@@ -104,7 +118,6 @@ pub fn run(
             dir.display()
         )));
     }
-    let cfg = config(opts);
     let eval = instants(end);
     let tracked = tracker::track(&rec.sensors, &bounds, &cfg, &eval, progress);
     // The EKF starts from the tracker's first single box (or, if the sectors never merged,

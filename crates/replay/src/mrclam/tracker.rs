@@ -2,9 +2,12 @@
 //! propagated with its odometry (bounded errors) between measurements and contracted, at
 //! each measurement, by the relaxed intersection of its last measurements ([`Window`]).
 //!
-//! Soundness rests on two stated assumptions: (1) the true forward speed and yaw rate lie in
-//! the hull of the commands of the last [`LAG`](super::calibrate::LAG) s widened by the calibrated rate bounds; (2)
-//! in every window of a robot's last `m` measurements at most `q` break their error bounds.
+//! Soundness rests on three stated assumptions: (1) the true forward speed and yaw rate lie
+//! in the hull of the commands of the last [`LAG`](super::calibrate::LAG) s widened by the
+//! calibrated rate bounds; (2) over any span the true heading change lies within the
+//! calibrated drift of both integrated references ([`super::drift`];
+//! [`TrackerConfig::heading_drift`]); (3) in every window of a robot's last `m` measurements
+//! at most `q` break their error bounds.
 //! The box is then a guaranteed enclosure; when a window has no pose left satisfying all but
 //! `q` (an assumption is broken), the correction is skipped and counted, and the propagated
 //! box goes on.
@@ -17,8 +20,9 @@
 //! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
+use super::drift::{CommandedTurn, HeadingDrift, Since};
 use super::load::{Odometry, Sensors, Target};
-use super::model::{POSE, Slot, Window};
+use super::model::{POSE, Slot, StepMotion, Window};
 use setloc_interval::Interval;
 use std::time::Instant;
 
@@ -43,6 +47,9 @@ pub struct TrackerConfig {
     pub arena_margin: f64,
     /// Heading sectors the unknown initial heading is cut into.
     pub sectors: usize,
+    /// Bound the heading change over a span by the calibrated drift as well as by the
+    /// per-step rate bound (both assumptions; see [`super::drift`]).
+    pub heading_drift: bool,
 }
 
 /// One robot's box at one evaluation instant.
@@ -78,11 +85,40 @@ pub struct TrackerOutput {
     pub start: [Interval; POSE],
 }
 
-/// The motion bounds in force after one command: speed and yaw rate intervals.
+/// How many past headings of each sector the drift bound starts from (its last corrections'):
+/// the drift grows slower than the per-step bound, so an older, wider heading may still give
+/// the narrower bound now.
+const ANCHORS: usize = 16;
+
+/// A sector's heading at a past correction, for the drift bound: the true heading is now
+/// `theta` plus the heading change since, which the drift bounds. An unused anchor has
+/// `theta = ℝ`.
 #[derive(Clone, Copy, Debug)]
-struct Motion {
-    v: Interval,
-    w: Interval,
+struct Anchor {
+    theta: Interval,
+    since: Since,
+}
+
+impl Anchor {
+    const UNUSED: Anchor = Anchor {
+        theta: Interval::ENTIRE,
+        since: Since::start(Interval::ZERO),
+    };
+
+    fn at(theta: Interval, delayed_now: Interval) -> Anchor {
+        Anchor {
+            theta,
+            since: Since::start(delayed_now),
+        }
+    }
+
+    /// Only `at(theta, delayed_now)`: the others start from another representation of the
+    /// heading (whole turns apart).
+    fn only(theta: Interval, delayed_now: Interval) -> [Anchor; ANCHORS] {
+        let mut a = [Anchor::UNUSED; ANCHORS];
+        a[0] = Anchor::at(theta, delayed_now);
+        a
+    }
 }
 
 /// One robot's tracking state.
@@ -91,14 +127,20 @@ struct Robot<'a> {
     pose: [Interval; POSE],
     /// The domain: a union of boxes (one while converged).
     sectors: Vec<[Interval; POSE]>,
+    /// Per sector, its headings at its last corrections (a ring, `anchor_next` the oldest).
+    anchors: Vec<[Anchor; ANCHORS]>,
+    anchor_next: usize,
+    drift: Option<HeadingDrift>,
+    /// The commanded yaw rate integrated, for the drift's delayed reference.
+    turn: CommandedTurn<'a>,
     /// Scratch: which sectors the last correction kept.
     kept: Vec<bool>,
     converged: Option<(f64, [Interval; POSE])>,
     t: f64,
     odometry: &'a [Odometry],
     /// `motion[i]`: the bounds while command `i` is the latest; `before`: before the first.
-    motion: Vec<Motion>,
-    before: Motion,
+    motion: Vec<StepMotion>,
+    before: StepMotion,
     next: usize,
     slots: Vec<Slot>,
     oldest: usize,
@@ -122,23 +164,32 @@ impl<'a> Robot<'a> {
             .iter()
             .map(|o| {
                 let (v, w) = command_hull(odometry, o.t);
-                Motion {
+                StepMotion {
                     v: widen(v, &bounds.velocity),
                     w: widen(w, &bounds.yaw_rate),
+                    commanded: Interval::new(w[0], w[1]),
                 }
             })
             .collect();
         let mut rob = Robot {
             pose: start[0],
             sectors: start.to_vec(),
+            anchors: start
+                .iter()
+                .map(|s| Anchor::only(s[2], Interval::ZERO))
+                .collect(),
+            anchor_next: 1 % ANCHORS,
+            drift: cfg.heading_drift.then_some(bounds.heading_drift),
+            turn: CommandedTurn::new(odometry),
             kept: vec![false; start.len()],
             converged: None,
             t: 0.0,
             odometry,
             motion,
-            before: Motion {
+            before: StepMotion {
                 v: widen([0.0, 0.0], &bounds.velocity),
                 w: widen([0.0, 0.0], &bounds.yaw_rate),
+                commanded: Interval::ZERO,
             },
             next: odometry.partition_point(|o| o.t <= 0.0),
             slots: vec![Slot::VACANT; cfg.window],
@@ -147,8 +198,22 @@ impl<'a> Robot<'a> {
             seconds: 0.0,
             stats: CorrectionStats::default(),
         };
+        let now = rob.delayed_now();
+        for a in &mut rob.anchors {
+            a[0] = Anchor::at(a[0].theta, now);
+        }
         rob.merge();
         rob
+    }
+
+    /// The delayed commands' integral now (zero without the drift bound: unused).
+    fn delayed_now(&self) -> Interval {
+        match &self.drift {
+            Some(d) => self
+                .turn
+                .at(Interval::point(self.t) - Interval::point(d.delay)),
+            None => Interval::ZERO,
+        }
     }
 
     /// Updates the hull and, if the sectors' headings fit in [`MERGE_BELOW`], merges them.
@@ -158,10 +223,13 @@ impl<'a> Robot<'a> {
         let turn = Interval::PI * Interval::point(2.0);
         let reference = self.sectors[0][2].mid();
         let mut hull = self.sectors[0];
-        for s in &mut self.sectors[1..] {
+        for (s, a) in self.sectors[1..].iter_mut().zip(&mut self.anchors[1..]) {
             let k = ((s[2].mid() - reference) / turn.mid()).round();
             if k != 0.0 {
                 s[2] -= Interval::point(k) * turn;
+                for a in a {
+                    a.theta -= Interval::point(k) * turn;
+                }
             }
             for d in 0..POSE {
                 hull[d] = hull[d] | s[d];
@@ -171,6 +239,9 @@ impl<'a> Robot<'a> {
         if self.sectors.len() > 1 && hull[2].wid() <= MERGE_BELOW {
             self.sectors.truncate(1);
             self.sectors[0] = hull;
+            self.anchors.truncate(1);
+            self.anchors[0] = Anchor::only(hull[2], self.delayed_now());
+            self.anchor_next = 1 % ANCHORS;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
             self.converged = Some((self.t, hull));
@@ -203,17 +274,31 @@ impl<'a> Robot<'a> {
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
                 let step = m.v * dt;
-                for [x, y, th] in &mut self.sectors {
-                    let next = *th + m.w * dt;
+                self.t = end;
+                let delayed_now = self.delayed_now();
+                for ([x, y, th], a) in self.sectors.iter_mut().zip(&mut self.anchors) {
+                    let mut next = *th + m.w * dt;
                     let during = *th | next;
                     *x += step * during.cos();
                     *y += step * during.sin();
+                    if let Some(d) = &self.drift {
+                        for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
+                            a.since.step(m.commanded, dt);
+                            // Now = then + the change since, which the drift narrows.
+                            let change = d.narrow(next - a.theta, &a.since, delayed_now);
+                            next = next & (a.theta + change);
+                        }
+                    }
                     *th = keep_one_turn(next);
+                    if *th != next {
+                        // Cut to one turn: the anchors' unwrapped headings no longer match.
+                        *a = Anchor::only(*th, delayed_now);
+                    }
                 }
+                let drift = self.drift.as_ref().map(|d| (d, delayed_now));
                 for s in &mut self.slots {
-                    s.transport(m.v, m.w, dt);
+                    s.transport(&m, dt, drift);
                 }
-                self.t = end;
                 self.update_hull();
             }
             if self.odometry.get(self.next).is_some_and(|o| o.t <= self.t) {
@@ -223,7 +308,8 @@ impl<'a> Robot<'a> {
     }
 
     /// Adds `slot` to the window (replacing the oldest) and contracts the pose.
-    fn correct(&mut self, slot: Slot) {
+    fn correct(&mut self, mut slot: Slot) {
+        slot.since = Since::start(self.delayed_now());
         self.slots[self.oldest] = slot;
         self.oldest = (self.oldest + 1) % self.slots.len();
         self.stats.corrections += 1;
@@ -237,8 +323,19 @@ impl<'a> Robot<'a> {
             self.stats.inconsistent += 1;
             return;
         }
+        // The contracted heading starts a new drift bound, replacing the oldest.
+        let now = self.delayed_now();
+        for (s, a) in self.sectors.iter().zip(&mut self.anchors) {
+            a[self.anchor_next] = Anchor::at(s[2], now);
+        }
+        self.anchor_next = (self.anchor_next + 1) % ANCHORS;
         let mut i = 0;
         self.sectors.retain(|_| {
+            i += 1;
+            self.kept[i - 1]
+        });
+        let mut i = 0;
+        self.anchors.retain(|_| {
             i += 1;
             self.kept[i - 1]
         });

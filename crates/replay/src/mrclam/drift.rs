@@ -1,0 +1,450 @@
+//! The heading drift over a span: how far the true heading change over any `T` seconds lies
+//! from what the commands say over it, calibrated for a few spans `T`, against two
+//! references:
+//! * **hull**: the tracker's per-step command hull ([`command_hull`]) integrated over the
+//!   span with zero rate error — the error is the distance outside that interval;
+//! * **delayed**: the commanded yaw rate, delayed by [`HeadingDrift::delay`], integrated over
+//!   the span (a number) — the error is the difference.
+//!
+//! The per-step yaw-rate bound, applied at every step, makes the heading grow linearly with
+//! time at its worst case, and so does the width of the integrated hull (the hull of the last
+//! second's commands is wide whenever they change); over seconds the true heading follows
+//! the delayed commands within a few tenths of a radian.
+//!
+//! **Assumption** (the rule of [`calibrate_drift`]): over any span of at most
+//! [`DRIFT_SPANS`]`[i]` seconds the true heading change lies in each reference plus its
+//! bound `[i]`. A span longer than the last is cut into consecutive spans, whose drifts add
+//! ([`SpanBounds::over`]). The tracker intersects both with the per-step bound: each is an
+//! enclosure of the same true heading change.
+
+use super::calibrate::{CalibrationError, ErrorBound, LAG, bound, command_hull};
+use super::load::{Odometry, Truth};
+use super::truth::wrap;
+use setloc_interval::Interval;
+
+/// The spans (s) the drift is calibrated over, increasing. None longer than 4 s: the
+/// calibration segment holds too few independent longer spans for their percentiles to
+/// hold later; a longer span is composed of these.
+pub const DRIFT_SPANS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
+/// The grid (s) on which the truth's heading is sampled and the spans start: a divisor of
+/// every span.
+const GRID: f64 = 0.05;
+/// The candidate delays of the commands are the multiples of this (s) up to [`LAG`].
+const DELAY_STEP: f64 = 0.1;
+/// Added to a span's remainder before looking its bound up, far above the rounding error of
+/// the subtraction (an ulp of 10⁴ s is 2·10⁻¹²), so that the bound is that of a span at least
+/// as long.
+const REMAINDER_SLACK: f64 = 1e-9;
+
+/// One bound per span of [`DRIFT_SPANS`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpanBounds {
+    /// `bounds[i]`: the drift over any span of at most `DRIFT_SPANS[i]` s (rad). The hull of
+    /// the percentile intervals of the spans up to it, and of 0: it grows with the span.
+    pub bounds: [ErrorBound; DRIFT_SPANS.len()],
+}
+
+impl SpanBounds {
+    /// The drift over a span of at most `age` seconds: the bound of the shortest calibrated
+    /// span at least as long; beyond the longest, `n` longest spans and the rest.
+    pub fn over(&self, age: f64) -> Interval {
+        let last = DRIFT_SPANS.len() - 1;
+        let of = |i: usize| Interval::new(self.bounds[i].lo, self.bounds[i].hi);
+        if age <= DRIFT_SPANS[last] {
+            return of(DRIFT_SPANS.partition_point(|&t| t < age));
+        }
+        let n = (age / DRIFT_SPANS[last]).floor();
+        let rest = (age - n * DRIFT_SPANS[last]).max(0.0) + REMAINDER_SLACK;
+        let i = DRIFT_SPANS.partition_point(|&t| t < rest).min(last);
+        Interval::point(n) * of(last) + of(i)
+    }
+
+    /// The percentile intervals of `errors[i]` (the spans' errors), hulled as the rule says.
+    fn from_errors(errors: Vec<Vec<f64>>, end: f64) -> Result<SpanBounds, CalibrationError> {
+        let mut bounds = Vec::with_capacity(DRIFT_SPANS.len());
+        let (mut lo, mut hi) = (0.0f64, 0.0f64);
+        for e in errors {
+            let mut b = bound(e, end, "ground-truth motion over the drift spans")?;
+            // The bound of the spans of at most T covers the shorter spans' bounds too.
+            lo = lo.min(b.lo);
+            hi = hi.max(b.hi);
+            (b.lo, b.hi) = (lo, hi);
+            bounds.push(b);
+        }
+        Ok(SpanBounds {
+            bounds: bounds.try_into().expect("one bound per span"),
+        })
+    }
+
+    fn total_width(&self) -> f64 {
+        self.bounds.iter().map(|b| b.hi - b.lo).sum()
+    }
+}
+
+/// The calibrated drift bounds against both references.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HeadingDrift {
+    /// Against the command hull integrated over the span.
+    pub hull: SpanBounds,
+    /// Against the commands delayed by `delay` integrated over the span.
+    pub delayed: SpanBounds,
+    /// The commands' delay (s): of the multiples of 0.1 s up to the command lag, the one
+    /// whose `delayed` bounds are the narrowest (sum of the widths) on the calibration segment.
+    pub delay: f64,
+}
+
+/// The commanded yaw rate integrated from the first command (zero before it), in
+/// outward-rounded interval arithmetic.
+#[derive(Clone, Debug)]
+pub struct CommandedTurn<'a> {
+    odometry: &'a [Odometry],
+    /// `prefix[i]`: the integral up to command `i`.
+    prefix: Vec<Interval>,
+}
+
+impl<'a> CommandedTurn<'a> {
+    /// The prefix integrals of `odometry`.
+    pub fn new(odometry: &'a [Odometry]) -> Self {
+        let mut prefix = Vec::with_capacity(odometry.len());
+        let mut acc = Interval::ZERO;
+        for (i, o) in odometry.iter().enumerate() {
+            if i > 0 {
+                let prev = &odometry[i - 1];
+                acc += Interval::point(prev.w) * (Interval::point(o.t) - Interval::point(prev.t));
+            }
+            prefix.push(acc);
+        }
+        CommandedTurn { odometry, prefix }
+    }
+
+    /// The integral up to any instant in `t`.
+    pub fn at(&self, t: Interval) -> Interval {
+        // The integral is continuous and linear between commands: the linear pieces that
+        // `t` meets, each evaluated over all of `t`, enclose it wherever the cuts fall.
+        let piece = |i: usize| match i {
+            0 => Interval::ZERO,
+            i => {
+                let o = &self.odometry[i - 1];
+                self.prefix[i - 1] + Interval::point(o.w) * (t - Interval::point(o.t))
+            }
+        };
+        let a = self.odometry.partition_point(|o| o.t <= t.inf());
+        let b = self.odometry.partition_point(|o| o.t <= t.sup());
+        (a + 1..=b).fold(piece(a), |acc, i| acc | piece(i))
+    }
+}
+
+/// `∫₀^{GRID·j} hull(s) ds` for `j = 0..n`, with `hull(s)` the yaw-rate hull (no error) the
+/// tracker uses at `s`: [`command_hull`] of the latest command, zero before the first.
+fn hull_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
+    let hulls: Vec<[f64; 2]> = odometry
+        .iter()
+        .map(|o| command_hull(odometry, o.t).1)
+        .collect();
+    let mut next = odometry.partition_point(|o| o.t <= 0.0);
+    let (mut acc, mut s) = ([0.0, 0.0], 0.0);
+    let mut out = Vec::with_capacity(n);
+    out.push(acc);
+    for j in 1..n {
+        let target = j as f64 * GRID;
+        while s < target {
+            let h = if next == 0 {
+                [0.0, 0.0]
+            } else {
+                hulls[next - 1]
+            };
+            let until = odometry.get(next).map_or(target, |o| o.t.min(target));
+            acc = [acc[0] + h[0] * (until - s), acc[1] + h[1] * (until - s)];
+            s = until;
+            if odometry.get(next).is_some_and(|o| o.t <= s) {
+                next += 1;
+            }
+        }
+        out.push(acc);
+    }
+    out
+}
+
+/// The errors of one robot's spans: `outside[k]`, the truth's heading change over each span
+/// of `spans[k]` s starting on the 0.05 s grid in `[from, to − spans[k]]`, outside the
+/// integrated command hull; `off[d][k]`, the same change minus the commands delayed by
+/// `delays[d]` integrated over the span. `truth` is read only before `to`.
+pub struct SpanErrors {
+    /// Per span, the distance outside the integrated hull (rad).
+    pub outside: Vec<Vec<f64>>,
+    /// Per delay and span, the difference from the integrated delayed commands (rad).
+    pub off: Vec<Vec<Vec<f64>>>,
+}
+
+impl SpanErrors {
+    /// The errors of `robot` (its commands `odometry`) over `[from, to]`.
+    pub fn of(
+        odometry: &[Odometry],
+        truth: &Truth,
+        robot: usize,
+        (from, to): (f64, f64),
+        spans: &[f64],
+        delays: &[f64],
+    ) -> SpanErrors {
+        let n = (to / GRID).floor() as usize;
+        let first = (from / GRID).ceil() as usize;
+        let hull = hull_turn(odometry, n);
+        let turn = CommandedTurn::new(odometry);
+        let delayed: Vec<Vec<f64>> = delays
+            .iter()
+            .map(|d| {
+                (0..n)
+                    .map(|j| turn.at(Interval::point(j as f64 * GRID - d)).mid())
+                    .collect()
+            })
+            .collect();
+        // The truth's heading on the grid, unwrapped (it turns far less than π per step),
+        // over the grid points where it is known (a contiguous run).
+        let mut prev: Option<(f64, f64)> = None;
+        let heading: Vec<Option<f64>> = (0..n)
+            .map(|j| {
+                truth.at(robot, j as f64 * GRID).map(|p| {
+                    let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
+                    prev = Some((p.theta, u));
+                    u
+                })
+            })
+            .collect();
+        let mut outside = vec![Vec::new(); spans.len()];
+        let mut off = vec![vec![Vec::new(); spans.len()]; delays.len()];
+        for (k, &span) in spans.iter().enumerate() {
+            let steps = (span / GRID).round() as usize;
+            for j in first..n.saturating_sub(steps) {
+                let (Some(a), Some(b)) = (heading[j], heading[j + steps]) else {
+                    continue;
+                };
+                let change = b - a;
+                let (lo, hi) = (
+                    hull[j + steps][0] - hull[j][0],
+                    hull[j + steps][1] - hull[j][1],
+                );
+                outside[k].push((change - hi).max(0.0) + (change - lo).min(0.0));
+                for (d, p) in delayed.iter().enumerate() {
+                    off[d][k].push(change - (p[j + steps] - p[j]));
+                }
+            }
+        }
+        SpanErrors { outside, off }
+    }
+}
+
+/// The candidate delays of the commands: 0, 0.1, ..., [`LAG`] s.
+pub fn candidate_delays() -> Vec<f64> {
+    let n = (LAG / DELAY_STEP).round() as usize;
+    (0..=n).map(|k| k as f64 * DELAY_STEP).collect()
+}
+
+/// The drift bounds from the segment `0..end` (`truth` already cut to it), per robot pooled:
+/// for each span `T` of [`DRIFT_SPANS`] and each start `t` on a 0.05 s grid, the truth's
+/// heading change over `[t, t + T]` outside the integrated command hull, and its difference
+/// from the integrated delayed commands ([`SpanErrors`]); the 1st..99th percentile of these
+/// per `T`, then the hull with the shorter spans' bounds and with 0.
+pub fn calibrate_drift(
+    odometry: &[&[Odometry]],
+    truth: &Truth,
+    end: f64,
+) -> Result<HeadingDrift, CalibrationError> {
+    let delays = candidate_delays();
+    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
+    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); DRIFT_SPANS.len()]; delays.len()];
+    for (robot, odo) in odometry.iter().enumerate() {
+        let e = SpanErrors::of(odo, truth, robot, (0.0, end), &DRIFT_SPANS, &delays);
+        for (all, mine) in outside.iter_mut().zip(e.outside) {
+            all.extend(mine);
+        }
+        for (all, mine) in off.iter_mut().zip(e.off) {
+            for (a, m) in all.iter_mut().zip(mine) {
+                a.extend(m);
+            }
+        }
+    }
+    let mut best: Option<(f64, SpanBounds)> = None;
+    for (d, errors) in delays.iter().zip(off) {
+        let b = SpanBounds::from_errors(errors, end)?;
+        if best.is_none_or(|(_, o)| b.total_width() < o.total_width()) {
+            best = Some((*d, b));
+        }
+    }
+    let (delay, delayed) = best.expect("at least the zero delay");
+    Ok(HeadingDrift {
+        hull: SpanBounds::from_errors(outside, end)?,
+        delayed,
+        delay,
+    })
+}
+
+/// What the commands said since an instant, accumulated by the tracker step by step: the
+/// start of a span whose heading change the drift bounds.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Since {
+    /// The command hull integrated since the instant (no rate error).
+    pub commanded: Interval,
+    /// The delayed commands' integral ([`CommandedTurn::at`]) at the instant minus the delay.
+    pub delayed_from: Interval,
+    /// Time since the instant (s).
+    pub age: Interval,
+}
+
+impl Since {
+    /// A span starting now, where the delayed commands' integral is `delayed_now`.
+    pub const fn start(delayed_now: Interval) -> Since {
+        Since {
+            commanded: Interval::ZERO,
+            delayed_from: delayed_now,
+            age: Interval::ZERO,
+        }
+    }
+
+    /// One more step of `dt` s with the command hull `commanded` (rad/s).
+    pub fn step(&mut self, commanded: Interval, dt: Interval) {
+        self.commanded += commanded * dt;
+        self.age += dt;
+    }
+}
+
+impl HeadingDrift {
+    /// `change`, an enclosure of the true heading change over the span from `since` to now,
+    /// narrowed by both drift bounds (`delayed_now`: the delayed commands' integral now).
+    /// Each encloses the same change, so the intersection does; if it is empty an assumption
+    /// is broken, and `change` is kept.
+    pub fn narrow(&self, change: Interval, since: &Since, delayed_now: Interval) -> Interval {
+        let age = since.age.sup();
+        let by_hull = since.commanded + self.hull.over(age);
+        let by_delayed = (delayed_now - since.delayed_from) + self.delayed.over(age);
+        let both = change & by_hull & by_delayed;
+        if both.is_empty() { change } else { both }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mrclam::load::Pose;
+
+    /// One robot told to turn at +0.2 and −0.2 rad/s by turns, 2 s each, which it does
+    /// 0.3 s late, its heading also stepping up by 0.05 rad for the first second of every
+    /// two (from 0.025 s past the second, between the 0.05 s grid points): the change over any
+    /// span is the delayed commands' ± 0.05 rad exactly.
+    fn delayed_robot_with_steps() -> (Vec<Odometry>, Truth) {
+        let odometry = (0..=30)
+            .map(|k| Odometry {
+                t: 2.0 * k as f64,
+                v: 0.0,
+                w: if k % 2 == 0 { 0.2 } else { -0.2 },
+            })
+            .collect();
+        let heading = |t: f64| {
+            let step = if ((t - 0.025).floor() as i64).rem_euclid(2) == 0 {
+                0.05
+            } else {
+                0.0
+            };
+            // The commands' integral, 0.3 s late: a triangle wave of period 4 s.
+            let r = (t - 0.3).max(0.0).rem_euclid(4.0);
+            let turned = if r <= 2.0 {
+                0.2 * r
+            } else {
+                0.4 - 0.2 * (r - 2.0)
+            };
+            turned + step
+        };
+        let poses = (0..=6000)
+            .map(|k| {
+                let t = k as f64 * 0.01;
+                Pose {
+                    t,
+                    x: 0.0,
+                    y: 0.0,
+                    theta: wrap(heading(t)),
+                }
+            })
+            .collect();
+        (
+            odometry,
+            Truth {
+                robots: vec![poses],
+            },
+        )
+    }
+
+    #[test]
+    fn the_calibration_finds_the_delay_and_the_known_drift() {
+        let (odometry, truth) = delayed_robot_with_steps();
+        let d = calibrate_drift(&[&odometry], &truth.before(60.0), 60.0).unwrap();
+        assert!((d.delay - 0.3).abs() < 1e-9, "delay {}", d.delay);
+        for (span, b) in DRIFT_SPANS.iter().zip(&d.delayed.bounds) {
+            // The 1st and 99th percentiles of changes that are ±0.05 on a share of the spans
+            // well above 1 % (a quarter of the 0.25 s spans, all of the 1 s spans, and the
+            // hull with the shorter spans beyond).
+            assert!(
+                (b.lo + 0.05).abs() < 1e-9 && (b.hi - 0.05).abs() < 1e-9,
+                "{span} s: [{}, {}]",
+                b.lo,
+                b.hi
+            );
+        }
+        // Against the hull (both commands for a second after a change, then the command
+        // alone) the steps stay outside by 0.05 rad at most; the delay is inside the hull.
+        for b in &d.hull.bounds {
+            assert!(b.lo >= -0.05 - 1e-9 && b.hi <= 0.05 + 1e-9 && b.lo < -0.04 && b.hi > 0.04);
+        }
+    }
+
+    #[test]
+    fn a_span_longer_than_the_last_adds_the_drift_of_its_parts() {
+        let mut b = [ErrorBound {
+            lo: 0.0,
+            hi: 0.0,
+            mean: 0.0,
+            std: 0.0,
+            samples: 1,
+        }; DRIFT_SPANS.len()];
+        for (i, b) in b.iter_mut().enumerate() {
+            (b.lo, b.hi) = (-0.01 * (i + 1) as f64, 0.02 * (i + 1) as f64);
+        }
+        let s = SpanBounds { bounds: b };
+        let last = DRIFT_SPANS.len() - 1;
+        let of = |i: usize| Interval::new(b[i].lo, b[i].hi);
+        // Between two spans: the longer one's bound.
+        assert_eq!(s.over(0.1), of(0));
+        assert_eq!(s.over(0.3), of(1));
+        assert_eq!(s.over(DRIFT_SPANS[last]), of(last));
+        // 2.3 longest spans: two of them and the bound of the rest.
+        let age = 2.3 * DRIFT_SPANS[last];
+        let rest = DRIFT_SPANS.partition_point(|&t| t < 0.3 * DRIFT_SPANS[last]);
+        let want = Interval::point(2.0) * of(last) + of(rest);
+        assert!(want.is_subset(s.over(age)) && s.over(age).wid() < want.wid() + 1e-12);
+        // Longer spans never drift less.
+        let mut prev = Interval::ZERO;
+        for k in 1..400 {
+            let o = s.over(k as f64 * 0.1);
+            assert!(prev.is_subset(o), "{k}: {prev:?} then {o:?}");
+            prev = o;
+        }
+    }
+
+    #[test]
+    fn the_commanded_turn_is_the_integral_of_the_commands() {
+        let odometry =
+            [(0.0, 0.5), (1.0, -0.25), (3.0, 0.0)].map(|(t, w)| Odometry { t, v: 0.0, w });
+        let turn = CommandedTurn::new(&odometry);
+        for (t, want) in [
+            (-1.0, 0.0),
+            (0.5, 0.25),
+            (1.0, 0.5),
+            (2.0, 0.25),
+            (5.0, 0.0),
+        ] {
+            let got = turn.at(Interval::point(t));
+            assert!(got.contains(want) && got.wid() < 1e-12, "{t}: {got:?}");
+        }
+        // Across a command, both pieces.
+        let got = turn.at(Interval::new(0.9, 1.1));
+        assert!(got.contains(0.45) && got.contains(0.5) && got.contains(0.475));
+    }
+}
