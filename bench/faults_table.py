@@ -106,9 +106,10 @@ def main(manifest, csv_out=None):
           "suspected (m); own: own-tracker suspicions with a bad own measurement (t) or none (f), wrong "
           "own domains kept unsuspected (m); guaranteed: drone-epochs under the stated assumption "
           "(own solve: unrelaxed measurements hold, at most its q of the others wrong; at most the "
-          "tolerated number of neighbours with a bad distance or not guaranteed senders of their "
-          "true box; eval faults.json 'assumption'); locally: own solve as above and at most the "
-          "tolerated number of wrong constraints actually received; h.outside: healthy drone-epochs "
+          "tolerated number t of neighbours with a bad distance or not guaranteed senders of their "
+          "true box, a too-long distance from a guaranteed sender counting only against t + n with "
+          "--max-nlos-ranges n; eval faults.json 'assumption'); locally: own solve as above and at "
+          "most the tolerated number of wrong constraints actually received (likewise); h.outside: healthy drone-epochs "
           "outside the first assumption")
 
 

@@ -1,6 +1,8 @@
 //! [`solve_epoch`]: one scenario, end to end — own solves, then cooperation.
 
-use crate::{Estimator, FaultyNeighbours, FleetOutcome, Refinement, cooperate, neighbours_of};
+use crate::{
+    Estimator, FaultyNeighbours, FleetOutcome, NlosRanges, Refinement, cooperate, neighbours_of,
+};
 use rayon::prelude::*;
 use setloc_ctc::PaverError;
 use setloc_model::csp::{DroneDomain, SolveOptions, solve_drone};
@@ -24,6 +26,8 @@ pub struct CoopOptions {
     pub max_rounds: u32,
     /// Wrong neighbours each drone tolerates (default `Fixed(0)`: the paper's method).
     pub max_faulty_neighbours: FaultyNeighbours,
+    /// Too-long ranges each drone tolerates beyond the wrong neighbours (default `Fixed(0)`).
+    pub max_nlos_ranges: NlosRanges,
 }
 
 impl Default for CoopOptions {
@@ -35,6 +39,7 @@ impl Default for CoopOptions {
             tol: 1e-4,
             max_rounds: 100,
             max_faulty_neighbours: FaultyNeighbours::Fixed(0),
+            max_nlos_ranges: NlosRanges::Fixed(0),
         }
     }
 }
@@ -75,8 +80,10 @@ impl EpochResult {
                 max_outliers: e.domain.outliers,
                 suspected_neighbours: e.suspected_neighbours().to_vec(),
                 suspects_own_tracker: e.suspects_own_tracker(),
-                faulty_neighbours_tolerated: (!e.faulty_neighbours().is_plain())
+                faulty_neighbours_tolerated: (!e.is_plain())
                     .then(|| e.faulty_neighbours_tolerated()),
+                nlos_ranges_tolerated: (!e.nlos_ranges().is_none())
+                    .then(|| e.nlos_ranges_tolerated()),
                 rejected_neighbours: e.rejected_neighbours(),
             })
             .collect();
@@ -106,6 +113,7 @@ pub fn estimators(
                 opts.tol,
             )
             .with_faulty_neighbours(opts.max_faulty_neighbours)
+            .with_nlos_ranges(opts.max_nlos_ranges)
         })
         .collect()
 }

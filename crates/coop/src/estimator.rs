@@ -4,11 +4,12 @@
 //! the fallback on a suspected tracker, in `robust`.
 
 mod own_constraints;
+mod relaxed_neighbours;
 mod robust;
 
 use own_constraints::OwnConstraints;
 
-use crate::FaultyNeighbours;
+use crate::{FaultyNeighbours, NlosRanges};
 use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
@@ -59,6 +60,7 @@ pub struct Estimator {
     broadcast_offset: Option<[f64; 2]>,
     own: Option<OwnConstraints>,
     faulty: FaultyNeighbours,
+    nlos: NlosRanges,
     suspected: Vec<u32>,
     suspects_own: bool,
     tolerated: usize,
@@ -100,6 +102,7 @@ impl Estimator {
             own: None,
             broadcast_offset: None,
             faulty: FaultyNeighbours::Fixed(0),
+            nlos: NlosRanges::Fixed(0),
             suspected: Vec::new(),
             suspects_own: false,
             tolerated: 0,
@@ -119,10 +122,35 @@ impl Estimator {
         self.faulty
     }
 
+    /// Tolerates `n` too-long (non-line-of-sight) ranges beyond the wrong neighbours (default
+    /// `Fixed(0)`: none). With any tolerated the refinement is the fault-tolerant one, even
+    /// with `Fixed(0)` wrong neighbours.
+    pub fn with_nlos_ranges(mut self, n: NlosRanges) -> Self {
+        self.nlos = n;
+        self
+    }
+
+    /// The tolerance to too-long ranges this drone was built with.
+    pub fn nlos_ranges(&self) -> NlosRanges {
+        self.nlos
+    }
+
+    /// The number of too-long ranges tolerated beyond the wrong neighbours: `n`, or
+    /// `⌊p·m/100⌋` of its `m` neighbours.
+    pub fn nlos_ranges_tolerated(&self) -> usize {
+        self.nlos.tolerance(self.neighbours.len())
+    }
+
+    /// True if the refinement is the paper's plain intersection: no wrong neighbour and no
+    /// too-long range tolerated.
+    pub fn is_plain(&self) -> bool {
+        self.faulty.is_plain() && self.nlos.is_none()
+    }
+
     /// Neighbours (ids, ascending) whose box, with the measured distance, was inconsistent with
     /// every box of this drone's domain in some refinement: every pose kept is at a distance
     /// outside the measured range from every point of their box. Only detected when wrong
-    /// neighbours are tolerated (not with `Fixed(0)`); cleared when the drone suspects its own
+    /// neighbours or too-long ranges are tolerated (not by the plain method); cleared when the drone suspects its own
     /// tracker (the judgement was made against a domain it no longer trusts).
     pub fn suspected_neighbours(&self) -> &[u32] {
         &self.suspected
@@ -217,7 +245,7 @@ impl Estimator {
             return Ok(false);
         }
         let before = self.position();
-        if !self.faulty.is_plain() {
+        if !self.is_plain() {
             self.refine_robust(&known)?;
         } else {
             match self.method {
@@ -275,10 +303,15 @@ impl Estimator {
 
     /// `‖p − p_j‖ ∈ d_kj` for a neighbour `j` whose position box is `p`.
     fn dist_to(&self, n: &Neighbour, p: &[Interval; 3]) -> CtcDist<3> {
+        self.dist_within(p, n.d)
+    }
+
+    /// `‖p − p_j‖ ∈ d` for a neighbour whose position box is `p`.
+    fn dist_within(&self, p: &[Interval; 3], d: Interval) -> CtcDist<3> {
         CtcDist::new(
             [Term::Dim(dims::X), Term::Dim(dims::Y), self.z_term()],
             [Term::Const(p[0]), Term::Const(p[1]), Term::Const(p[2])],
-            Term::Const(n.d),
+            Term::Const(d),
         )
     }
 

@@ -33,6 +33,10 @@
 //!   domain, and a healthy drone does not pass their damage on. The estimator reports the
 //!   neighbours inconsistent with its domain, and suspects its own tracker (falling back to
 //!   base distance plus neighbours) when its image domain is inconsistent with more than `q`.
+//! * [`NlosRanges`] (`CoopOptions::max_nlos_ranges`): too-long (non-line-of-sight) ranges
+//!   tolerated beyond the wrong neighbours. A range that errs long breaks only the lower half
+//!   `dist ≥ lo` of its constraint: a drone keeps the poses at which at most `q` upper halves
+//!   `dist ≤ hi` and at most `q + n` constraints in all fail.
 //!
 //! Per-drone cost depends on the number of neighbours, never on the fleet size.
 
@@ -47,6 +51,7 @@ mod fleet;
 mod liveness;
 mod lossy;
 mod message;
+mod nlos;
 mod protocol;
 mod republish;
 mod transport;
@@ -61,5 +66,6 @@ pub use faulty::FaultyNeighbours;
 pub use fleet::{FleetOutcome, cooperate, neighbours_of};
 pub use lossy::Lossy;
 pub use message::PositionMsg;
+pub use nlos::NlosRanges;
 pub use protocol::{Phase, Protocol, ProtocolConfig, ProtocolReport};
 pub use transport::Transport;

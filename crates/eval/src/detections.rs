@@ -32,6 +32,10 @@ pub struct Detections {
     pub missed: Option<usize>,
     /// Neighbours whose boxes cannot be judged from the first and last (suspected or not).
     pub unclear: Option<usize>,
+    /// Of the wrong neighbours (alarms or misses), those whose boxes were all right and whose
+    /// distance is too long (the true distance below its bound, as a non-line-of-sight range):
+    /// they break only the lower half of their constraint.
+    pub too_long: Option<usize>,
     /// The drone suspected its own tracker and its own measurements do not all hold (`true`)
     /// or do (`false`); `None` if it did not suspect it (or without truth).
     pub own_alarm_true: Option<bool>,
@@ -136,14 +140,17 @@ pub fn fleet_detections(
             let suspected = e.suspected_neighbours();
             let neighbours = (|| {
                 let me = truth[i]?;
-                let (mut t, mut f, mut m, mut u) = (0, 0, 0, 0);
+                let (mut t, mut f, mut m, mut u, mut long) = (0, 0, 0, 0, 0);
                 for n in e.neighbours() {
                     let j = index(n.id)?;
                     let other = truth[j]?;
                     let d = crate::truth::distance(me, other);
                     let state = match sent[j]? {
                         Sent::Nothing => continue,
-                        _ if !n.d.contains(d) => Sent::Wrong,
+                        s if !n.d.contains(d) => {
+                            long += usize::from(s == Sent::Right && d < n.d.inf());
+                            Sent::Wrong
+                        }
                         s => s,
                     };
                     match (suspected.contains(&n.id), state) {
@@ -154,7 +161,7 @@ pub fn fleet_detections(
                         _ => {}
                     }
                 }
-                Some((t, f, m, u))
+                Some((t, f, m, u, long))
             })();
             let own_alarm_true = if e.suspects_own_tracker() {
                 facts[i].own_hold.map(|h| !h)
@@ -166,6 +173,7 @@ pub fn fleet_detections(
                 false_alarms: neighbours.map(|n| n.1),
                 missed: neighbours.map(|n| n.2),
                 unclear: neighbours.map(|n| n.3),
+                too_long: neighbours.map(|n| n.4),
                 own_alarm_true,
                 own_missed: facts[i].own_misses.map(|m| m && !e.suspects_own_tracker()),
             }

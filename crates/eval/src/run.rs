@@ -118,6 +118,7 @@ pub fn evaluate_epoch(
             &sub,
             &fleet,
             opts.coop.max_faulty_neighbours,
+            opts.coop.max_nlos_ranges,
             &covered,
             &wrong_box,
         );
@@ -159,6 +160,7 @@ pub fn evaluate_epoch(
                     covered[i],
                     &det,
                     opts.coop.max_faulty_neighbours,
+                    opts.coop.max_nlos_ranges,
                     e.neighbours().len(),
                 ),
                 rejected_neighbours: e.rejected_neighbours(),

@@ -1,11 +1,12 @@
 //! The guarantee of fault-tolerant cooperation exactly under its stated assumption
 //! (`setloc_eval::guarantee`): on simulated flights with wrong associations, NLOS ranges and
 //! wrong boxes, every drone-epoch the assumption covers holds its truth after cooperation, in
-//! every mode (own q = 0, 1, auto; neighbours 0, 1, a percentage, auto). The assumption is
+//! every mode (own q = 0, 1, auto; neighbours 0, 1, a percentage, auto; with and without
+//! too-long ranges tolerated, `--max-nlos-ranges`). The assumption is
 //! not vacuous (most healthy drone-epochs meet it at these rates) and not loose: without
 //! protection, healthy drones lose their truth, each of them outside the assumption.
 
-use setloc_coop::{CoopOptions, FaultyNeighbours};
+use setloc_coop::{CoopOptions, FaultyNeighbours, NlosRanges};
 use setloc_eval::{DroneEpoch, EvalOptions, evaluate_dataset};
 use setloc_model::csp::{MaxOutliers, SolveOptions};
 use setloc_model::{Dataset, FaultConfig, SimConfig, simulate};
@@ -26,7 +27,12 @@ fn dataset(drones: usize, seed: u64) -> Dataset {
     .unwrap()
 }
 
-fn records(ds: &Dataset, own: MaxOutliers, nbrs: FaultyNeighbours) -> Vec<DroneEpoch> {
+fn records(
+    ds: &Dataset,
+    own: MaxOutliers,
+    nbrs: FaultyNeighbours,
+    nlos: NlosRanges,
+) -> Vec<DroneEpoch> {
     let coop = CoopOptions {
         solve: SolveOptions {
             eps: 0.05,
@@ -35,6 +41,7 @@ fn records(ds: &Dataset, own: MaxOutliers, nbrs: FaultyNeighbours) -> Vec<DroneE
             ..Default::default()
         },
         max_faulty_neighbours: nbrs,
+        max_nlos_ranges: nlos,
         ..Default::default()
     };
     let k = ds.epochs[0].scenario.drones.len();
@@ -48,23 +55,31 @@ fn records(ds: &Dataset, own: MaxOutliers, nbrs: FaultyNeighbours) -> Vec<DroneE
 
 #[test]
 fn every_guaranteed_drone_epoch_holds_its_truth() {
+    use FaultyNeighbours as F;
+    let none = NlosRanges::Fixed(0);
     let modes = [
-        (MaxOutliers::Fixed(0), FaultyNeighbours::Fixed(0)),
-        (MaxOutliers::Fixed(1), FaultyNeighbours::Fixed(1)),
-        (MaxOutliers::Auto, FaultyNeighbours::Percent(50)),
-        (MaxOutliers::Fixed(1), FaultyNeighbours::Auto),
+        (MaxOutliers::Fixed(0), F::Fixed(0), none),
+        (MaxOutliers::Fixed(1), F::Fixed(1), none),
+        (MaxOutliers::Auto, F::Percent(50), none),
+        (MaxOutliers::Fixed(1), F::Auto, none),
+        // the same with too-long ranges tolerated: modes[k + 4] widens modes[k]'s assumption
+        (MaxOutliers::Fixed(0), F::Fixed(0), NlosRanges::Fixed(1)),
+        (MaxOutliers::Fixed(1), F::Fixed(1), NlosRanges::Fixed(1)),
+        (MaxOutliers::Auto, F::Percent(50), NlosRanges::Percent(34)),
+        (MaxOutliers::Fixed(1), F::Auto, NlosRanges::Fixed(1)),
     ];
-    let mut covered = [0; 4]; // guaranteed drone-epochs per mode
-    let mut covered_local = [0; 4];
+    let mut covered = [0; 8]; // guaranteed drone-epochs per mode
+    let mut covered_local = [0; 8];
     for (drones, seed) in [(4, 1), (4, 2), (4, 3), (10, 4)] {
         let ds = dataset(drones, seed);
-        for (m, &(own, nbrs)) in modes.iter().enumerate() {
-            let recs = records(&ds, own, nbrs);
+        for (m, &(own, nbrs, nlos)) in modes.iter().enumerate() {
+            let recs = records(&ds, own, nbrs, nlos);
             let healthy = recs.iter().filter(|r| r.own_bounds_hold == Some(true));
             let guaranteed: Vec<&DroneEpoch> =
                 recs.iter().filter(|r| r.guaranteed == Some(true)).collect();
             eprintln!(
-                "{drones} drones, seed {seed}, own {own}, nbrs {nbrs}: {} guaranteed of {} \
+                "{drones} drones, seed {seed}, own {own}, nbrs {nbrs}, nlos {nlos}: {} \
+                 guaranteed of {} \
                  ({} healthy)",
                 guaranteed.len(),
                 recs.len(),
@@ -107,6 +122,11 @@ fn every_guaranteed_drone_epoch_holds_its_truth() {
         covered_local.iter().zip(&covered).all(|(l, g)| l >= g),
         "the local guarantee covers less than the recursive one: {covered_local:?} {covered:?}"
     );
+    // The flights have too-long ranges: tolerating them widens every assumption.
+    assert!(
+        (0..4).all(|k| covered[k + 4] > covered[k]),
+        "too-long ranges tolerated, no more drone-epochs guaranteed: {covered:?}"
+    );
 }
 
 #[test]
@@ -114,7 +134,12 @@ fn without_protection_healthy_drones_lose_their_truth_outside_the_assumption() {
     let (mut lost, mut lost_guaranteed) = (0, 0);
     for seed in 1..=3 {
         let ds = dataset(4, seed);
-        for r in records(&ds, MaxOutliers::Fixed(0), FaultyNeighbours::Fixed(0)) {
+        for r in records(
+            &ds,
+            MaxOutliers::Fixed(0),
+            FaultyNeighbours::Fixed(0),
+            NlosRanges::Fixed(0),
+        ) {
             if r.own_bounds_hold == Some(true) && r.coop.contains_truth == Some(false) {
                 lost += 1;
                 lost_guaranteed += usize::from(r.guaranteed == Some(true));

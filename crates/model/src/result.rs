@@ -81,6 +81,10 @@ pub struct DroneResult {
     /// when fault-tolerant cooperation ran).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faulty_neighbours_tolerated: Option<usize>,
+    /// Revision 1.1: the number of too-long (non-line-of-sight) ranges tolerated beyond the
+    /// wrong neighbours (written only when `--max-nlos-ranges` asked for some).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nlos_ranges_tolerated: Option<usize>,
     /// Revision 1.1: in some cooperation round the neighbours' boxes left no pose even after
     /// the fallback (more of them wrong than tolerated), so that round's boxes were dropped and
     /// the domain kept as it was. Written only when true.
@@ -238,6 +242,7 @@ mod tests {
             suspected_neighbours: vec![],
             suspects_own_tracker: false,
             faulty_neighbours_tolerated: None,
+            nlos_ranges_tolerated: None,
             rejected_neighbours: false,
         });
         r.drones.push(DroneResult {
@@ -251,6 +256,7 @@ mod tests {
             suspected_neighbours: vec![3],
             suspects_own_tracker: true,
             faulty_neighbours_tolerated: Some(1),
+            nlos_ranges_tolerated: Some(2),
             rejected_neighbours: true,
         });
         r
@@ -271,6 +277,7 @@ mod tests {
             "suspected_neighbours",
             "suspects_own_tracker",
             "faulty_neighbours_tolerated",
+            "nlos_ranges_tolerated",
             "rejected_neighbours",
         ] {
             assert!(v["drones"][0].get(key).is_none(), "{key}");
@@ -281,6 +288,7 @@ mod tests {
         );
         assert_eq!(v["drones"][1]["suspects_own_tracker"], true);
         assert_eq!(v["drones"][1]["faulty_neighbours_tolerated"], 1);
+        assert_eq!(v["drones"][1]["nlos_ranges_tolerated"], 2);
         assert_eq!(v["drones"][1]["rejected_neighbours"], true);
         assert_eq!(ResultFile::from_json_str(&text, "r").unwrap(), r);
         for st in [

@@ -2,7 +2,7 @@
 //! commands validate their meaning.
 
 use clap::{Parser, Subcommand, ValueEnum};
-use setloc_coop::FaultyNeighbours;
+use setloc_coop::{FaultyNeighbours, NlosRanges};
 use setloc_model::csp::{MaxOutliers, SolveOptions};
 use std::path::PathBuf;
 
@@ -123,6 +123,13 @@ pub struct SolverArgs {
     /// domain non-empty. 0: the paper's method.
     #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
+    /// Too-long inter-drone ranges (non-line-of-sight: UWB errs long) each drone tolerates
+    /// beyond its faulty neighbours: with Q faulty neighbours tolerated, a pose is kept when at
+    /// most Q of the neighbour constraints' upper bounds (dist <= hi) and at most Q + N of the
+    /// constraints in all fail there. `P%`: N is P percent of the drone's neighbours, rounded
+    /// down. 0: the default, as without the option.
+    #[arg(long, value_name = "N|P%", default_value_t = NlosRanges::Fixed(0), allow_hyphen_values = true)]
+    pub max_nlos_ranges: NlosRanges,
 }
 
 /// Form of the pinhole constraints.
@@ -306,6 +313,10 @@ pub struct DemoArgs {
     /// `solve`.
     #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
+    /// Too-long inter-drone ranges each drone tolerates beyond its faulty neighbours (`N` or
+    /// `P%`), as for `solve`.
+    #[arg(long, value_name = "N|P%", default_value_t = NlosRanges::Fixed(0), allow_hyphen_values = true)]
+    pub max_nlos_ranges: NlosRanges,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

@@ -61,7 +61,7 @@ pub fn solve_summary(
     for line in suspicions(r) {
         let _ = writeln!(s, "{line}");
     }
-    if let Some(line) = tolerated(r) {
+    for line in tolerated(r) {
         let _ = writeln!(s, "{line}");
     }
     let o = &run.outcome;
@@ -109,13 +109,29 @@ fn suspicions(r: &ResultFile) -> Vec<String> {
 }
 
 /// How many wrong neighbours the drones tolerated, grouped by q (ids listed for small groups):
-/// e.g. `wrong neighbours tolerated: q=0 for 97 drones, q=1 for 3 (ids 4, 7, 9)`.
-fn tolerated(r: &ResultFile) -> Option<String> {
+/// e.g. `wrong neighbours tolerated: q=0 for 97 drones, q=1 for 3 (ids 4, 7, 9)`; and as
+/// much for the too-long ranges (`--max-nlos-ranges`), when asked for.
+fn tolerated(r: &ResultFile) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Some(g) = grouped(r, "q", |d| d.faulty_neighbours_tolerated) {
+        out.push(format!("wrong neighbours tolerated: {g}"));
+    }
+    if let Some(g) = grouped(r, "n", |d| d.nlos_ranges_tolerated) {
+        out.push(format!("too-long ranges tolerated beyond them: {g}"));
+    }
+    out
+}
+
+/// The drones grouped by `value` (all must have one): `q=0 for 97 drones, q=1 for 3 (ids 4,
+/// 7, 9)` with `name` q.
+fn grouped(
+    r: &ResultFile,
+    name: &str,
+    value: impl Fn(&setloc_model::DroneResult) -> Option<usize>,
+) -> Option<String> {
     let mut by_q: std::collections::BTreeMap<usize, Vec<u32>> = Default::default();
     for d in &r.drones {
-        by_q.entry(d.faulty_neighbours_tolerated?)
-            .or_default()
-            .push(d.id);
+        by_q.entry(value(d)?).or_default().push(d.id);
     }
     let groups: Vec<String> = by_q
         .iter()
@@ -127,8 +143,11 @@ fn tolerated(r: &ResultFile) -> Option<String> {
             } else {
                 String::new()
             };
-            format!("q={q} for {n} drone{}{who}", if n > 1 { "s" } else { "" })
+            format!(
+                "{name}={q} for {n} drone{}{who}",
+                if n > 1 { "s" } else { "" }
+            )
         })
         .collect();
-    (!groups.is_empty()).then(|| format!("wrong neighbours tolerated: {}", groups.join(", ")))
+    (!groups.is_empty()).then(|| groups.join(", "))
 }

@@ -373,6 +373,97 @@ fn bad_max_faulty_neighbours_exit_2_and_name_the_value() {
     }
 }
 
+#[test]
+fn bad_max_nlos_ranges_exit_2_and_name_the_value() {
+    let scn = shared("coop_scenario.json");
+    for bad in ["x", "-1", "1.5", "", "auto", "101%", "-5%", "0.3%"] {
+        for cmd in [
+            vec!["solve", s(&scn)],
+            vec!["eval", "/nonexistent/ds.json"],
+            vec!["demo"],
+            vec![
+                "fleet",
+                "--scenario",
+                s(&scn),
+                "--out",
+                "/nonexistent/r.json",
+            ],
+            vec!["node", "--scenario", s(&scn), "--id", "0"],
+        ] {
+            let mut args = cmd.clone();
+            args.extend(["--max-nlos-ranges", bad]);
+            let o = setloc(&args);
+            assert_eq!(o.status.code(), Some(2), "{args:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains("--max-nlos-ranges") && e.contains(&format!("'{bad}'")),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
+
+/// Two of drone 0's ranges too long by 0.4 m (more than the neighbours' boxes are wide after
+/// cooperation), one wrong neighbour tolerated: with one NLOS range tolerated too, the solve
+/// reports it per drone and drone 0 keeps its image domain; the result file records `n`.
+#[test]
+fn solve_with_nlos_ranges_records_them() {
+    let dir = temp_dir("solve_nlos");
+    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    for m in v["inter_dist"].as_array_mut().unwrap() {
+        if m["i"] == 0 && (m["j"] == 2 || m["j"] == 3) {
+            let d = m["true"].as_f64().unwrap() + 0.4;
+            m["value"] = serde_json::json!(d + 0.05);
+            m["lo"] = serde_json::json!(d);
+            m["hi"] = serde_json::json!(d + 0.1);
+        }
+    }
+    let scn = dir.join("long.json");
+    std::fs::write(&scn, v.to_string()).unwrap();
+    let out = dir.join("result.json");
+    let o = setloc(&[
+        "solve",
+        s(&scn),
+        "--eps",
+        "0.05",
+        "--max-faulty-neighbours",
+        "1",
+        "--max-nlos-ranges",
+        "34%",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(
+        stdout.contains("too-long ranges tolerated beyond them: n=1 for 4 drones (ids 0, 1, 2, 3)"),
+        "{stdout}"
+    );
+    let r = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "r").unwrap();
+    assert!(r.drones.iter().all(|d| d.nlos_ranges_tolerated == Some(1)));
+    assert_eq!(r.drones[0].status, DomainStatus::Ok);
+    assert!(!r.drones[0].suspects_own_tracker);
+    // Without it the file says nothing about NLOS ranges.
+    let o = setloc(&[
+        "solve",
+        s(&scn),
+        "--eps",
+        "0.05",
+        "--max-faulty-neighbours",
+        "1",
+        "--out",
+        s(&out),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(!String::from_utf8_lossy(&o.stdout).contains("too-long"));
+    assert!(
+        !std::fs::read_to_string(&out)
+            .unwrap()
+            .contains("nlos_ranges_tolerated")
+    );
+}
+
 /// Fault-tolerant cooperation from the command line: drone 2's pixels all shifted by 30 px,
 /// one wrong neighbour tolerated. The summary says drone 2 suspects its own tracker and which
 /// drones found it inconsistent; the result file carries the revision 1.1 fields.

@@ -1,9 +1,11 @@
 //! Fault-tolerant refinement: the neighbours' distance constraints combined by a q-relaxed
-//! intersection ([`CtcQInter`]), then the drone's own constraints; detection of the neighbours
+//! intersection (`setloc_ctc::CtcQInter`; with their upper halves counted apart when too-long
+//! ranges are tolerated, [`RelaxedNeighbours`]), then the drone's own constraints; detection of the neighbours
 //! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
 
+use super::relaxed_neighbours::{RelaxedNeighbours, upper_half};
 use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
-use setloc_ctc::{Contractor, CtcFixpoint, CtcQInter, MaxOutliers, PaverError};
+use setloc_ctc::{Contractor, CtcFixpoint, PaverError};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::DomainStatus;
 use setloc_model::csp::{CspForm, Which, pave_which};
@@ -142,15 +144,32 @@ impl Estimator {
         Ok(())
     }
 
-    /// The relaxed neighbours (`q` of them may be wrong) over the current boxes.
-    fn relaxed_neighbours(&self, known: &[(Neighbour, [Interval; 3])], q: usize) -> CtcQInter {
-        CtcQInter::new(
+    /// The relaxed neighbours over the current boxes: `q` of them may be wrong, and with
+    /// too-long ranges tolerated ([`Estimator::nlos_ranges_tolerated`], `n`) `q + n` whole
+    /// constraints may fail as long as at most `q` upper halves do (with `n = 0` the whole
+    /// constraints alone, as before the option existed).
+    fn relaxed_neighbours(
+        &self,
+        known: &[(Neighbour, [Interval; 3])],
+        q: usize,
+    ) -> RelaxedNeighbours {
+        let whole = || {
             known
                 .iter()
-                .map(|(n, p)| Box::new(self.dist_to(n, p)) as Box<dyn Contractor + Send>)
-                .collect(),
-            MaxOutliers(q),
-        )
+                .map(|(nb, p)| Box::new(self.dist_to(nb, p)) as Box<dyn Contractor + Send>)
+                .collect()
+        };
+        let n = self.nlos_ranges_tolerated();
+        if n == 0 {
+            return RelaxedNeighbours::whole(whole(), q);
+        }
+        let upper = known
+            .iter()
+            .map(|(nb, p)| {
+                Box::new(self.dist_within(p, upper_half(nb.d))) as Box<dyn Contractor + Send>
+            })
+            .collect();
+        RelaxedNeighbours::split(upper, whole(), q, n)
     }
 
     /// One relaxed refinement with `q` tolerated, by the estimator's method; returns per
@@ -258,7 +277,7 @@ impl Estimator {
 /// by a quarter; 8, or nested runs (64, 16, 4), cost more tests than they save.
 const RUN: usize = 32;
 
-/// Consecutive boxes whose tests are focused on their hull ([`CtcQInter::focus`]). Measured
+/// Consecutive boxes whose tests are focused on their hull (`CtcQInter::focus`). Measured
 /// as [`RUN`]: 8 boxes leave fewer distances undecided than 32 for one classification per 8
 /// boxes (the cooperation 15 % faster than focusing on runs of 32; 4 is slower again).
 const FOCUS: usize = 8;
@@ -268,7 +287,7 @@ const FOCUS: usize = 8;
 /// (the relaxed intersection is monotone), and they can go without their own test. A box
 /// meets more than q distances before the relaxed intersection can drop it, so one test per
 /// run instead of per box saves most among many neighbours. None below two runs' worth.
-fn doomed_runs(boxes: &[IntervalBox], nbrs: &mut CtcQInter) -> Vec<bool> {
+fn doomed_runs(boxes: &[IntervalBox], nbrs: &mut RelaxedNeighbours) -> Vec<bool> {
     if boxes.len() < 2 * RUN {
         return Vec::new();
     }
@@ -310,38 +329,46 @@ mod tests {
     use proptest::prelude::*;
     use setloc_ctc::{CtcDist, Term};
 
-    /// `m` neighbours at `centres` with distance bands `[r, r + 0.1]`, `q` of them tolerated.
-    fn relaxed(centres: &[(f64, f64, f64)], q: usize) -> CtcQInter {
-        CtcQInter::new(
+    /// `m` neighbours at `centres` with distance bands `[r, r + 0.1]`, `q` of them tolerated
+    /// and `n` more too long (the split form when `n > 0`).
+    fn relaxed(centres: &[(f64, f64, f64)], q: usize, n: usize) -> RelaxedNeighbours {
+        let parts = |upper: bool| {
             centres
                 .iter()
                 .map(|&(cx, cy, r)| {
+                    let d = Interval::new(r, r + 0.1);
                     Box::new(CtcDist::new(
                         [Term::Dim(0), Term::Dim(1)],
                         [
                             Term::Const(Interval::point(cx)),
                             Term::Const(Interval::point(cy)),
                         ],
-                        Term::Const(Interval::new(r, r + 0.1)),
+                        Term::Const(if upper { upper_half(d) } else { d }),
                     )) as Box<dyn Contractor + Send>
                 })
-                .collect(),
-            MaxOutliers(q),
-        )
+                .collect()
+        };
+        if n == 0 {
+            RelaxedNeighbours::whole(parts(false), q)
+        } else {
+            RelaxedNeighbours::split(parts(true), parts(false), q, n)
+        }
     }
 
     proptest! {
         /// A doomed box is one the relaxed intersection empties on its own, so dropping it
         /// untested removes no point the per-box test would keep; and a box's test focused
         /// on its neighbourhood is the unfocused one, bit for bit (the boxes tile a 4 x 4 m
-        /// square, the bands are thin: runs and boxes of every kind).
+        /// square, the bands are thin: runs and boxes of every kind), with too-long ranges
+        /// tolerated or not.
         #[test]
         fn a_doomed_box_is_one_the_relaxed_intersection_empties(
             centres in prop::collection::vec((-3.0..3.0f64, -3.0..3.0f64, 0.5..3.0f64), 3..12),
             q in 0usize..3,
+            n in 0usize..2,
             cells in 8usize..20,
         ) {
-            let mut nbrs = relaxed(&centres, q);
+            let mut nbrs = relaxed(&centres, q, n);
             let side = 4.0 / cells as f64;
             // Depth-first-like order: row by row of a grid.
             let boxes: Vec<IntervalBox> = (0..cells * cells)
@@ -384,6 +411,7 @@ mod tests {
         let mut far = relaxed(
             &[(20.0, 0.0, 10.0), (-20.0, 0.0, 10.0), (0.0, 20.0, 10.0)],
             1,
+            0,
         );
         let doomed = doomed_runs(&boxes, &mut far);
         assert!(doomed.iter().all(|&d| d), "{doomed:?}");
@@ -392,6 +420,7 @@ mod tests {
         let mut near = relaxed(
             &[(0.5, -10.0, 9.99), (0.5, 10.01, 9.99), (-30.0, 0.0, 1.0)],
             1,
+            0,
         );
         assert!(doomed_runs(&boxes, &mut near).iter().all(|&d| !d));
     }

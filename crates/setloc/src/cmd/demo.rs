@@ -43,6 +43,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         max_boxes: a.max_boxes,
         max_outliers: a.max_outliers,
         max_faulty_neighbours: a.max_faulty_neighbours,
+        max_nlos_ranges: a.max_nlos_ranges,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)
@@ -59,12 +60,12 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         cfg.seed,
         coop.solve.eps,
         coop.solve.yaw_eps,
-        if coop.max_faulty_neighbours.is_plain() {
+        if coop.max_faulty_neighbours.is_plain() && coop.max_nlos_ranges.is_none() {
             String::new()
         } else {
             format!(
-                ", faulty neighbours tolerated: {}",
-                coop.max_faulty_neighbours
+                ", faulty neighbours tolerated: {}, NLOS ranges: {}",
+                coop.max_faulty_neighbours, coop.max_nlos_ranges
             )
         },
         rounding_label()

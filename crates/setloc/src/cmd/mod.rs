@@ -78,6 +78,7 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             Method::Repave => Refinement::Repave,
         },
         max_faulty_neighbours: s.max_faulty_neighbours,
+        max_nlos_ranges: s.max_nlos_ranges,
         ..Default::default()
     })
 }

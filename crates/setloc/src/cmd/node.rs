@@ -285,7 +285,8 @@ pub fn own_estimator(
         opts.solve.clone(),
         opts.tol,
     )
-    .with_faulty_neighbours(opts.max_faulty_neighbours);
+    .with_faulty_neighbours(opts.max_faulty_neighbours)
+    .with_nlos_ranges(opts.max_nlos_ranges);
     e.set_broadcast_offset(offset);
     Ok(e)
 }
