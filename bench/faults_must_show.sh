@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # The must-show table of issue 13 in one command: bench/faults_table.sh over 10 seeds, outlier
-# rates 0/5/10/20 %, fleets of 4 and 100 drones, four modes —
+# rates 0/5/10/20 %, fleets of 4 and 100 drones, five modes —
 #   q0      the paper's method (no outlier, no wrong neighbour tolerated)
 #   q1      --max-outliers 1 --max-faulty-neighbours 1
 #   auto    --max-outliers auto --max-faulty-neighbours auto (GOMNE-style, no margin)
 #   robust  --max-outliers auto --max-faulty-neighbours 50%
+#   nlos    robust with --max-nlos-ranges 34%: too-long (NLOS) inter-drone ranges tolerated
+#           beyond the faulty neighbours (bench/faults/nlos.md)
 # at eps 0.05 (q = 1 at 10 % outliers exceeds the box budget at the default 0.01). 4 drones fly
 # 10 s in the default room (50 epochs); 100 drones fly 10 s in the tiled world (--scale-area:
 # about 8 neighbours each, as issue 14 builds it) with an epoch every 2 s (--rate 0.5: 5
@@ -22,7 +24,8 @@ args=(--seeds 10 --rates "0 0.05 0.1 0.2" --fleets "4 100" --small-duration 10
   --out "$work"
   --mode q0= --mode q1="--max-outliers 1 --max-faulty-neighbours 1"
   --mode auto="--max-outliers auto --max-faulty-neighbours auto"
-  --mode robust="--max-outliers auto --max-faulty-neighbours 50%")
+  --mode robust="--max-outliers auto --max-faulty-neighbours 50%"
+  --mode nlos="--max-outliers auto --max-faulty-neighbours 50% --max-nlos-ranges 34%")
 mkdir -p "$OUT_DIR"
 start=$(date +%s)
 table=$(bash bench/faults_table.sh "${args[@]}" "$@")
