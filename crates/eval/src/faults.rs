@@ -32,6 +32,11 @@ pub struct FaultRow {
     pub healthy_containment: Option<f64>,
     /// Of those, empty final domains.
     pub healthy_empty: usize,
+    /// Healthy drone-epochs whose inter-drone ranges hold their bounds too: all the drone's
+    /// own measurements, its UWB ranges to the neighbours included.
+    pub healthy_ranges: usize,
+    /// Of those, final domains containing the truth.
+    pub healthy_ranges_contained: usize,
     /// Mean width `max(wx, wy)` of the healthy non-empty final domains (m).
     pub healthy_mean_width: Option<f64>,
     /// Mean width of the same drone-epochs' own domains, before cooperation (m).
@@ -111,6 +116,10 @@ impl Sums {
                 row.healthy += 1;
                 row.healthy_contained += contained;
                 row.healthy_empty += empty;
+                if r.n_bad_ranges == Some(0) {
+                    row.healthy_ranges += 1;
+                    row.healthy_ranges_contained += contained;
+                }
                 if let Some(w) = r.coop.width() {
                     self.width = (self.width.0 + w, self.width.1 + 1);
                 }
@@ -224,10 +233,14 @@ mod tests {
 
     #[test]
     fn healthy_and_faulty_counted_apart() {
+        let with_bad_range = |mut r: DroneEpoch| {
+            r.n_bad_ranges = Some(1);
+            r
+        };
         let recs = [
             record(4, Some(true), Some(0.2), true),
             record(4, Some(true), Some(0.4), false),
-            record(4, Some(true), None, false),
+            with_bad_range(record(4, Some(true), None, false)),
             record(4, Some(false), Some(3.0), true),
             record(4, Some(false), None, false),
             record(4, None, Some(9.0), true),
@@ -237,6 +250,8 @@ mod tests {
         assert_eq!(t.rows.iter().map(|r| r.fleet).collect::<Vec<_>>(), [1, 4]);
         let r = t.row(4).unwrap();
         assert_eq!((r.healthy, r.healthy_contained, r.healthy_empty), (3, 1, 1));
+        // The first two healthy records' ranges hold, the third has a bad one.
+        assert_eq!((r.healthy_ranges, r.healthy_ranges_contained), (2, 1));
         assert_eq!((r.faulty, r.faulty_contained, r.faulty_empty), (2, 1, 1));
         assert_eq!(r.healthy_containment, Some(1.0 / 3.0));
         assert_eq!(r.faulty_containment, Some(0.5));

@@ -206,10 +206,11 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>22} {:>10}",
+        "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>22} {:>10}",
         "",
         "healthy: truth inside",
         "empty",
+        "h+ranges: truth inside",
         "width m",
         "own w. m",
         "faulty: truth inside",
@@ -225,10 +226,11 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     for r in &t.rows {
         let _ = writeln!(
             s,
-            "{:<8} {:>22} {:>6} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>22} {:>10}",
+            "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>22} {:>10}",
             fleet_label(r.fleet),
             share(r.healthy_contained, r.healthy),
             r.healthy_empty,
+            share(r.healthy_ranges_contained, r.healthy_ranges),
             opt(r.healthy_mean_width, 3),
             opt(r.healthy_own_mean_width, 3),
             share(r.faulty_contained, r.faulty),
@@ -247,7 +249,9 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     }
     let _ = writeln!(
         s,
-        "\n(width: mean max(wx, wy) of the healthy non-empty domains after cooperation; own w.: \
+        "\n(h+ranges: the healthy drone-epochs whose inter-drone ranges hold their bounds too (all \
+         the drone's own measurements); width: mean max(wx, wy) of the healthy non-empty \
+         domains after cooperation; own w.: \
          of their own domains before it; w.box: drone-epochs that broadcast a wrong box; nbr \
          alarms: suspected neighbours whose box or distance misses the truth (t), suspected \
          neighbours that hold it (f), wrong neighbours not suspected (m); own: suspicions of the \
@@ -280,7 +284,7 @@ pub fn write_faults(
         "eps": coop.solve.eps,
         "yaw_eps": coop.solve.yaw_eps,
         "method": method_name(coop.method),
-        "healthy": "drone-epochs whose own measurements (those of the own solve: z, roll, pitch, priors, base range, image points) all hold their bounds, from the dataset's truth; faulty: the others. Inter-drone ranges count with the neighbours (epochs.csv: n_bad_ranges, n_faulty_neighbours)",
+        "healthy": "drone-epochs whose own measurements (those of the own solve: z, roll, pitch, priors, base range, image points) all hold their bounds, from the dataset's truth; faulty: the others. Inter-drone ranges count with the neighbours (epochs.csv: n_bad_ranges, n_faulty_neighbours); healthy_ranges: the healthy ones whose inter-drone ranges hold their bounds too (all the drone's own measurements, its UWB ranges to its neighbours included)",
         "containment": "truth (x, y, yaw) inside a box of the final domain (after cooperation); an empty domain does not contain it",
         "width": WIDTH_DEFINITION,
         "own_width": "the same for the healthy drone-epochs' own domains, before cooperation",

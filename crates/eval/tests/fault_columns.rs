@@ -117,7 +117,7 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     assert_eq!(rows.len(), ds.epochs.len() * 5);
     // per fleet: (healthy, healthy contained, faulty, faulty contained, wrong boxes)
-    let mut counts: HashMap<usize, [usize; 5]> = HashMap::new();
+    let mut counts: HashMap<usize, [usize; 7]> = HashMap::new();
     let (mut faulty_rows, mut faulty_nbrs) = (0, 0);
     for r in &rows {
         let k: usize = r[fleet].parse().unwrap();
@@ -144,6 +144,10 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
         if bad == 0 {
             c[0] += 1;
             c[1] += inside;
+            if bad_ranges == 0 {
+                c[5] += 1;
+                c[6] += inside;
+            }
         } else {
             c[2] += 1;
             c[3] += inside;
@@ -163,7 +167,9 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
                 r.healthy_contained,
                 r.faulty,
                 r.faulty_contained,
-                r.sent_wrong_box
+                r.sent_wrong_box,
+                r.healthy_ranges,
+                r.healthy_ranges_contained
             ],
             c,
             "fleet {}",
@@ -175,6 +181,15 @@ fn fault_columns_match_the_truth_and_table_2_matches_the_rows() {
     assert_eq!(faults_csv.lines().count(), 1 + 2);
     let text = report::faults_text(&t2, ds.epochs.len());
     assert!(text.starts_with("Table 2: fault summary"), "{text}");
+    assert!(text.contains("h+ranges: truth inside"), "{text}");
+    // Not vacuous: some healthy drone-epochs have a bad range of their own, some none.
+    assert!(
+        t2.rows
+            .iter()
+            .any(|r| r.healthy_ranges > 0 && r.healthy_ranges < r.healthy),
+        "{:?}",
+        t2.rows
+    );
 }
 
 /// With one wrong neighbour tolerated, the detection columns of `epochs.csv` split the
