@@ -304,10 +304,32 @@ fn alive(pid: u32) -> bool {
     })
 }
 
+/// True if this process ignores SIGINT (`SigIgn` of /proc/self/status, bit 1 for signal 2):
+/// its children then start ignoring it too.
+#[cfg(target_os = "linux")]
+fn sigint_ignored() -> bool {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|st| {
+            let mask = st.lines().find_map(|l| l.strip_prefix("SigIgn:"))?;
+            u64::from_str_radix(mask.trim(), 16).ok()
+        })
+        .is_some_and(|m| m & (1 << (2 - 1)) != 0)
+}
+
 #[test]
 #[cfg(target_os = "linux")]
 fn ctrl_c_on_the_fleet_leaves_no_node_running() {
     use std::time::{Duration, Instant};
+    if sigint_ignored() {
+        // A shell without job control starts background commands with SIGINT ignored, and
+        // the launcher inherits that: no Ctrl-C could reach it, so there is nothing to test.
+        println!(
+            "SKIPPED ctrl_c_on_the_fleet_leaves_no_node_running: SIGINT is ignored in this \
+             process (started in the background by a shell without job control)"
+        );
+        return;
+    }
     let d = temp_dir("fleet_sigint");
     let ds_path = d.join("ds.json");
     // 600 epochs: the whole run takes about 40 s here, four times the wait below.
