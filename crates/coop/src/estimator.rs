@@ -65,6 +65,12 @@ pub struct Estimator {
     suspects_own: bool,
     tolerated: usize,
     rejected: bool,
+    /// The own domain and tolerance the cooperation started from (robust modes only).
+    start: Option<Box<(DroneDomain, usize)>>,
+    /// Per neighbour, the box last used (robust modes only).
+    heard: Vec<(u32, [Interval; 3])>,
+    /// Restarts so far ([`Estimator::restarts`]).
+    restarts: usize,
 }
 
 /// True if a pass shrank the position part `(x, y)` of a box by more than 0.1 % of its width
@@ -107,6 +113,9 @@ impl Estimator {
             suspects_own: false,
             tolerated: 0,
             rejected: false,
+            start: None,
+            heard: Vec::new(),
+            restarts: 0,
         }
     }
 
@@ -175,6 +184,13 @@ impl Estimator {
     /// with `Auto`.
     pub fn faulty_neighbours_tolerated(&self) -> usize {
         self.tolerated
+    }
+
+    /// How many times the drone started its cooperation again from its own domain because a
+    /// neighbour retracted a box (sent one not inside its previous one); robust modes only, at
+    /// most once per neighbour.
+    pub fn restarts(&self) -> usize {
+        self.restarts
     }
 
     /// Drone id.
@@ -246,6 +262,7 @@ impl Estimator {
         }
         let before = self.position();
         if !self.is_plain() {
+            self.restart_on_retraction(&known);
             self.refine_robust(&known)?;
         } else {
             match self.method {

@@ -256,10 +256,25 @@ fn auto_reports_the_q_it_used() {
             .all(|d| d.faulty_neighbours_tolerated == Some(0))
     );
 
-    let (scn, fleet) =
-        cooperate_with_wrong_box(&opts(FaultyNeighbours::Auto, Refinement::Contract), 2, 1.0);
-    report("wrong box, auto", &scn, &fleet);
+    // Drone 2 broadcasts a box 1 m off while its own domain is right: it never retracts it,
+    // and drone 0 needs q = 1 to the end.
+    let o = opts(FaultyNeighbours::Auto, Refinement::Contract);
+    let mut fleet = own_with_wrong_box(&scn, &o, 2, 0.0);
+    fleet[2].set_broadcast_offset(Some([1.0, 0.0]));
+    cooperate(&mut fleet, o.max_rounds).unwrap();
+    report("wrong broadcast, auto", &scn, &fleet);
     assert_eq!(fleet[0].faulty_neighbours_tolerated(), 1);
+    assert_eq!(fleet[0].suspected_neighbours(), &[2]);
+    assert!(truth_inside(&fleet[0], &scn, 0));
+
+    // Drone 2's own domain is 1 m off: refuted by its neighbours, it suspects its tracker and
+    // falls back, which retracts its box; drone 0 starts again from its own domain with the
+    // true box and ends needing no tolerance (the q of its final domain), still reporting 2.
+    let (scn, fleet) = cooperate_with_wrong_box(&o, 2, 1.0);
+    report("wrong box, auto", &scn, &fleet);
+    assert!(fleet[2].suspects_own_tracker());
+    assert!(fleet[0].restarts() >= 1);
+    assert_eq!(fleet[0].faulty_neighbours_tolerated(), 0);
     assert_eq!(fleet[0].suspected_neighbours(), &[2]);
     assert!(truth_inside(&fleet[0], &scn, 0));
 }
@@ -450,4 +465,51 @@ fn a_refinement_leaving_no_pose_leaves_the_domain_untouched() {
         assert!(e.suspected_neighbours().is_empty(), "{method:?}");
         assert!(truth_inside(e, &scn, 0), "{method:?}");
     }
+}
+
+/// Two neighbours first send boxes 0.6 m off, then their true boxes (as a drone does when it
+/// suspects its own tracker and falls back): the drone that contracted with the wrong ones
+/// starts again from its own domain, and ends where a drone that only heard the true boxes
+/// ends. Boxes inside the ones sent before do not restart it.
+#[test]
+fn a_retracted_box_restarts_the_cooperation_from_the_own_domain() {
+    let scn = Arc::new(scenario());
+    let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
+    let own = own_with_wrong_box(&scn, &o, 1, 0.0);
+    let shift =
+        |b: [Interval; 3], dx: f64| [Interval::new(b[0].inf() + dx, b[0].sup() + dx), b[1], b[2]];
+    let right: Vec<(u32, [Interval; 3])> =
+        own[1..].iter().map(|e| (e.id(), e.broadcast())).collect();
+    let wrong: Vec<(u32, [Interval; 3])> = right
+        .iter()
+        .enumerate()
+        .map(|(k, &(id, b))| (id, if k < 2 { shift(b, 0.6) } else { b }))
+        .collect();
+    let mut fresh = own[0].clone();
+    fresh.refine(&right).unwrap();
+    assert!(truth_inside(&fresh, &scn, 0));
+    let mut misled = own[0].clone();
+    misled.refine(&wrong).unwrap();
+    assert!(
+        !truth_inside(&misled, &scn, 0),
+        "two wrong boxes of three should mislead drone 0 at q = 1"
+    );
+    assert_eq!(misled.restarts(), 0);
+    misled.refine(&right).unwrap();
+    assert_eq!(misled.restarts(), 1);
+    assert!(
+        truth_inside(&misled, &scn, 0),
+        "the restart kept the damage"
+    );
+    assert_eq!(misled.position(), fresh.position());
+    // The same boxes again (inside the last ones): no restart, and nothing to undo.
+    misled.refine(&right).unwrap();
+    assert_eq!(misled.restarts(), 1);
+    // The paper's method never restarts (its boxes only shrink).
+    let mut plain = own[0]
+        .clone()
+        .with_faulty_neighbours(FaultyNeighbours::Fixed(0));
+    plain.refine(&wrong).unwrap();
+    plain.refine(&right).unwrap();
+    assert_eq!(plain.restarts(), 0);
 }

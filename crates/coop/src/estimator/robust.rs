@@ -1,7 +1,8 @@
 //! Fault-tolerant refinement: the neighbours' distance constraints combined by a q-relaxed
 //! intersection (`setloc_ctc::CtcQInter`; with their upper halves counted apart when too-long
 //! ranges are tolerated, [`RelaxedNeighbours`]), then the drone's own constraints; detection of the neighbours
-//! inconsistent with the domain, and of a drone whose own image domain its neighbours refute.
+//! inconsistent with the domain, and of a drone whose own image domain its neighbours refute;
+//! a fresh start from the own domain when a neighbour retracts a box it sent.
 
 use super::relaxed_neighbours::{RelaxedNeighbours, upper_half};
 use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
@@ -88,6 +89,37 @@ impl Estimator {
             }
         }
         Ok(())
+    }
+
+    /// A neighbour whose box is not inside the one it sent before has retracted it (it
+    /// suspected its own tracker, or restarted itself): what this drone contracted with the
+    /// old box may hold damage, so it starts again from its own domain with the boxes it has
+    /// now, at most once per neighbour and epoch.
+    pub(super) fn restart_on_retraction(&mut self, known: &[(Neighbour, [Interval; 3])]) {
+        if self.start.is_none() {
+            self.start = Some(Box::new((self.domain.clone(), self.tolerated)));
+        }
+        let mut grew = false;
+        for (n, b) in known {
+            match self.heard.iter_mut().find(|(id, _)| *id == n.id) {
+                Some((_, prev)) => {
+                    grew |= b
+                        .iter()
+                        .zip(prev.iter())
+                        .any(|(new, old)| new.inf() < old.inf() || new.sup() > old.sup());
+                    *prev = *b;
+                }
+                None => self.heard.push((n.id, *b)),
+            }
+        }
+        if grew && self.restarts < self.neighbours.len() {
+            self.restarts += 1;
+            let (domain, tolerated) = self.start.as_deref().expect("kept above").clone();
+            self.domain = domain;
+            self.tolerated = tolerated;
+            self.suspects_own = false;
+            self.own = None;
+        }
     }
 
     /// The smallest `q ≤ ceiling` whose relaxed step leaves the domain non-empty, with that
