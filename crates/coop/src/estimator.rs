@@ -188,7 +188,7 @@ impl Estimator {
 
     /// How many times the drone started its cooperation again from its own domain because a
     /// neighbour retracted a box (sent one not inside its previous one); robust modes only, at
-    /// most once per neighbour.
+    /// most once per epoch.
     pub fn restarts(&self) -> usize {
         self.restarts
     }

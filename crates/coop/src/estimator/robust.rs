@@ -94,7 +94,7 @@ impl Estimator {
     /// A neighbour whose box is not inside the one it sent before has retracted it (it
     /// suspected its own tracker, or restarted itself): what this drone contracted with the
     /// old box may hold damage, so it starts again from its own domain with the boxes it has
-    /// now, at most once per neighbour and epoch.
+    /// now, at most [`MAX_RESTARTS`] times an epoch.
     pub(super) fn restart_on_retraction(&mut self, known: &[(Neighbour, [Interval; 3])]) {
         if self.start.is_none() {
             self.start = Some(Box::new((self.domain.clone(), self.tolerated)));
@@ -112,7 +112,7 @@ impl Estimator {
                 None => self.heard.push((n.id, *b)),
             }
         }
-        if grew && self.restarts < self.neighbours.len() {
+        if grew && self.restarts < MAX_RESTARTS {
             self.restarts += 1;
             let (domain, tolerated) = self.start.as_deref().expect("kept above").clone();
             self.domain = domain;
@@ -302,6 +302,12 @@ impl Estimator {
         Ok(())
     }
 }
+
+/// Restarts of one drone's cooperation an epoch ([`Estimator::restart_on_retraction`]).
+/// Measured on the fault table's 4-drone rows at 20 %, 10 seeds: one restart lifts healthy
+/// containment from 91.8 to 92.4 % at 1.1 ms per drone; one per neighbour gives the same
+/// 92.4 % at 1.4 ms, unbounded 93.7 % at 1.9 ms (plain: 0.5 ms).
+const MAX_RESTARTS: usize = 1;
 
 /// Consecutive boxes tested together by [`doomed_runs`]: the paver emits boxes in depth-first
 /// order, so a run of consecutive boxes is a small neighbourhood. Measured on 100 drones in
