@@ -45,7 +45,7 @@ impl FaultyNeighbours {
     pub fn tolerance(self, m: usize) -> Option<usize> {
         match self {
             FaultyNeighbours::Fixed(q) => Some(q),
-            FaultyNeighbours::Percent(p) => Some(usize::from(p) * m / 100),
+            FaultyNeighbours::Percent(p) => Some(percent_of(p, m)),
             FaultyNeighbours::Auto => None,
         }
     }
@@ -78,22 +78,43 @@ impl FromStr for FaultyNeighbours {
         if t.eq_ignore_ascii_case("auto") {
             return Ok(FaultyNeighbours::Auto);
         }
-        if let Some(p) = t.strip_suffix('%') {
-            return match p.trim().parse::<u8>() {
-                Ok(p) if p <= 100 => Ok(FaultyNeighbours::Percent(p)),
-                _ => Err(format!(
-                    "`{s}`: a percentage of the neighbours must be an integer from 0% to 100%"
-                )),
-            };
-        }
-        t.parse::<usize>()
-            .map(FaultyNeighbours::Fixed)
-            .map_err(|_| {
-                format!(
-                    "`{s}`: expected `auto`, a non-negative integer or a percentage such as `30%`"
-                )
-            })
+        parse_share(
+            t,
+            s,
+            "`auto`, a non-negative integer or a percentage such as `30%`",
+        )
+        .map(|share| match share {
+            Share::Count(q) => FaultyNeighbours::Fixed(q),
+            Share::Percent(p) => FaultyNeighbours::Percent(p),
+        })
     }
+}
+
+/// A number of a drone's neighbours as an option gives it: a count, or a percentage.
+pub(crate) enum Share {
+    Count(usize),
+    Percent(u8),
+}
+
+/// `⌊p·m/100⌋`: `p` percent of `m` neighbours, rounded down.
+pub(crate) fn percent_of(p: u8, m: usize) -> usize {
+    usize::from(p) * m / 100
+}
+
+/// Parses `t` (the trimmed `s`) as a non-negative integer or a percentage `P%` (an integer 0
+/// to 100); the error names `s` and what was `expected`.
+pub(crate) fn parse_share(t: &str, s: &str, expected: &str) -> Result<Share, String> {
+    if let Some(p) = t.strip_suffix('%') {
+        return match p.trim().parse::<u8>() {
+            Ok(p) if p <= 100 => Ok(Share::Percent(p)),
+            _ => Err(format!(
+                "`{s}`: a percentage of the neighbours must be an integer from 0% to 100%"
+            )),
+        };
+    }
+    t.parse::<usize>()
+        .map(Share::Count)
+        .map_err(|_| format!("`{s}`: expected {expected}"))
 }
 
 #[cfg(test)]

@@ -1,6 +1,7 @@
 //! [`NlosRanges`]: how many too-long inter-drone ranges a drone tolerates beyond its faulty
 //! neighbours.
 
+use crate::faulty::{Share, parse_share, percent_of};
 use std::fmt;
 use std::str::FromStr;
 
@@ -41,7 +42,7 @@ impl NlosRanges {
     pub fn tolerance(self, m: usize) -> usize {
         match self {
             NlosRanges::Fixed(n) => n,
-            NlosRanges::Percent(p) => usize::from(p) * m / 100,
+            NlosRanges::Percent(p) => percent_of(p, m),
         }
     }
 }
@@ -60,17 +61,14 @@ impl FromStr for NlosRanges {
 
     /// A non-negative integer, or a percentage `P%` (an integer 0 to 100).
     fn from_str(s: &str) -> Result<Self, String> {
-        let t = s.trim();
-        if let Some(p) = t.strip_suffix('%') {
-            return match p.trim().parse::<u8>() {
-                Ok(p) if p <= 100 => Ok(NlosRanges::Percent(p)),
-                _ => Err(format!(
-                    "`{s}`: a percentage of the neighbours must be an integer from 0% to 100%"
-                )),
-            };
-        }
-        t.parse::<usize>().map(NlosRanges::Fixed).map_err(|_| {
-            format!("`{s}`: expected a non-negative integer or a percentage such as `34%`")
+        parse_share(
+            s.trim(),
+            s,
+            "a non-negative integer or a percentage such as `34%`",
+        )
+        .map(|share| match share {
+            Share::Count(n) => NlosRanges::Fixed(n),
+            Share::Percent(p) => NlosRanges::Percent(p),
         })
     }
 }
