@@ -4,35 +4,23 @@
 
 use setloc_coop::*;
 use setloc_interval::Interval;
-use setloc_model::csp::SolveOptions;
 use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
 
+mod common;
+use common::truth_inside;
+
 fn scenario() -> Scenario {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../testdata/codac/coop_scenario.json");
-    Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}"))
+    (*common::codac()).clone()
 }
 
 fn opts(nlos: NlosRanges, method: Refinement) -> CoopOptions {
     CoopOptions {
-        solve: SolveOptions {
-            eps: 0.05,
-            yaw_eps: 0.05,
-            ..Default::default()
-        },
         method,
         max_faulty_neighbours: FaultyNeighbours::Fixed(1),
         max_nlos_ranges: nlos,
-        ..Default::default()
+        ..common::opts(true)
     }
-}
-
-fn truth_inside(e: &Estimator, scn: &Scenario, k: usize) -> bool {
-    let t = scn.drones[k].true_pose.unwrap();
-    e.domain
-        .boxes3()
-        .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw))
 }
 
 /// The scenario with drone 0's ranges to drones 2 and 3 moved `bias` m above their truth

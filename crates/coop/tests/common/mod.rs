@@ -1,5 +1,6 @@
-//! Pieces the protocol tests share: Codac's scenario, the options they solve with, the
-//! communication graph of a fleet, a fleet driven drone by drone to the end of its epoch.
+//! Pieces the coop tests share: Codac's scenario, the options they solve with, whether a
+//! domain holds the truth, the communication graph of a fleet, a fleet driven drone by drone to
+//! the end of its epoch.
 #![allow(dead_code)] // each test file uses its own subset
 
 use setloc_coop::{CoopOptions, EpochProtocol, Estimator, ProtocolReport, Transport, drive};
@@ -26,6 +27,14 @@ pub fn opts(cooperate: bool) -> CoopOptions {
         cooperate,
         ..Default::default()
     }
+}
+
+/// True if drone `k`'s domain holds its true pose `(x, y, yaw)`.
+pub fn truth_inside(e: &Estimator, scn: &Scenario, k: usize) -> bool {
+    let t = scn.drones[k].true_pose.unwrap();
+    e.domain
+        .boxes3()
+        .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw))
 }
 
 /// The fleet's ids and, per drone, the ids of its neighbours.
