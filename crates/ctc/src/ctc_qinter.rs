@@ -38,6 +38,8 @@ pub struct CtcQInter {
     acc: IntervalBox,
     /// Per part, what [`CtcQInter::focus`] decided on its hull (empty: no focus).
     focus: Vec<Decided>,
+    /// That hull (checked in debug builds: a box outside it would meet wrong decisions).
+    focus_hull: IntervalBox,
 }
 
 /// A part's status on a focused hull.
@@ -71,6 +73,7 @@ impl CtcQInter {
             scratch: IntervalBox::default(),
             acc: IntervalBox::default(),
             focus: Vec::with_capacity(m),
+            focus_hull: IntervalBox::default(),
         }
     }
 
@@ -83,6 +86,7 @@ impl CtcQInter {
     /// violated on all of `hull` (every box inside it is then emptied).
     pub fn focus(&mut self, hull: &IntervalBox) -> bool {
         self.focus.clear();
+        self.focus_hull.clone_from(hull);
         let mut violated = 0;
         for part in self.parts.iter_mut() {
             self.scratch.clone_from(hull);
@@ -292,6 +296,10 @@ impl Contractor for CtcQInter {
         if x.is_empty() {
             return;
         }
+        debug_assert!(
+            self.focus.is_empty() || x.is_subset(&self.focus_hull),
+            "a focused CtcQInter called on a box outside its hull"
+        );
         if self.copies.len() != m {
             self.copies.resize(m, x.clone());
         }

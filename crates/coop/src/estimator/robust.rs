@@ -106,7 +106,7 @@ impl Estimator {
                     grew |= b
                         .iter()
                         .zip(prev.iter())
-                        .any(|(new, old)| new.inf() < old.inf() || new.sup() > old.sup());
+                        .any(|(new, old)| !new.is_subset(*old));
                     *prev = *b;
                 }
                 None => self.heard.push((n.id, *b)),
@@ -319,6 +319,10 @@ const RUN: usize = 32;
 /// as [`RUN`]: 8 boxes leave fewer distances undecided than 32 for one classification per 8
 /// boxes (the cooperation 15 % faster than focusing on runs of 32; 4 is slower again).
 const FOCUS: usize = 8;
+
+// A focus chunk lies within one run, so that a doomed run's boxes are never tested under
+// another chunk's focus (whose decisions hold only inside that chunk's hull).
+const _: () = assert!(RUN.is_multiple_of(FOCUS));
 
 /// Per run of [`RUN`] consecutive boxes, true if the relaxed intersection empties the run's
 /// hull: then more than q neighbours exclude every point of the run, so of each of its boxes
