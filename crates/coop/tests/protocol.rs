@@ -67,13 +67,17 @@ fn the_protocol_reaches_cooperates_fixed_point_with_and_without_loss() {
                 same_hulls(&fleet, &sync.drones),
                 "{name}, drop {drop}: hulls differ from cooperate"
             );
-            for (e, r) in fleet.iter().zip(&reports) {
+            for r in &reports {
                 assert_eq!(r.rounds, sync.outcome.rounds, "{name}, drop {drop}");
                 assert!(r.silent.is_empty() && !r.deadline_hit, "{name}: {r:?}");
                 assert_eq!(r.stale + r.later + r.strangers, 0, "{name}: {r:?}");
-                if drop > 0.0 {
-                    assert!(r.resent > 0, "{name}: drone {} never re-sent", e.id());
-                }
+            }
+            // Re-sending is timed: a drone whose copies all got through before its backoff ran
+            // out need not re-send (one in a dozen runs on a loaded machine), but the fleet
+            // recovered its losses only by re-sending.
+            if drop > 0.0 {
+                let resent: usize = reports.iter().map(|r| r.resent).sum();
+                assert!(resent > 0, "{name}, drop {drop}: no drone re-sent");
             }
         }
     }
