@@ -10,7 +10,7 @@ mod robust;
 use own_constraints::OwnConstraints;
 
 use crate::{FaultyNeighbours, NlosRanges};
-use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Term};
+use setloc_ctc::{Contractor, CtcDist, Expr, PaverError, Subpaving, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::{
     AttitudeModel, Contraction, CspForm, DroneDomain, SolveOptions, Which, dims, pave_relaxed,
@@ -71,6 +71,10 @@ pub struct Estimator {
     heard: Vec<(u32, [Interval; 3])>,
     /// Restarts so far ([`Estimator::restarts`]).
     restarts: usize,
+    /// After a suspected tracker, the own image domain kept beside the fallback (robust modes
+    /// only, [`Estimator::keeps_own_image`]): between refinements its boxes are the last of
+    /// `domain.paving`; during one they are taken out, so that no neighbour contracts them.
+    own_image: Option<Subpaving>,
 }
 
 /// True if a pass shrank the position part `(x, y)` of a box by more than 0.1 % of its width
@@ -116,6 +120,7 @@ impl Estimator {
             start: None,
             heard: Vec::new(),
             restarts: 0,
+            own_image: None,
         }
     }
 
@@ -167,9 +172,26 @@ impl Estimator {
 
     /// True if the drone's own image-based domain (status `ok`) was inconsistent with more of
     /// its neighbours than it tolerates: it then suspected its own tracker and fell back to its
-    /// base distance and the neighbours (status `base_only`).
+    /// base distance and the neighbours (status `base_only`), keeping its image domain beside
+    /// ([`Estimator::keeps_own_image`]).
     pub fn suspects_own_tracker(&self) -> bool {
         self.suspects_own
+    }
+
+    /// True if the domain holds, beside the base-distance fallback contracted with the
+    /// neighbours, the own image domain the drone suspected: its boxes are the last
+    /// [`Estimator::own_image_boxes`] of the paving, never contracted with the neighbours. The
+    /// conflict says either the image or more neighbours than tolerated are wrong; the union
+    /// keeps the truth in both cases, so a false suspicion does not lose it (nor send the
+    /// neighbours a box without it).
+    pub fn keeps_own_image(&self) -> bool {
+        self.own_image.is_some()
+    }
+
+    /// How many of the paving's last boxes are the own image domain kept beside the fallback
+    /// (0 if none, [`Estimator::keeps_own_image`]).
+    pub fn own_image_boxes(&self) -> usize {
+        self.own_image.as_ref().map_or(0, Subpaving::len)
     }
 
     /// True if, in some refinement, the neighbours' boxes left no pose even after the fallback
@@ -262,8 +284,12 @@ impl Estimator {
         }
         let before = self.position();
         if !self.is_plain() {
+            self.set_own_image_apart();
             self.restart_on_retraction(&known);
-            self.refine_robust(&known)?;
+            if !self.domain.paving.is_empty() {
+                self.refine_robust(&known)?;
+            }
+            self.put_own_image_back();
         } else {
             match self.method {
                 Refinement::Contract => self.contract(&known),

@@ -32,7 +32,8 @@
 //!   also inside the re-paving), so up to `q` wrong neighbours neither empty nor corrupt its
 //!   domain, and a healthy drone does not pass their damage on. The estimator reports the
 //!   neighbours inconsistent with its domain, and suspects its own tracker (falling back to
-//!   base distance plus neighbours) when its image domain is inconsistent with more than `q`.
+//!   base distance plus neighbours, the image domain kept beside: the conflict may be the
+//!   neighbours' fault) when its image domain is inconsistent with more than `q`.
 //! * [`NlosRanges`] (`CoopOptions::max_nlos_ranges`): too-long (non-line-of-sight) ranges
 //!   tolerated beyond the wrong neighbours. A range that errs long breaks only the lower half
 //!   `dist ≥ lo` of its constraint: a drone keeps the poses at which at most `q` upper halves

@@ -513,3 +513,70 @@ fn a_retracted_box_restarts_the_cooperation_from_the_own_domain() {
     plain.refine(&right).unwrap();
     assert_eq!(plain.restarts(), 0);
 }
+
+/// Two of drone 0's three neighbours send boxes 2 m off in x, which refute its (right) image
+/// domain at q = 1: it suspects its own tracker, and the base-distance fallback contracted
+/// with the two wrong boxes misses its truth. The image domain kept beside the fallback holds
+/// it: the last boxes of the paving are the own domain's, untouched; the drone's box still
+/// holds its truth, so it sends none without it. When the true boxes come, the restart drops
+/// the kept image with the fallback.
+#[test]
+fn a_refuted_image_is_kept_beside_the_fallback() {
+    let scn = Arc::new(scenario());
+    let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
+    let own = own_with_wrong_box(&scn, &o, 1, 0.0);
+    assert_eq!(own[0].domain.status, DomainStatus::Ok);
+    assert!(truth_inside(&own[0], &scn, 0));
+    let shift = |b: [Interval; 3]| {
+        [
+            Interval::new(b[0].inf() + 2.0, b[0].sup() + 2.0),
+            b[1],
+            b[2],
+        ]
+    };
+    let right: Vec<(u32, [Interval; 3])> =
+        own[1..].iter().map(|e| (e.id(), e.broadcast())).collect();
+    let wrong: Vec<(u32, [Interval; 3])> = right
+        .iter()
+        .enumerate()
+        .map(|(k, &(id, b))| (id, if k < 2 { shift(b) } else { b }))
+        .collect();
+    let mut e = own[0].clone();
+    assert!(!e.keeps_own_image());
+    e.refine(&wrong).unwrap();
+    assert!(e.suspects_own_tracker() && e.keeps_own_image());
+    assert_eq!(e.domain.status, DomainStatus::BaseOnly);
+    let boxes = e.domain.paving.boxes();
+    let (fallback, image) = boxes.split_at(boxes.len() - e.own_image_boxes());
+    let t = scn.drones[0].true_pose.unwrap();
+    let holds = |b: &IntervalBox| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw);
+    assert!(
+        !fallback.is_empty() && !fallback.iter().any(holds),
+        "the fallback should be misled by the two wrong boxes"
+    );
+    assert_eq!(
+        image,
+        own[0].domain.paving.boxes(),
+        "the image domain kept, untouched"
+    );
+    assert!(truth_inside(&e, &scn, 0));
+    let [x, y, _] = e.position();
+    assert!(
+        x.contains(t.x) && y.contains(t.y),
+        "the box sent holds the truth"
+    );
+    // The wrong boxes again: the image stays apart, never contracted by them.
+    e.refine(&wrong).unwrap();
+    let boxes = e.domain.paving.boxes();
+    assert_eq!(
+        &boxes[boxes.len() - e.own_image_boxes()..],
+        own[0].domain.paving.boxes()
+    );
+    // The true boxes: a retraction, so a restart from the own domain, the image no longer apart.
+    let mut fresh = own[0].clone();
+    fresh.refine(&right).unwrap();
+    e.refine(&right).unwrap();
+    assert_eq!(e.restarts(), 1);
+    assert!(!e.keeps_own_image() && !e.suspects_own_tracker());
+    assert_eq!(e.position(), fresh.position());
+}

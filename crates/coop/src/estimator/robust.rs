@@ -1,12 +1,13 @@
 //! Fault-tolerant refinement: the neighbours' distance constraints combined by a q-relaxed
 //! intersection (`setloc_ctc::CtcQInter`; with their upper halves counted apart when too-long
 //! ranges are tolerated, [`RelaxedNeighbours`]), then the drone's own constraints; detection of the neighbours
-//! inconsistent with the domain, and of a drone whose own image domain its neighbours refute;
-//! a fresh start from the own domain when a neighbour retracts a box it sent.
+//! inconsistent with the domain, and of a drone whose own image domain its neighbours refute
+//! (kept beside the fallback: the conflict does not say which side is wrong); a fresh start
+//! from the own domain when a neighbour retracts a box it sent.
 
 use super::relaxed_neighbours::{RelaxedNeighbours, upper_half};
 use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
-use setloc_ctc::{Contractor, CtcFixpoint, PaverError};
+use setloc_ctc::{Contractor, CtcFixpoint, PaverError, Subpaving};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::DomainStatus;
 use setloc_model::csp::{CspForm, Which, pave_which};
@@ -17,7 +18,9 @@ impl Estimator {
     /// If the relaxed contraction empties a domain that came from the image (status `ok`),
     /// more neighbours disagree with it than are tolerated: the drone suspects its own tracker
     /// and, as on an inconsistent image, falls back to the base distance (re-paved alone, status
-    /// `base_only`) and contracts that with the neighbours.
+    /// `base_only`) and contracts that with the neighbours. Either the image or more neighbours
+    /// than tolerated are wrong, so the own image domain is kept beside the fallback, never
+    /// contracted with the neighbours ([`Estimator::keeps_own_image`]).
     ///
     /// If the domain is still empty, more neighbours are wrong than tolerated (or the base
     /// range is): their boxes are dropped for this refinement and the domain is left as it
@@ -33,6 +36,7 @@ impl Estimator {
             self.suspected.clone(),
             self.suspects_own,
             self.tolerated,
+            self.own_image.clone(),
         );
         let m = known.len();
         // A fixed tolerance counts all the drone's neighbours, not only those heard in this
@@ -76,6 +80,7 @@ impl Estimator {
                 self.suspected,
                 self.suspects_own,
                 self.tolerated,
+                self.own_image,
             ) = kept;
             if fell_back {
                 self.own = None; // built for the base-only fallback: rebuilt for the domain kept
@@ -118,7 +123,39 @@ impl Estimator {
             self.domain = domain;
             self.tolerated = tolerated;
             self.suspects_own = false;
+            self.own_image = None;
             self.own = None;
+        }
+    }
+
+    /// Takes the kept own image domain out of the paving for a refinement (the neighbours
+    /// must not contract it: the conflict that set it apart says they may be wrong).
+    pub(super) fn set_own_image_apart(&mut self) {
+        if let Some(image) = &self.own_image {
+            let boxes = std::mem::replace(
+                &mut self.domain.paving,
+                Subpaving::from_boxes(0, Vec::new(), Default::default()),
+            );
+            let stats = boxes.stats;
+            let n = boxes.hull().len();
+            let mut boxes = boxes.into_boxes();
+            boxes.truncate(boxes.len().saturating_sub(image.len()));
+            self.domain.paving = Subpaving::from_boxes(n, boxes, stats);
+        }
+    }
+
+    /// Puts the kept own image domain back at the end of the paving after a refinement.
+    pub(super) fn put_own_image_back(&mut self) {
+        if let Some(image) = &self.own_image {
+            let n = image.hull().len();
+            let stats = self.domain.paving.stats;
+            let mut boxes = std::mem::replace(
+                &mut self.domain.paving,
+                Subpaving::from_boxes(0, Vec::new(), Default::default()),
+            )
+            .into_boxes();
+            boxes.extend(image.iter().cloned());
+            self.domain.paving = Subpaving::from_boxes(n, boxes, stats);
         }
     }
 
@@ -166,6 +203,9 @@ impl Estimator {
     /// The own image is refuted by the neighbours: rebuild the domain from the base distance
     /// alone (the paper's fallback on an inconsistent image).
     fn fall_back(&mut self) -> Result<(), PaverError> {
+        // The image domain as the own solve left it, before any neighbour contracted it: the
+        // conflict may be the neighbours' fault, so it is kept beside the fallback.
+        self.own_image = self.start.as_ref().map(|s| s.0.paving.clone());
         self.suspects_own = true;
         self.suspected.clear();
         self.domain.status = DomainStatus::BaseOnly;
