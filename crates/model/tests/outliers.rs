@@ -114,7 +114,10 @@ proptest! {
     #![proptest_config(ProptestConfig::with_cases(60))]
 
     /// k ≤ 2 outliers at random measurements, solved with q = k in every model and form: the
-    /// truth is inside (status ok); `auto` gives q ≤ k and the truth inside too.
+    /// truth is inside (status ok). `auto` gives the smallest q with a non-empty domain, that
+    /// q's domain, so q ≤ k; the truth is promised only when q = k: with fewer, a wrong pose
+    /// can explain the data by fewer outliers (found: a base range 0.3 m long with a point 24 px
+    /// off), which no test of one epoch's data can tell from the truth.
     #[test]
     fn at_most_q_outliers_keep_the_truth(
         faults in prop::collection::vec((0usize..6, fault()), 1..=2),
@@ -157,12 +160,21 @@ proptest! {
             projection: Some(if pixel { ProjectionForm::Pixel } else { ProjectionForm::Ray }),
             ..Default::default()
         };
-        for q in [MaxOutliers::Fixed(k), MaxOutliers::Auto] {
-            let o = SolveOptions { max_outliers: q, ..base.clone() };
-            let dom = solve_drone(&scn, &d, &o, &[]).unwrap();
-            prop_assert_eq!(dom.status, DomainStatus::Ok, "{} with {:?}", q, faults);
-            prop_assert!(dom.outliers <= k);
-            prop_assert!(truth_inside(&scn, &dom), "{} with {:?}: truth outside", q, faults);
+        let solve = |q| solve_drone(&scn, &d, &SolveOptions { max_outliers: q, ..base.clone() }, &[]).unwrap();
+        let fixed = solve(MaxOutliers::Fixed(k));
+        prop_assert_eq!(fixed.status, DomainStatus::Ok, "q = {} with {:?}", k, faults);
+        prop_assert!(truth_inside(&scn, &fixed), "q = {} with {:?}: truth outside", k, faults);
+        let auto = solve(MaxOutliers::Auto);
+        prop_assert_eq!(auto.status, DomainStatus::Ok, "auto with {:?}", faults);
+        prop_assert!(auto.outliers <= k);
+        let at = solve(MaxOutliers::Fixed(auto.outliers));
+        prop_assert_eq!(at.paving.boxes(), auto.paving.boxes(), "auto is q = {}'s domain", auto.outliers);
+        if auto.outliers > 0 {
+            let below = solve(MaxOutliers::Fixed(auto.outliers - 1));
+            prop_assert_eq!(below.status, DomainStatus::BaseOnly, "q = {} was not the smallest", auto.outliers);
+        }
+        if auto.outliers == k {
+            prop_assert!(truth_inside(&scn, &auto), "auto with {:?}: truth outside", faults);
         }
     }
 }
