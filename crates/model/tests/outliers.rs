@@ -171,7 +171,8 @@ proptest! {
         prop_assert_eq!(at.paving.boxes(), auto.paving.boxes(), "auto is q = {}'s domain", auto.outliers);
         if auto.outliers > 0 {
             let below = solve(MaxOutliers::Fixed(auto.outliers - 1));
-            prop_assert_eq!(below.status, DomainStatus::BaseOnly, "q = {} was not the smallest", auto.outliers);
+            // no image domain one below: the fallback (base_only), or empty with a wrong base range
+            prop_assert_ne!(below.status, DomainStatus::Ok, "q = {} was not the smallest", auto.outliers);
         }
         if auto.outliers == k {
             prop_assert!(truth_inside(&scn, &auto), "auto with {:?}: truth outside", faults);
