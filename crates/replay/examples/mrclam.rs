@@ -1,6 +1,7 @@
 //! Replays an MR.CLAM dataset and prints the per-robot table:
-//! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N] [--no-drift]`
-//! (`--no-drift`: the heading grows by the per-step rate bound alone).
+//! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N] [--no-drift]
+//! [--no-distance]` (`--no-drift`: the heading grows by the per-step rate bound alone;
+//! `--no-distance`: the displacement by the per-step speed bound alone).
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::{ReplayOptions, mrclam};
@@ -12,10 +13,12 @@ fn main() {
     let mut dir = PathBuf::from("data/mrclam/MRCLAM_Dataset7");
     let mut opts = ReplayOptions::default();
     let mut drift = true;
+    let mut distance = true;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--no-coop" => opts.cooperation = false,
             "--no-drift" => drift = false,
+            "--no-distance" => distance = false,
             "--q" => {
                 let q = args.next().and_then(|q| q.parse().ok()).unwrap_or_else(|| {
                     eprintln!("--q needs a number");
@@ -29,6 +32,7 @@ fn main() {
     let clock = Instant::now();
     let cfg = mrclam::tracker::TrackerConfig {
         heading_drift: drift,
+        distance,
         ..mrclam::config(&opts)
     };
     let run = match mrclam::run_with(&dir, &opts, cfg, &mut |_, _| {}) {
@@ -46,11 +50,12 @@ fn main() {
         );
     }
     println!(
-        "window m = {}, q = {}, cooperation = {}, heading drift = {}; start: arena ± {} m, heading in {} sectors",
+        "window m = {}, q = {}, cooperation = {}, heading drift = {}, distance = {}; start: arena ± {} m, heading in {} sectors",
         run.config.window,
         run.config.q,
         run.config.cooperation,
         run.config.heading_drift,
+        run.config.distance,
         run.config.arena_margin,
         run.config.sectors
     );

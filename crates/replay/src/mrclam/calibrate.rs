@@ -6,11 +6,14 @@
 //! intersection). The motion model's errors are taken
 //! against the hull of the commands of the last [`LAG`] seconds (the robots follow a new
 //! command with a lag), and the heading drift over spans against the integrated commands
-//! ([`super::drift`]); the EKF's Gaussian noise is the mean and standard deviation of the
+//! ([`super::drift`]), and the distance travelled over spans against the delayed commanded
+//! speed ([`super::distance`]); the EKF's Gaussian noise is the mean and standard deviation of the
 //! errors between their 0.5th and 99.5th percentiles.
 
-use super::drift::{DRIFT_SPANS, HeadingDrift, calibrate_drift};
+use super::distance::{DistanceBound, calibrate_distance};
+use super::drift::{HeadingDrift, calibrate_drift};
 use super::load::{Measurement, Odometry, Sensors, Target, Truth};
+use super::spans::SPANS;
 use super::truth::wrap;
 use crate::BoundRecord;
 
@@ -61,6 +64,8 @@ pub struct Bounds {
     pub yaw_rate: ErrorBound,
     /// True heading change over a span against the integrated commands (rad).
     pub heading_drift: HeadingDrift,
+    /// The true displacement over a span against the delayed commanded speed (m).
+    pub distance: DistanceBound,
     /// Standard deviation of the true forward velocity minus the current command (m/s), for
     /// the EKF.
     pub velocity_std: f64,
@@ -104,6 +109,7 @@ impl Bounds {
             rule: rule(&pre, b),
         })
         .chain(self.drift_records(&rule))
+        .chain(self.distance_records())
         .collect()
     }
 }
@@ -129,7 +135,7 @@ impl Bounds {
         ];
         refs.iter()
             .flat_map(|(name, spans, against)| {
-                DRIFT_SPANS
+                SPANS
                     .iter()
                     .zip(&spans.bounds)
                     .map(move |(span, b)| BoundRecord {
@@ -143,6 +149,31 @@ impl Bounds {
                             b,
                         ),
                     })
+            })
+            .collect()
+    }
+}
+
+impl Bounds {
+    /// The distance bounds as records, each span along and across the heading.
+    fn distance_records(&self) -> Vec<BoundRecord> {
+        let d = &self.distance;
+        [("along", &d.along), ("across", &d.across)]
+            .into_iter()
+            .flat_map(|(name, spans)| {
+                SPANS.iter().zip(&spans.bounds).map(move |(span, b)| BoundRecord {
+                    name: format!("distance_{name}_{span}s"),
+                    lo: b.lo,
+                    hi: b.hi,
+                    rule: format!(
+                        "true displacement over any span of at most {span} s minus the commanded speed delayed by {:.1} s (of 0, 0.1, ..., {LAG} s the one with the narrowest bounds) driven along the true heading, {name} the heading at the span's start: hull with the shorter spans and 0 of the {}..{} percentile of {} spans on the calibration segment 0..{:.0} s",
+                        d.delay,
+                        ordinal(QUANTILES.0 * 100.0),
+                        ordinal(QUANTILES.1 * 100.0),
+                        b.samples,
+                        self.calibration_end
+                    ),
+                })
             })
             .collect()
     }
@@ -225,7 +256,7 @@ pub fn command_hull(odometry: &[Odometry], t: f64) -> ([f64; 2], [f64; 2]) {
 }
 
 /// The hull of the commands in force during `[from, to]`.
-fn commands_during(odometry: &[Odometry], from: f64, to: f64) -> ([f64; 2], [f64; 2]) {
+pub(super) fn commands_during(odometry: &[Odometry], from: f64, to: f64) -> ([f64; 2], [f64; 2]) {
     let end = odometry.partition_point(|o| o.t <= to);
     let start = odometry.partition_point(|o| o.t <= from);
     // The command in force at `from` is the one before `start`.
@@ -310,6 +341,11 @@ pub fn calibrate(sensors: &Sensors, truth: &Truth, end: f64) -> Result<Bounds, C
         let m = d.iter().sum::<f64>() / n;
         (d.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
     };
+    let odometry: Vec<&[Odometry]> = sensors
+        .robots
+        .iter()
+        .map(|r| r.odometry.as_slice())
+        .collect();
     Ok(Bounds {
         landmark_range: bound(lr, end, "landmark measurement")?,
         landmark_bearing: bound(lb, end, "landmark measurement")?,
@@ -317,15 +353,8 @@ pub fn calibrate(sensors: &Sensors, truth: &Truth, end: f64) -> Result<Bounds, C
         robot_bearing: bound(rb, end, "robot-to-robot measurement")?,
         velocity: bound(ev, end, "ground-truth motion")?,
         yaw_rate: bound(ew, end, "ground-truth motion")?,
-        heading_drift: calibrate_drift(
-            &sensors
-                .robots
-                .iter()
-                .map(|r| r.odometry.as_slice())
-                .collect::<Vec<_>>(),
-            truth,
-            end,
-        )?,
+        heading_drift: calibrate_drift(&odometry, truth, end)?,
+        distance: calibrate_distance(&odometry, truth, end)?,
         velocity_std: std(&dv),
         yaw_rate_std: std(&dw),
         calibration_end: end,

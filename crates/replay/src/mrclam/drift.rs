@@ -12,74 +12,19 @@
 //! the delayed commands within a few tenths of a radian.
 //!
 //! **Assumption** (the rule of [`calibrate_drift`]): over any span of at most
-//! [`DRIFT_SPANS`]`[i]` seconds the true heading change lies in each reference plus its
+//! [`SPANS`]`[i]` seconds the true heading change lies in each reference plus its
 //! bound `[i]`. A span longer than the last is cut into consecutive spans, whose drifts add
 //! ([`SpanBounds::over`]). The tracker intersects both with the per-step bound: each is an
 //! enclosure of the same true heading change.
 
-use super::calibrate::{CalibrationError, ErrorBound, LAG, bound, command_hull};
+use super::calibrate::{CalibrationError, command_hull};
 use super::load::{Odometry, Truth};
+use super::spans::{CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays};
 use super::truth::wrap;
 use setloc_interval::Interval;
 
-/// The spans (s) the drift is calibrated over, increasing. None longer than 4 s: the
-/// calibration segment holds too few independent longer spans for their percentiles to
-/// hold later; a longer span is composed of these.
-pub const DRIFT_SPANS: [f64; 5] = [0.25, 0.5, 1.0, 2.0, 4.0];
-/// The grid (s) on which the truth's heading is sampled and the spans start: a divisor of
-/// every span.
-const GRID: f64 = 0.05;
-/// The candidate delays of the commands are the multiples of this (s) up to [`LAG`].
-const DELAY_STEP: f64 = 0.1;
-/// Added to a span's remainder before looking its bound up, far above the rounding error of
-/// the subtraction (an ulp of 10⁴ s is 2·10⁻¹²), so that the bound is that of a span at least
-/// as long.
-const REMAINDER_SLACK: f64 = 1e-9;
-
-/// One bound per span of [`DRIFT_SPANS`].
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SpanBounds {
-    /// `bounds[i]`: the drift over any span of at most `DRIFT_SPANS[i]` s (rad). The hull of
-    /// the percentile intervals of the spans up to it, and of 0: it grows with the span.
-    pub bounds: [ErrorBound; DRIFT_SPANS.len()],
-}
-
-impl SpanBounds {
-    /// The drift over a span of at most `age` seconds: the bound of the shortest calibrated
-    /// span at least as long; beyond the longest, `n` longest spans and the rest.
-    pub fn over(&self, age: f64) -> Interval {
-        let last = DRIFT_SPANS.len() - 1;
-        let of = |i: usize| Interval::new(self.bounds[i].lo, self.bounds[i].hi);
-        if age <= DRIFT_SPANS[last] {
-            return of(DRIFT_SPANS.partition_point(|&t| t < age));
-        }
-        let n = (age / DRIFT_SPANS[last]).floor();
-        let rest = (age - n * DRIFT_SPANS[last]).max(0.0) + REMAINDER_SLACK;
-        let i = DRIFT_SPANS.partition_point(|&t| t < rest).min(last);
-        Interval::point(n) * of(last) + of(i)
-    }
-
-    /// The percentile intervals of `errors[i]` (the spans' errors), hulled as the rule says.
-    fn from_errors(errors: Vec<Vec<f64>>, end: f64) -> Result<SpanBounds, CalibrationError> {
-        let mut bounds = Vec::with_capacity(DRIFT_SPANS.len());
-        let (mut lo, mut hi) = (0.0f64, 0.0f64);
-        for e in errors {
-            let mut b = bound(e, end, "ground-truth motion over the drift spans")?;
-            // The bound of the spans of at most T covers the shorter spans' bounds too.
-            lo = lo.min(b.lo);
-            hi = hi.max(b.hi);
-            (b.lo, b.hi) = (lo, hi);
-            bounds.push(b);
-        }
-        Ok(SpanBounds {
-            bounds: bounds.try_into().expect("one bound per span"),
-        })
-    }
-
-    fn total_width(&self) -> f64 {
-        self.bounds.iter().map(|b| b.hi - b.lo).sum()
-    }
-}
+/// What the drift is calibrated from (named when it is missing).
+const DRIFT_SAMPLES: &str = "ground-truth motion over the drift spans";
 
 /// The calibrated drift bounds against both references.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -93,47 +38,7 @@ pub struct HeadingDrift {
     pub delay: f64,
 }
 
-/// The commanded yaw rate integrated from the first command (zero before it), in
-/// outward-rounded interval arithmetic.
-#[derive(Clone, Debug)]
-pub struct CommandedTurn<'a> {
-    odometry: &'a [Odometry],
-    /// `prefix[i]`: the integral up to command `i`.
-    prefix: Vec<Interval>,
-}
-
-impl<'a> CommandedTurn<'a> {
-    /// The prefix integrals of `odometry`.
-    pub fn new(odometry: &'a [Odometry]) -> Self {
-        let mut prefix = Vec::with_capacity(odometry.len());
-        let mut acc = Interval::ZERO;
-        for (i, o) in odometry.iter().enumerate() {
-            if i > 0 {
-                let prev = &odometry[i - 1];
-                acc += Interval::point(prev.w) * (Interval::point(o.t) - Interval::point(prev.t));
-            }
-            prefix.push(acc);
-        }
-        CommandedTurn { odometry, prefix }
-    }
-
-    /// The integral up to any instant in `t`.
-    pub fn at(&self, t: Interval) -> Interval {
-        // The integral is continuous and linear between commands: the linear pieces that
-        // `t` meets, each evaluated over all of `t`, enclose it wherever the cuts fall.
-        let piece = |i: usize| match i {
-            0 => Interval::ZERO,
-            i => {
-                let o = &self.odometry[i - 1];
-                self.prefix[i - 1] + Interval::point(o.w) * (t - Interval::point(o.t))
-            }
-        };
-        let a = self.odometry.partition_point(|o| o.t <= t.inf());
-        let b = self.odometry.partition_point(|o| o.t <= t.sup());
-        (a + 1..=b).fold(piece(a), |acc, i| acc | piece(i))
-    }
-}
-
+/// A commanded rate (the yaw rate or the forward speed) integrated from the first command
 /// `∫₀^{GRID·j} hull(s) ds` for `j = 0..n`, with `hull(s)` the yaw-rate hull (no error) the
 /// tracker uses at `s`: [`command_hull`] of the latest command, zero before the first.
 fn hull_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
@@ -189,7 +94,7 @@ impl SpanErrors {
         let n = (to / GRID).floor() as usize;
         let first = (from / GRID).ceil() as usize;
         let hull = hull_turn(odometry, n);
-        let turn = CommandedTurn::new(odometry);
+        let turn = CommandIntegral::turn(odometry);
         let delayed: Vec<Vec<f64>> = delays
             .iter()
             .map(|d| {
@@ -233,14 +138,8 @@ impl SpanErrors {
     }
 }
 
-/// The candidate delays of the commands: 0, 0.1, ..., [`LAG`] s.
-pub fn candidate_delays() -> Vec<f64> {
-    let n = (LAG / DELAY_STEP).round() as usize;
-    (0..=n).map(|k| k as f64 * DELAY_STEP).collect()
-}
-
 /// The drift bounds from the segment `0..end` (`truth` already cut to it), per robot pooled:
-/// for each span `T` of [`DRIFT_SPANS`] and each start `t` on a 0.05 s grid, the truth's
+/// for each span `T` of [`SPANS`] and each start `t` on a 0.05 s grid, the truth's
 /// heading change over `[t, t + T]` outside the integrated command hull, and its difference
 /// from the integrated delayed commands ([`SpanErrors`]); the 1st..99th percentile of these
 /// per `T`, then the hull with the shorter spans' bounds and with 0.
@@ -250,10 +149,10 @@ pub fn calibrate_drift(
     end: f64,
 ) -> Result<HeadingDrift, CalibrationError> {
     let delays = candidate_delays();
-    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); DRIFT_SPANS.len()];
-    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); DRIFT_SPANS.len()]; delays.len()];
+    let mut outside: Vec<Vec<f64>> = vec![Vec::new(); SPANS.len()];
+    let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); SPANS.len()]; delays.len()];
     for (robot, odo) in odometry.iter().enumerate() {
-        let e = SpanErrors::of(odo, truth, robot, (0.0, end), &DRIFT_SPANS, &delays);
+        let e = SpanErrors::of(odo, truth, robot, (0.0, end), &SPANS, &delays);
         for (all, mine) in outside.iter_mut().zip(e.outside) {
             all.extend(mine);
         }
@@ -265,14 +164,14 @@ pub fn calibrate_drift(
     }
     let mut best: Option<(f64, SpanBounds)> = None;
     for (d, errors) in delays.iter().zip(off) {
-        let b = SpanBounds::from_errors(errors, end)?;
+        let b = SpanBounds::from_errors(errors, end, DRIFT_SAMPLES)?;
         if best.is_none_or(|(_, o)| b.total_width() < o.total_width()) {
             best = Some((*d, b));
         }
     }
     let (delay, delayed) = best.expect("at least the zero delay");
     Ok(HeadingDrift {
-        hull: SpanBounds::from_errors(outside, end)?,
+        hull: SpanBounds::from_errors(outside, end, DRIFT_SAMPLES)?,
         delayed,
         delay,
     })
@@ -284,7 +183,7 @@ pub fn calibrate_drift(
 pub struct Since {
     /// The command hull integrated since the instant (no rate error).
     pub commanded: Interval,
-    /// The delayed commands' integral ([`CommandedTurn::at`]) at the instant minus the delay.
+    /// The delayed commands' integral ([`CommandIntegral::at`]) at the instant minus the delay.
     pub delayed_from: Interval,
     /// Time since the instant (s).
     pub age: Interval,
@@ -377,7 +276,7 @@ mod tests {
         let (odometry, truth) = delayed_robot_with_steps();
         let d = calibrate_drift(&[&odometry], &truth.before(60.0), 60.0).unwrap();
         assert!((d.delay - 0.3).abs() < 1e-9, "delay {}", d.delay);
-        for (span, b) in DRIFT_SPANS.iter().zip(&d.delayed.bounds) {
+        for (span, b) in SPANS.iter().zip(&d.delayed.bounds) {
             // The 1st and 99th percentiles of changes that are ±0.05 on a share of the spans
             // well above 1 % (a quarter of the 0.25 s spans, all of the 1 s spans, and the
             // hull with the shorter spans beyond).
@@ -393,58 +292,5 @@ mod tests {
         for b in &d.hull.bounds {
             assert!(b.lo >= -0.05 - 1e-9 && b.hi <= 0.05 + 1e-9 && b.lo < -0.04 && b.hi > 0.04);
         }
-    }
-
-    #[test]
-    fn a_span_longer_than_the_last_adds_the_drift_of_its_parts() {
-        let mut b = [ErrorBound {
-            lo: 0.0,
-            hi: 0.0,
-            mean: 0.0,
-            std: 0.0,
-            samples: 1,
-        }; DRIFT_SPANS.len()];
-        for (i, b) in b.iter_mut().enumerate() {
-            (b.lo, b.hi) = (-0.01 * (i + 1) as f64, 0.02 * (i + 1) as f64);
-        }
-        let s = SpanBounds { bounds: b };
-        let last = DRIFT_SPANS.len() - 1;
-        let of = |i: usize| Interval::new(b[i].lo, b[i].hi);
-        // Between two spans: the longer one's bound.
-        assert_eq!(s.over(0.1), of(0));
-        assert_eq!(s.over(0.3), of(1));
-        assert_eq!(s.over(DRIFT_SPANS[last]), of(last));
-        // 2.3 longest spans: two of them and the bound of the rest.
-        let age = 2.3 * DRIFT_SPANS[last];
-        let rest = DRIFT_SPANS.partition_point(|&t| t < 0.3 * DRIFT_SPANS[last]);
-        let want = Interval::point(2.0) * of(last) + of(rest);
-        assert!(want.is_subset(s.over(age)) && s.over(age).wid() < want.wid() + 1e-12);
-        // Longer spans never drift less.
-        let mut prev = Interval::ZERO;
-        for k in 1..400 {
-            let o = s.over(k as f64 * 0.1);
-            assert!(prev.is_subset(o), "{k}: {prev:?} then {o:?}");
-            prev = o;
-        }
-    }
-
-    #[test]
-    fn the_commanded_turn_is_the_integral_of_the_commands() {
-        let odometry =
-            [(0.0, 0.5), (1.0, -0.25), (3.0, 0.0)].map(|(t, w)| Odometry { t, v: 0.0, w });
-        let turn = CommandedTurn::new(&odometry);
-        for (t, want) in [
-            (-1.0, 0.0),
-            (0.5, 0.25),
-            (1.0, 0.5),
-            (2.0, 0.25),
-            (5.0, 0.0),
-        ] {
-            let got = turn.at(Interval::point(t));
-            assert!(got.contains(want) && got.wid() < 1e-12, "{t}: {got:?}");
-        }
-        // Across a command, both pieces.
-        let got = turn.at(Interval::new(0.9, 1.1));
-        assert!(got.contains(0.45) && got.contains(0.5) && got.contains(0.475));
     }
 }

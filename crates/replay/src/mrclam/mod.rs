@@ -1,6 +1,7 @@
 //! Replay of a UTIAS MR.CLAM dataset (five ground robots, range-bearing to 15 landmarks and
 //! to each other, commanded odometry, Vicon truth): loader ([`load`]), bounds from the
-//! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`]), the
+//! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`], the
+//! distance error over a span in [`distance`], both built on [`spans`]), the
 //! range-bearing model on the engine ([`model`]), the guaranteed tracker ([`tracker`]) and
 //! the EKF beside it ([`ekf`]).
 //!
@@ -9,10 +10,12 @@
 //! [`CALIBRATION_END`], and to the evaluation. See `docs/replay-mrclam.md`.
 
 pub mod calibrate;
+pub mod distance;
 pub mod drift;
 pub mod ekf;
 pub mod load;
 pub mod model;
+pub mod spans;
 pub mod tracker;
 pub mod truth;
 
@@ -67,6 +70,7 @@ pub fn config(opts: &ReplayOptions) -> TrackerConfig {
         arena_margin: ARENA_MARGIN,
         sectors: HEADING_SECTORS,
         heading_drift: true,
+        distance: true,
     }
 }
 

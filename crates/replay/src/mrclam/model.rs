@@ -17,6 +17,7 @@
 //! the observed robot) is a slot with `r = 0`: `pₖ ∈ L`, `L` the observer's box pushed by
 //! the measurement. An unused slot has `L = ℝ²`: every pose satisfies it.
 
+use super::distance::{DistanceBound, Travelled, reference_step};
 use super::drift::{HeadingDrift, Since};
 use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr, MaxOutliers};
 use setloc_interval::{Interval, IntervalBox};
@@ -47,6 +48,8 @@ pub struct Slot {
     pub target: [Interval; 2],
     /// What the commands said since the measurement, for the drift bound.
     pub since: Since,
+    /// What the delayed commanded speed says was travelled since, for the distance bound.
+    pub travelled: Travelled,
 }
 
 impl Slot {
@@ -58,6 +61,7 @@ impl Slot {
         b: [Interval::ZERO, Interval::ZERO],
         target: [Interval::ENTIRE, Interval::ENTIRE],
         since: Since::start(Interval::ZERO),
+        travelled: Travelled::START,
     };
 
     /// A measurement taken now.
@@ -75,18 +79,25 @@ impl Slot {
     /// bound). The heading over the step lies in the hull of its two ends, so the
     /// displacement lies in `v·dt·(cos, sin)` of that hull. With `drift` (the bounds and the
     /// delayed commands' integral at the step's end), `γ` is also narrowed by the drift
-    /// since the measurement ([`HeadingDrift::narrow`]).
+    /// since the measurement ([`HeadingDrift::narrow`]); with `distance` (the bound and the
+    /// delayed commanded speed's hull over the step), `b` by the distance error since it
+    /// ([`DistanceBound::narrow`]).
     pub fn transport(
         &mut self,
         motion: &StepMotion,
         dt: Interval,
         drift: Option<(&HeadingDrift, Interval)>,
+        distance: Option<(&DistanceBound, Interval)>,
     ) {
         let mut next = self.gamma + motion.w * dt;
         let during = self.gamma | next;
         let step = motion.v * dt;
         self.b[0] += step * during.cos();
         self.b[1] += step * during.sin();
+        if let Some((d, speed)) = distance {
+            self.travelled.step(reference_step(speed * dt, during), dt);
+            self.b = d.narrow(self.b, [Interval::ZERO; 2], &self.travelled, None);
+        }
         self.since.step(motion.commanded, dt);
         if let Some((d, delayed_now)) = drift {
             next = d.narrow(next, &self.since, delayed_now);
@@ -228,8 +239,8 @@ impl Window {
 mod tests {
     use super::*;
     use crate::mrclam::calibrate::{ErrorBound, command_hull};
-    use crate::mrclam::drift::{CommandedTurn, DRIFT_SPANS, SpanBounds};
     use crate::mrclam::load::Odometry;
+    use crate::mrclam::spans::{CommandIntegral, SPANS, SpanBounds};
 
     const DT: f64 = 1.0 / 64.0;
     const DELAY: f64 = 0.3;
@@ -237,6 +248,41 @@ mod tests {
     /// over any span is within ±`WOBBLE`: inside the bounds below, never at their edge.
     const WOBBLE: f64 = 0.025;
     const BOUND: f64 = 0.03;
+    /// The true speed is the command `DELAY` s late plus `SPEED_WOBBLE·sin 2t`: along the
+    /// heading, the residual over any span is within ±`SPEED_WOBBLE`.
+    const SPEED_WOBBLE: f64 = 0.01;
+    const SPEED_BOUND: f64 = 0.012;
+
+    /// The command in force at `t` (zero before the first).
+    fn command(odometry: &[Odometry], t: f64) -> f64 {
+        match odometry.partition_point(|o| o.t <= t) {
+            0 => 0.0,
+            i => odometry[i - 1].v,
+        }
+    }
+
+    /// The true speed at `t`.
+    fn true_speed(odometry: &[Odometry], t: f64) -> f64 {
+        command(odometry, t - DELAY) + SPEED_WOBBLE * (2.0 * t).sin()
+    }
+
+    /// A distance bound of ±`SPEED_BOUND` along and across the heading over every span.
+    fn distance_bound() -> DistanceBound {
+        let spans = SpanBounds {
+            bounds: [ErrorBound {
+                lo: -SPEED_BOUND,
+                hi: SPEED_BOUND,
+                mean: 0.0,
+                std: 0.0,
+                samples: 1,
+            }; SPANS.len()],
+        };
+        DistanceBound {
+            along: spans,
+            across: spans,
+            delay: DELAY,
+        }
+    }
 
     /// The true heading change since 0 (the commands' integral to `t − DELAY`, exactly).
     fn true_heading(odometry: &[Odometry], t: f64) -> f64 {
@@ -254,18 +300,21 @@ mod tests {
         turned + 0.5 * WOBBLE * (1.0 - (2.0 * t).cos())
     }
 
-    /// A slot taken at 0 on a robot driving at 0.5 m/s with turns of ±0.3 rad/s by turns
-    /// every 0.75 s, transported for 10 s with (or without) the drift bound; also the true
-    /// heading change and displacement (in the frame at 0) at each step's end.
-    fn transported(drift: Option<&HeadingDrift>) -> Vec<(Slot, f64, [f64; 2])> {
+    /// A slot taken at 0 on a robot told 0.4 and 0.6 m/s and turns of ±0.3 rad/s by turns
+    /// every 0.75 s, transported for 10 s with (or without) the drift and distance bounds;
+    /// also the true heading change and displacement (in the frame at 0) at each step's end.
+    fn transported(
+        drift: Option<&HeadingDrift>,
+        distance: Option<&DistanceBound>,
+    ) -> Vec<(Slot, f64, [f64; 2])> {
         let odometry: Vec<Odometry> = (0..20)
             .map(|k| Odometry {
                 t: 0.75 * k as f64,
-                v: 0.5,
+                v: if k % 2 == 0 { 0.4 } else { 0.6 },
                 w: if k % 2 == 0 { 0.3 } else { -0.3 },
             })
             .collect();
-        let turn = CommandedTurn::new(&odometry);
+        let turn = CommandIntegral::turn(&odometry);
         // As the tracker does: the commands' integral at now minus the bound's delay.
         let delay = drift.map_or(0.0, |d| d.delay);
         let delayed = |t: f64| turn.at(Interval::point(t) - Interval::point(delay));
@@ -276,29 +325,30 @@ mod tests {
             let t = n as f64 * DT;
             // The tracker's bounds: the hull of the last second's commands at the latest one.
             let latest = odometry.partition_point(|o| o.t <= t) - 1;
-            let (_, w) = command_hull(&odometry, odometry[latest].t);
+            let (v, w) = command_hull(&odometry, odometry[latest].t);
             let hull = Interval::new(w[0], w[1]);
             let motion = StepMotion {
-                v: Interval::new(0.49, 0.51),
+                v: Interval::new(v[0], v[1]) + Interval::new(-0.03, 0.03),
                 w: hull + Interval::new(-BOUND, BOUND),
                 commanded: hull,
             };
             let dt = Interval::point(DT);
-            slot.transport(&motion, dt, drift.map(|d| (d, delayed(t + DT))));
+            let speed = distance.map(|d| (d, d.delayed_speed(&odometry, t, t + DT)));
+            slot.transport(&motion, dt, drift.map(|d| (d, delayed(t + DT))), speed);
             // The true displacement, integrated finely (midpoint rule).
             for k in 0..100 {
                 let s = t + (k as f64 + 0.5) * DT / 100.0;
                 let th = true_heading(&odometry, s);
-                truth_b[0] += 0.5 * th.cos() * DT / 100.0;
-                truth_b[1] += 0.5 * th.sin() * DT / 100.0;
+                let v = true_speed(&odometry, s);
+                truth_b[0] += v * th.cos() * DT / 100.0;
+                truth_b[1] += v * th.sin() * DT / 100.0;
             }
             out.push((slot, true_heading(&odometry, t + DT), truth_b));
         }
         out
     }
 
-    #[test]
-    fn the_drift_narrows_the_transported_heading_change_and_keeps_the_truth() {
+    fn drift_bound() -> HeadingDrift {
         let bound = ErrorBound {
             lo: -BOUND,
             hi: BOUND,
@@ -307,15 +357,20 @@ mod tests {
             samples: 1,
         };
         let spans = SpanBounds {
-            bounds: [bound; DRIFT_SPANS.len()],
+            bounds: [bound; SPANS.len()],
         };
-        let drift = HeadingDrift {
+        HeadingDrift {
             hull: spans,
             delayed: spans,
             delay: DELAY,
-        };
-        let with = transported(Some(&drift));
-        let without = transported(None);
+        }
+    }
+
+    #[test]
+    fn the_drift_narrows_the_transported_heading_change_and_keeps_the_truth() {
+        let drift = drift_bound();
+        let with = transported(Some(&drift), None);
+        let without = transported(None, None);
         for ((s, gamma, b), (alone, _, _)) in with.iter().zip(&without) {
             assert!(
                 s.gamma.contains(*gamma),
@@ -347,5 +402,39 @@ mod tests {
             alone.gamma
         );
         assert!(s.b[1].wid() < alone.b[1].wid());
+    }
+
+    #[test]
+    fn the_distance_bound_narrows_the_transported_displacement_and_keeps_the_truth() {
+        let drift = drift_bound();
+        let distance = distance_bound();
+        let with = transported(Some(&drift), Some(&distance));
+        let without = transported(Some(&drift), None);
+        for ((s, _, b), (alone, _, _)) in with.iter().zip(&without) {
+            for i in 0..2 {
+                assert!(
+                    s.b[i].contains(b[i]),
+                    "{:?}: b {:?} ∌ {b:?}",
+                    s.travelled.age,
+                    s.b
+                );
+                assert!(alone.b[i].contains(b[i]));
+                assert!(s.b[i].is_subset(alone.b[i]));
+            }
+        }
+        // After 10 s the per-step bound has grown b along the way by the commands' hull
+        // (0.2 m/s wide) and the speed bound; the distance bound keeps it near the delayed
+        // commands driven along γ. Across, what is left is mostly γ's width (± 0.09 rad
+        // with the drift) times the 5 m travelled.
+        let (s, _, _) = with.last().unwrap();
+        let (alone, _, _) = without.last().unwrap();
+        for (i, most) in [(0, 0.1), (1, 0.8)] {
+            assert!(
+                s.b[i].wid() < most * alone.b[i].wid(),
+                "{i}: {:?} against {:?}",
+                s.b[i],
+                alone.b[i]
+            );
+        }
     }
 }

@@ -2,11 +2,13 @@
 //! propagated with its odometry (bounded errors) between measurements and contracted, at
 //! each measurement, by the relaxed intersection of its last measurements ([`Window`]).
 //!
-//! Soundness rests on three stated assumptions: (1) the true forward speed and yaw rate lie
+//! Soundness rests on four stated assumptions: (1) the true forward speed and yaw rate lie
 //! in the hull of the commands of the last [`LAG`](super::calibrate::LAG) s widened by the
 //! calibrated rate bounds; (2) over any span the true heading change lies within the
 //! calibrated drift of both integrated references ([`super::drift`];
-//! [`TrackerConfig::heading_drift`]); (3) in every window of a robot's last `m` measurements
+//! [`TrackerConfig::heading_drift`]); (3) over any span the true displacement lies within
+//! the calibrated distance error of the delayed commanded speed driven along the heading
+//! ([`super::distance`]; [`TrackerConfig::distance`]); (4) in every window of a robot's last `m` measurements
 //! at most `q` break their error bounds.
 //! The box is then a guaranteed enclosure; when a window has no pose left satisfying all but
 //! `q` (an assumption is broken), the correction is skipped and counted, and the propagated
@@ -20,9 +22,11 @@
 //! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
-use super::drift::{CommandedTurn, HeadingDrift, Since};
+use super::distance::{DistanceBound, Travelled, reference_step};
+use super::drift::{HeadingDrift, Since};
 use super::load::{Odometry, Sensors, Target};
 use super::model::{POSE, Slot, StepMotion, Window};
+use super::spans::CommandIntegral;
 use setloc_interval::Interval;
 use std::time::Instant;
 
@@ -50,6 +54,9 @@ pub struct TrackerConfig {
     /// Bound the heading change over a span by the calibrated drift as well as by the
     /// per-step rate bound (both assumptions; see [`super::drift`]).
     pub heading_drift: bool,
+    /// Bound the displacement over a span by the calibrated distance error as well as by
+    /// the per-step speed bound (an assumption; see [`super::distance`]).
+    pub distance: bool,
 }
 
 /// One robot's box at one evaluation instant.
@@ -91,32 +98,43 @@ pub struct TrackerOutput {
 const ANCHORS: usize = 16;
 
 /// A sector's heading at a past correction, for the drift bound: the true heading is now
-/// `theta` plus the heading change since, which the drift bounds. An unused anchor has
-/// `theta = ℝ`.
+/// `theta` plus the heading change since, which the drift bounds, and its position is
+/// `position` plus the displacement since, which the distance bound bounds. An unused anchor
+/// has `theta = ℝ`.
 #[derive(Clone, Copy, Debug)]
 struct Anchor {
     theta: Interval,
     since: Since,
+    position: [Interval; 2],
+    /// The cosine and sine of `theta`, the frame of the distance bound's residual.
+    frame: [Interval; 2],
+    travelled: Travelled,
 }
 
 impl Anchor {
     const UNUSED: Anchor = Anchor {
         theta: Interval::ENTIRE,
         since: Since::start(Interval::ZERO),
+        position: [Interval::ENTIRE, Interval::ENTIRE],
+        frame: [Interval::ENTIRE, Interval::ENTIRE],
+        travelled: Travelled::START,
     };
 
-    fn at(theta: Interval, delayed_now: Interval) -> Anchor {
+    fn at([x, y, theta]: [Interval; POSE], delayed_now: Interval) -> Anchor {
         Anchor {
             theta,
             since: Since::start(delayed_now),
+            position: [x, y],
+            frame: [theta.cos(), theta.sin()],
+            travelled: Travelled::START,
         }
     }
 
-    /// Only `at(theta, delayed_now)`: the others start from another representation of the
+    /// Only `at(pose, delayed_now)`: the others start from another representation of the
     /// heading (whole turns apart).
-    fn only(theta: Interval, delayed_now: Interval) -> [Anchor; ANCHORS] {
+    fn only(pose: [Interval; POSE], delayed_now: Interval) -> [Anchor; ANCHORS] {
         let mut a = [Anchor::UNUSED; ANCHORS];
-        a[0] = Anchor::at(theta, delayed_now);
+        a[0] = Anchor::at(pose, delayed_now);
         a
     }
 }
@@ -131,8 +149,9 @@ struct Robot<'a> {
     anchors: Vec<[Anchor; ANCHORS]>,
     anchor_next: usize,
     drift: Option<HeadingDrift>,
+    distance: Option<DistanceBound>,
     /// The commanded yaw rate integrated, for the drift's delayed reference.
-    turn: CommandedTurn<'a>,
+    turn: CommandIntegral<'a>,
     /// Scratch: which sectors the last correction kept.
     kept: Vec<bool>,
     converged: Option<(f64, [Interval; POSE])>,
@@ -176,11 +195,12 @@ impl<'a> Robot<'a> {
             sectors: start.to_vec(),
             anchors: start
                 .iter()
-                .map(|s| Anchor::only(s[2], Interval::ZERO))
+                .map(|s| Anchor::only(*s, Interval::ZERO))
                 .collect(),
             anchor_next: 1 % ANCHORS,
             drift: cfg.heading_drift.then_some(bounds.heading_drift),
-            turn: CommandedTurn::new(odometry),
+            distance: cfg.distance.then_some(bounds.distance),
+            turn: CommandIntegral::turn(odometry),
             kept: vec![false; start.len()],
             converged: None,
             t: 0.0,
@@ -199,8 +219,8 @@ impl<'a> Robot<'a> {
             stats: CorrectionStats::default(),
         };
         let now = rob.delayed_now();
-        for a in &mut rob.anchors {
-            a[0] = Anchor::at(a[0].theta, now);
+        for (a, s) in rob.anchors.iter_mut().zip(start) {
+            a[0] = Anchor::at(*s, now);
         }
         rob.merge();
         rob
@@ -240,7 +260,7 @@ impl<'a> Robot<'a> {
             self.sectors.truncate(1);
             self.sectors[0] = hull;
             self.anchors.truncate(1);
-            self.anchors[0] = Anchor::only(hull[2], self.delayed_now());
+            self.anchors[0] = Anchor::only(hull, self.delayed_now());
             self.anchor_next = 1 % ANCHORS;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
@@ -274,30 +294,42 @@ impl<'a> Robot<'a> {
             if end > self.t {
                 let dt = Interval::point(end) - Interval::point(self.t);
                 let step = m.v * dt;
+                // The delayed commanded speed over the step, for the distance bound.
+                let distance = self
+                    .distance
+                    .as_ref()
+                    .map(|d| (d, d.delayed_speed(self.odometry, self.t, end)));
                 self.t = end;
                 let delayed_now = self.delayed_now();
-                for ([x, y, th], a) in self.sectors.iter_mut().zip(&mut self.anchors) {
+                for (s, a) in self.sectors.iter_mut().zip(&mut self.anchors) {
+                    let [x, y, th] = s;
                     let mut next = *th + m.w * dt;
                     let during = *th | next;
                     *x += step * during.cos();
                     *y += step * during.sin();
-                    if let Some(d) = &self.drift {
-                        for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
+                    let reference = distance.map(|(_, v)| reference_step(v * dt, during));
+                    for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
+                        if let Some(d) = &self.drift {
                             a.since.step(m.commanded, dt);
                             // Now = then + the change since, which the drift narrows.
                             let change = d.narrow(next - a.theta, &a.since, delayed_now);
                             next = next & (a.theta + change);
                         }
+                        if let (Some((d, _)), Some(r)) = (distance, reference) {
+                            // Here = there + the displacement since, which the bound narrows.
+                            a.travelled.step(r, dt);
+                            [*x, *y] = d.narrow([*x, *y], a.position, &a.travelled, Some(a.frame));
+                        }
                     }
                     *th = keep_one_turn(next);
                     if *th != next {
                         // Cut to one turn: the anchors' unwrapped headings no longer match.
-                        *a = Anchor::only(*th, delayed_now);
+                        *a = Anchor::only(*s, delayed_now);
                     }
                 }
                 let drift = self.drift.as_ref().map(|d| (d, delayed_now));
                 for s in &mut self.slots {
-                    s.transport(&m, dt, drift);
+                    s.transport(&m, dt, drift, distance);
                 }
                 self.update_hull();
             }
@@ -326,7 +358,7 @@ impl<'a> Robot<'a> {
         // The contracted heading starts a new drift bound, replacing the oldest.
         let now = self.delayed_now();
         for (s, a) in self.sectors.iter().zip(&mut self.anchors) {
-            a[self.anchor_next] = Anchor::at(s[2], now);
+            a[self.anchor_next] = Anchor::at(*s, now);
         }
         self.anchor_next = (self.anchor_next + 1) % ANCHORS;
         let mut i = 0;
