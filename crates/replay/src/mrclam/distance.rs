@@ -192,10 +192,10 @@ pub fn reference_step(distance: Interval, heading: Interval) -> [Interval; 2] {
     [distance * heading.cos(), distance * heading.sin()]
 }
 
-/// `√(a² + c²)` rounded up.
-fn radius(a: Interval, c: Interval) -> Interval {
+/// `√(a² + c²)` for the farthest corner of the box `a × c`, rounded up.
+fn radius(a: Interval, c: Interval) -> f64 {
     let m = |x: Interval| Interval::point(x.inf().abs().max(x.sup().abs()));
-    (m(a).sqr() + m(c).sqr()).sqrt()
+    (m(a).sqr() + m(c).sqr()).sqrt().sup()
 }
 
 impl DistanceBound {
@@ -205,43 +205,70 @@ impl DistanceBound {
         Interval::new(lo, hi)
     }
 
-    /// The residual over a span of at most `age` s, in the frame of the steps' headings:
-    /// the body frame at the span's start when `start` is `None`, else a frame in which the
-    /// heading at the start has its cosine and sine in `start`. Beyond the longest
-    /// calibrated span, the disc of the parts' lengths added.
-    pub fn residual(&self, age: f64, start: Option<[Interval; 2]>) -> [Interval; 2] {
+    /// The residual's bounds in the frame of the steps' headings: the body frame at the
+    /// span's start when `start` is `None`, else a frame in which the heading at the start
+    /// has its cosine and sine in `start`.
+    pub fn residuals(&self, start: Option<[Interval; 2]>) -> Residuals {
+        let mut boxes = [[Interval::ZERO; 2]; SPANS.len()];
+        let mut radii = [0.0; SPANS.len()];
+        for (i, (b, r)) in boxes.iter_mut().zip(&mut radii).enumerate() {
+            let (a, c) = (self.along.of(i), self.across.of(i));
+            *r = radius(a, c);
+            *b = match start {
+                None => [a, c],
+                Some([cos, sin]) => {
+                    // Rotated by the heading then; a vector of the box is no longer than
+                    // its corners, whatever the rotation.
+                    let disc = Interval::new(-*r, *r);
+                    [(cos * a - sin * c) & disc, (sin * a + cos * c) & disc]
+                }
+            };
+        }
+        Residuals { boxes, radii }
+    }
+}
+
+/// The distance bound's residual over each calibrated span, in one frame
+/// ([`DistanceBound::residuals`]), looked up per step.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Residuals {
+    /// Per span, the residual's box.
+    boxes: [[Interval; 2]; SPANS.len()],
+    /// Per span, the box's corner radius (m, rounded up): no residual is longer.
+    radii: [f64; SPANS.len()],
+}
+
+impl Residuals {
+    /// No bound: every residual.
+    pub const NONE: Residuals = Residuals {
+        boxes: [[Interval::ENTIRE; 2]; SPANS.len()],
+        radii: [f64::INFINITY; SPANS.len()],
+    };
+
+    /// The residual over a span of at most `age` s: its span's box; beyond the longest
+    /// calibrated span, the disc of the parts' lengths added (their frames differ).
+    pub fn over(&self, age: f64) -> [Interval; 2] {
         let (n, i) = parts(age);
-        let disc = |r: Interval| Interval::new(-r.sup(), r.sup());
-        let (a, c) = (self.along.of(i), self.across.of(i));
-        if n > 0.0 {
-            let last = SPANS.len() - 1;
-            let r = Interval::point(n) * radius(self.along.of(last), self.across.of(last))
-                + radius(a, c);
-            return [disc(r), disc(r)];
+        if n == 0.0 {
+            return self.boxes[i];
         }
-        match start {
-            None => [a, c],
-            Some([cos, sin]) => {
-                // Rotated by the heading then; a vector of the box is no longer than its
-                // corners, whatever the rotation.
-                let r = disc(radius(a, c));
-                [(cos * a - sin * c) & r, (sin * a + cos * c) & r]
-            }
-        }
+        let r = (Interval::point(n) * Interval::point(self.radii[SPANS.len() - 1])
+            + Interval::point(self.radii[i]))
+        .sup();
+        [Interval::new(-r, r), Interval::new(-r, r)]
     }
 
     /// `now`, an enclosure of a position, narrowed by the bound: the position `then` plus
-    /// the reference travelled `since` and the residual over its age (`start` as in
-    /// [`residual`](DistanceBound::residual)). Both enclose the same position, so the
-    /// intersection does; if it is empty an assumption is broken, and `now` is kept.
+    /// the reference travelled `since` and the residual over its age. Both enclose the same
+    /// position, so the intersection does; if it is empty an assumption is broken, and
+    /// `now` is kept.
     pub fn narrow(
         &self,
         now: [Interval; 2],
         then: [Interval; 2],
         since: &Travelled,
-        start: Option<[Interval; 2]>,
     ) -> [Interval; 2] {
-        let rho = self.residual(since.age.sup(), start);
+        let rho = self.over(since.age.sup());
         let by_reference = [
             now[0] & (then[0] + since.reference[0] + rho[0]),
             now[1] & (then[1] + since.reference[1] + rho[1]),

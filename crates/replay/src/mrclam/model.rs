@@ -17,7 +17,7 @@
 //! the observed robot) is a slot with `r = 0`: `pₖ ∈ L`, `L` the observer's box pushed by
 //! the measurement. An unused slot has `L = ℝ²`: every pose satisfies it.
 
-use super::distance::{DistanceBound, Travelled, reference_step};
+use super::distance::{Residuals, Travelled, reference_step};
 use super::drift::{HeadingDrift, Since};
 use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr, MaxOutliers};
 use setloc_interval::{Interval, IntervalBox};
@@ -79,15 +79,15 @@ impl Slot {
     /// bound). The heading over the step lies in the hull of its two ends, so the
     /// displacement lies in `v·dt·(cos, sin)` of that hull. With `drift` (the bounds and the
     /// delayed commands' integral at the step's end), `γ` is also narrowed by the drift
-    /// since the measurement ([`HeadingDrift::narrow`]); with `distance` (the bound and the
-    /// delayed commanded speed's hull over the step), `b` by the distance error since it
-    /// ([`DistanceBound::narrow`]).
+    /// since the measurement ([`HeadingDrift::narrow`]); with `distance` (the distance
+    /// bound's residuals in the body frame and the delayed commanded speed's hull over the
+    /// step), `b` by the distance error since it ([`Residuals::narrow`]).
     pub fn transport(
         &mut self,
         motion: &StepMotion,
         dt: Interval,
         drift: Option<(&HeadingDrift, Interval)>,
-        distance: Option<(&DistanceBound, Interval)>,
+        distance: Option<(&Residuals, Interval)>,
     ) {
         let mut next = self.gamma + motion.w * dt;
         let during = self.gamma | next;
@@ -96,7 +96,7 @@ impl Slot {
         self.b[1] += step * during.sin();
         if let Some((d, speed)) = distance {
             self.travelled.step(reference_step(speed * dt, during), dt);
-            self.b = d.narrow(self.b, [Interval::ZERO; 2], &self.travelled, None);
+            self.b = d.narrow(self.b, [Interval::ZERO; 2], &self.travelled);
         }
         self.since.step(motion.commanded, dt);
         if let Some((d, delayed_now)) = drift {
@@ -239,6 +239,7 @@ impl Window {
 mod tests {
     use super::*;
     use crate::mrclam::calibrate::{ErrorBound, command_hull};
+    use crate::mrclam::distance::DistanceBound;
     use crate::mrclam::load::Odometry;
     use crate::mrclam::spans::{CommandIntegral, SPANS, SpanBounds};
 
@@ -333,8 +334,14 @@ mod tests {
                 commanded: hull,
             };
             let dt = Interval::point(DT);
-            let speed = distance.map(|d| (d, d.delayed_speed(&odometry, t, t + DT)));
-            slot.transport(&motion, dt, drift.map(|d| (d, delayed(t + DT))), speed);
+            let speed = distance.map(|d| d.delayed_speed(&odometry, t, t + DT));
+            let residuals = distance.map(|d| d.residuals(None));
+            slot.transport(
+                &motion,
+                dt,
+                drift.map(|d| (d, delayed(t + DT))),
+                residuals.as_ref().zip(speed),
+            );
             // The true displacement, integrated finely (midpoint rule).
             for k in 0..100 {
                 let s = t + (k as f64 + 0.5) * DT / 100.0;

@@ -22,7 +22,7 @@
 //! fit in [`MERGE_BELOW`] rad, the domain becomes their hull, one box (the convergence).
 
 use super::calibrate::{Bounds, ErrorBound, command_hull};
-use super::distance::{DistanceBound, Travelled, reference_step};
+use super::distance::{DistanceBound, Residuals, Travelled, reference_step};
 use super::drift::{HeadingDrift, Since};
 use super::load::{Odometry, Sensors, Target};
 use super::model::{POSE, Slot, StepMotion, Window};
@@ -106,8 +106,8 @@ struct Anchor {
     theta: Interval,
     since: Since,
     position: [Interval; 2],
-    /// The cosine and sine of `theta`, the frame of the distance bound's residual.
-    frame: [Interval; 2],
+    /// The distance bound's residual in the world frame, from `theta` (`NONE` without it).
+    residuals: Residuals,
     travelled: Travelled,
 }
 
@@ -116,25 +116,35 @@ impl Anchor {
         theta: Interval::ENTIRE,
         since: Since::start(Interval::ZERO),
         position: [Interval::ENTIRE, Interval::ENTIRE],
-        frame: [Interval::ENTIRE, Interval::ENTIRE],
+        residuals: Residuals::NONE,
         travelled: Travelled::START,
     };
 
-    fn at([x, y, theta]: [Interval; POSE], delayed_now: Interval) -> Anchor {
+    fn at(
+        [x, y, theta]: [Interval; POSE],
+        delayed_now: Interval,
+        distance: Option<&DistanceBound>,
+    ) -> Anchor {
         Anchor {
             theta,
             since: Since::start(delayed_now),
             position: [x, y],
-            frame: [theta.cos(), theta.sin()],
+            residuals: distance.map_or(Residuals::NONE, |d| {
+                d.residuals(Some([theta.cos(), theta.sin()]))
+            }),
             travelled: Travelled::START,
         }
     }
 
-    /// Only `at(pose, delayed_now)`: the others start from another representation of the
-    /// heading (whole turns apart).
-    fn only(pose: [Interval; POSE], delayed_now: Interval) -> [Anchor; ANCHORS] {
+    /// Only `at(pose, delayed_now, distance)`: the others start from another
+    /// representation of the heading (whole turns apart).
+    fn only(
+        pose: [Interval; POSE],
+        delayed_now: Interval,
+        distance: Option<&DistanceBound>,
+    ) -> [Anchor; ANCHORS] {
         let mut a = [Anchor::UNUSED; ANCHORS];
-        a[0] = Anchor::at(pose, delayed_now);
+        a[0] = Anchor::at(pose, delayed_now, distance);
         a
     }
 }
@@ -149,7 +159,8 @@ struct Robot<'a> {
     anchors: Vec<[Anchor; ANCHORS]>,
     anchor_next: usize,
     drift: Option<HeadingDrift>,
-    distance: Option<DistanceBound>,
+    /// The distance bound and its residuals in a slot's body frame.
+    distance: Option<(DistanceBound, Residuals)>,
     /// The commanded yaw rate integrated, for the drift's delayed reference.
     turn: CommandIntegral<'a>,
     /// Scratch: which sectors the last correction kept.
@@ -195,11 +206,13 @@ impl<'a> Robot<'a> {
             sectors: start.to_vec(),
             anchors: start
                 .iter()
-                .map(|s| Anchor::only(*s, Interval::ZERO))
+                .map(|s| Anchor::only(*s, Interval::ZERO, None))
                 .collect(),
             anchor_next: 1 % ANCHORS,
             drift: cfg.heading_drift.then_some(bounds.heading_drift),
-            distance: cfg.distance.then_some(bounds.distance),
+            distance: cfg
+                .distance
+                .then(|| (bounds.distance, bounds.distance.residuals(None))),
             turn: CommandIntegral::turn(odometry),
             kept: vec![false; start.len()],
             converged: None,
@@ -219,8 +232,9 @@ impl<'a> Robot<'a> {
             stats: CorrectionStats::default(),
         };
         let now = rob.delayed_now();
+        let distance = rob.distance.as_ref().map(|(d, _)| d);
         for (a, s) in rob.anchors.iter_mut().zip(start) {
-            a[0] = Anchor::at(*s, now);
+            a[0] = Anchor::at(*s, now, distance);
         }
         rob.merge();
         rob
@@ -260,7 +274,8 @@ impl<'a> Robot<'a> {
             self.sectors.truncate(1);
             self.sectors[0] = hull;
             self.anchors.truncate(1);
-            self.anchors[0] = Anchor::only(hull, self.delayed_now());
+            let distance = self.distance.as_ref().map(|(d, _)| d);
+            self.anchors[0] = Anchor::only(hull, self.delayed_now(), distance);
             self.anchor_next = 1 % ANCHORS;
         }
         if self.sectors.len() == 1 && self.converged.is_none() {
@@ -295,10 +310,11 @@ impl<'a> Robot<'a> {
                 let dt = Interval::point(end) - Interval::point(self.t);
                 let step = m.v * dt;
                 // The delayed commanded speed over the step, for the distance bound.
-                let distance = self
+                let speed = self
                     .distance
                     .as_ref()
-                    .map(|d| (d, d.delayed_speed(self.odometry, self.t, end)));
+                    .map(|(d, _)| d.delayed_speed(self.odometry, self.t, end));
+                let bound = self.distance.as_ref().map(|(d, _)| d);
                 self.t = end;
                 let delayed_now = self.delayed_now();
                 for (s, a) in self.sectors.iter_mut().zip(&mut self.anchors) {
@@ -307,7 +323,7 @@ impl<'a> Robot<'a> {
                     let during = *th | next;
                     *x += step * during.cos();
                     *y += step * during.sin();
-                    let reference = distance.map(|(_, v)| reference_step(v * dt, during));
+                    let reference = speed.map(|v| reference_step(v * dt, during));
                     for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
                         if let Some(d) = &self.drift {
                             a.since.step(m.commanded, dt);
@@ -315,19 +331,20 @@ impl<'a> Robot<'a> {
                             let change = d.narrow(next - a.theta, &a.since, delayed_now);
                             next = next & (a.theta + change);
                         }
-                        if let (Some((d, _)), Some(r)) = (distance, reference) {
+                        if let Some(r) = reference {
                             // Here = there + the displacement since, which the bound narrows.
                             a.travelled.step(r, dt);
-                            [*x, *y] = d.narrow([*x, *y], a.position, &a.travelled, Some(a.frame));
+                            [*x, *y] = a.residuals.narrow([*x, *y], a.position, &a.travelled);
                         }
                     }
                     *th = keep_one_turn(next);
                     if *th != next {
                         // Cut to one turn: the anchors' unwrapped headings no longer match.
-                        *a = Anchor::only(*s, delayed_now);
+                        *a = Anchor::only(*s, delayed_now, bound);
                     }
                 }
                 let drift = self.drift.as_ref().map(|d| (d, delayed_now));
+                let distance = self.distance.as_ref().map(|(_, r)| r).zip(speed);
                 for s in &mut self.slots {
                     s.transport(&m, dt, drift, distance);
                 }
@@ -357,8 +374,9 @@ impl<'a> Robot<'a> {
         }
         // The contracted heading starts a new drift bound, replacing the oldest.
         let now = self.delayed_now();
+        let distance = self.distance.as_ref().map(|(d, _)| d);
         for (s, a) in self.sectors.iter().zip(&mut self.anchors) {
-            a[self.anchor_next] = Anchor::at(*s, now);
+            a[self.anchor_next] = Anchor::at(*s, now, distance);
         }
         self.anchor_next = (self.anchor_next + 1) % ANCHORS;
         let mut i = 0;
