@@ -1,7 +1,7 @@
 //! Replays an MR.CLAM dataset and prints the per-robot table:
 //! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N] [--no-drift]
-//! [--no-distance]` (`--no-drift`: the heading grows by the per-step rate bound alone;
-//! `--no-distance`: the displacement by the per-step speed bound alone).
+//! [--distance]` (`--no-drift`: the heading grows by the per-step rate bound alone;
+//! `--distance`: the displacement is bounded over spans too, off by default).
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::{ReplayOptions, mrclam};
@@ -13,12 +13,12 @@ fn main() {
     let mut dir = PathBuf::from("data/mrclam/MRCLAM_Dataset7");
     let mut opts = ReplayOptions::default();
     let mut drift = true;
-    let mut distance = true;
+    let mut distance = false;
     while let Some(a) = args.next() {
         match a.as_str() {
             "--no-coop" => opts.cooperation = false,
             "--no-drift" => drift = false,
-            "--no-distance" => distance = false,
+            "--distance" => distance = true,
             "--q" => {
                 let q = args.next().and_then(|q| q.parse().ok()).unwrap_or_else(|| {
                     eprintln!("--q needs a number");

@@ -1,7 +1,7 @@
 //! The MR.CLAM replay on the 80 s slice of Dataset 7 in `testdata/replay/mrclam/` (60 s of
 //! calibration, 20 s evaluated): containment of the truth, the EKF beside it, the truth kept
-//! from the estimators, the heading drift bound narrowing the boxes, and clear errors for
-//! malformed files.
+//! from the estimators, the heading drift and distance bounds narrowing the boxes, and clear
+//! errors for malformed files.
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::mrclam::{self, CALIBRATION_END, MrClamRun};
@@ -155,6 +155,10 @@ fn bounds_are_recorded_with_their_rule() {
         "heading_drift_hull_4s",
         "heading_drift_delayed_0.25s",
         "heading_drift_delayed_4s",
+        "distance_along_0.25s",
+        "distance_along_4s",
+        "distance_across_0.25s",
+        "distance_across_4s",
     ] {
         assert!(names.contains(&name), "{name} missing from {names:?}");
     }
@@ -413,5 +417,38 @@ fn the_heading_drift_bound_narrows_the_boxes_and_keeps_the_truth() {
     assert!(
         narrow < 0.95 * wide,
         "{narrow} m with the drift, {wide} m without"
+    );
+}
+
+#[test]
+fn the_distance_bound_narrows_the_boxes_and_keeps_the_truth() {
+    let opts = ReplayOptions {
+        cooperation: true,
+        max_outliers: MaxOutliers::Auto,
+        lag: None,
+    };
+    let without = mrclam::run(&slice(), &opts, &mut |_, _| {}).unwrap();
+    assert!(!without.config.distance, "off by default");
+    let cfg = mrclam::tracker::TrackerConfig {
+        distance: true,
+        ..mrclam::config(&opts)
+    };
+    let with = mrclam::run_with(&slice(), &opts, cfg, &mut |_, _| {}).unwrap();
+    let (mut narrow, mut wide) = (0.0, 0.0);
+    for (a, b) in with.replay.robots.iter().zip(&without.replay.robots) {
+        assert_eq!(contained(a), a.points.len(), "{}", a.robot);
+        let (wa, wb) = (mean_width(a), mean_width(b));
+        assert!(
+            wa < wb,
+            "{}: {wa} m with the distance bound, {wb} m without",
+            a.robot
+        );
+        narrow += wa;
+        wide += wb;
+    }
+    // On this slice every robot's box is 3-7 % narrower with it, 4.5 % in all.
+    assert!(
+        narrow < 0.98 * wide,
+        "{narrow} m with the distance bound, {wide} m without"
     );
 }

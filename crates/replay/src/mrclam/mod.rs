@@ -70,7 +70,8 @@ pub fn config(opts: &ReplayOptions) -> TrackerConfig {
         arena_margin: ARENA_MARGIN,
         sectors: HEADING_SECTORS,
         heading_drift: true,
-        distance: true,
+        // Off: on Dataset 7 it narrows the boxes by 2-4 % only (docs/replay-mrclam.md).
+        distance: false,
     }
 }
 
