@@ -399,4 +399,87 @@ mod tests {
             Interval::new(0.0, 0.5)
         );
     }
+
+    /// A bound of `along` × `across` on every span.
+    fn bound(along: (f64, f64), across: (f64, f64)) -> DistanceBound {
+        let spans = |(lo, hi): (f64, f64)| SpanBounds {
+            bounds: [super::super::calibrate::ErrorBound {
+                lo,
+                hi,
+                mean: 0.0,
+                std: 0.0,
+                samples: 1,
+            }; SPANS.len()],
+        };
+        DistanceBound {
+            along: spans(along),
+            across: spans(across),
+            delay: 0.0,
+        }
+    }
+
+    #[test]
+    fn the_residual_rotates_with_the_heading_then_and_composes_by_length() {
+        let d = bound((-0.03, 0.01), (-0.01, 0.02));
+        // In the body frame: the box itself.
+        let body = d.residuals(None);
+        assert_eq!(
+            body.over(1.0),
+            [Interval::new(-0.03, 0.01), Interval::new(-0.01, 0.02)]
+        );
+        // In the world frame, for headings then in [0.9, 1.3]: every residual of the box
+        // turned by any of them is inside, and the box is narrower than the disc of its
+        // corner radius.
+        let heading = Interval::new(0.9, 1.3);
+        let world = d.residuals(Some([heading.cos(), heading.sin()])).over(1.0);
+        let r = 0.03f64.hypot(0.02);
+        for k in 0..=20 {
+            let th = 0.9 + 0.4 * k as f64 / 20.0;
+            for (a, c) in [
+                (-0.03, -0.01),
+                (-0.03, 0.02),
+                (0.01, -0.01),
+                (0.01, 0.02),
+                (0.0, 0.0),
+            ] {
+                let v = [a * th.cos() - c * th.sin(), a * th.sin() + c * th.cos()];
+                assert!(
+                    world[0].contains(v[0]) && world[1].contains(v[1]),
+                    "{th}: {v:?}"
+                );
+            }
+        }
+        assert!(
+            world[0].wid() < 2.0 * r && world[1].wid() < 2.0 * r,
+            "{world:?}"
+        );
+        // Over 9 s (two 4 s spans and a 1 s one, in frames unknown to each other): the disc
+        // of their corner radii added, whatever the frame.
+        for res in [body, d.residuals(Some([heading.cos(), heading.sin()]))] {
+            let [x, y] = res.over(9.0);
+            assert!(
+                (x.sup() - 3.0 * r).abs() < 1e-12 && x == -x && y == x,
+                "{x:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_narrowing_keeps_what_both_enclosures_hold() {
+        let d = bound((-0.1, 0.1), (-0.1, 0.1));
+        let r = d.residuals(None);
+        let mut since = Travelled::START;
+        since.step(
+            reference_step(Interval::new(0.9, 1.0), Interval::ZERO),
+            Interval::point(1.0),
+        );
+        // The per-step enclosure [0, 2] × [-1, 1] and 0.9..1.0 travelled ± 0.1.
+        let now = [Interval::new(0.0, 2.0), Interval::new(-1.0, 1.0)];
+        let got = r.narrow(now, [Interval::ZERO; 2], &since);
+        assert!(got[0].contains(0.8) && got[0].contains(1.1) && got[0].wid() < 0.31);
+        assert!(got[1].contains(-0.1) && got[1].contains(0.1) && got[1].wid() < 0.21);
+        // Disjoint (an assumption broken): the per-step enclosure is kept.
+        let far = [Interval::new(5.0, 6.0), Interval::new(-1.0, 1.0)];
+        assert_eq!(r.narrow(far, [Interval::ZERO; 2], &since), far);
+    }
 }
