@@ -8,6 +8,34 @@
 use setloc_replay::mrclam::{CALIBRATION_END, calibrate, distance, drift, load};
 use std::path::PathBuf;
 
+/// The spans checked: the calibrated ones and longer, composed ones.
+const SPANS: [f64; 9] = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
+/// The evaluated part of the recording: from the end of the calibration segment.
+const FROM: f64 = CALIBRATION_END;
+
+/// Prints one table: a header line, a column per span `width` wide, and per robot the
+/// cells `cell(robot, span index)`.
+fn table(title: &str, robots: usize, width: usize, cell: impl Fn(usize, usize) -> String) {
+    println!("{title}");
+    print!("{:<7}", "robot");
+    for s in SPANS {
+        print!(" {:>width$}", format!("{s} s"));
+    }
+    println!();
+    for r in 0..robots {
+        print!("robot{:<2}", r + 1);
+        for k in 0..SPANS.len() {
+            print!(" {:>width$}", cell(r, k));
+        }
+        println!();
+    }
+}
+
+/// The share (%) of `n` spans of which `out` are outside.
+fn share(out: usize, n: usize) -> f64 {
+    100.0 * out as f64 / n.max(1) as f64
+}
+
 fn main() {
     let dir = PathBuf::from(
         std::env::args()
@@ -23,69 +51,62 @@ fn main() {
             eprintln!("error: {e}");
             std::process::exit(2)
         });
+    let robots = &rec.sensors.robots;
+    let segment = (FROM, rec.truth.end());
+
     let d = bounds.heading_drift;
-    let spans = [0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
-    println!(
-        "delay {:.1} s; share of evaluation spans outside the bound (hull / delayed)",
-        d.delay
+    let drift: Vec<_> = robots
+        .iter()
+        .enumerate()
+        .map(|(r, s)| {
+            drift::SpanErrors::of(&s.odometry, &rec.truth, r, segment, &SPANS, &[d.delay])
+        })
+        .collect();
+    let outside = |errors: &[f64], b: setloc_interval::Interval| {
+        share(
+            errors.iter().filter(|x| !b.contains(**x)).count(),
+            errors.len(),
+        )
+    };
+    table(
+        &format!(
+            "delay {:.1} s; share of evaluation spans outside the bound (hull / delayed)",
+            d.delay
+        ),
+        robots.len(),
+        13,
+        |r, k| {
+            let h = outside(&drift[r].outside[k], d.hull.over(SPANS[k]));
+            let l = outside(&drift[r].off[0][k], d.delayed.over(SPANS[k]));
+            format!("{h:>5.2}%/{l:>5.2}%")
+        },
     );
-    print!("{:<7}", "robot");
-    for s in spans {
-        print!(" {:>13}", format!("{s} s"));
-    }
-    println!();
-    for (r, s) in rec.sensors.robots.iter().enumerate() {
-        let e = drift::SpanErrors::of(
-            &s.odometry,
-            &rec.truth,
-            r,
-            (CALIBRATION_END, rec.truth.end()),
-            &spans,
-            &[d.delay],
-        );
-        print!("robot{:<2}", r + 1);
-        for (k, &span) in spans.iter().enumerate() {
-            let share = |errors: &[f64], b: setloc_interval::Interval| {
-                let out = errors.iter().filter(|x| !b.contains(**x)).count();
-                100.0 * out as f64 / errors.len().max(1) as f64
-            };
-            let h = share(&e.outside[k], d.hull.over(span));
-            let l = share(&e.off[0][k], d.delayed.over(span));
-            print!(" {:>5.2}%/{:>5.2}%", h, l);
-        }
-        println!();
-    }
+
     let d = bounds.distance;
     let body = d.residuals(None);
-    println!(
-        "delay {:.1} s; share of evaluation spans whose distance residual is outside the bound",
-        d.delay
-    );
-    print!("{:<7}", "robot");
-    for s in spans {
-        print!(" {:>7}", format!("{s} s"));
-    }
-    println!();
-    for (r, s) in rec.sensors.robots.iter().enumerate() {
-        let e = distance::SpanResiduals::of(
-            &s.odometry,
-            &rec.truth,
-            r,
-            (CALIBRATION_END, rec.truth.end()),
-            &spans,
-            &[d.delay],
-        );
-        print!("robot{:<2}", r + 1);
-        for (k, &span) in spans.iter().enumerate() {
-            let [a, c] = body.over(span);
-            let (along, across) = (&e.along[0][k], &e.across[0][k]);
+    let residuals: Vec<_> = robots
+        .iter()
+        .enumerate()
+        .map(|(r, s)| {
+            distance::SpanResiduals::of(&s.odometry, &rec.truth, r, segment, &SPANS, &[d.delay])
+        })
+        .collect();
+    table(
+        &format!(
+            "delay {:.1} s; share of evaluation spans whose distance residual is outside the bound",
+            d.delay
+        ),
+        robots.len(),
+        7,
+        |r, k| {
+            let [a, c] = body.over(SPANS[k]);
+            let (along, across) = (&residuals[r].along[0][k], &residuals[r].across[0][k]);
             let out = along
                 .iter()
                 .zip(across)
                 .filter(|(x, y)| !a.contains(**x) || !c.contains(**y))
                 .count();
-            print!(" {:>6.2}%", 100.0 * out as f64 / along.len().max(1) as f64);
-        }
-        println!();
-    }
+            format!("{:.2}%", share(out, along.len()))
+        },
+    );
 }

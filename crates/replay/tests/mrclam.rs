@@ -387,6 +387,20 @@ fn the_arena_start_holds_the_truth_before_and_after_convergence() {
     assert!(out.converged.iter().skip(1).all(|c| c.is_some()));
 }
 
+/// Asserts that every robot's box in `with` holds the truth at every instant and is
+/// narrower on average than in `without`; returns the sums of the mean widths of both.
+fn narrower_holding_the_truth(with: &MrClamRun, without: &MrClamRun, what: &str) -> (f64, f64) {
+    let (mut narrow, mut wide) = (0.0, 0.0);
+    for (a, b) in with.replay.robots.iter().zip(&without.replay.robots) {
+        assert_eq!(contained(a), a.points.len(), "{} with {what}", a.robot);
+        let (wa, wb) = (mean_width(a), mean_width(b));
+        assert!(wa < wb, "{}: {wa} m with {what}, {wb} m without", a.robot);
+        narrow += wa;
+        wide += wb;
+    }
+    (narrow, wide)
+}
+
 #[test]
 fn the_heading_drift_bound_narrows_the_boxes_and_keeps_the_truth() {
     let opts = ReplayOptions {
@@ -401,19 +415,8 @@ fn the_heading_drift_bound_narrows_the_boxes_and_keeps_the_truth() {
         ..mrclam::config(&opts)
     };
     let without = mrclam::run_with(&slice(), &opts, cfg, &mut |_, _| {}).unwrap();
-    let (mut narrow, mut wide) = (0.0, 0.0);
-    for (a, b) in with.replay.robots.iter().zip(&without.replay.robots) {
-        assert_eq!(contained(a), a.points.len(), "{}", a.robot);
-        // On this slice every robot's box is 5-16 % narrower with the drift bound.
-        let (wa, wb) = (mean_width(a), mean_width(b));
-        assert!(
-            wa < wb,
-            "{}: {wa} m with the drift, {wb} m without",
-            a.robot
-        );
-        narrow += wa;
-        wide += wb;
-    }
+    // On this slice every robot's box is 5-16 % narrower with the drift bound.
+    let (narrow, wide) = narrower_holding_the_truth(&with, &without, "the drift");
     assert!(
         narrow < 0.95 * wide,
         "{narrow} m with the drift, {wide} m without"
@@ -434,18 +437,7 @@ fn the_distance_bound_narrows_the_boxes_and_keeps_the_truth() {
         ..mrclam::config(&opts)
     };
     let with = mrclam::run_with(&slice(), &opts, cfg, &mut |_, _| {}).unwrap();
-    let (mut narrow, mut wide) = (0.0, 0.0);
-    for (a, b) in with.replay.robots.iter().zip(&without.replay.robots) {
-        assert_eq!(contained(a), a.points.len(), "{}", a.robot);
-        let (wa, wb) = (mean_width(a), mean_width(b));
-        assert!(
-            wa < wb,
-            "{}: {wa} m with the distance bound, {wb} m without",
-            a.robot
-        );
-        narrow += wa;
-        wide += wb;
-    }
+    let (narrow, wide) = narrower_holding_the_truth(&with, &without, "the distance bound");
     // On this slice every robot's box is 3-7 % narrower with it, 4.5 % in all.
     assert!(
         narrow < 0.98 * wide,

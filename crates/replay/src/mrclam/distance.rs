@@ -25,8 +25,10 @@
 
 use super::calibrate::{CalibrationError, commands_during};
 use super::load::{Odometry, Truth};
-use super::spans::{CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays, parts};
-use super::truth::wrap;
+use super::spans::{
+    CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays, narrowest, parts, pool_by_delay,
+    truth_on_grid,
+};
 use setloc_interval::Interval;
 
 /// What the bound is calibrated from (named when it is missing).
@@ -66,17 +68,7 @@ impl SpanResiduals {
     ) -> SpanResiduals {
         let n = (to / GRID).floor() as usize;
         let first = (from / GRID).ceil() as usize;
-        // The truth on the grid, its heading unwrapped (it turns far less than π per step).
-        let mut prev: Option<(f64, f64)> = None;
-        let poses: Vec<Option<[f64; 3]>> = (0..n)
-            .map(|j| {
-                truth.at(robot, j as f64 * GRID).map(|p| {
-                    let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
-                    prev = Some((p.theta, u));
-                    [p.x, p.y, u]
-                })
-            })
-            .collect();
+        let poses = truth_on_grid(truth, robot, n);
         // `known[j]`: grid points known before `j`, to tell a span with a gap in its truth.
         let mut known = Vec::with_capacity(n + 1);
         known.push(0usize);
@@ -137,27 +129,23 @@ pub fn calibrate_distance(
     let mut across = along.clone();
     for (robot, odo) in odometry.iter().enumerate() {
         let r = SpanResiduals::of(odo, truth, robot, (0.0, end), &SPANS, &delays);
-        for (all, mine) in [(&mut along, r.along), (&mut across, r.across)] {
-            for (all, mine) in all.iter_mut().zip(mine) {
-                for (a, m) in all.iter_mut().zip(mine) {
-                    a.extend(m);
-                }
-            }
-        }
+        pool_by_delay(&mut along, r.along);
+        pool_by_delay(&mut across, r.across);
     }
-    let mut best: Option<DistanceBound> = None;
-    for ((delay, along), across) in delays.iter().zip(along).zip(across) {
-        let b = DistanceBound {
-            along: SpanBounds::from_errors(along, end, DISTANCE_SAMPLES)?,
-            across: SpanBounds::from_errors(across, end, DISTANCE_SAMPLES)?,
-            delay: *delay,
-        };
-        let width = |b: &DistanceBound| b.along.total_width() + b.across.total_width();
-        if best.is_none_or(|o| width(&b) < width(&o)) {
-            best = Some(b);
-        }
-    }
-    Ok(best.expect("at least the zero delay"))
+    narrowest(
+        delays
+            .iter()
+            .zip(along)
+            .zip(across)
+            .map(|((delay, along), across)| {
+                Ok(DistanceBound {
+                    along: SpanBounds::from_errors(along, end, DISTANCE_SAMPLES)?,
+                    across: SpanBounds::from_errors(across, end, DISTANCE_SAMPLES)?,
+                    delay: *delay,
+                })
+            }),
+        |b| b.along.total_width() + b.across.total_width(),
+    )
 }
 
 /// What the delayed commands say the robot travelled since an instant, accumulated by the
@@ -285,6 +273,7 @@ impl Residuals {
 mod tests {
     use super::*;
     use crate::mrclam::load::Pose;
+    use crate::mrclam::truth::wrap;
 
     const DELAY: f64 = 0.3;
     /// The robot drives `FAST` m/s faster than the commands `DELAY` s late.

@@ -19,8 +19,10 @@
 
 use super::calibrate::{CalibrationError, command_hull};
 use super::load::{Odometry, Truth};
-use super::spans::{CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays};
-use super::truth::wrap;
+use super::spans::{
+    CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays, narrowest, pool, pool_by_delay,
+    truth_on_grid,
+};
 use setloc_interval::Interval;
 
 /// What the drift is calibrated from (named when it is missing).
@@ -103,17 +105,9 @@ impl SpanErrors {
                     .collect()
             })
             .collect();
-        // The truth's heading on the grid, unwrapped (it turns far less than π per step),
-        // over the grid points where it is known (a contiguous run).
-        let mut prev: Option<(f64, f64)> = None;
-        let heading: Vec<Option<f64>> = (0..n)
-            .map(|j| {
-                truth.at(robot, j as f64 * GRID).map(|p| {
-                    let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
-                    prev = Some((p.theta, u));
-                    u
-                })
-            })
+        let heading: Vec<Option<f64>> = truth_on_grid(truth, robot, n)
+            .into_iter()
+            .map(|p| p.map(|p| p[2]))
             .collect();
         let mut outside = vec![Vec::new(); spans.len()];
         let mut off = vec![vec![Vec::new(); spans.len()]; delays.len()];
@@ -153,23 +147,15 @@ pub fn calibrate_drift(
     let mut off: Vec<Vec<Vec<f64>>> = vec![vec![Vec::new(); SPANS.len()]; delays.len()];
     for (robot, odo) in odometry.iter().enumerate() {
         let e = SpanErrors::of(odo, truth, robot, (0.0, end), &SPANS, &delays);
-        for (all, mine) in outside.iter_mut().zip(e.outside) {
-            all.extend(mine);
-        }
-        for (all, mine) in off.iter_mut().zip(e.off) {
-            for (a, m) in all.iter_mut().zip(mine) {
-                a.extend(m);
-            }
-        }
+        pool(&mut outside, e.outside);
+        pool_by_delay(&mut off, e.off);
     }
-    let mut best: Option<(f64, SpanBounds)> = None;
-    for (d, errors) in delays.iter().zip(off) {
-        let b = SpanBounds::from_errors(errors, end, DRIFT_SAMPLES)?;
-        if best.is_none_or(|(_, o)| b.total_width() < o.total_width()) {
-            best = Some((*d, b));
-        }
-    }
-    let (delay, delayed) = best.expect("at least the zero delay");
+    let (delay, delayed) = narrowest(
+        delays.iter().zip(off).map(|(d, errors)| {
+            SpanBounds::from_errors(errors, end, DRIFT_SAMPLES).map(|b| (*d, b))
+        }),
+        |(_, b)| b.total_width(),
+    )?;
     Ok(HeadingDrift {
         hull: SpanBounds::from_errors(outside, end, DRIFT_SAMPLES)?,
         delayed,
@@ -224,6 +210,7 @@ impl HeadingDrift {
 mod tests {
     use super::*;
     use crate::mrclam::load::Pose;
+    use crate::mrclam::truth::wrap;
 
     /// One robot told to turn at +0.2 and −0.2 rad/s by turns, 2 s each, which it does
     /// 0.3 s late, its heading also stepping up by 0.05 rad for the first second of every

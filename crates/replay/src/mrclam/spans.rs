@@ -4,7 +4,8 @@
 //! integrated over time, the reference those errors are taken against.
 
 use super::calibrate::{CalibrationError, ErrorBound, LAG, bound};
-use super::load::Odometry;
+use super::load::{Odometry, Truth};
+use super::truth::wrap;
 use setloc_interval::Interval;
 
 /// The spans (s) the bounds are calibrated over, increasing. None longer than 4 s: the
@@ -145,6 +146,51 @@ impl<'a> CommandIntegral<'a> {
 pub fn candidate_delays() -> Vec<f64> {
     let n = (LAG / DELAY_STEP).round() as usize;
     (0..=n).map(|k| k as f64 * DELAY_STEP).collect()
+}
+
+/// The truth's pose `[x, y, θ]` at the grid points `0..n` where it is known, the heading
+/// unwrapped (it turns far less than π per grid step).
+pub(super) fn truth_on_grid(truth: &Truth, robot: usize, n: usize) -> Vec<Option<[f64; 3]>> {
+    let mut prev: Option<(f64, f64)> = None;
+    (0..n)
+        .map(|j| {
+            truth.at(robot, j as f64 * GRID).map(|p| {
+                let u = prev.map_or(p.theta, |(raw, u)| u + wrap(p.theta - raw));
+                prev = Some((p.theta, u));
+                [p.x, p.y, u]
+            })
+        })
+        .collect()
+}
+
+/// Adds one robot's errors per span to the pooled ones.
+pub(super) fn pool(all: &mut [Vec<f64>], mine: Vec<Vec<f64>>) {
+    for (a, m) in all.iter_mut().zip(mine) {
+        a.extend(m);
+    }
+}
+
+/// Adds one robot's errors per delay and span to the pooled ones.
+pub(super) fn pool_by_delay(all: &mut [Vec<Vec<f64>>], mine: Vec<Vec<Vec<f64>>>) {
+    for (a, m) in all.iter_mut().zip(mine) {
+        pool(a, m);
+    }
+}
+
+/// Of the bounds against the candidate delays (in their order), the one of least `width`
+/// (the first of equals).
+pub(super) fn narrowest<B>(
+    candidates: impl IntoIterator<Item = Result<B, CalibrationError>>,
+    width: impl Fn(&B) -> f64,
+) -> Result<B, CalibrationError> {
+    let mut best: Option<B> = None;
+    for b in candidates {
+        let b = b?;
+        if best.as_ref().is_none_or(|o| width(&b) < width(o)) {
+            best = Some(b);
+        }
+    }
+    Ok(best.expect("at least the zero delay"))
 }
 
 #[cfg(test)]
