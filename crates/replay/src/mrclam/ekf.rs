@@ -1,32 +1,38 @@
-//! The baseline: one extended Kalman filter per robot on the same data and motion model
-//! (unicycle driven by the commands), cooperative in the usual decentralised way — a
-//! robot-to-robot measurement updates the observer with the observed robot's estimate (its
-//! covariance added to the measurement noise) and the observed robot with the observer's.
-//! The cross-correlations this creates are ignored (as in the naive cooperative EKF).
+//! The baseline: the standard centralised cooperative EKF (Roumeliotis & Bekey 2002) on the
+//! same data and motion model — one joint state of every robot's pose `(x, y, θ)`, each
+//! robot predicted on its own block by its unicycle model driven by its (delayed) commands,
+//! the cross-covariances carried through the Jacobians; a landmark updates the observer's
+//! block, a robot-to-robot range-bearing measurement both robots' blocks with the full joint
+//! covariance, so the correlations it creates are kept (and, through them, every robot that
+//! shares them gains). Without cooperation no update couples two blocks: the cross-covariances
+//! stay zero and it is exactly one independent filter per robot.
 //!
-//! Noise from the same calibration statistics as the tracker's bounds: the measurement
-//! noise is the mean and standard deviation of the calibration errors inside the bounds, the
-//! rate noise a white noise of density `σ²·LAG` (the commands' errors are correlated over the
-//! robots' lag). Measurements whose Mahalanobis distance exceeds the 99.9 % χ² gate are
-//! dropped. Each filter starts from the tracker's first single box (when the tracker's heading
-//! sectors merged): its centre as the mean, the variance of the uniform distribution on it
-//! (width²/12) as the diagonal covariance ([`Start::from_box`]); never from the truth.
-// Fixed-size matrix algebra (2×2, 3×3) reads best written with its indices.
+//! The noise is [`EkfNoise`] (from the calibration segment). Measurements whose Mahalanobis
+//! distance exceeds the 99.9 % χ² gate are dropped and counted; a measurement whose
+//! innovation is not finite is skipped and counted apart. A robot joins the filter at its
+//! [`Start`] (when the tracker's heading sectors merged: the centre of that box, the uniform
+//! distribution's variance on it), uncorrelated with the others; before, it is not in the
+//! filter — nothing predicts it, and no measurement by or of it is used (a huge covariance
+//! instead would make the linearisation about a meaningless mean). Never from the truth.
+// Fixed-size matrix algebra reads best written with its indices.
 #![allow(clippy::needless_range_loop)]
 
-use super::calibrate::{Bounds, ErrorBound, LAG};
-use super::load::{Odometry, Sensors, Target};
+use super::ekf_noise::{EkfNoise, Gaussian};
+use super::load::{Odometry, ROBOTS, Sensors, Target};
 use super::truth::wrap;
 use std::time::Instant;
 
 /// The 99.9 % quantile of χ² with 2 degrees of freedom.
-const GATE: f64 = 13.815;
+pub const GATE: f64 = 13.815;
 /// The longest prediction step (s).
 const MAX_STEP: f64 = 0.05;
+/// The joint state's dimension: `(x, y, θ)` of at most [`ROBOTS`] robots.
+const D: usize = 3 * ROBOTS;
 
 type M3 = [[f64; 3]; 3];
+type Joint = [[f64; D]; D];
 
-/// Where and when a filter starts.
+/// Where and when a robot joins the filter.
 #[derive(Clone, Copy, Debug)]
 pub struct Start {
     /// Time (s since the start).
@@ -70,358 +76,389 @@ pub struct Estimate {
     pub t: f64,
     /// Mean `[x, y, θ]`.
     pub mean: [f64; 3],
-    /// Covariance.
+    /// Covariance (the robot's block).
     pub cov: M3,
 }
 
-/// What the filter produced.
+/// What a filter produced.
 #[derive(Clone, Debug)]
 pub struct EkfOutput {
-    /// Per robot, the estimate at every evaluation instant.
+    /// Per robot, the estimate at every evaluation instant (before the robot's start, its
+    /// start: the caller decides what to report then).
     pub estimates: Vec<Vec<Estimate>>,
-    /// Per robot, wall-clock time (s).
+    /// Per robot, wall-clock time (s): its predictions and the updates it observed.
     pub seconds: Vec<f64>,
-    /// Per robot, measurements dropped by the gate.
+    /// Per robot (the observer), measurements dropped by the gate.
     pub gated: Vec<usize>,
+    /// Per robot (the observer), measurements skipped for a non-finite innovation or
+    /// innovation covariance.
+    pub skipped: Vec<usize>,
 }
 
-struct Filter<'a> {
-    x: [f64; 3],
-    p: M3,
+/// Why the filter cannot run.
+#[derive(Debug, thiserror::Error)]
+#[error("the joint EKF holds at most {ROBOTS} robots, the recording has {0}")]
+pub struct TooManyRobots(pub usize);
+
+/// The measurement's Jacobian: two rows over at most five state columns.
+struct Jacobian {
+    cols: [usize; 5],
+    h: [[f64; 5]; 2],
+    n: usize,
+}
+
+/// Why an update was not applied.
+enum Rejected {
+    Gate,
+    NotFinite,
+}
+
+/// The joint filter.
+struct JointFilter<'a> {
+    x: [f64; D],
+    p: Joint,
     t: f64,
-    odometry: &'a [Odometry],
-    next: usize,
-    seconds: f64,
-    gated: usize,
+    active: [bool; ROBOTS],
+    odometry: Vec<&'a [Odometry]>,
+    /// Per robot, the first command not yet in force (delayed) at `t`.
+    next: [usize; ROBOTS],
+    noise: EkfNoise,
+    seconds: [f64; ROBOTS],
 }
 
-fn mul(a: &M3, b: &M3) -> M3 {
-    let mut c = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            c[i][j] = (0..3).map(|k| a[i][k] * b[k][j]).sum();
+impl<'a> JointFilter<'a> {
+    fn new(odometry: Vec<&'a [Odometry]>, noise: EkfNoise) -> Self {
+        JointFilter {
+            x: [0.0; D],
+            p: [[0.0; D]; D],
+            t: f64::NEG_INFINITY,
+            active: [false; ROBOTS],
+            odometry,
+            next: [0; ROBOTS],
+            noise,
+            seconds: [0.0; ROBOTS],
         }
     }
-    c
-}
 
-fn transpose(a: &M3) -> M3 {
-    let mut c = [[0.0; 3]; 3];
-    for i in 0..3 {
-        for j in 0..3 {
-            c[i][j] = a[j][i];
-        }
-    }
-    c
-}
-
-/// `H P Hᵀ` for a 2×3 `H`.
-fn project(h: &[[f64; 3]; 2], p: &M3) -> [[f64; 2]; 2] {
-    let mut s = [[0.0; 2]; 2];
-    for i in 0..2 {
-        for j in 0..2 {
-            s[i][j] = (0..3)
-                .map(|k| (0..3).map(|l| h[i][k] * p[k][l] * h[j][l]).sum::<f64>())
-                .sum();
-        }
-    }
-    s
-}
-
-fn inv2(s: &[[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
-    let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-    if det.abs() < 1e-300 || !det.is_finite() {
-        return None;
-    }
-    Some([
-        [s[1][1] / det, -s[0][1] / det],
-        [-s[1][0] / det, s[0][0] / det],
-    ])
-}
-
-impl Filter<'_> {
-    fn predict_to(&mut self, t: f64, bounds: &Bounds) {
-        let sv = bounds.velocity_std.powi(2) * LAG;
-        let sw = bounds.yaw_rate_std.powi(2) * LAG;
-        while self.t < t {
-            let (v, w) = match self.next {
-                0 => (0.0, 0.0),
-                i => (self.odometry[i - 1].v, self.odometry[i - 1].w),
-            };
-            let mut end = (self.t + MAX_STEP).min(t);
-            if let Some(o) = self.odometry.get(self.next) {
-                end = end.min(o.t);
-            }
-            let dt = end - self.t;
-            if dt > 0.0 {
-                let (c, s) = (self.x[2].cos(), self.x[2].sin());
-                self.x[0] += v * dt * c;
-                self.x[1] += v * dt * s;
-                self.x[2] = wrap(self.x[2] + w * dt);
-                let f = [
-                    [1.0, 0.0, -v * dt * s],
-                    [0.0, 1.0, v * dt * c],
-                    [0.0, 0.0, 1.0],
-                ];
-                let mut p = mul(&mul(&f, &self.p), &transpose(&f));
-                // G diag(sv·dt, sw·dt) Gᵀ with G = [[c, 0], [s, 0], [0, 1]]·dt / dt.
-                let (qv, qw) = (sv * dt, sw * dt);
-                p[0][0] += c * c * qv;
-                p[0][1] += c * s * qv;
-                p[1][0] += c * s * qv;
-                p[1][1] += s * s * qv;
-                p[2][2] += qw;
-                self.p = p;
-                self.t = end;
-            }
-            if self.odometry.get(self.next).is_some_and(|o| o.t <= self.t) {
-                self.next += 1;
+    /// Robot `r` joins at `s` (the filter is at `s.t`), uncorrelated with the others.
+    fn join(&mut self, r: usize, s: &Start) {
+        let b = 3 * r;
+        for a in 0..D {
+            for k in 0..3 {
+                self.p[a][b + k] = 0.0;
+                self.p[b + k][a] = 0.0;
             }
         }
+        for i in 0..3 {
+            self.x[b + i] = s.mean[i];
+            for j in 0..3 {
+                self.p[b + i][b + j] = s.cov[i][j];
+            }
+        }
+        let delay = self.noise.delay;
+        self.next[r] = self.odometry[r].partition_point(|o| o.t + delay <= s.t);
+        self.active[r] = true;
     }
 
-    /// Updates with range `z[0]` and bearing `z[1]` to a target at `target` whose own
-    /// position covariance is `target_cov` (2×2, zero for a landmark).
-    fn update(
-        &mut self,
-        z: [f64; 2],
-        noise: [f64; 2],
-        target: [f64; 2],
-        target_cov: [[f64; 2]; 2],
-    ) {
-        let (dx, dy) = (target[0] - self.x[0], target[1] - self.x[1]);
-        let q = dx * dx + dy * dy;
-        if q < 1e-6 {
-            self.gated += 1;
+    /// Moves every robot in the filter to `t` (each on its own block: the joint transition
+    /// is block-diagonal, so one robot after the other is exact).
+    fn predict_to(&mut self, t: f64) {
+        if t <= self.t {
             return;
         }
-        let r = q.sqrt();
-        let h = [[-dx / r, -dy / r, 0.0], [dy / q, -dx / q, -1.0]];
-        // The target's part of the Jacobian is minus the position part.
-        let ht = [[dx / r, dy / r], [-dy / q, dx / q]];
-        let mut s = project(&h, &self.p);
-        for i in 0..2 {
-            s[i][i] += noise[i];
-            for j in 0..2 {
-                s[i][j] += (0..2)
-                    .map(|k| {
-                        (0..2)
-                            .map(|l| ht[i][k] * target_cov[k][l] * ht[j][l])
-                            .sum::<f64>()
-                    })
+        for r in 0..ROBOTS {
+            if self.active[r] {
+                let clock = Instant::now();
+                self.predict_robot(r, self.t, t);
+                self.seconds[r] += clock.elapsed().as_secs_f64();
+            }
+        }
+        self.t = t;
+    }
+
+    /// Robot `r`'s block from `from` to `to`, in steps of at most [`MAX_STEP`] that never
+    /// straddle a (delayed) command change.
+    fn predict_robot(&mut self, r: usize, from: f64, to: f64) {
+        let (odometry, delay) = (self.odometry[r], self.noise.delay);
+        let (qv, qw) = (self.noise.speed_density, self.noise.yaw_density);
+        let (bx, by, bt) = (3 * r, 3 * r + 1, 3 * r + 2);
+        let mut t = from;
+        while t < to {
+            let (v, w) = match self.next[r] {
+                0 => (0.0, 0.0),
+                i => (odometry[i - 1].v, odometry[i - 1].w),
+            };
+            let mut end = (t + MAX_STEP).min(to);
+            if let Some(o) = odometry.get(self.next[r]) {
+                end = end.min(o.t + delay);
+            }
+            let dt = end - t;
+            if dt > 0.0 {
+                let (c, s) = (self.x[bt].cos(), self.x[bt].sin());
+                self.x[bx] += v * dt * c;
+                self.x[by] += v * dt * s;
+                self.x[bt] = wrap(self.x[bt] + w * dt);
+                // P ← F P Fᵀ with F = I but for the position's dependence on the heading:
+                // rows first, then columns (the heading's row and column are unchanged).
+                let (fx, fy) = (-v * dt * s, v * dt * c);
+                for k in 0..D {
+                    self.p[bx][k] += fx * self.p[bt][k];
+                    self.p[by][k] += fy * self.p[bt][k];
+                }
+                for k in 0..D {
+                    self.p[k][bx] += fx * self.p[k][bt];
+                    self.p[k][by] += fy * self.p[k][bt];
+                }
+                // G diag(qv, qw)·dt Gᵀ, G = [[c, 0], [s, 0], [0, 1]].
+                let (sv, sw) = (qv * dt, qw * dt);
+                self.p[bx][bx] += c * c * sv;
+                self.p[bx][by] += c * s * sv;
+                self.p[by][bx] += c * s * sv;
+                self.p[by][by] += s * s * sv;
+                self.p[bt][bt] += sw;
+                t = end;
+            }
+            if odometry.get(self.next[r]).is_some_and(|o| o.t + delay <= t) {
+                self.next[r] += 1;
+            }
+        }
+    }
+
+    /// Robot `r`'s range `z[0]` and bearing `z[1]` (error means already removed, variances
+    /// `var`) to a landmark at `target` with position covariance `target_cov`, or to robot
+    /// `j`'s position.
+    fn update(
+        &mut self,
+        r: usize,
+        j: Option<usize>,
+        z: [f64; 2],
+        var: [f64; 2],
+        target: [f64; 2],
+        target_cov: [[f64; 2]; 2],
+    ) -> Result<(), Rejected> {
+        let (bx, by, bt) = (3 * r, 3 * r + 1, 3 * r + 2);
+        let target = j.map_or(target, |j| [self.x[3 * j], self.x[3 * j + 1]]);
+        let (dx, dy) = (target[0] - self.x[bx], target[1] - self.x[by]);
+        let q = dx * dx + dy * dy;
+        // Closer than a millimetre the bearing is meaningless.
+        if !(q >= 1e-6) {
+            return Err(Rejected::NotFinite);
+        }
+        let d = q.sqrt();
+        let mut jac = Jacobian {
+            cols: [bx, by, bt, 0, 0],
+            h: [
+                [-dx / d, -dy / d, 0.0, 0.0, 0.0],
+                [dy / q, -dx / q, -1.0, 0.0, 0.0],
+            ],
+            n: 3,
+        };
+        // The target's part of the Jacobian is minus the observer's position part.
+        let ht = [[dx / d, dy / d], [-dy / q, dx / q]];
+        let mut s = [[var[0], 0.0], [0.0, var[1]]];
+        match j {
+            Some(j) => {
+                jac.cols[3] = 3 * j;
+                jac.cols[4] = 3 * j + 1;
+                for row in 0..2 {
+                    jac.h[row][3] = ht[row][0];
+                    jac.h[row][4] = ht[row][1];
+                }
+                jac.n = 5;
+            }
+            None => {
+                for a in 0..2 {
+                    for b in 0..2 {
+                        s[a][b] += (0..2)
+                            .map(|k| {
+                                (0..2)
+                                    .map(|l| ht[a][k] * target_cov[k][l] * ht[b][l])
+                                    .sum::<f64>()
+                            })
+                            .sum::<f64>();
+                    }
+                }
+            }
+        }
+        let nu = [z[0] - d, wrap(z[1] - wrap(dy.atan2(dx) - self.x[bt]))];
+        self.kalman_step(&jac, s, nu)
+    }
+
+    /// The gated Kalman step: `pht` = P Hᵀ, S = H P Hᵀ + `s`; a non-finite innovation or
+    /// S is skipped, one past [`GATE`] dropped; otherwise K = P Hᵀ S⁻¹, x ← x + K ν,
+    /// P ← P − K (P Hᵀ)ᵀ (symmetrised).
+    fn kalman_step(
+        &mut self,
+        jac: &Jacobian,
+        mut s: [[f64; 2]; 2],
+        nu: [f64; 2],
+    ) -> Result<(), Rejected> {
+        let mut pht = [[0.0; 2]; D];
+        for a in 0..D {
+            for l in 0..2 {
+                pht[a][l] = (0..jac.n)
+                    .map(|m| self.p[a][jac.cols[m]] * jac.h[l][m])
+                    .sum();
+            }
+        }
+        for a in 0..2 {
+            for b in 0..2 {
+                s[a][b] += (0..jac.n)
+                    .map(|m| jac.h[a][m] * pht[jac.cols[m]][b])
                     .sum::<f64>();
             }
         }
-        let nu = [z[0] - r, wrap(z[1] - wrap(dy.atan2(dx) - self.x[2]))];
-        let Some(si) = inv2(&s) else {
-            self.gated += 1;
-            return;
-        };
-        // P Hᵀ (3×2).
-        let mut pht = [[0.0; 2]; 3];
-        for i in 0..3 {
-            for j in 0..2 {
-                pht[i][j] = (0..3).map(|k| self.p[i][k] * h[j][k]).sum();
+        let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
+        if !(det > 0.0 && det.is_finite() && nu[0].is_finite() && nu[1].is_finite()) {
+            return Err(Rejected::NotFinite);
+        }
+        let si = [
+            [s[1][1] / det, -s[0][1] / det],
+            [-s[1][0] / det, s[0][0] / det],
+        ];
+        let d2 = (0..2)
+            .map(|a| (0..2).map(|b| nu[a] * si[a][b] * nu[b]).sum::<f64>())
+            .sum::<f64>();
+        if !(d2 <= GATE) {
+            return Err(if d2.is_finite() {
+                Rejected::Gate
+            } else {
+                Rejected::NotFinite
+            });
+        }
+        let mut k = [[0.0; 2]; D];
+        for a in 0..D {
+            for l in 0..2 {
+                k[a][l] = pht[a][0] * si[0][l] + pht[a][1] * si[1][l];
+            }
+            self.x[a] += k[a][0] * nu[0] + k[a][1] * nu[1];
+        }
+        for r in 0..ROBOTS {
+            self.x[3 * r + 2] = wrap(self.x[3 * r + 2]);
+        }
+        for a in 0..D {
+            for b in 0..=a {
+                let m = self.p[a][b]
+                    - 0.5
+                        * (k[a][0] * pht[b][0]
+                            + k[a][1] * pht[b][1]
+                            + k[b][0] * pht[a][0]
+                            + k[b][1] * pht[a][1]);
+                self.p[a][b] = m;
+                self.p[b][a] = m;
             }
         }
-        self.gated_step(&pht, &s, &si, nu);
+        Ok(())
+    }
+
+    fn estimate(&self, r: usize, t: f64) -> Estimate {
+        let b = 3 * r;
+        let mut cov = [[0.0; 3]; 3];
+        for i in 0..3 {
+            for j in 0..3 {
+                cov[i][j] = self.p[b + i][b + j];
+            }
+        }
+        Estimate {
+            t,
+            mean: [self.x[b], self.x[b + 1], self.x[b + 2]],
+            cov,
+        }
     }
 }
 
-fn noise(e: &ErrorBound) -> f64 {
-    e.std.powi(2)
+/// The measurement `m` with its error's mean removed, and the error variances.
+fn corrected(range: f64, bearing: f64, r: &Gaussian, b: &Gaussian) -> ([f64; 2], [f64; 2]) {
+    ([range - r.mean, bearing - b.mean], [r.var, b.var])
 }
 
-/// Runs the filters over `sensors`, robot `r`'s from `start[r]` (the measurements before its
-/// start are ignored, by it and about it), recording the estimates at the instants `eval`.
+/// Runs the joint filter over `sensors`, robot `r` from `start[r]` (the measurements before
+/// its start are ignored, by it and about it), recording the estimates at the instants `eval`.
 pub fn run(
     sensors: &Sensors,
-    bounds: &Bounds,
+    noise: &EkfNoise,
     cooperation: bool,
     start: &[Start],
     eval: &[f64],
-) -> EkfOutput {
-    let mut filters: Vec<Filter> = sensors
-        .robots
-        .iter()
-        .zip(start)
-        .map(|(s, st)| Filter {
-            x: st.mean,
-            p: st.cov,
-            t: st.t,
-            odometry: &s.odometry,
-            next: s.odometry.partition_point(|o| o.t <= st.t),
-            seconds: 0.0,
-            gated: 0,
-        })
-        .collect();
+) -> Result<EkfOutput, TooManyRobots> {
+    let n = sensors.robots.len();
+    if n > ROBOTS {
+        return Err(TooManyRobots(n));
+    }
+    let mut f = JointFilter::new(
+        sensors
+            .robots
+            .iter()
+            .map(|r| r.odometry.as_slice())
+            .collect(),
+        *noise,
+    );
+    // The robots in the order they join.
+    let mut joining: Vec<usize> = (0..n).collect();
+    joining.sort_by(|&a, &b| start[a].t.total_cmp(&start[b].t));
+    let mut joined = 0;
+    let mut advance = |f: &mut JointFilter, t: f64| {
+        while let Some(&r) = joining.get(joined).filter(|&&r| start[r].t <= t) {
+            f.predict_to(start[r].t);
+            f.t = f.t.max(start[r].t);
+            f.join(r, &start[r]);
+            joined += 1;
+        }
+        f.predict_to(t);
+    };
     let events = sensors.measurement_events();
-    let n_eval = eval.len();
-    let mut estimates: Vec<Vec<Estimate>> = vec![Vec::with_capacity(n_eval); filters.len()];
-    let mut next_eval = 0;
+    let mut estimates: Vec<Vec<Estimate>> = vec![Vec::with_capacity(eval.len()); n];
+    let (mut gated, mut skipped) = (vec![0; n], vec![0; n]);
     let mut ev = events.iter().peekable();
-    while next_eval < n_eval {
-        let te = eval[next_eval];
+    for &te in eval {
         while let Some(&&(t, r, i)) = ev.peek() {
             if t > te {
                 break;
             }
             ev.next();
+            advance(&mut f, t);
             let m = sensors.robots[r].measurements[i];
-            let started = |k: usize| filters[k].t <= t;
-            if !started(r) || matches!(m.target, Target::Robot(j) if !started(j)) {
-                continue;
-            }
             let clock = Instant::now();
-            match m.target {
+            let outcome = match m.target {
+                _ if !f.active[r] => Ok(()),
                 Target::Landmark(l) => {
-                    let f = &mut filters[r];
-                    f.predict_to(t, bounds);
-                    {
-                        let lm = &sensors.landmarks[l];
-                        let z = [
-                            m.range - bounds.landmark_range.mean,
-                            m.bearing - bounds.landmark_bearing.mean,
-                        ];
-                        let n = [
-                            noise(&bounds.landmark_range),
-                            noise(&bounds.landmark_bearing),
-                        ];
-                        let cov = [[lm.std[0].powi(2), 0.0], [0.0, lm.std[1].powi(2)]];
-                        f.update(z, n, lm.position, cov);
-                    }
+                    let lm = &sensors.landmarks[l];
+                    let (z, var) = corrected(
+                        m.range,
+                        m.bearing,
+                        &noise.landmark_range,
+                        &noise.landmark_bearing,
+                    );
+                    let cov = [[lm.std[0].powi(2), 0.0], [0.0, lm.std[1].powi(2)]];
+                    f.update(r, None, z, var, lm.position, cov)
                 }
-                Target::Robot(j) if cooperation => {
-                    filters[r].predict_to(t, bounds);
-                    filters[j].predict_to(t, bounds);
-                    {
-                        let z = [
-                            m.range - bounds.robot_range.mean,
-                            m.bearing - bounds.robot_bearing.mean,
-                        ];
-                        let n = [noise(&bounds.robot_range), noise(&bounds.robot_bearing)];
-                        let (xj, pj) = (filters[j].x, filters[j].p);
-                        let cov_j = [[pj[0][0], pj[0][1]], [pj[1][0], pj[1][1]]];
-                        let (xi, pi) = (filters[r].x, filters[r].p);
-                        filters[r].update(z, n, [xj[0], xj[1]], cov_j);
-                        // The observed robot: where the observer's estimate and the
-                        // measurement put it, with the observer's covariance carried through.
-                        let dir = xi[2] + z[1];
-                        let (c, s) = (dir.cos(), dir.sin());
-                        let seen = [xi[0] + z[0] * c, xi[1] + z[0] * s];
-                        let jac = [
-                            [1.0, 0.0, -z[0] * s, c, -z[0] * s],
-                            [0.0, 1.0, z[0] * c, s, z[0] * c],
-                        ];
-                        let mut full = [[0.0f64; 5]; 5];
-                        for a in 0..3 {
-                            for b in 0..3 {
-                                full[a][b] = pi[a][b];
-                            }
-                        }
-                        full[3][3] = n[0];
-                        full[4][4] = n[1];
-                        let mut cov = [[0.0; 2]; 2];
-                        for a in 0..2 {
-                            for b in 0..2 {
-                                cov[a][b] = (0..5)
-                                    .map(|k| {
-                                        (0..5)
-                                            .map(|l| jac[a][k] * full[k][l] * jac[b][l])
-                                            .sum::<f64>()
-                                    })
-                                    .sum();
-                            }
-                        }
-                        filters[j].update_position(seen, cov);
-                    }
+                Target::Robot(j) if cooperation && f.active[j] => {
+                    let (z, var) =
+                        corrected(m.range, m.bearing, &noise.robot_range, &noise.robot_bearing);
+                    f.update(r, Some(j), z, var, [0.0; 2], [[0.0; 2]; 2])
                 }
-                Target::Robot(_) => {}
-            }
-            filters[r].seconds += clock.elapsed().as_secs_f64();
-        }
-        for (r, f) in filters.iter_mut().enumerate() {
-            let clock = Instant::now();
-            f.predict_to(te, bounds);
-            let est = Estimate {
-                t: te,
-                mean: f.x,
-                cov: f.p,
+                Target::Robot(_) => Ok(()),
             };
-            estimates[r].push(est);
-            f.seconds += clock.elapsed().as_secs_f64();
+            match outcome {
+                Ok(()) => {}
+                Err(Rejected::Gate) => gated[r] += 1,
+                Err(Rejected::NotFinite) => skipped[r] += 1,
+            }
+            f.seconds[r] += clock.elapsed().as_secs_f64();
         }
-        next_eval += 1;
+        advance(&mut f, te);
+        for r in 0..n {
+            estimates[r].push(if f.active[r] {
+                f.estimate(r, te)
+            } else {
+                Estimate::from(start[r])
+            });
+        }
     }
-    EkfOutput {
+    Ok(EkfOutput {
         estimates,
-        seconds: filters.iter().map(|f| f.seconds).collect(),
-        gated: filters.iter().map(|f| f.gated).collect(),
-    }
-}
-
-impl Filter<'_> {
-    /// Updates with a direct measurement `z` of the position, of covariance `cov`.
-    fn update_position(&mut self, z: [f64; 2], cov: [[f64; 2]; 2]) {
-        let h = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0]];
-        let mut s = project(&h, &self.p);
-        for i in 0..2 {
-            for j in 0..2 {
-                s[i][j] += cov[i][j];
-            }
-        }
-        let Some(si) = inv2(&s) else {
-            self.gated += 1;
-            return;
-        };
-        let nu = [z[0] - self.x[0], z[1] - self.x[1]];
-        // H selects the position: P Hᵀ is P's first two columns.
-        let pht = self.p.map(|row| [row[0], row[1]]);
-        self.gated_step(&pht, &s, &si, nu);
-    }
-
-    /// The gated Kalman step of both updates, from `pht` = P Hᵀ, the innovation `nu`, its
-    /// covariance `s` and `si` = S⁻¹: a measurement past [`GATE`] is counted and dropped;
-    /// otherwise K = P Hᵀ S⁻¹, x ← x + K ν and P ← P − K S Kᵀ (symmetrised).
-    fn gated_step(
-        &mut self,
-        pht: &[[f64; 2]; 3],
-        s: &[[f64; 2]; 2],
-        si: &[[f64; 2]; 2],
-        nu: [f64; 2],
-    ) {
-        let d2 = (0..2)
-            .map(|i| (0..2).map(|j| nu[i] * si[i][j] * nu[j]).sum::<f64>())
-            .sum::<f64>();
-        if d2 > GATE {
-            self.gated += 1;
-            return;
-        }
-        let mut k = [[0.0; 2]; 3];
-        for i in 0..3 {
-            for j in 0..2 {
-                k[i][j] = (0..2).map(|l| pht[i][l] * si[l][j]).sum();
-            }
-        }
-        for i in 0..3 {
-            self.x[i] += k[i][0] * nu[0] + k[i][1] * nu[1];
-        }
-        self.x[2] = wrap(self.x[2]);
-        let mut p = self.p;
-        for i in 0..3 {
-            for j in 0..3 {
-                p[i][j] -= (0..2)
-                    .map(|a| (0..2).map(|b| k[i][a] * s[a][b] * k[j][b]).sum::<f64>())
-                    .sum::<f64>();
-            }
-        }
-        for i in 0..3 {
-            for j in 0..i {
-                let m = 0.5 * (p[i][j] + p[j][i]);
-                p[i][j] = m;
-                p[j][i] = m;
-            }
-        }
-        self.p = p;
-    }
+        seconds: f.seconds[..n].to_vec(),
+        gated,
+        skipped,
+    })
 }

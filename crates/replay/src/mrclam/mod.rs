@@ -2,7 +2,8 @@
 //! to each other, commanded odometry, Vicon truth): loader ([`load`]), bounds from the
 //! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`]), the
 //! range-bearing model on the engine ([`model`]), the guaranteed tracker ([`tracker`]) and
-//! the EKF beside it ([`ekf`]).
+//! the baseline beside it: the centralised cooperative EKF ([`ekf`]) with its noise from the
+//! calibration segment ([`ekf_noise`]), and the decentralised one ([`ekf_decentralised`]).
 //!
 //! The estimators see only [`load::Sensors`] and the [`calibrate::Bounds`]; the truth
 //! ([`load::Truth`]) goes to the calibration, which reads it only before
@@ -11,6 +12,8 @@
 pub mod calibrate;
 pub mod drift;
 pub mod ekf;
+pub mod ekf_decentralised;
+pub mod ekf_noise;
 pub mod load;
 pub mod model;
 pub mod tracker;
@@ -18,6 +21,7 @@ pub mod truth;
 
 use crate::{AssumptionStats, Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
 use calibrate::Bounds;
+use ekf_noise::{EkfNoise, NoiseReport};
 use setloc_model::csp::MaxOutliers;
 use std::path::Path;
 use tracker::{CorrectionStats, TrackerConfig};
@@ -47,8 +51,19 @@ pub struct MrClamRun {
     pub config: TrackerConfig,
     /// Per robot, the tracker's correction counts.
     pub corrections: Vec<CorrectionStats>,
-    /// Per robot, the measurements the EKF's gate dropped.
+    /// The EKF's noise, and the calibration statistics it was chosen from.
+    pub ekf_noise: (EkfNoise, NoiseReport),
+    /// Per robot, the EKF's start (the tracker's first single box).
+    pub ekf_start: Vec<ekf::Start>,
+    /// Per robot (the observer), the measurements the EKF's gate dropped.
     pub ekf_gated: Vec<usize>,
+    /// Per robot (the observer), the measurements the EKF skipped as not finite.
+    pub ekf_skipped: Vec<usize>,
+    /// The evaluation instants (from the start; the tracks keep those after the calibration
+    /// segment).
+    pub eval: Vec<f64>,
+    /// The sensors the estimators saw (to run another EKF on the same start: [`Self::with_ekf`]).
+    pub sensors: load::Sensors,
     /// Per robot, misread barcodes dropped by the loader.
     pub misreads: Vec<usize>,
     /// Per robot, when the tracker's heading sectors merged into one box (s; `None`: never).
@@ -130,37 +145,31 @@ pub fn run_with(
             None => ekf::Start::from_box(0.0, &tracked.start),
         })
         .collect();
-    let ekf = ekf::run(&rec.sensors, &bounds, cfg.cooperation, &start, &eval);
+    let (noise, report) = EkfNoise::calibrate(&rec.sensors, &rec.truth, &bounds);
+    let ekf = ekf::run(&rec.sensors, &noise, cfg.cooperation, &start, &eval)
+        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
 
     let mut robots = Vec::with_capacity(tracked.snapshots.len());
     for (r, snaps) in tracked.snapshots.iter().enumerate() {
         let points = snaps
             .iter()
-            .zip(&ekf.estimates[r])
-            .filter(|(s, _)| s.t >= CALIBRATION_END)
-            .filter_map(|(s, e)| {
+            .filter(|s| s.t >= CALIBRATION_END)
+            .filter_map(|s| {
                 let truth = rec.truth.at(r, s.t)?;
-                // Before its start the EKF has no estimate of its own: report the prior it
-                // would start from now (the tracker's box), not the later start (the future).
-                let e = if s.t < start[r].t {
-                    &ekf::Estimate::from(ekf::Start::from_box(s.t, &s.pose))
-                } else {
-                    e
-                };
                 Some(TrackPoint {
                     t: s.t,
                     position: [s.pose[0], s.pose[1]],
                     truth: [truth.x, truth.y],
-                    ekf_mean: [e.mean[0], e.mean[1]],
-                    ekf_cov: [[e.cov[0][0], e.cov[0][1]], [e.cov[1][0], e.cov[1][1]]],
+                    ekf_mean: [f64::NAN; 2],
+                    ekf_cov: [[f64::NAN; 2]; 2],
                 })
             })
             .collect();
-        robots.push(RobotTrack {
+        let track = RobotTrack {
             robot: format!("robot{}", r + 1),
             points,
             solve_seconds: tracked.seconds[r],
-            ekf_seconds: ekf.seconds[r],
+            ekf_seconds: 0.0,
             // q is fixed here: a window left empty by it skips its correction (counted as
             // `raised`) instead of raising q.
             assumption: AssumptionStats {
@@ -169,7 +178,8 @@ pub fn run_with(
                 q_max: cfg.q,
                 q_sum: cfg.q * tracked.stats[r].corrections,
             },
-        });
+        };
+        robots.push(with_ekf(&track, &ekf, r, &start[r]));
     }
     Ok(MrClamRun {
         replay: Replay {
@@ -182,12 +192,75 @@ pub fn run_with(
         bounds,
         config: cfg,
         corrections: tracked.stats,
+        ekf_noise: (noise, report),
+        ekf_start: start,
         ekf_gated: ekf.gated,
+        ekf_skipped: ekf.skipped,
+        eval,
         misreads: rec.sensors.robots.iter().map(|r| r.misreads).collect(),
+        sensors: rec.sensors,
         converged_at: tracked
             .converged
             .iter()
             .map(|c| c.map(|(t, _)| t))
             .collect(),
     })
+}
+
+/// `track` with its EKF columns from robot `r`'s estimates in `ekf` (run on the evaluation
+/// instants) and its wall-clock time. Before the robot's `start` the EKF has no estimate of
+/// its own: each point then reports the prior it would start from at that instant (the
+/// tracker's box, as [`ekf::Start::from_box`]), not the later start (that would be the future).
+pub fn with_ekf(
+    track: &RobotTrack,
+    ekf: &ekf::EkfOutput,
+    r: usize,
+    start: &ekf::Start,
+) -> RobotTrack {
+    let estimates = &ekf.estimates[r];
+    let points = track
+        .points
+        .iter()
+        .map(|p| {
+            let (mean, cov) = if p.t < start.t {
+                let w = |i: usize| p.position[i].wid().powi(2) / 12.0;
+                (
+                    [p.position[0].mid(), p.position[1].mid()],
+                    [[w(0), 0.0], [0.0, w(1)]],
+                )
+            } else {
+                let k = estimates.partition_point(|e| e.t < p.t);
+                match estimates.get(k).filter(|e| e.t == p.t) {
+                    Some(e) => (
+                        [e.mean[0], e.mean[1]],
+                        [[e.cov[0][0], e.cov[0][1]], [e.cov[1][0], e.cov[1][1]]],
+                    ),
+                    None => ([f64::NAN; 2], [[f64::NAN; 2]; 2]),
+                }
+            };
+            TrackPoint {
+                ekf_mean: mean,
+                ekf_cov: cov,
+                ..p.clone()
+            }
+        })
+        .collect();
+    RobotTrack {
+        points,
+        ekf_seconds: ekf.seconds[r],
+        ..track.clone()
+    }
+}
+
+impl MrClamRun {
+    /// The tracks with the EKF columns of another filter's output `ekf` (run on
+    /// [`Self::sensors`] from [`Self::ekf_start`] at [`Self::eval`]), the boxes unchanged.
+    pub fn with_ekf(&self, ekf: &ekf::EkfOutput) -> Vec<RobotTrack> {
+        self.replay
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(r, t)| with_ekf(t, ekf, r, &self.ekf_start[r]))
+            .collect()
+    }
 }
