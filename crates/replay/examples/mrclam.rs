@@ -1,8 +1,13 @@
 //! Replays an MR.CLAM dataset and prints the per-robot table:
 //! `cargo run --release -p setloc-replay --example mrclam -- DIR [--no-coop] [--q N] [--no-drift]`
 //! (`--no-drift`: the heading grows by the per-step rate bound alone).
+//!
+//! The EKF columns are the centralised cooperative EKF's (`ekf_*`: RMSE, mean 2-D NEES, share
+//! of the instants within 3σ per axis, wall-clock time) and, for comparison, the per-robot
+//! decentralised EKF's on the same noise and start (`dec_*`).
 
 use setloc_model::csp::MaxOutliers;
+use setloc_replay::summary::robot_summary;
 use setloc_replay::{ReplayOptions, mrclam};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -39,6 +44,13 @@ fn main() {
         }
     };
     let wall = clock.elapsed().as_secs_f64();
+    let decentralised = run.with_ekf(&mrclam::ekf_decentralised::run(
+        &run.sensors,
+        &run.ekf_noise.0,
+        run.config.cooperation,
+        &run.ekf_start,
+        &run.eval,
+    ));
     for b in &run.replay.bounds {
         println!(
             "bound {:<24} [{:+.4}, {:+.4}]  {}",
@@ -55,7 +67,7 @@ fn main() {
         run.config.sectors
     );
     println!(
-        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6} {:>9}",
+        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>6} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6} {:>9}",
         "robot",
         "epochs",
         "contain",
@@ -64,8 +76,12 @@ fn main() {
         "rmse",
         "ekf_rmse",
         "ekf_nees",
+        "ekf_3σ",
+        "ekf_cpu",
+        "dec_rmse",
+        "dec_nees",
         "skipped",
-        "gated",
+        "gated/nf",
         "time",
         "converged"
     );
@@ -87,28 +103,24 @@ fn main() {
             (p.position[0].mid() - p.truth[0]).powi(2) + (p.position[1].mid() - p.truth[1]).powi(2)
         })
         .sqrt();
-        let ekf_rmse =
-            mean(&|p| (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2))
-                .sqrt();
-        let nees = mean(&|p| {
-            let e = [p.truth[0] - p.ekf_mean[0], p.truth[1] - p.ekf_mean[1]];
-            let c = p.ekf_cov;
-            let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
-            (e[0] * e[0] * c[1][1] - 2.0 * e[0] * e[1] * c[0][1] + e[1] * e[1] * c[0][0]) / det
-        });
+        let (ekf, dec) = (robot_summary(track), robot_summary(&decentralised[r]));
         let c = run.corrections[r];
         println!(
-            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2} {:>9}",
+            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>5.1}% {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2} {:>9}",
             track.robot,
             n,
             100.0 * inside as f64 / n as f64,
             wx,
             wy,
             rmse,
-            ekf_rmse,
-            nees,
+            ekf.ekf_rmse,
+            ekf.ekf_nees,
+            100.0 * ekf.ekf_within_3sigma,
+            ekf.ekf_seconds,
+            dec.ekf_rmse,
+            dec.ekf_nees,
             format!("{}/{}", c.inconsistent, c.corrections),
-            run.ekf_gated[r],
+            format!("{}/{}", run.ekf_gated[r], run.ekf_skipped[r]),
             track.solve_seconds + track.ekf_seconds,
             run.converged_at[r].map_or("never".to_string(), |t| format!("{t:.1} s"))
         );

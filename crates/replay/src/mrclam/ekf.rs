@@ -326,18 +326,21 @@ impl<'a> JointFilter<'a> {
                 Rejected::NotFinite
             });
         }
+        // The states the measurement says something about (through P Hᵀ): the others,
+        // robots uncorrelated with both ends, are left untouched to the bit.
+        let involved = pht.map(|row| row[0] != 0.0 || row[1] != 0.0);
         let mut k = [[0.0; 2]; D];
-        for a in 0..D {
+        for a in (0..D).filter(|&a| involved[a]) {
             for l in 0..2 {
                 k[a][l] = pht[a][0] * si[0][l] + pht[a][1] * si[1][l];
             }
             self.x[a] += k[a][0] * nu[0] + k[a][1] * nu[1];
-        }
-        for r in 0..ROBOTS {
-            self.x[3 * r + 2] = wrap(self.x[3 * r + 2]);
+            if a % 3 == 2 {
+                self.x[a] = wrap(self.x[a]);
+            }
         }
         for a in 0..D {
-            for b in 0..=a {
+            for b in (0..=a).filter(|&b| involved[a] || involved[b]) {
                 let m = self.p[a][b]
                     - 0.5
                         * (k[a][0] * pht[b][0]
@@ -461,4 +464,79 @@ pub fn run(
         gated,
         skipped,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn start(mean: [f64; 3], var: f64) -> Start {
+        Start {
+            t: 0.0,
+            mean,
+            cov: [[var, 0.0, 0.0], [0.0, var, 0.0], [0.0, 0.0, 0.01]],
+        }
+    }
+
+    fn filter(odometry: &[Odometry]) -> JointFilter<'_> {
+        let noise = EkfNoise {
+            delay: 0.0,
+            speed_density: 1e-3,
+            yaw_density: 1e-3,
+            landmark_range: Gaussian {
+                mean: 0.0,
+                var: 0.01,
+            },
+            landmark_bearing: Gaussian {
+                mean: 0.0,
+                var: 1e-4,
+            },
+            robot_range: Gaussian {
+                mean: 0.0,
+                var: 0.01,
+            },
+            robot_bearing: Gaussian {
+                mean: 0.0,
+                var: 1e-4,
+            },
+        };
+        let mut f = JointFilter::new(vec![odometry; 2], noise);
+        f.t = 0.0;
+        f.join(0, &start([0.0, 0.0, 0.0], 0.01));
+        f.join(1, &start([2.0, 0.0, 0.0], 1.0));
+        f
+    }
+
+    #[test]
+    fn a_robot_to_robot_update_fills_the_cross_covariance_and_the_observed_block() {
+        let odometry = [Odometry {
+            t: 0.0,
+            v: 0.1,
+            w: 0.0,
+        }];
+        let mut f = filter(&odometry);
+        f.predict_to(0.5);
+        let cross = |f: &JointFilter| {
+            (0..3)
+                .flat_map(|i| (3..6).map(move |j| (i, j)))
+                .map(|(i, j)| f.p[i][j].abs())
+                .fold(0.0, f64::max)
+        };
+        assert_eq!(cross(&f), 0.0, "prediction alone couples nobody");
+        let before = f.p[3][3] + f.p[4][4];
+        // Robot 0 sees robot 1 at 2.1 m, 0.05 rad to its left.
+        let (v, b) = (f.noise.robot_range.var, f.noise.robot_bearing.var);
+        assert!(
+            f.update(0, Some(1), [2.1, 0.05], [v, b], [0.0; 2], [[0.0; 2]; 2])
+                .is_ok()
+        );
+        assert!(
+            f.p[3][3] + f.p[4][4] < 0.5 * before,
+            "the observed robot's block shrinks"
+        );
+        assert!(cross(&f) > 1e-4, "the robots are now correlated");
+        assert!((0..D).all(|i| (0..D).all(|j| f.p[i][j] == f.p[j][i])));
+        // A robot not in the filter is not touched: rows 6.. stay zero.
+        assert!(f.p[6..].iter().flatten().all(|&v| v == 0.0));
+    }
 }
