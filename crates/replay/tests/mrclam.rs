@@ -5,6 +5,7 @@
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::mrclam::{self, CALIBRATION_END, MrClamRun};
+use setloc_replay::summary::robot_summary;
 use setloc_replay::{ReplayError, ReplayOptions, RobotTrack};
 use std::path::{Path, PathBuf};
 
@@ -121,23 +122,32 @@ fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
 #[test]
 fn the_ekf_runs_beside_it_and_is_reasonable() {
     let r = run(&slice(), true);
-    for t in &r.replay.robots {
-        let n = t.points.len() as f64;
-        let rmse = (t
-            .points
-            .iter()
-            .map(|p| (p.ekf_mean[0] - p.truth[0]).powi(2) + (p.ekf_mean[1] - p.truth[1]).powi(2))
-            .sum::<f64>()
-            / n)
-            .sqrt();
-        // Started from the tracker's first single box (metres wide), not from the truth:
-        // on this slice robot 5's filter is 0.37 m off, the others below 0.3 m.
-        assert!(rmse < 0.5, "{}: EKF RMSE {rmse}", t.robot);
+    let decentralised = r.with_ekf(&mrclam::ekf_decentralised::run(
+        &r.sensors,
+        &r.ekf_noise.0,
+        true,
+        &r.ekf_start,
+        &r.eval,
+    ));
+    let (mut joint_nees, mut dec_nees) = (0.0, 0.0);
+    for (t, d) in r.replay.robots.iter().zip(&decentralised) {
+        let (s, ds) = (robot_summary(t), robot_summary(d));
+        // Started from the tracker's first single box (metres wide), not from the truth: on
+        // this slice the centralised filter is 0.03-0.08 m off, NEES 0.8-3.9.
+        assert!(s.ekf_rmse < 0.15, "{}: EKF RMSE {}", t.robot, s.ekf_rmse);
+        assert!(s.ekf_nees < 6.0, "{}: EKF NEES {}", t.robot, s.ekf_nees);
         for p in &t.points {
             let c = p.ekf_cov;
             assert!(c[0][0] > 0.0 && c[1][1] > 0.0 && c[0][0] * c[1][1] > c[0][1] * c[1][0]);
         }
+        joint_nees += s.ekf_nees;
+        dec_nees += ds.ekf_nees;
     }
+    // The decentralised filter counts every meeting again: overconfident (NEES 30-300 here).
+    assert!(
+        dec_nees > 5.0 * joint_nees,
+        "decentralised {dec_nees}, joint {joint_nees}"
+    );
 }
 
 #[test]

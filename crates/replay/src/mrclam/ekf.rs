@@ -91,7 +91,7 @@ pub struct EkfOutput {
     /// Per robot (the observer), measurements dropped by the gate.
     pub gated: Vec<usize>,
     /// Per robot (the observer), measurements skipped for a non-finite innovation or
-    /// innovation covariance.
+    /// innovation covariance (or a target closer than a millimetre).
     pub skipped: Vec<usize>,
 }
 
@@ -240,8 +240,8 @@ impl<'a> JointFilter<'a> {
         let target = j.map_or(target, |j| [self.x[3 * j], self.x[3 * j + 1]]);
         let (dx, dy) = (target[0] - self.x[bx], target[1] - self.x[by]);
         let q = dx * dx + dy * dy;
-        // Closer than a millimetre the bearing is meaningless.
-        if !(q >= 1e-6) {
+        // Closer than a millimetre the bearing is meaningless (NaN: a non-finite state).
+        if q.is_nan() || q < 1e-6 {
             return Err(Rejected::NotFinite);
         }
         let d = q.sqrt();
@@ -319,12 +319,11 @@ impl<'a> JointFilter<'a> {
         let d2 = (0..2)
             .map(|a| (0..2).map(|b| nu[a] * si[a][b] * nu[b]).sum::<f64>())
             .sum::<f64>();
-        if !(d2 <= GATE) {
-            return Err(if d2.is_finite() {
-                Rejected::Gate
-            } else {
-                Rejected::NotFinite
-            });
+        if !d2.is_finite() {
+            return Err(Rejected::NotFinite);
+        }
+        if d2 > GATE {
+            return Err(Rejected::Gate);
         }
         // The states the measurement says something about (through P Hᵀ): the others,
         // robots uncorrelated with both ends, are left untouched to the bit.
