@@ -59,7 +59,10 @@ fn main() {
         .truth
         .before(CALIBRATION_END);
     let (noise, report) = &run.ekf_noise;
-    println!("commands delayed by {:.1} s", noise.delay);
+    println!(
+        "commands delayed by {:.1} s, scaled by {:.4} (speed) and {:.4} (yaw rate)",
+        noise.delay, noise.speed_scale, noise.yaw_scale
+    );
     for (what, stats) in [("speed", &report.speed), ("yaw", &report.yaw)] {
         for (span, (mean, density)) in mrclam::drift::DRIFT_SPANS.iter().zip(stats.iter()) {
             println!("{what} error over {span:>4} s: mean {mean:+.4}, E[e²]/T {density:.3e}");
@@ -87,17 +90,25 @@ fn main() {
         ..naive
     };
     let rates = EkfNoise {
+        speed_density: report.unscaled_density[0],
+        yaw_density: report.unscaled_density[1],
+        ..delayed
+    };
+    let scaled = EkfNoise {
+        speed_scale: noise.speed_scale,
+        yaw_scale: noise.yaw_scale,
         speed_density: noise.speed_density,
         yaw_density: noise.yaw_density,
-        ..delayed
+        ..rates
     };
     let joint: Filter = |s, n, c, st, e| ekf::run(s, n, c, st, e).expect("at most five robots");
     let decentralised: Filter = ekf_decentralised::run;
-    let variants: [(&str, Filter, &EkfNoise); 6] = [
+    let variants: [(&str, Filter, &EkfNoise); 7] = [
         ("per-robot, naive noise", decentralised, &naive),
         ("joint, naive noise", joint, &naive),
         ("+ delayed commands", joint, &delayed),
         ("+ rate densities over spans", joint, &rates),
+        ("+ command scales", joint, &scaled),
         ("+ measurement correlation", joint, noise),
         ("per-robot, calibrated noise", decentralised, noise),
     ];

@@ -133,7 +133,7 @@ fn the_ekf_runs_beside_it_and_is_reasonable() {
     for (t, d) in r.replay.robots.iter().zip(&decentralised) {
         let (s, ds) = (robot_summary(t), robot_summary(d));
         // Started from the tracker's first single box (metres wide), not from the truth: on
-        // this slice the centralised filter is 0.03-0.08 m off, NEES 0.8-3.9.
+        // this slice the centralised filter is 0.04-0.08 m off, NEES 1.5-2.8.
         assert!(s.ekf_rmse < 0.15, "{}: EKF RMSE {}", t.robot, s.ekf_rmse);
         assert!(s.ekf_nees < 6.0, "{}: EKF NEES {}", t.robot, s.ekf_nees);
         for p in &t.points {
@@ -143,7 +143,7 @@ fn the_ekf_runs_beside_it_and_is_reasonable() {
         joint_nees += s.ekf_nees;
         dec_nees += ds.ekf_nees;
     }
-    // The decentralised filter counts every meeting again: overconfident (NEES 30-300 here).
+    // The decentralised filter counts every meeting again: overconfident (NEES 16-420 here).
     assert!(
         dec_nees > 5.0 * joint_nees,
         "decentralised {dec_nees}, joint {joint_nees}"

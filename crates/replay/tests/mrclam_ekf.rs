@@ -22,6 +22,8 @@ const DELAY_STEPS: usize = 6;
 fn noise() -> EkfNoise {
     EkfNoise {
         delay: DELAY_STEPS as f64 * DT,
+        speed_scale: 0.95,
+        yaw_scale: 1.05,
         speed_density: 1e-3,
         yaw_density: 2e-3,
         landmark_range: Gaussian {
@@ -62,7 +64,8 @@ struct Run {
 }
 
 /// Two robots among four landmarks, each seeing a landmark every 0.25 s and the other robot
-/// every 0.5 s, driven by varying commands with white rate noise of the filter's densities.
+/// every 0.5 s, driven by varying commands (followed late and scaled, as the filter assumes)
+/// with white rate noise of the filter's densities.
 fn simulate(seed: u64, n: &EkfNoise) -> Run {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let landmarks: Vec<Landmark> = [[-4.0, -4.0], [4.0, -4.0], [4.0, 4.0], [-4.0, 4.0]]
@@ -105,7 +108,7 @@ fn simulate(seed: u64, n: &EkfNoise) -> Run {
                 None => (0.0, 0.0),
                 Some(j) => {
                     let o = robots[i].odometry[j / COMMAND_STEPS];
-                    (o.v, o.w)
+                    (n.speed_scale * o.v, n.yaw_scale * o.w)
                 }
             };
             let ev = (n.speed_density / DT).sqrt() * gauss(&mut rng);
@@ -192,6 +195,7 @@ fn the_joint_filter_is_consistent_on_its_own_model() {
         let m = mean_nees(200, |run, n| {
             ekf::run(&run.sensors, n, cooperation, &run.start, &eval()).unwrap()
         });
+        eprintln!("mean NEES over 200 runs, cooperation {cooperation}: {m:.6}");
         assert!(
             (1.5..=2.7).contains(&m),
             "mean NEES {m} over 200 runs (cooperation {cooperation})"
@@ -207,6 +211,7 @@ fn ignoring_the_correlations_is_overconfident() {
     let dec = mean_nees(50, |run, n| {
         ekf_decentralised::run(&run.sensors, n, true, &run.start, &eval())
     });
+    eprintln!("mean NEES over 50 runs: joint {joint:.3}, decentralised {dec:.3}");
     assert!(dec > 1.3 * joint, "decentralised NEES {dec}, joint {joint}");
 }
 

@@ -186,7 +186,10 @@ impl<'a> JointFilter<'a> {
         while t < to {
             let (v, w) = match self.next[r] {
                 0 => (0.0, 0.0),
-                i => (odometry[i - 1].v, odometry[i - 1].w),
+                i => (
+                    self.noise.speed_scale * odometry[i - 1].v,
+                    self.noise.yaw_scale * odometry[i - 1].w,
+                ),
             };
             let mut end = (t + MAX_STEP).min(to);
             if let Some(o) = odometry.get(self.next[r]) {
@@ -480,6 +483,8 @@ mod tests {
     fn filter(odometry: &[Odometry]) -> JointFilter<'_> {
         let noise = EkfNoise {
             delay: 0.0,
+            speed_scale: 1.0,
+            yaw_scale: 1.0,
             speed_density: 1e-3,
             yaw_density: 1e-3,
             landmark_range: Gaussian {

@@ -80,7 +80,10 @@ impl Filter<'_> {
         while self.t < t {
             let (v, w) = match self.next {
                 0 => (0.0, 0.0),
-                i => (self.odometry[i - 1].v, self.odometry[i - 1].w),
+                i => (
+                    noise.speed_scale * self.odometry[i - 1].v,
+                    noise.yaw_scale * self.odometry[i - 1].w,
+                ),
             };
             let mut end = (self.t + MAX_STEP).min(t);
             if let Some(o) = self.odometry.get(self.next) {

@@ -31,6 +31,10 @@ pub struct EkfNoise {
     /// The robots follow their commands this late (s): the EKF drives each robot with the
     /// command in force this long ago.
     pub delay: f64,
+    /// The true forward speed is about this times the (delayed) command.
+    pub speed_scale: f64,
+    /// The true yaw rate is about this times the (delayed) command.
+    pub yaw_scale: f64,
     /// White-noise density of the forward speed's error (m²/s): the along-track distance
     /// error over `T` s has variance `speed_density·T`.
     pub speed_density: f64,
@@ -54,6 +58,8 @@ pub struct NoiseReport {
     pub speed: Vec<(f64, f64)>,
     /// Per span, the heading change error's (mean, mean square / span).
     pub yaw: Vec<(f64, f64)>,
+    /// The densities `[speed, yaw]` with the commands unscaled (scales 1).
+    pub unscaled_density: [f64; 2],
     /// Lag-1 correlation of consecutive errors of the same robot and target: landmark
     /// range, landmark bearing, robot range, robot bearing.
     pub correlation: [f64; 4],
@@ -70,6 +76,8 @@ impl EkfNoise {
         };
         EkfNoise {
             delay: 0.0,
+            speed_scale: 1.0,
+            yaw_scale: 1.0,
             speed_density: bounds.velocity_std.powi(2) * LAG,
             yaw_density: bounds.yaw_rate_std.powi(2) * LAG,
             landmark_range: g(&bounds.landmark_range),
@@ -102,19 +110,34 @@ impl EkfNoise {
         for (robot, s) in sensors.robots.iter().enumerate() {
             span_errors(&s.odometry, truth, robot, end, delay, &mut speed, &mut yaw);
         }
-        let per_span = |errors: Vec<Vec<f64>>| -> Vec<(f64, f64)> {
-            errors
-                .into_iter()
+        // Least squares through the origin of the true change on the commanded one, over the
+        // longest spans (the shorter ones are parts of them).
+        let scale = |pairs: &[Vec<[f64; 2]>]| {
+            let last = &pairs[DRIFT_SPANS.len() - 1];
+            let (tc, cc) = last
+                .iter()
+                .fold((0.0, 0.0), |(a, b), p| (a + p[0] * p[1], b + p[1] * p[1]));
+            if cc > 0.0 { tc / cc } else { 1.0 }
+        };
+        let per_span = |pairs: &[Vec<[f64; 2]>], k: f64| -> Vec<(f64, f64)> {
+            pairs
+                .iter()
                 .zip(DRIFT_SPANS)
-                .map(|(e, t)| {
-                    let n = e.len().max(1) as f64;
-                    let mean = e.iter().sum::<f64>() / n;
-                    (mean, e.iter().map(|x| x * x).sum::<f64>() / n / t)
+                .map(|(p, t)| {
+                    let n = p.len().max(1) as f64;
+                    let e = p.iter().map(|p| p[0] - k * p[1]);
+                    let mean = e.clone().sum::<f64>() / n;
+                    (mean, e.map(|x| x * x).sum::<f64>() / n / t)
                 })
                 .collect()
         };
-        let (speed, yaw) = (per_span(speed), per_span(yaw));
         let density = |d: &[(f64, f64)]| d.iter().map(|x| x.1).fold(0.0, f64::max);
+        let unscaled_density = [
+            density(&per_span(&speed, 1.0)),
+            density(&per_span(&yaw, 1.0)),
+        ];
+        let (speed_scale, yaw_scale) = (scale(&speed), scale(&yaw));
+        let (speed, yaw) = (per_span(&speed, speed_scale), per_span(&yaw, yaw_scale));
         let correlation = measurement_correlation(sensors, truth);
         let inflate = |b: &ErrorBound, rho: f64| {
             let rho = rho.clamp(0.0, 0.95);
@@ -125,6 +148,8 @@ impl EkfNoise {
         };
         let noise = EkfNoise {
             delay,
+            speed_scale,
+            yaw_scale,
             speed_density: density(&speed),
             yaw_density: density(&yaw),
             landmark_range: inflate(&bounds.landmark_range, correlation[0]),
@@ -137,6 +162,7 @@ impl EkfNoise {
             NoiseReport {
                 speed,
                 yaw,
+                unscaled_density,
                 correlation,
             },
         )
@@ -182,8 +208,8 @@ fn span_errors(
     robot: usize,
     end: f64,
     delay: f64,
-    speed: &mut [Vec<f64>],
-    yaw: &mut [Vec<f64>],
+    speed: &mut [Vec<[f64; 2]>],
+    yaw: &mut [Vec<[f64; 2]>],
 ) {
     let n = (end / GRID).floor() as usize;
     let integral = Integral::new(odometry);
@@ -217,8 +243,8 @@ fn span_errors(
                 continue;
             };
             let (ca, cb) = (commanded[j], commanded[j + steps]);
-            speed[k].push((b[0] - a[0]) - (cb[0] - ca[0]));
-            yaw[k].push((b[1] - a[1]) - (cb[1] - ca[1]));
+            speed[k].push([b[0] - a[0], cb[0] - ca[0]]);
+            yaw[k].push([b[1] - a[1], cb[1] - ca[1]]);
         }
     }
 }
