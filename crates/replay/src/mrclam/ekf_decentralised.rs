@@ -4,7 +4,7 @@
 //! with the observer's; the cross-correlations this creates are ignored, so the same
 //! information is counted again at every meeting. Beside the joint filter ([`super::ekf`]) it
 //! shows what ignoring them costs. Same motion model, noise ([`EkfNoise`]), gate and start;
-//! without cooperation it is the joint filter to the rounding.
+//! without cooperation it is the joint filter (up to where the prediction steps fall).
 // Fixed-size matrix algebra (2×2, 3×3) reads best written with its indices.
 #![allow(clippy::needless_range_loop)]
 
