@@ -166,7 +166,7 @@ impl Bounds {
                     lo: b.lo,
                     hi: b.hi,
                     rule: format!(
-                        "true displacement over any span of at most {span} s minus the commanded speed delayed by {:.1} s (of 0, 0.1, ..., {LAG} s the one with the narrowest bounds) driven along the true heading, {name} the heading at the span's start: hull with the shorter spans and 0 of the {}..{} percentile of {} spans on the calibration segment 0..{:.0} s",
+                        "true displacement over any span of at most {span} s minus the commanded speed delayed by {:.1} s (of 0, 0.1, ..., {LAG} s the one with the narrowest bounds) driven along the true heading, {name} the heading at the span's start: hull with the shorter spans and 0 of the {}..{} percentile of {} spans on the calibration segment 0..{:.0} s (recorded; the tracker uses it only with TrackerConfig.distance, off by default)",
                         d.delay,
                         ordinal(QUANTILES.0 * 100.0),
                         ordinal(QUANTILES.1 * 100.0),
