@@ -107,6 +107,26 @@ impl CtcRelaxed {
         self.q
     }
 
+    /// Tolerates `q` violated groups from now on: a search over q (GOMNE) compiles the tapes
+    /// once and clones the contractor per q.
+    pub fn set_max_violated(&mut self, q: usize) {
+        self.q = q;
+    }
+
+    /// The full contractor over all constraints, every group binding: the plain
+    /// intersection, which is `q = 0` without the per-group tests.
+    pub fn full(&self) -> CtcTape {
+        let mut full = self.full.clone();
+        for (g, &on) in self.active.iter().enumerate() {
+            if !on {
+                for i in self.groups[g].clone() {
+                    full.set_target(i, self.targets[i]);
+                }
+            }
+        }
+        full
+    }
+
     /// Sets whether group `g`'s constraints bind in the full contractor.
     fn set_active(&mut self, g: usize, on: bool) {
         if self.active[g] != on {

@@ -192,23 +192,7 @@ pub fn solve_drone(
     };
     let (mut sp, mut q) = match opts.max_outliers {
         MaxOutliers::Fixed(q) => (pave_relaxed(scn, drone, opts, which, extra, None, q)?, q),
-        MaxOutliers::Auto => {
-            // q = m keeps the prior box (or the extra constraints' set): the search ends.
-            let m = DroneCsp::n_measurements(drone, which);
-            let dim = DroneCsp::initial_box(drone, opts.attitude).len();
-            let mut found = (
-                Subpaving::from_boxes(dim, Vec::new(), Default::default()),
-                0,
-            );
-            for q in 0..=m {
-                let sp = pave_relaxed(scn, drone, opts, which, extra, None, q)?;
-                if !sp.is_empty() {
-                    found = (sp, q);
-                    break;
-                }
-            }
-            found
-        }
+        MaxOutliers::Auto => pave_smallest_q(scn, drone, opts, which, extra)?,
     };
     let mut status = if which == Which::ImageAndBase {
         DomainStatus::Ok
@@ -242,6 +226,58 @@ pub fn solve_drone(
     })
 }
 
+/// `MaxOutliers::Auto`: the paving at the smallest q that leaves it non-empty, and that q
+/// (an empty paving and 0 if none does). q = m keeps the prior box (or the extra constraints'
+/// set), so the search ends. The tapes are compiled once: q = 0 paves with the full contractor
+/// alone (the plain CSP), each q > 0 with a fresh clone of the relaxed one — the pavings of
+/// [`pave_relaxed`] at each q, bit for bit.
+fn pave_smallest_q(
+    scn: &Scenario,
+    drone: &DroneMeas,
+    opts: &SolveOptions,
+    which: Which,
+    extra: &[(Expr, Interval)],
+) -> Result<(Subpaving, usize), PaverError> {
+    let (form, fixpoint_ratio) = paving_form(opts, which, extra);
+    let Some((relaxed, x0, m)) = DroneCsp::build_relaxed(scn, drone, which, form, extra, 0) else {
+        // no constraint at all: the prior box, at q = 0
+        return Ok((pave_relaxed(scn, drone, opts, which, extra, None, 0)?, 0));
+    };
+    for q in 0..=m {
+        let sp = if q == 0 {
+            pave_with(opts, &x0, &mut relaxed.full(), fixpoint_ratio)?
+        } else {
+            let mut ctc = relaxed.clone();
+            ctc.set_max_violated(q);
+            pave_with(opts, &x0, &mut ctc, fixpoint_ratio)?
+        };
+        if !sp.is_empty() {
+            return Ok((sp, q));
+        }
+    }
+    Ok((
+        Subpaving::from_boxes(x0.len(), Vec::new(), Default::default()),
+        0,
+    ))
+}
+
+/// The CSP form and fixpoint ratio a paving of `which` (+ `extra`) uses. The arc alone is a
+/// thin 2-D set paved by many small boxes: there the centred form and the fixpoint cost more
+/// than they save (same boxes, twice the time), so plain HC4 is used.
+fn paving_form(opts: &SolveOptions, which: Which, extra: &[(Expr, Interval)]) -> (CspForm, f64) {
+    let arc_only = which == Which::BaseOnly && extra.is_empty();
+    let (contraction, fixpoint_ratio) = if arc_only {
+        (Contraction::Hc4, 0.0)
+    } else {
+        (opts.contraction, opts.fixpoint_ratio)
+    };
+    let form = CspForm {
+        contraction,
+        ..opts.csp_form()
+    };
+    (form, fixpoint_ratio)
+}
+
 /// Paves the CSP of `which` measurements (+ `extra`) from `x0` (default: the prior box). With no
 /// constraint at all the result is `x0` itself.
 pub fn pave_which(
@@ -266,18 +302,7 @@ pub fn pave_relaxed(
     x0: Option<&IntervalBox>,
     q: usize,
 ) -> Result<Subpaving, PaverError> {
-    // The arc alone is a thin 2-D set paved by many small boxes: there the centred form and the
-    // fixpoint cost more than they save (same boxes, twice the time), so plain HC4 is used.
-    let arc_only = which == Which::BaseOnly && extra.is_empty();
-    let (contraction, fixpoint_ratio) = if arc_only {
-        (Contraction::Hc4, 0.0)
-    } else {
-        (opts.contraction, opts.fixpoint_ratio)
-    };
-    let form = CspForm {
-        contraction,
-        ..opts.csp_form()
-    };
+    let (form, fixpoint_ratio) = paving_form(opts, which, extra);
     let unconstrained = || {
         let x0 = x0
             .cloned()
