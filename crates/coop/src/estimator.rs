@@ -53,12 +53,14 @@ pub struct Estimator {
     tol: f64,
     scn: Arc<Scenario>,
     index: usize,
-    /// The drone's own constraints (built on first use), re-applied to every box after the
-    /// inter-distances: a box must satisfy both, and each sharpens the other.
     /// Fault injection: `[dx, dy]` (m) added to every box this drone sends (see
     /// [`Estimator::set_broadcast_offset`]).
     broadcast_offset: Option<[f64; 2]>,
-    own: Option<OwnConstraints>,
+    /// The drone's own constraints, re-applied to every box after the inter-distances (a box
+    /// must satisfy both, and each sharpens the other): built on first use for the domain's
+    /// measurements and q ([`OwnKey`]), and kept per key, so that a fallback or a restart
+    /// does not compile them again.
+    own: Vec<(OwnKey, Option<OwnConstraints>)>,
     faulty: FaultyNeighbours,
     nlos: NlosRanges,
     suspected: Vec<u32>,
@@ -76,6 +78,9 @@ pub struct Estimator {
     /// `domain.paving`; during one they are taken out, so that no neighbour contracts them.
     own_image: Option<Subpaving>,
 }
+
+/// What the own constraints are built for: the domain's measurements and its q.
+type OwnKey = (Which, usize);
 
 /// True if a pass shrank the position part `(x, y)` of a box by more than 0.1 % of its width
 /// in some dimension: the refine loops stop on this. The distances move the position only; a
@@ -109,7 +114,7 @@ impl Estimator {
             tol,
             scn,
             index,
-            own: None,
+            own: Vec::new(),
             broadcast_offset: None,
             faulty: FaultyNeighbours::Fixed(0),
             nlos: NlosRanges::Fixed(0),
@@ -330,18 +335,27 @@ impl Estimator {
         }
     }
 
-    /// Builds the drone's own constraints on first use (relaxed as its own solve was).
-    fn build_own(&mut self) {
-        if self.own.is_none() {
-            let drone = &self.scn.drones[self.index];
-            let form = CspForm {
-                // Forward-backward only: cheap per box; the centred form already ran at paving.
-                contraction: Contraction::Hc4,
-                ..self.opts.csp_form()
-            };
-            self.own =
-                OwnConstraints::build(&self.scn, drone, self.which(), form, self.domain.outliers);
+    /// The drone's own constraints for its current domain (relaxed as its own solve was),
+    /// taken out of the cache for a contraction ([`Estimator::put_own`] puts them back); built
+    /// on first use for this key.
+    fn take_own(&mut self) -> (OwnKey, Option<OwnConstraints>) {
+        let key = (self.which(), self.domain.outliers);
+        if let Some(at) = self.own.iter().position(|(k, _)| *k == key) {
+            return self.own.swap_remove(at);
         }
+        let drone = &self.scn.drones[self.index];
+        let form = CspForm {
+            // Forward-backward only: cheap per box; the centred form already ran at paving.
+            contraction: Contraction::Hc4,
+            ..self.opts.csp_form()
+        };
+        let built = OwnConstraints::build(&self.scn, drone, key.0, form, key.1);
+        (key, built)
+    }
+
+    /// Returns the own constraints [`Estimator::take_own`] took to the cache.
+    fn put_own(&mut self, own: (OwnKey, Option<OwnConstraints>)) {
+        self.own.push(own);
     }
 
     /// `‖p − p_j‖ ∈ d_kj` for a neighbour `j` whose position box is `p`.
@@ -359,8 +373,7 @@ impl Estimator {
     }
 
     fn contract(&mut self, known: &[(Neighbour, [Interval; 3])]) {
-        self.build_own();
-        let mut own = self.own.take();
+        let (key, mut own) = self.take_own();
         let mut ctcs: Vec<CtcDist<3>> = known.iter().map(|(n, p)| self.dist_to(n, p)).collect();
         let mut before = IntervalBox::default();
         self.domain.paving.retain_mut(|b| {
@@ -379,7 +392,7 @@ impl Estimator {
             }
             !b.is_empty()
         });
-        self.own = own;
+        self.put_own((key, own));
     }
 
     fn repave(&mut self, known: &[(Neighbour, [Interval; 3])]) -> Result<(), PaverError> {

@@ -74,7 +74,6 @@ impl Estimator {
             }
         };
         if self.domain.paving.is_empty() {
-            let fell_back = self.domain.status != kept.0.status;
             (
                 self.domain,
                 self.suspected,
@@ -82,9 +81,6 @@ impl Estimator {
                 self.tolerated,
                 self.own_image,
             ) = kept;
-            if fell_back {
-                self.own = None; // built for the base-only fallback: rebuilt for the domain kept
-            }
             self.rejected = true;
             return Ok(());
         }
@@ -124,7 +120,6 @@ impl Estimator {
             self.tolerated = tolerated;
             self.suspects_own = false;
             self.own_image = None;
-            self.own = None;
         }
     }
 
@@ -210,7 +205,6 @@ impl Estimator {
         self.suspected.clear();
         self.domain.status = DomainStatus::BaseOnly;
         self.domain.outliers = 0; // as the own solve's fallback: the base range must hold
-        self.own = None; // the own constraints are now the base distance only
         let drone = &self.scn.drones[self.index];
         self.domain.paving = pave_which(&self.scn, drone, &self.opts, Which::BaseOnly, &[], None)?;
         Ok(())
@@ -260,8 +254,7 @@ impl Estimator {
     /// As the plain contraction, with the neighbours relaxed: per box, a few passes of the
     /// q-relaxed intersection of the distances then the own constraints.
     fn contract_relaxed(&mut self, known: &[(Neighbour, [Interval; 3])], q: usize) -> Vec<bool> {
-        self.build_own();
-        let mut own = self.own.take();
+        let (key, mut own) = self.take_own();
         let mut nbrs = self.relaxed_neighbours(known, q);
         let mut everywhere = vec![true; known.len()];
         let mut hit = vec![false; known.len()];
@@ -303,7 +296,7 @@ impl Estimator {
             }
             keep
         });
-        self.own = own;
+        self.put_own((key, own));
         everywhere
     }
 
