@@ -18,7 +18,7 @@ pub mod mrclam;
 pub mod summary;
 mod track;
 
-pub use track::{AssumptionStats, BoundRecord, Replay, RobotTrack, TrackPoint};
+pub use track::{AssumptionStats, BoundRecord, NoiseRecord, Replay, RobotTrack, TrackPoint};
 
 use setloc_model::csp::MaxOutliers;
 use std::path::{Path, PathBuf};

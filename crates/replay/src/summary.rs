@@ -1,7 +1,7 @@
 //! Per-robot figures of merit of a [`Replay`]: containment of the truth in the guaranteed box,
 //! its widths, the error of its centre, and the EKF's error and consistency beside it.
 
-use crate::{BoundRecord, Layout, Replay, RobotTrack};
+use crate::{BoundRecord, Layout, NoiseRecord, Replay, RobotTrack};
 use serde::Serialize;
 
 /// One robot's record in `summary.json`.
@@ -58,6 +58,8 @@ pub struct Summary {
     pub real_time_factor: f64,
     /// The bounds used.
     pub bounds: Vec<BoundRecord>,
+    /// The EKF baseline's noise model.
+    pub ekf_noise: Vec<NoiseRecord>,
     /// One record per robot.
     pub robots: Vec<RobotSummary>,
 }
@@ -126,6 +128,7 @@ pub fn summarize(replay: &Replay, wall_seconds: f64) -> Summary {
         wall_seconds,
         real_time_factor: replay.recording_seconds / wall_seconds.max(1e-9),
         bounds: replay.bounds.clone(),
+        ekf_noise: replay.ekf_noise.clone(),
         robots: replay.robots.iter().map(robot_summary).collect(),
     }
 }

@@ -70,6 +70,29 @@ pub struct BoundRecord {
     pub rule: String,
 }
 
+/// A parameter of the EKF baseline's noise model chosen from the data (as written in
+/// `summary.json`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct NoiseRecord {
+    /// What it is, e.g. `anchor_range_std`.
+    pub name: String,
+    /// Its value, in the unit the rule names.
+    pub value: f64,
+    /// The rule that chose it.
+    pub rule: String,
+}
+
+impl NoiseRecord {
+    /// A record named `name` of `value` chosen by `rule`.
+    pub fn new(name: &str, value: f64, rule: impl Into<String>) -> NoiseRecord {
+        NoiseRecord {
+            name: name.into(),
+            value,
+            rule: rule.into(),
+        }
+    }
+}
+
 /// The outcome of a replay.
 #[derive(Clone, Debug)]
 pub struct Replay {
@@ -83,4 +106,6 @@ pub struct Replay {
     pub robots: Vec<RobotTrack>,
     /// The bounds used.
     pub bounds: Vec<BoundRecord>,
+    /// The EKF baseline's noise model.
+    pub ekf_noise: Vec<NoiseRecord>,
 }

@@ -148,6 +148,24 @@ fn the_ekf_runs_beside_it_and_is_reasonable() {
         dec_nees > 5.0 * joint_nees,
         "decentralised {dec_nees}, joint {joint_nees}"
     );
+    // The noise the filter used is recorded for summary.json, value for value.
+    let noise = &r.ekf_noise.0;
+    let recorded = |name: &str| {
+        r.replay
+            .ekf_noise
+            .iter()
+            .find(|n| n.name == name)
+            .unwrap_or_else(|| panic!("{name} not recorded"))
+            .value
+    };
+    assert_eq!(recorded("command_delay_s"), noise.delay);
+    assert_eq!(recorded("speed_scale"), noise.speed_scale);
+    assert_eq!(recorded("yaw_density"), noise.yaw_density);
+    assert_eq!(recorded("landmark_range_mean"), noise.landmark_range.mean);
+    assert_eq!(
+        recorded("robot_bearing_std"),
+        noise.robot_bearing.var.sqrt()
+    );
 }
 
 #[test]

@@ -52,6 +52,26 @@ fn replay_writes_summary_track_and_figures() {
         bounds.iter().any(|b| b["name"] == "anchor_range_error"
             && b["rule"].as_str().unwrap().contains("percentile"))
     );
+    // The EKF's noise is recorded, with its rule, as the bounds are.
+    assert!(stdout.contains("EKF noise:"), "{stdout}");
+    let noise = summary["ekf_noise"].as_array().unwrap();
+    for name in [
+        "accel_psd",
+        "anchor_range_std",
+        "inter_range_std",
+        "height_std",
+    ] {
+        let n = noise
+            .iter()
+            .find(|n| n["name"] == name)
+            .unwrap_or_else(|| panic!("{name} missing in {noise:?}"));
+        let v = n["value"].as_f64().unwrap();
+        assert!(v.is_finite() && v > 0.0, "{name}: {v}");
+        assert!(
+            n["rule"].as_str().unwrap().contains("calibration segment"),
+            "{n}"
+        );
+    }
     let csv = std::fs::read_to_string(out.join("track.csv")).unwrap();
     let rows = csv.lines().count() - 1;
     let epochs: u64 = robots.iter().map(|r| r["epochs"].as_u64().unwrap()).sum();

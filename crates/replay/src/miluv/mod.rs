@@ -16,7 +16,9 @@ pub mod smoother;
 pub mod tracker;
 pub mod truth;
 
-use crate::{BoundRecord, Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
+use crate::{
+    BoundRecord, Layout, NoiseRecord, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint,
+};
 use bounds::{Bounds, ErrorBound, MAX_TRUTH_GAP, anchor_position, tag_owner};
 use ekf::{Ekf, EkfParams, Observation};
 use load::Run;
@@ -119,6 +121,47 @@ fn truth_max_speed(run: &Run) -> f64 {
 
 /// Acceleration spectral density for the EKF from the calibration segment's motion capture:
 /// the variance of its horizontal acceleration (second differences 0.1 s apart) times 1 s.
+/// The EKF's noise as records for `summary.json`.
+fn ekf_noise_records(b: &Bounds, p: &EkfParams) -> Vec<NoiseRecord> {
+    let seg = format!(
+        "the calibration segment (the first {:.0} s after the first range)",
+        bounds::CALIBRATION_SECONDS
+    );
+    let mut out = vec![NoiseRecord::new(
+        "accel_psd",
+        p.accel_psd,
+        format!(
+            "white acceleration spectral density (m²/s³): variance of the truth's horizontal acceleration on {seg} × 1 s"
+        ),
+    )];
+    for (name, e, extra) in [
+        (
+            "anchor_range",
+            &b.anchor,
+            " (each range adds |l|²/3 to the variance for a lever arm l)",
+        ),
+        (
+            "inter_range",
+            &b.inter,
+            " (each range adds |l|²/3 to the variance per lever arm l)",
+        ),
+        ("height", &b.height, ""),
+    ] {
+        out.push(NoiseRecord::new(
+            &format!("{name}_mean"),
+            e.mean,
+            format!("mean of the errors on {seg}"),
+        ));
+        out.push(NoiseRecord::new(
+            &format!("{name}_std"),
+            e.std,
+            format!("standard deviation of the errors on {seg}{extra}"),
+        ));
+    }
+    out.push(NoiseRecord::new("gate_sigmas", p.gate_sigmas, "innovation gate (σ), from the end of the calibration segment on (the filter converges before it)"));
+    out
+}
+
 fn calibration_accel_psd(run: &Run, t1: f64) -> f64 {
     let mut acc = Vec::new();
     for poses in &run.truth {
@@ -404,5 +447,6 @@ pub fn replay_run(
         recording_seconds: t_end - t0,
         robots: tracks,
         bounds: records,
+        ekf_noise: ekf_noise_records(bounds, &ekf_params),
     }
 }

@@ -6,6 +6,7 @@ use super::calibrate::{Bounds, ErrorBound, LAG};
 use super::load::{Measurement, Odometry, Sensors, Target, Truth};
 use super::spans::SPANS;
 use super::truth::wrap;
+use crate::NoiseRecord;
 
 /// The grid (s) the truth is sampled on and the calibration spans start on.
 const GRID: f64 = 0.05;
@@ -85,6 +86,57 @@ impl EkfNoise {
             robot_range: g(&bounds.robot_range),
             robot_bearing: g(&bounds.robot_bearing),
         }
+    }
+
+    /// The noise as records for `summary.json`, each with the rule that chose it (calibration
+    /// segment `0..end` s).
+    pub fn records(&self, end: f64) -> Vec<NoiseRecord> {
+        let seg = format!("the calibration segment 0..{end:.0} s");
+        let mut out = vec![
+            NoiseRecord::new(
+                "command_delay_s",
+                self.delay,
+                "the robots follow their commands this late (s): the heading drift calibration's delay",
+            ),
+            NoiseRecord::new(
+                "speed_scale",
+                self.speed_scale,
+                format!(
+                    "true forward speed / delayed command, least squares over 4 s spans of {seg}"
+                ),
+            ),
+            NoiseRecord::new(
+                "yaw_scale",
+                self.yaw_scale,
+                format!("true yaw rate / delayed command, least squares over 4 s spans of {seg}"),
+            ),
+            NoiseRecord::new(
+                "speed_density",
+                self.speed_density,
+                format!(
+                    "white-noise density of the speed error (m²/s): the largest E[e²]/T over spans T of 0.25..4 s of {seg}, untrimmed"
+                ),
+            ),
+            NoiseRecord::new(
+                "yaw_density",
+                self.yaw_density,
+                "white-noise density of the yaw-rate error (rad²/s): as the speed's",
+            ),
+        ];
+        for (name, g) in [
+            ("landmark_range", self.landmark_range),
+            ("landmark_bearing", self.landmark_bearing),
+            ("robot_range", self.robot_range),
+            ("robot_bearing", self.robot_bearing),
+        ] {
+            out.push(NoiseRecord::new(
+                &format!("{name}_mean"),
+                g.mean,
+                format!("0.5..99.5 % trimmed mean of the errors on {seg}"),
+            ));
+            out.push(NoiseRecord::new(&format!("{name}_std"), g.var.sqrt(), format!("0.5..99.5 % trimmed standard deviation on {seg}, times sqrt((1 + ρ)/(1 − ρ)), ρ the lag-1 correlation of consecutive errors to the same target")));
+        }
+        out
     }
 
     /// The noise from the segment `0..bounds.calibration_end` (`truth` is cut to it here):

@@ -193,6 +193,7 @@ pub fn run_with(
             recording_seconds: end,
             robots,
             bounds: bounds.records(),
+            ekf_noise: noise.records(CALIBRATION_END),
         },
         bounds,
         config: cfg,

@@ -104,6 +104,10 @@ pub fn table_text(s: &Summary) -> String {
             b.name, b.lo, b.hi, b.rule
         );
     }
+    let _ = writeln!(out, "EKF noise:");
+    for n in &s.ekf_noise {
+        let _ = writeln!(out, "  {:<24} {:<16.4}  {}", n.name, n.value, n.rule);
+    }
     out
 }
 
