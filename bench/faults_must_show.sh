@@ -13,7 +13,8 @@
 # epochs, to fit 2 busy cores). The flight length matters: each drone has one tracking
 # failure episode of 0.6-2 s per flight, so a 0.2 s flight (the previous table) shifted the
 # tracker of every drone whose episode was a shift, half the fleet, all flight long.
-# Writes bench/faults/TABLE.md and bench/faults/table.csv (OUT_DIR=dir: there instead). Extra
+# Writes bench/faults/TABLE.md, bench/faults/table.csv and the figure bench/faults/containment.svg
+# (bench/faults_figure.py; OUT_DIR=dir: there instead). Extra
 # arguments go to faults_table.sh after these and override them (e.g. --seeds 2 for a look).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -40,5 +41,6 @@ secs=$(( $(date +%s) - start ))
   echo '```'
 } > "$OUT_DIR/TABLE.md"
 cp "$work/table.csv" "$OUT_DIR/table.csv"
+python3 bench/faults_figure.py "$OUT_DIR/table.csv" "$OUT_DIR/containment.svg" > /dev/null
 echo "$table"
-echo "written: $OUT_DIR/TABLE.md, $OUT_DIR/table.csv"
+echo "written: $OUT_DIR/TABLE.md, $OUT_DIR/table.csv, $OUT_DIR/containment.svg"
