@@ -148,6 +148,18 @@ fn edit_json(f: impl FnOnce(&mut serde_json::Value)) -> impl FnOnce(String) -> S
     }
 }
 
+/// Codac's four-drone scenario edited by `edit`, written to `dir/name`.
+fn edited_coop_scenario(
+    dir: &Path,
+    name: &str,
+    edit: impl FnOnce(&mut serde_json::Value),
+) -> PathBuf {
+    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
+    let path = dir.join(name);
+    std::fs::write(&path, edit_json(edit)(text)).unwrap();
+    path
+}
+
 #[test]
 fn bad_inputs_exit_2_and_name_the_field() {
     bad_input("malformed", |t| t[..t.len() / 2].to_string(), &["EOF"]);
@@ -336,12 +348,10 @@ fn demo_reports_the_rounding_back_end_and_the_variable_forces_portable() {
 #[test]
 fn inconsistent_data_exit_1_with_result() {
     let dir = temp_dir("inconsistent");
-    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["drones"][1]["meas"]["base_dist"] =
-        serde_json::json!({"value": 50.05, "lo": 50.0, "hi": 50.1});
-    let input = dir.join("scenario.json");
-    std::fs::write(&input, v.to_string()).unwrap();
+    let input = edited_coop_scenario(&dir, "scenario.json", |v| {
+        v["drones"][1]["meas"]["base_dist"] =
+            serde_json::json!({"value": 50.05, "lo": 50.0, "hi": 50.1});
+    });
     let out = dir.join("result.json");
     let o = setloc(&["solve", s(&input), "--eps", "0.05", "--out", s(&out)]);
     assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
@@ -354,30 +364,22 @@ fn inconsistent_data_exit_1_with_result() {
 #[test]
 fn bad_max_faulty_neighbours_exit_2_and_name_the_value() {
     let scn = shared("coop_scenario.json");
-    for bad in ["x", "-1", "1.5", "", "101%", "-5%", "0.3%"] {
-        for cmd in [
+    assert_bad_flag_values(
+        &[
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],
             vec!["demo"],
-        ] {
-            let mut args = cmd.clone();
-            args.extend(["--max-faulty-neighbours", bad]);
-            let o = setloc(&args);
-            assert_eq!(o.status.code(), Some(2), "{args:?}");
-            let e = stderr(&o);
-            assert!(
-                e.contains("--max-faulty-neighbours") && e.contains(&format!("'{bad}'")),
-                "{args:?}: {e}"
-            );
-        }
-    }
+        ],
+        "--max-faulty-neighbours",
+        &["x", "-1", "1.5", "", "101%", "-5%", "0.3%"],
+    );
 }
 
 #[test]
 fn bad_max_nlos_ranges_exit_2_and_name_the_value() {
     let scn = shared("coop_scenario.json");
-    for bad in ["x", "-1", "1.5", "", "auto", "101%", "-5%", "0.3%"] {
-        for cmd in [
+    assert_bad_flag_values(
+        &[
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],
             vec!["demo"],
@@ -389,18 +391,10 @@ fn bad_max_nlos_ranges_exit_2_and_name_the_value() {
                 "/nonexistent/r.json",
             ],
             vec!["node", "--scenario", s(&scn), "--id", "0"],
-        ] {
-            let mut args = cmd.clone();
-            args.extend(["--max-nlos-ranges", bad]);
-            let o = setloc(&args);
-            assert_eq!(o.status.code(), Some(2), "{args:?}");
-            let e = stderr(&o);
-            assert!(
-                e.contains("--max-nlos-ranges") && e.contains(&format!("'{bad}'")),
-                "{args:?}: {e}"
-            );
-        }
-    }
+        ],
+        "--max-nlos-ranges",
+        &["x", "-1", "1.5", "", "auto", "101%", "-5%", "0.3%"],
+    );
 }
 
 /// Two of drone 0's ranges too long by 0.4 m (more than the neighbours' boxes are wide after
@@ -409,18 +403,16 @@ fn bad_max_nlos_ranges_exit_2_and_name_the_value() {
 #[test]
 fn solve_with_nlos_ranges_records_them() {
     let dir = temp_dir("solve_nlos");
-    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    for m in v["inter_dist"].as_array_mut().unwrap() {
-        if m["i"] == 0 && (m["j"] == 2 || m["j"] == 3) {
-            let d = m["true"].as_f64().unwrap() + 0.4;
-            m["value"] = serde_json::json!(d + 0.05);
-            m["lo"] = serde_json::json!(d);
-            m["hi"] = serde_json::json!(d + 0.1);
+    let scn = edited_coop_scenario(&dir, "long.json", |v| {
+        for m in v["inter_dist"].as_array_mut().unwrap() {
+            if m["i"] == 0 && (m["j"] == 2 || m["j"] == 3) {
+                let d = m["true"].as_f64().unwrap() + 0.4;
+                m["value"] = serde_json::json!(d + 0.05);
+                m["lo"] = serde_json::json!(d);
+                m["hi"] = serde_json::json!(d + 0.1);
+            }
         }
-    }
-    let scn = dir.join("long.json");
-    std::fs::write(&scn, v.to_string()).unwrap();
+    });
     let out = dir.join("result.json");
     let o = setloc(&[
         "solve",
@@ -470,19 +462,17 @@ fn solve_with_nlos_ranges_records_them() {
 #[test]
 fn solve_with_faulty_neighbours_reports_suspicions() {
     let dir = temp_dir("solve_faulty");
-    let text = std::fs::read_to_string(shared("coop_scenario.json")).unwrap();
-    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     let shift = 30.0 / std::f64::consts::SQRT_2;
-    for p in v["drones"][2]["meas"]["image"].as_array_mut().unwrap() {
-        for (axis, by) in [("u", shift), ("v", -shift)] {
-            for key in ["value", "lo", "hi"] {
-                let x = p[axis][key].as_f64().unwrap();
-                p[axis][key] = serde_json::json!(x + by);
+    let scn = edited_coop_scenario(&dir, "shifted.json", |v| {
+        for p in v["drones"][2]["meas"]["image"].as_array_mut().unwrap() {
+            for (axis, by) in [("u", shift), ("v", -shift)] {
+                for key in ["value", "lo", "hi"] {
+                    let x = p[axis][key].as_f64().unwrap();
+                    p[axis][key] = serde_json::json!(x + by);
+                }
             }
         }
-    }
-    let scn = dir.join("shifted.json");
-    std::fs::write(&scn, v.to_string()).unwrap();
+    });
     let out = dir.join("result.json");
     let o = setloc(&[
         "solve",

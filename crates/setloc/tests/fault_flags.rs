@@ -176,21 +176,13 @@ fn bad_fault_flags_and_config_files_exit_2_naming_them() {
 fn bad_max_outliers_exit_2_and_name_the_value() {
     let scn = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testdata/codac/coop_scenario.json");
-    for bad in ["x", "-1", "1.5", "", "Auto1"] {
-        for cmd in [
+    assert_bad_flag_values(
+        &[
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],
             vec!["demo"],
-        ] {
-            let mut args = cmd.clone();
-            args.extend(["--max-outliers", bad]);
-            let o = setloc(&args);
-            assert_eq!(o.status.code(), Some(2), "{args:?}");
-            let e = stderr(&o);
-            assert!(
-                e.contains("--max-outliers") && e.contains(&format!("'{bad}'")),
-                "{args:?}: {e}"
-            );
-        }
-    }
+        ],
+        "--max-outliers",
+        &["x", "-1", "1.5", "", "Auto1"],
+    );
 }

@@ -37,3 +37,21 @@ pub fn testdata(rel: &str) -> PathBuf {
         .join("../../testdata")
         .join(rel)
 }
+
+/// Each command of `cmds` with `flag bad`, for every value of `bads`, exits 2 with an error
+/// naming the flag and the quoted value.
+pub fn assert_bad_flag_values(cmds: &[Vec<&str>], flag: &str, bads: &[&str]) {
+    for bad in bads {
+        for cmd in cmds {
+            let mut args = cmd.clone();
+            args.extend([flag, bad]);
+            let o = setloc(&args);
+            assert_eq!(o.status.code(), Some(2), "{args:?}");
+            let e = stderr(&o);
+            assert!(
+                e.contains(flag) && e.contains(&format!("'{bad}'")),
+                "{args:?}: {e}"
+            );
+        }
+    }
+}
