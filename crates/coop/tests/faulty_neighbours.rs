@@ -10,10 +10,11 @@ use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
 use std::time::Duration;
 
+mod common;
+use common::truth_inside;
+
 fn scenario() -> Scenario {
-    let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../testdata/codac/coop_scenario.json");
-    Scenario::from_path(&p).unwrap_or_else(|e| panic!("{e}"))
+    (*common::codac()).clone()
 }
 
 fn opts(faulty: FaultyNeighbours, method: Refinement) -> CoopOptions {
@@ -29,13 +30,6 @@ fn opts(faulty: FaultyNeighbours, method: Refinement) -> CoopOptions {
     }
 }
 
-fn truth_inside(e: &Estimator, scn: &Scenario, k: usize) -> bool {
-    let t = scn.drones[k].true_pose.unwrap();
-    e.domain
-        .boxes3()
-        .any(|b| b[0].contains(t.x) && b[1].contains(t.y) && b[2].contains(t.yaw))
-}
-
 /// The drones after their own solves, not yet cooperating, with drone `faulty`'s domain
 /// shifted by `dx` m in x: it then sends a box that misses its true position by about `dx`.
 fn own_with_wrong_box(
@@ -44,15 +38,7 @@ fn own_with_wrong_box(
     faulty: usize,
     dx: f64,
 ) -> Vec<Estimator> {
-    let mut fleet = solve_epoch(
-        scn,
-        &CoopOptions {
-            cooperate: false,
-            ..o.clone()
-        },
-    )
-    .unwrap()
-    .drones;
+    let mut fleet = common::own_solves(scn, o);
     let d = &mut fleet[faulty].domain;
     let shifted: Vec<IntervalBox> = d
         .paving
@@ -169,17 +155,10 @@ const DIAGONAL_30: f64 = 30.0 / std::f64::consts::SQRT_2;
 fn a_shifted_own_image_is_suspected_and_replaced_by_the_fallback() {
     let scn = with_shifted_image(2, DIAGONAL_30, -DIAGONAL_30);
     let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
-    let own = solve_epoch(
-        &scn,
-        &CoopOptions {
-            cooperate: false,
-            ..o.clone()
-        },
-    )
-    .unwrap();
-    assert_eq!(own.drones[2].domain.status, DomainStatus::Ok);
+    let own = common::own_solves(&scn, &o);
+    assert_eq!(own[2].domain.status, DomainStatus::Ok);
     assert!(
-        !truth_inside(&own.drones[2], &scn, 2),
+        !truth_inside(&own[2], &scn, 2),
         "the shifted image must give a wrong domain"
     );
 
@@ -368,15 +347,7 @@ fn more_wrong_neighbours_than_tolerated_empty_no_domain() {
     let scn = Arc::new(scenario());
     let run = |faulty| {
         let o = opts(faulty, Refinement::Contract);
-        let mut fleet = solve_epoch(
-            &scn,
-            &CoopOptions {
-                cooperate: false,
-                ..o.clone()
-            },
-        )
-        .unwrap()
-        .drones;
+        let mut fleet = common::own_solves(&scn, &o);
         fleet[1].set_broadcast_offset(Some([3.0, 0.0]));
         fleet[2].set_broadcast_offset(Some([-3.0, 0.0]));
         cooperate(&mut fleet, o.max_rounds).unwrap();
@@ -431,15 +402,7 @@ fn a_refinement_leaving_no_pose_leaves_the_domain_untouched() {
     let scn = Arc::new(scenario());
     for method in [Refinement::Contract, Refinement::Repave] {
         let o = opts(FaultyNeighbours::Fixed(1), method);
-        let mut fleet = solve_epoch(
-            &scn,
-            &CoopOptions {
-                cooperate: false,
-                ..o.clone()
-            },
-        )
-        .unwrap()
-        .drones;
+        let mut fleet = common::own_solves(&scn, &o);
         let shifts = [[50.0, 0.0], [-50.0, 0.0], [0.0, 50.0], [0.0, -50.0]];
         let lies: Vec<(u32, [Interval; 3])> = fleet[0]
             .neighbours()
@@ -475,7 +438,7 @@ fn a_refinement_leaving_no_pose_leaves_the_domain_untouched() {
 fn a_retracted_box_restarts_the_cooperation_from_the_own_domain() {
     let scn = Arc::new(scenario());
     let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
-    let own = own_with_wrong_box(&scn, &o, 1, 0.0);
+    let own = common::own_solves(&scn, &o);
     let shift =
         |b: [Interval; 3], dx: f64| [Interval::new(b[0].inf() + dx, b[0].sup() + dx), b[1], b[2]];
     let right: Vec<(u32, [Interval; 3])> =
@@ -524,7 +487,7 @@ fn a_retracted_box_restarts_the_cooperation_from_the_own_domain() {
 fn a_refuted_image_is_kept_beside_the_fallback() {
     let scn = Arc::new(scenario());
     let o = opts(FaultyNeighbours::Fixed(1), Refinement::Contract);
-    let own = own_with_wrong_box(&scn, &o, 1, 0.0);
+    let own = common::own_solves(&scn, &o);
     assert_eq!(own[0].domain.status, DomainStatus::Ok);
     assert!(truth_inside(&own[0], &scn, 0));
     let shift = |b: [Interval; 3]| {

@@ -40,15 +40,7 @@ fn biased(bias: f64) -> Scenario {
 /// positions (small against the biases, so that a biased range excludes the truth): the step
 /// the tolerance decides, whatever the fleet would do next.
 fn refine_drone_0(scn: &Arc<Scenario>, o: &CoopOptions) -> Estimator {
-    let mut fleet = solve_epoch(
-        scn,
-        &CoopOptions {
-            cooperate: false,
-            ..o.clone()
-        },
-    )
-    .unwrap()
-    .drones;
+    let mut fleet = common::own_solves(scn, o);
     assert!(
         truth_inside(&fleet[0], scn, 0),
         "own domain misses the truth"

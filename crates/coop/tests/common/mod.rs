@@ -77,3 +77,16 @@ where
         hs.into_iter().map(|h| h.join().unwrap()).collect()
     })
 }
+
+/// The drones of `scn` after their own solves with `o`, not yet cooperating.
+pub fn own_solves(scn: &Arc<Scenario>, o: &CoopOptions) -> Vec<Estimator> {
+    setloc_coop::solve_epoch(
+        scn,
+        &CoopOptions {
+            cooperate: false,
+            ..o.clone()
+        },
+    )
+    .unwrap()
+    .drones
+}
