@@ -72,8 +72,22 @@ impl Subpaving {
     /// the hull. Used to contract a subpaving box by box.
     pub fn retain_mut(&mut self, mut f: impl FnMut(&mut IntervalBox) -> bool) {
         self.boxes.retain_mut(|b| f(b) && !b.is_empty());
-        let n = self.hull.len();
-        self.hull = IntervalBox::entire(n);
+        self.recompute_hull();
+    }
+
+    /// Keeps the first `len` boxes (all of them if there are fewer); recomputes the hull.
+    pub fn truncate(&mut self, len: usize) {
+        self.boxes.truncate(len);
+        self.recompute_hull();
+    }
+
+    /// Appends the boxes of `other` (same dimension), whose hull widens this one's.
+    pub fn append(&mut self, other: &Subpaving) {
+        self.boxes.extend(other.boxes.iter().cloned());
+        self.hull.hull_with(&other.hull);
+    }
+
+    fn recompute_hull(&mut self) {
         self.hull.set_empty();
         for b in &self.boxes {
             self.hull.hull_with(b);

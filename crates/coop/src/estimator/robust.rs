@@ -7,7 +7,7 @@
 
 use super::relaxed_neighbours::{RelaxedNeighbours, upper_half};
 use super::{Estimator, Neighbour, OwnConstraints, Refinement, position_shrank};
-use setloc_ctc::{Contractor, CtcFixpoint, PaverError, Subpaving};
+use setloc_ctc::{Contractor, CtcFixpoint, PaverError};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::DomainStatus;
 use setloc_model::csp::{CspForm, Which, pave_which};
@@ -127,30 +127,15 @@ impl Estimator {
     /// must not contract it: the conflict that set it apart says they may be wrong).
     pub(super) fn set_own_image_apart(&mut self) {
         if let Some(image) = &self.own_image {
-            let boxes = std::mem::replace(
-                &mut self.domain.paving,
-                Subpaving::from_boxes(0, Vec::new(), Default::default()),
-            );
-            let stats = boxes.stats;
-            let n = boxes.hull().len();
-            let mut boxes = boxes.into_boxes();
-            boxes.truncate(boxes.len().saturating_sub(image.len()));
-            self.domain.paving = Subpaving::from_boxes(n, boxes, stats);
+            let len = self.domain.paving.len().saturating_sub(image.len());
+            self.domain.paving.truncate(len);
         }
     }
 
     /// Puts the kept own image domain back at the end of the paving after a refinement.
     pub(super) fn put_own_image_back(&mut self) {
         if let Some(image) = &self.own_image {
-            let n = image.hull().len();
-            let stats = self.domain.paving.stats;
-            let mut boxes = std::mem::replace(
-                &mut self.domain.paving,
-                Subpaving::from_boxes(0, Vec::new(), Default::default()),
-            )
-            .into_boxes();
-            boxes.extend(image.iter().cloned());
-            self.domain.paving = Subpaving::from_boxes(n, boxes, stats);
+            self.domain.paving.append(image);
         }
     }
 
