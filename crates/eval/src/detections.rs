@@ -148,7 +148,13 @@ pub fn fleet_detections(
                     let state = match sent[j]? {
                         Sent::Nothing => continue,
                         s if !n.d.contains(d) => {
-                            long += usize::from(s == Sent::Right && d < n.d.inf());
+                            // too long as the guarantee judges it: an empty bound is not
+                            // (its upper half fails too)
+                            long += usize::from(
+                                s == Sent::Right
+                                    && crate::guarantee::judge_range(n.d, d)
+                                        == crate::guarantee::Range::TooLong,
+                            );
                             Sent::Wrong
                         }
                         s => s,

@@ -75,7 +75,7 @@ pub fn own_covered(own: &DroneDomain, t: &DroneTruth) -> Option<bool> {
 
 /// A measured distance against the true one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Range {
+pub(crate) enum Range {
     /// The true distance is inside the bound.
     Holds,
     /// The true distance is below the bound: the range is too long (non-line-of-sight).
@@ -84,7 +84,8 @@ enum Range {
     Other,
 }
 
-fn judge_range(d: setloc_interval::Interval, truth: f64) -> Range {
+/// Whether the measured bound `d` holds the true distance, is too long, or otherwise wrong.
+pub(crate) fn judge_range(d: setloc_interval::Interval, truth: f64) -> Range {
     if d.contains(truth) {
         Range::Holds
     } else if !d.is_empty() && truth < d.inf() {
