@@ -189,7 +189,9 @@ fn radius(a: Interval, c: Interval) -> f64 {
 impl DistanceBound {
     /// The hull of the commanded speeds in force, delayed, during the step `[from, to]` (s).
     pub fn delayed_speed(&self, odometry: &[Odometry], from: f64, to: f64) -> Interval {
-        let ([lo, hi], _) = commands_during(odometry, from - self.delay, to - self.delay);
+        // the window's ends rounded outward, so that no command in force is left out
+        let delayed = |t: f64| Interval::point(t) - Interval::point(self.delay);
+        let ([lo, hi], _) = commands_during(odometry, delayed(from).inf(), delayed(to).sup());
         Interval::new(lo, hi)
     }
 
