@@ -119,8 +119,6 @@ fn truth_max_speed(run: &Run) -> f64 {
     v
 }
 
-/// Acceleration spectral density for the EKF from the calibration segment's motion capture:
-/// the variance of its horizontal acceleration (second differences 0.1 s apart) times 1 s.
 /// The EKF's noise as records for `summary.json`.
 fn ekf_noise_records(b: &Bounds, p: &EkfParams) -> Vec<NoiseRecord> {
     let seg = format!(
@@ -162,6 +160,8 @@ fn ekf_noise_records(b: &Bounds, p: &EkfParams) -> Vec<NoiseRecord> {
     out
 }
 
+/// Acceleration spectral density for the EKF from the calibration segment's motion capture:
+/// the variance of its horizontal acceleration (second differences 0.1 s apart) times 1 s.
 fn calibration_accel_psd(run: &Run, t1: f64) -> f64 {
     let mut acc = Vec::new();
     for poses in &run.truth {

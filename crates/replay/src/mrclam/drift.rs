@@ -40,8 +40,7 @@ pub struct HeadingDrift {
     pub delay: f64,
 }
 
-/// A commanded rate (the yaw rate or the forward speed) integrated from the first command
-/// `∫₀^{GRID·j} hull(s) ds` for `j = 0..n`, with `hull(s)` the yaw-rate hull (no error) the
+/// The command hull's yaw rate integrated from the first command, `∫₀^{GRID·j} hull(s) ds` for `j = 0..n`, with `hull(s)` the yaw-rate hull (no error) the
 /// tracker uses at `s`: [`command_hull`] of the latest command, zero before the first.
 fn hull_turn(odometry: &[Odometry], n: usize) -> Vec<[f64; 2]> {
     let hulls: Vec<[f64; 2]> = odometry

@@ -45,8 +45,6 @@ impl SpanBounds {
     /// The error over a span of at most `age` seconds: the bound of the shortest calibrated
     /// span at least as long; beyond the longest, `n` longest spans and the rest ([`parts`],
     /// whose errors add).
-    ///
-    /// [`parts`]: SpanBounds::parts
     pub fn over(&self, age: f64) -> Interval {
         let (n, i) = parts(age);
         if n == 0.0 {
@@ -86,6 +84,7 @@ impl SpanBounds {
     }
 }
 
+/// A commanded rate (the yaw rate or the forward speed) integrated from the first command
 /// (zero before it), in outward-rounded interval arithmetic.
 #[derive(Clone, Debug)]
 pub struct CommandIntegral<'a> {
