@@ -405,7 +405,6 @@ pub fn run(
     let mut advance = |f: &mut JointFilter, t: f64| {
         while let Some(&r) = joining.get(joined).filter(|&&r| start[r].t <= t) {
             f.predict_to(start[r].t);
-            f.t = f.t.max(start[r].t);
             f.join(r, &start[r]);
             joined += 1;
         }
@@ -456,7 +455,11 @@ pub fn run(
             estimates[r].push(if f.active[r] {
                 f.estimate(r, te)
             } else {
-                Estimate::from(start[r])
+                // the start prior, dated at the instant so that estimates[r][k].t == eval[k]
+                Estimate {
+                    t: te,
+                    ..Estimate::from(start[r])
+                }
             });
         }
     }

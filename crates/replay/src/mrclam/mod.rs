@@ -252,9 +252,11 @@ pub fn with_ekf(
         })
         .collect();
     RobotTrack {
+        robot: track.robot.clone(),
         points,
+        solve_seconds: track.solve_seconds,
         ekf_seconds: ekf.seconds[r],
-        ..track.clone()
+        assumption: track.assumption,
     }
 }
 
