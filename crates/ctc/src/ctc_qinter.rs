@@ -89,15 +89,19 @@ impl CtcQInter {
         self.focus_hull.clone_from(hull);
         let mut violated = 0;
         for part in self.parts.iter_mut() {
-            self.scratch.clone_from(hull);
-            part.contract(&mut self.scratch);
-            let d = if self.scratch.is_empty() {
-                violated += 1;
-                Decided::Violated
-            } else if part.holds_everywhere(hull) {
+            // The inner test first: a part holding on all of a non-empty hull leaves it whole
+            // (a contraction keeps every feasible point), so its contraction would be wasted.
+            let d = if !hull.is_empty() && part.holds_everywhere(hull) {
                 Decided::Holds
             } else {
-                Decided::Open
+                self.scratch.clone_from(hull);
+                part.contract(&mut self.scratch);
+                if self.scratch.is_empty() {
+                    violated += 1;
+                    Decided::Violated
+                } else {
+                    Decided::Open
+                }
             };
             self.focus.push(d);
         }
