@@ -247,6 +247,8 @@ impl Estimator {
         let doomed = doomed_runs(self.domain.paving.boxes(), &mut nbrs);
         let hulls = focus_hulls(self.domain.paving.boxes());
         let mut index = 0;
+        // More than q parts violated on the hull of the current focus chunk: all its boxes go.
+        let mut chunk_doomed = false;
         self.domain.paving.retain_mut(|b| {
             let k = index;
             index += 1;
@@ -256,7 +258,10 @@ impl Estimator {
             if k % FOCUS == 0
                 && let Some(hull) = hulls.get(k / FOCUS)
             {
-                nbrs.focus(hull);
+                chunk_doomed = !nbrs.focus(hull);
+            }
+            if chunk_doomed {
+                return false;
             }
             hit.iter_mut().for_each(|h| *h = false);
             for _ in 0..4 {
