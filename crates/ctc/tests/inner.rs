@@ -122,14 +122,14 @@ fn a_box_deep_in_a_thick_band_passes_and_one_across_its_edge_does_not() {
 #[test]
 fn a_focused_relaxed_intersection_gives_the_unfocused_result() {
     let mut g = XorShift64::new(11);
-    let mut decided = 0;
+    let (mut decided, mut with_holds) = (0, 0);
     for case in 0..1200 {
         // Up to 22 parts and 11 tolerated: the subset hulls, and both per-dimension q-hulls
         // (few candidates, and the sweep).
         let m = 3 + case % 20;
         let q = case % 12;
         let z = Interval::new(0.95, 1.05);
-        let parts: Vec<Box<dyn Contractor + Send>> = (0..m)
+        let dists: Vec<CtcDist<3>> = (0..m)
             .map(|_| {
                 let b = [
                     random_interval(&mut g, -3.0, 3.0, 0.3),
@@ -137,9 +137,12 @@ fn a_focused_relaxed_intersection_gives_the_unfocused_result() {
                     Interval::new(0.9, 1.1),
                 ];
                 let r = g.uniform(0.5, 4.0);
-                Box::new(dist3(z, b, Interval::new(r, r + g.uniform(0.05, 1.0))))
-                    as Box<dyn Contractor + Send>
+                dist3(z, b, Interval::new(r, r + g.uniform(0.05, 1.0)))
             })
+            .collect();
+        let parts: Vec<Box<dyn Contractor + Send>> = dists
+            .iter()
+            .map(|d| Box::new(d.clone()) as Box<dyn Contractor + Send>)
             .collect();
         let mut focused = CtcQInter::new(parts, MaxOutliers(q));
         let hull = IntervalBox::new(&[
@@ -147,6 +150,11 @@ fn a_focused_relaxed_intersection_gives_the_unfocused_result() {
             random_interval(&mut g, -1.0, 1.0, 0.4),
         ]);
         let open = focused.focus(&hull);
+        // The focused paths run only where a part holds on the hull and q < m (with q >= m
+        // the box is returned whole before any part is asked).
+        if q < m && dists.iter().any(|d| d.holds_everywhere(&hull)) {
+            with_holds += 1;
+        }
         for _ in 0..20 {
             let inner = |g: &mut XorShift64, i: Interval| {
                 let (a, b) = (g.uniform(i.inf(), i.sup()), g.uniform(i.inf(), i.sup()));
@@ -171,4 +179,8 @@ fn a_focused_relaxed_intersection_gives_the_unfocused_result() {
         }
     }
     assert!(decided > 0, "no box was kept whole");
+    assert!(
+        with_holds > 300,
+        "only {with_holds} cases decide a part as holding with q < m"
+    );
 }
