@@ -26,8 +26,8 @@
 use super::calibrate::{CalibrationError, commands_during};
 use super::load::{Odometry, Truth};
 use super::spans::{
-    CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays, narrowest, parts, pool_by_delay,
-    truth_on_grid,
+    CommandIntegral, Coverage, GRID, SPANS, SpanBounds, candidate_delays, narrowest, parts,
+    pool_by_delay, truth_on_grid,
 };
 use setloc_interval::Interval;
 
@@ -69,12 +69,7 @@ impl SpanResiduals {
         let n = (to / GRID).floor() as usize;
         let first = (from / GRID).ceil() as usize;
         let poses = truth_on_grid(truth, robot, n);
-        // `known[j]`: grid points known before `j`, to tell a span with a gap in its truth.
-        let mut known = Vec::with_capacity(n + 1);
-        known.push(0usize);
-        for p in &poses {
-            known.push(known.last().unwrap() + usize::from(p.is_some()));
-        }
+        let coverage = Coverage::of(&poses);
         let distance = CommandIntegral::distance(odometry);
         let mut along = vec![vec![Vec::new(); spans.len()]; delays.len()];
         let mut across = along.clone();
@@ -98,7 +93,7 @@ impl SpanResiduals {
             for (k, span) in spans.iter().enumerate() {
                 let steps = (span / GRID).round() as usize;
                 for j in first..n.saturating_sub(steps) {
-                    if known[j + steps + 1] - known[j] != steps + 1 {
+                    if !coverage.complete(j, steps) {
                         continue;
                     }
                     let (a, b) = (poses[j].unwrap(), poses[j + steps].unwrap());

@@ -20,8 +20,8 @@
 use super::calibrate::{CalibrationError, command_hull};
 use super::load::{Odometry, Truth};
 use super::spans::{
-    CommandIntegral, GRID, SPANS, SpanBounds, candidate_delays, narrowest, pool, pool_by_delay,
-    truth_on_grid,
+    CommandIntegral, Coverage, GRID, SPANS, SpanBounds, candidate_delays, narrowest, pool,
+    pool_by_delay, truth_on_grid,
 };
 use setloc_interval::Interval;
 
@@ -108,12 +108,16 @@ impl SpanErrors {
             .into_iter()
             .map(|p| p.map(|p| p[2]))
             .collect();
+        let coverage = Coverage::of(&heading);
         let mut outside = vec![Vec::new(); spans.len()];
         let mut off = vec![vec![Vec::new(); spans.len()]; delays.len()];
         for (k, &span) in spans.iter().enumerate() {
             let steps = (span / GRID).round() as usize;
             for j in first..n.saturating_sub(steps) {
-                let (Some(a), Some(b)) = (heading[j], heading[j + steps]) else {
+                // a gap inside the span: the unwrapped heading may be a turn off
+                let (true, Some(a), Some(b)) =
+                    (coverage.complete(j, steps), heading[j], heading[j + steps])
+                else {
                     continue;
                 };
                 let change = b - a;

@@ -162,6 +162,30 @@ pub(super) fn truth_on_grid(truth: &Truth, robot: usize, n: usize) -> Vec<Option
         .collect()
 }
 
+/// Which spans of grid points the truth covers without a gap ([`truth_on_grid`] unwraps the
+/// heading across a gap, where it may have turned by more than π).
+pub(super) struct Coverage {
+    /// `known[j]`: grid points known before `j`.
+    known: Vec<usize>,
+}
+
+impl Coverage {
+    /// The coverage of `poses` (one per grid point).
+    pub(super) fn of<T>(poses: &[Option<T>]) -> Coverage {
+        let mut known = Vec::with_capacity(poses.len() + 1);
+        known.push(0usize);
+        for p in poses {
+            known.push(known.last().unwrap() + usize::from(p.is_some()));
+        }
+        Coverage { known }
+    }
+
+    /// True if every grid point from `j` to `j + steps` is known.
+    pub(super) fn complete(&self, j: usize, steps: usize) -> bool {
+        self.known[j + steps + 1] - self.known[j] == steps + 1
+    }
+}
+
 /// Adds one robot's errors per span to the pooled ones.
 pub(super) fn pool(all: &mut [Vec<f64>], mine: Vec<Vec<f64>>) {
     for (a, m) in all.iter_mut().zip(mine) {
