@@ -169,10 +169,11 @@ impl Travelled {
 }
 
 /// `∫ v_d·u(θ) dt` over one step: `distance` encloses `v_d·dt` at every instant of it (the
-/// delayed speed's hull times the step) and `heading` the heading throughout, so each
-/// instant's `v_d·u(θ)·dt` lies in the product and so does their mean.
-pub fn reference_step(distance: Interval, heading: Interval) -> [Interval; 2] {
-    [distance * heading.cos(), distance * heading.sin()]
+/// delayed speed's hull times the step) and `u` encloses `(cos θ, sin θ)` throughout (the
+/// step's own motion already needs them), so each instant's `v_d·u(θ)·dt` lies in the
+/// product and so does their mean.
+pub fn reference_step(distance: Interval, u: [Interval; 2]) -> [Interval; 2] {
+    [distance * u[0], distance * u[1]]
 }
 
 /// `√(a² + c²)` for the farthest corner of the box `a × c`, rounded up.
@@ -456,7 +457,10 @@ mod tests {
         let r = d.residuals(None);
         let mut since = Travelled::START;
         since.step(
-            reference_step(Interval::new(0.9, 1.0), Interval::ZERO),
+            reference_step(
+                Interval::new(0.9, 1.0),
+                [Interval::point(1.0), Interval::ZERO],
+            ),
             Interval::point(1.0),
         );
         // The per-step enclosure [0, 2] × [-1, 1] and 0.9..1.0 travelled ± 0.1.

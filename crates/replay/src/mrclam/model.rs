@@ -92,10 +92,11 @@ impl Slot {
         let mut next = self.gamma + motion.w * dt;
         let during = self.gamma | next;
         let step = motion.v * dt;
-        self.b[0] += step * during.cos();
-        self.b[1] += step * during.sin();
+        let u = [during.cos(), during.sin()];
+        self.b[0] += step * u[0];
+        self.b[1] += step * u[1];
         if let Some((d, speed)) = distance {
-            self.travelled.step(reference_step(speed * dt, during), dt);
+            self.travelled.step(reference_step(speed * dt, u), dt);
             self.b = d.narrow(self.b, [Interval::ZERO; 2], &self.travelled);
         }
         self.since.step(motion.commanded, dt);

@@ -321,9 +321,10 @@ impl<'a> Robot<'a> {
                     let [x, y, th] = s;
                     let mut next = *th + m.w * dt;
                     let during = *th | next;
-                    *x += step * during.cos();
-                    *y += step * during.sin();
-                    let reference = speed.map(|v| reference_step(v * dt, during));
+                    let u = [during.cos(), during.sin()];
+                    *x += step * u[0];
+                    *y += step * u[1];
+                    let reference = speed.map(|v| reference_step(v * dt, u));
                     for a in a.iter_mut().filter(|a| a.theta != Interval::ENTIRE) {
                         if let Some(d) = &self.drift {
                             a.since.step(m.commanded, dt);
