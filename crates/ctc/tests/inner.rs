@@ -87,6 +87,61 @@ fn where_the_inner_test_holds_every_point_of_the_box_satisfies_the_constraint() 
     assert!(passed * 10 > cases, "{passed} of {cases} passed");
 }
 
+/// The other two kinds of axis: `x0 − x2` (a box dimension on both sides) and `c − x1` (a
+/// constant minus a dimension). Where the inner test passes, every sampled point of the box
+/// has some value of the constant at a distance inside the band.
+#[test]
+fn the_inner_test_holds_with_dimensions_on_either_side_of_an_axis() {
+    let mut g = XorShift64::new(13);
+    let (mut passed, mut cases) = (0, 0);
+    for _ in 0..20_000 {
+        let x = IntervalBox::new(&[
+            random_interval(&mut g, -1.0, 1.0, 0.3),
+            random_interval(&mut g, -1.0, 1.0, 0.3),
+            random_interval(&mut g, -3.0, 3.0, 0.3),
+        ]);
+        let c = random_interval(&mut g, -3.0, 3.0, 0.5);
+        // The nearest and farthest distance at a point, over the values of c.
+        let reach = |p: [f64; 3]| {
+            let v0 = p[0] - p[2];
+            let (lo, hi) = (c.inf() - p[1], c.sup() - p[1]);
+            let gap = lo.max(-hi).max(0.0);
+            let far = lo.abs().max(hi.abs());
+            ((v0 * v0 + gap * gap).sqrt(), (v0 * v0 + far * far).sqrt())
+        };
+        let (centre, _) = reach([x[0].mid(), x[1].mid(), x[2].mid()]);
+        let d = Interval::new(
+            centre - g.uniform(0.0, 1.0),
+            centre + g.uniform(0.0, 1.0) + g.uniform(0.0, 0.5),
+        );
+        let ctc = CtcDist::new(
+            [Term::Dim(0), Term::Const(c)],
+            [Term::Dim(2), Term::Dim(1)],
+            Term::Const(d),
+        );
+        cases += 1;
+        if !ctc.holds_everywhere(&x) {
+            continue;
+        }
+        passed += 1;
+        for k in 0..33 {
+            let p: [f64; 3] = std::array::from_fn(|i| {
+                if k < 8 {
+                    [x[i].inf(), x[i].sup()][(k >> i) & 1]
+                } else {
+                    g.uniform(x[i].inf(), x[i].sup())
+                }
+            });
+            let (near, far) = reach(p);
+            assert!(
+                near <= d.sup() + 1e-12 && far >= d.inf() - 1e-12,
+                "inner test passed on {x:?} but {p:?} reaches [{near}, {far}], band {d:?}"
+            );
+        }
+    }
+    assert!(passed * 10 > cases, "{passed} of {cases} passed");
+}
+
 #[test]
 fn a_box_deep_in_a_thick_band_passes_and_one_across_its_edge_does_not() {
     let z = Interval::new(0.9, 1.1);
