@@ -312,7 +312,14 @@ impl<'a> JointFilter<'a> {
             }
         }
         let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-        if !(det > 0.0 && det.is_finite() && nu[0].is_finite() && nu[1].is_finite()) {
+        // S must be positive definite (its first pivot and determinant positive) for the
+        // Mahalanobis gate and the gain to mean anything
+        if !(s[0][0] > 0.0
+            && det > 0.0
+            && det.is_finite()
+            && nu[0].is_finite()
+            && nu[1].is_finite())
+        {
             return Err(Rejected::NotFinite);
         }
         let si = [

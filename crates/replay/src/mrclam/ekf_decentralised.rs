@@ -65,7 +65,9 @@ fn project(h: &[[f64; 3]; 2], p: &M3) -> [[f64; 2]; 2] {
 
 fn inv2(s: &[[f64; 2]; 2]) -> Option<[[f64; 2]; 2]> {
     let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-    if det.abs() < 1e-300 || !det.is_finite() {
+    // only a positive definite innovation covariance (as the joint filter requires): an
+    // indefinite one would pass any gate
+    if !(s[0][0] > 0.0 && det > 1e-300 && det.is_finite()) {
         return None;
     }
     Some([
