@@ -10,7 +10,7 @@
 
 use setloc_replay::ReplayOptions;
 use setloc_replay::mrclam::{self, CALIBRATION_END, ekf, ekf_decentralised, ekf_noise::EkfNoise};
-use setloc_replay::summary::robot_summary;
+use setloc_replay::summary::{nees, robot_summary};
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -30,10 +30,12 @@ fn calibration_nees(
         .filter(|e| e.t >= start && e.t < CALIBRATION_END)
     {
         let Some(p) = truth.at(r, e.t) else { continue };
-        let d = [p.x - e.mean[0], p.y - e.mean[1]];
         let c = e.cov;
-        let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
-        sum += (d[0] * d[0] * c[1][1] - 2.0 * d[0] * d[1] * c[0][1] + d[1] * d[1] * c[0][0]) / det;
+        sum += nees(
+            [e.mean[0], e.mean[1]],
+            [[c[0][0], c[0][1]], [c[1][0], c[1][1]]],
+            [p.x, p.y],
+        );
         n += 1;
     }
     sum / n as f64

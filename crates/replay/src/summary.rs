@@ -69,6 +69,16 @@ fn mean(xs: impl Iterator<Item = f64>) -> f64 {
     if n == 0 { f64::NAN } else { s / n as f64 }
 }
 
+/// The 2-D normalised estimation error squared of an estimate `mean` with covariance `cov`
+/// against `truth`: `eᵀ cov⁻¹ e` (2 on average for a consistent filter). The off-diagonal
+/// terms enter by their mean, as a prediction leaves them unequal in the last bits.
+pub fn nees(mean: [f64; 2], cov: [[f64; 2]; 2], truth: [f64; 2]) -> f64 {
+    let [[a, b], [c, d]] = cov;
+    let det = a * d - b * c;
+    let e = [truth[0] - mean[0], truth[1] - mean[1]];
+    (d * e[0] * e[0] - (b + c) * e[0] * e[1] + a * e[1] * e[1]) / det
+}
+
 /// The summary of one robot's track.
 pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
     let pts = &r.points;
@@ -77,12 +87,7 @@ pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
     };
     let hits = pts.iter().filter(|p| contained(p)).count();
     let sq = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
-    let nees = |p: &crate::TrackPoint| {
-        let [[a, b], [c, d]] = p.ekf_cov;
-        let det = a * d - b * c;
-        let e = [p.truth[0] - p.ekf_mean[0], p.truth[1] - p.ekf_mean[1]];
-        (d * e[0] * e[0] - (b + c) * e[0] * e[1] + a * e[1] * e[1]) / det
-    };
+    let nees = |p: &crate::TrackPoint| nees(p.ekf_mean, p.ekf_cov, p.truth);
     let within = |p: &crate::TrackPoint| {
         (0..2).all(|k| (p.truth[k] - p.ekf_mean[k]).abs() <= 3.0 * p.ekf_cov[k][k].sqrt())
     };

@@ -9,6 +9,7 @@ use setloc_replay::mrclam::ekf::{self, Estimate, Start};
 use setloc_replay::mrclam::ekf_decentralised;
 use setloc_replay::mrclam::ekf_noise::{EkfNoise, Gaussian};
 use setloc_replay::mrclam::load::{Landmark, Measurement, Odometry, RobotSensors, Sensors, Target};
+use setloc_replay::mrclam::truth::wrap;
 use std::f64::consts::PI;
 
 /// The simulation's step (s): the filter's longest prediction step, and every event on it.
@@ -49,10 +50,6 @@ fn gauss(rng: &mut ChaCha8Rng) -> f64 {
     // Box–Muller.
     let (u, v): (f64, f64) = (1.0 - rng.random::<f64>(), rng.random());
     (-2.0 * u.ln()).sqrt() * (2.0 * PI * v).cos()
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(2.0 * PI) - PI
 }
 
 /// One run: the sensors, every robot's start (drawn about the truth with its covariance)
@@ -165,10 +162,12 @@ fn eval() -> Vec<f64> {
 }
 
 fn nees(e: &Estimate, truth: &[f64; 3]) -> f64 {
-    let d = [truth[0] - e.mean[0], truth[1] - e.mean[1]];
     let c = e.cov;
-    let det = c[0][0] * c[1][1] - c[0][1] * c[1][0];
-    (d[0] * d[0] * c[1][1] - 2.0 * d[0] * d[1] * c[0][1] + d[1] * d[1] * c[0][0]) / det
+    setloc_replay::summary::nees(
+        [e.mean[0], e.mean[1]],
+        [[c[0][0], c[0][1]], [c[1][0], c[1][1]]],
+        [truth[0], truth[1]],
+    )
 }
 
 /// Mean 2-D NEES over every robot, instant and run of `runs` seeded runs.
