@@ -193,33 +193,13 @@ impl Window {
         if heading.wid() > SLICE_ABOVE {
             let n = ((heading.wid() / SLICE_WIDTH).ceil() as usize).clamp(2, MAX_SLICES);
             self.hull.set_empty();
-            let mut any = false;
             for i in 0..n {
-                // Slice i ends where slice i + 1 starts (the same expression), so they cover
-                // the heading whatever the rounding of the cut points.
-                let lo = if i == 0 {
-                    heading.inf()
-                } else {
-                    heading.inf() + heading.wid() * (i as f64 / n as f64)
-                };
-                let hi = if i + 1 == n {
-                    heading.sup()
-                } else {
-                    heading.inf() + heading.wid() * ((i + 1) as f64 / n as f64)
-                };
                 self.slice.clone_from(&self.work);
-                self.slice[2] = Interval::new(lo, hi);
+                self.slice[2] = piece(heading, n, i);
                 self.ctc.contract(&mut self.slice);
-                if !self.slice.is_empty() {
-                    if any {
-                        self.hull.hull_with(&self.slice);
-                    } else {
-                        self.hull.clone_from(&self.slice);
-                        any = true;
-                    }
-                }
+                self.hull.hull_with(&self.slice); // an emptied slice adds nothing
             }
-            if !any {
+            if self.hull.is_empty() {
                 return false;
             }
             std::mem::swap(&mut self.work, &mut self.hull);
@@ -234,6 +214,16 @@ impl Window {
         }
         true
     }
+}
+
+/// Piece `i` of `n` equal pieces of `iv`: piece i ends where piece i + 1 starts (the same
+/// expression), the first and last at `iv`'s ends, so the pieces cover `iv` whatever the
+/// rounding of the cut points.
+pub(super) fn piece(iv: Interval, n: usize, i: usize) -> Interval {
+    let cut = |k: usize| iv.inf() + iv.wid() * (k as f64 / n as f64);
+    let lo = if i == 0 { iv.inf() } else { cut(i) };
+    let hi = if i + 1 == n { iv.sup() } else { cut(i + 1) };
+    Interval::new(lo, hi)
 }
 
 #[cfg(test)]

@@ -25,7 +25,7 @@ use super::calibrate::{Bounds, ErrorBound, command_hull};
 use super::distance::{DistanceBound, Residuals, Travelled, reference_step};
 use super::drift::{HeadingDrift, Since};
 use super::load::{Odometry, Sensors, Target};
-use super::model::{POSE, Slot, StepMotion, Window};
+use super::model::{POSE, Slot, StepMotion, Window, piece};
 use super::spans::CommandIntegral;
 use setloc_interval::Interval;
 use std::time::Instant;
@@ -440,19 +440,7 @@ pub fn arena_sectors(sensors: &Sensors, margin: f64, sectors: usize) -> Vec<[Int
     let (x, y) = (extent(0), extent(1));
     let heading = Interval::new(-Interval::PI.sup(), Interval::PI.sup());
     let n = sectors.max(1);
-    (0..n)
-        .map(|i| {
-            // Sector i ends where sector i + 1 starts (the same expression): they cover it.
-            let cut = |k: usize| heading.inf() + heading.wid() * (k as f64 / n as f64);
-            let lo = if i == 0 { heading.inf() } else { cut(i) };
-            let hi = if i + 1 == n {
-                heading.sup()
-            } else {
-                cut(i + 1)
-            };
-            [x, y, Interval::new(lo, hi)]
-        })
-        .collect()
+    (0..n).map(|i| [x, y, piece(heading, n, i)]).collect()
 }
 
 /// Runs the tracker over `sensors` with `bounds`, every robot starting anywhere in the arena
