@@ -395,29 +395,42 @@ pub fn sees(cfg: &SimConfig, camera: &Camera, pose: &Pose, l: [f64; 3]) -> Optio
     (zc > cfg.min_depth_m && d <= cfg.max_view_m && camera.in_image(u, v)).then_some((u, v))
 }
 
-/// The explicit episodes plus `per_drone` random ones for each drone without explicit ones.
+/// The explicit episodes plus `per_drone` random ones for each drone without explicit ones,
+/// placed in a window of at least [`EPISODE_WINDOW_S`]: a shorter flight is the start of such a
+/// window and keeps the episodes (or the parts of them) that fall in it. Without the window a
+/// 1 s flight put every drone in an episode of 0.6-2 s (91 % of the drone-epochs of a 100-drone
+/// flight blind or shifted, against 3 % in a 50 s flight), so a short flight of a large fleet
+/// was another world per drone. Flights of the window's length or longer are unchanged.
 fn failure_episodes(rng: &mut impl Rng, cfg: &SimConfig) -> Vec<FailureEpisode> {
     let mut out = cfg.failures.clone();
     let r = cfg.random_failures;
+    let window = cfg.duration_s.max(EPISODE_WINDOW_S);
     for drone in (0..cfg.drones).filter(|k| !cfg.failures.iter().any(|f| f.drone == *k)) {
         for _ in 0..r.per_drone {
-            let len = uniform(rng, [r.min_s, r.max_s]).min(cfg.duration_s);
-            let start_s = uniform(rng, [0.0, cfg.duration_s - len]);
+            let len = uniform(rng, [r.min_s, r.max_s]).min(window);
+            let start_s = uniform(rng, [0.0, window - len]);
             let kind = if rng.random::<bool>() {
                 FailureKind::Blind
             } else {
                 FailureKind::Shift
             };
+            if start_s >= cfg.duration_s {
+                continue; // after the flight
+            }
             out.push(FailureEpisode {
                 drone,
                 start_s,
-                end_s: start_s + len,
+                end_s: (start_s + len).min(cfg.duration_s),
                 kind,
             });
         }
     }
     out
 }
+
+/// The shortest window random failure episodes are placed in (s): the default flight's
+/// length, so that the default flight, and every longer one, is simulated as before.
+pub const EPISODE_WINDOW_S: f64 = 20.0;
 
 /// `[value − b, value + b]` around a noisy value, rounded outward and hulled with the truth.
 fn bounded(rng: &mut impl Rng, truth: f64, b: f64) -> Interval {

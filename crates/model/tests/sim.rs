@@ -371,3 +371,43 @@ fn ranges_are_measured_between_exactly_the_drones_in_radio_range() {
     let all = 30 * 29 / 2 * ds.epochs.len();
     assert!(seen > 0 && seen < all / 2, "{seen} of {all}");
 }
+
+/// The share of drone-epochs in a random failure episode (blind or tracking on wrong points).
+fn episode_share(ds: &Dataset) -> f64 {
+    let (mut in_episode, mut all) = (0usize, 0usize);
+    for e in &ds.epochs {
+        for (d, &failed) in e.scenario.drones.iter().zip(&e.tracking_failure) {
+            all += 1;
+            in_episode += usize::from(failed || d.image.is_empty());
+        }
+    }
+    in_episode as f64 / all as f64
+}
+
+#[test]
+fn a_short_flight_is_the_start_of_a_default_length_window_of_episodes() {
+    // One random episode of 0.6-2 s a drone: in a 1 s flight it once covered most of every
+    // drone's flight. Placed in a 20 s window, the expected share is about 1.3 s / 20 s.
+    let short = |drones, duration_s| SimConfig {
+        drones,
+        duration_s,
+        failures: Vec::new(),
+        ..SimConfig::default().tiled()
+    };
+    let one_s = simulate(&short(200, 1.0)).unwrap();
+    let share = episode_share(&one_s);
+    assert!(
+        share < 0.2,
+        "1 s flight: {share:.3} of the drone-epochs in an episode"
+    );
+    let long = simulate(&SimConfig {
+        rate_hz: 1.0,
+        ..short(200, 20.0)
+    })
+    .unwrap();
+    let long_share = episode_share(&long);
+    assert!(
+        (0.02..0.2).contains(&long_share) && share < 3.0 * long_share,
+        "1 s: {share:.3}, 20 s: {long_share:.3}"
+    );
+}
