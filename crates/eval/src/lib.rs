@@ -61,7 +61,8 @@ pub use faults::{FaultRow, FaultSummary};
 pub use guarantee::{fleet_guarantee, own_covered};
 pub use record::{DomainEval, DroneEpoch};
 pub use run::{
-    DatasetEval, EvalOptions, Snapshot, SnapshotDrone, evaluate_dataset, evaluate_epoch,
+    DatasetEval, EvalOptions, SNAPSHOT_DRONES, Snapshot, SnapshotDrone, evaluate_dataset,
+    evaluate_epoch,
 };
 pub use select::{fleet_sizes, largest_fleet, nearest_epoch, pick_snapshots, sub_fleet};
 pub use table1::{CellStats, Table1};

@@ -34,7 +34,13 @@ pub struct EvalOptions {
     pub snapshots: Vec<usize>,
 }
 
-/// The `(x, y, yaw)` subpavings of one epoch and fleet size, before and after cooperation.
+/// How many drones of a fleet a [`Snapshot`] keeps (the first ones): a picture of more is
+/// unreadable, and keeping every drone's boxes made the memory of a large evaluation grow
+/// with the fleet (about 15 MB a drone at 1000 drones).
+pub const SNAPSHOT_DRONES: usize = 8;
+
+/// The `(x, y, yaw)` subpavings of one epoch and fleet size, before and after cooperation,
+/// for the first [`SNAPSHOT_DRONES`] drones of the fleet.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Snapshot {
     /// Epoch index.
@@ -43,7 +49,8 @@ pub struct Snapshot {
     pub t: f64,
     /// Fleet size.
     pub fleet: usize,
-    /// Per drone of the fleet: (id, status, boxes before cooperation, boxes after).
+    /// Per drone of the fleet, the first [`SNAPSHOT_DRONES`]: (id, status, boxes before
+    /// cooperation, boxes after).
     pub drones: Vec<SnapshotDrone>,
 }
 
@@ -174,6 +181,7 @@ pub fn evaluate_epoch(
                 drones: fleet
                     .iter()
                     .zip(&own)
+                    .take(SNAPSHOT_DRONES)
                     .map(|(e, d)| SnapshotDrone {
                         id: e.id(),
                         status: e.domain.status,

@@ -1,10 +1,14 @@
 //! The evaluation's pictures, from the data of `setloc-eval`: the full fleet at every kept
 //! epoch (the paper's Figure 7), the first drone for every fleet size at the epoch where its
 //! own domain is worst (Figure 6), and widths and errors over time; drawn by [`figures`].
+//!
+//! A fleet larger than [`SNAPSHOT_DRONES`] is drawn by its first drones only (their panel
+//! zoomed on them), so that the pictures, and the memory they need, stay the same size at
+//! any fleet size.
 
 use crate::figures;
 use anyhow::Result;
-use setloc_eval::{DatasetEval, DroneEpoch, Snapshot};
+use setloc_eval::{DatasetEval, DroneEpoch, SNAPSHOT_DRONES, Snapshot};
 use setloc_model::{Dataset, DomainStatus};
 use std::path::{Path, PathBuf};
 
@@ -37,9 +41,59 @@ fn blind_names(snap: &Snapshot, ds: &Dataset) -> String {
     s
 }
 
-fn map_panel(snap: &Snapshot, ds: &Dataset, caption: String) -> figures::MapPanel {
+/// The part of `room` a panel shows: all of it, or, when the snapshot holds only the first
+/// drones of a larger fleet, their boxes and truths with a 1 m margin (clipped to the room).
+fn panel_extent(snap: &Snapshot, ds: &Dataset, room: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
     let scn = &ds.epochs[snap.epoch].scenario;
+    if snap.fleet <= snap.drones.len() {
+        return room;
+    }
+    let mut ext = [[f64::INFINITY, f64::NEG_INFINITY]; 2];
+    let mut add = |d: usize, lo: f64, hi: f64| {
+        ext[d][0] = ext[d][0].min(lo);
+        ext[d][1] = ext[d][1].max(hi);
+    };
+    for (k, d) in snap.drones.iter().enumerate() {
+        for b in d.after.iter().chain(&d.before) {
+            add(0, b[0][0], b[0][1]);
+            add(1, b[1][0], b[1][1]);
+        }
+        if let Some(p) = scn.drones[k].true_pose {
+            add(0, p.x, p.x);
+            add(1, p.y, p.y);
+        }
+    }
+    let mut out = room;
+    for d in 0..2 {
+        let (lo, hi) = (ext[d][0] - 1.0, ext[d][1] + 1.0);
+        if lo.is_finite() && hi.is_finite() {
+            out[d] = [lo.max(room[d][0]), hi.min(room[d][1])];
+        }
+        if out[d][0] >= out[d][1] {
+            out[d] = room[d];
+        }
+    }
+    out
+}
+
+fn map_panel(
+    snap: &Snapshot,
+    ds: &Dataset,
+    room: [[f64; 2]; 2],
+    caption: String,
+) -> figures::MapPanel {
+    let scn = &ds.epochs[snap.epoch].scenario;
+    let caption = if snap.fleet > snap.drones.len() {
+        format!(
+            "{caption} (R{}-R{} shown)",
+            snap.drones.first().map_or(0, |d| d.id),
+            snap.drones.last().map_or(0, |d| d.id)
+        )
+    } else {
+        caption
+    };
     figures::MapPanel {
+        extent: Some(panel_extent(snap, ds, room)),
         caption,
         drones: snap
             .drones
@@ -86,7 +140,14 @@ pub fn draw(
         .snapshots
         .iter()
         .filter(|s| s.fleet == full)
-        .map(|s| map_panel(s, ds, format!("t = {:.1} s{}", s.t, blind_names(s, ds))))
+        .map(|s| {
+            map_panel(
+                s,
+                ds,
+                scene.room,
+                format!("t = {:.1} s{}", s.t, blind_names(s, ds)),
+            )
+        })
         .collect();
     if !panels.is_empty() {
         files.extend(figures::subpavings(
@@ -120,6 +181,7 @@ pub fn draw(
                 map_panel(
                     s,
                     ds,
+                    scene.room,
                     format!("n = {} {name}{}", s.fleet, blind_names(s, ds)),
                 )
             })
@@ -138,7 +200,8 @@ pub fn draw(
     // Widths and errors over time, full fleet, with and without cooperation.
     let recs: Vec<&DroneEpoch> = ev.records.iter().filter(|r| r.fleet == full).collect();
     let series = |f: &dyn Fn(&DroneEpoch, bool) -> Option<f64>| -> Vec<figures::Series> {
-        (0..full)
+        // the first drones only, as in the maps: a line per drone of a large fleet is unreadable
+        (0..full.min(SNAPSHOT_DRONES))
             .map(|k| {
                 let mine: Vec<&&DroneEpoch> = recs.iter().filter(|r| r.index == k).collect();
                 figures::Series {

@@ -80,6 +80,8 @@ pub struct MapPanel {
     pub caption: String,
     /// The drones to draw.
     pub drones: Vec<MapDrone>,
+    /// The part of the room shown `[[x_lo, x_hi], [y_lo, y_hi]]` (m); `None`: all of it.
+    pub extent: Option<[[f64; 2]; 2]>,
 }
 
 /// Writes `base.png` and `base.svg`, returning both paths.
@@ -213,7 +215,7 @@ fn draw_map<DB: DrawingBackend>(
     scene: &MapScene,
     panel: &MapPanel,
 ) -> Result<()> {
-    let [rx, ry] = scene.room;
+    let [rx, ry] = panel.extent.unwrap_or(scene.room);
     let mut chart = ChartBuilder::on(area)
         .caption(&panel.caption, (SANS, 17))
         .margin(12)
