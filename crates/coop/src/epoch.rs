@@ -85,6 +85,7 @@ impl EpochResult {
                 nlos_ranges_tolerated: (!e.nlos_ranges().is_none())
                     .then(|| e.nlos_ranges_tolerated()),
                 rejected_neighbours: e.rejected_neighbours(),
+                budget_stopped: e.budget_stopped(),
             })
             .collect();
         r

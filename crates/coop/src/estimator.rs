@@ -77,6 +77,9 @@ pub struct Estimator {
     /// only, [`Estimator::keeps_own_image`]): between refinements its boxes are the last of
     /// `domain.paving`; during one they are taken out, so that no neighbour contracts them.
     own_image: Option<Subpaving>,
+    /// Some paving of this drone (its own solve or a refinement) stopped at its box budget
+    /// ([`Estimator::budget_stopped`]).
+    budget_stopped: bool,
 }
 
 /// What the own constraints are built for: the domain's measurements and its q.
@@ -107,6 +110,7 @@ impl Estimator {
     ) -> Self {
         Estimator {
             hull_before: domain.hull3(),
+            budget_stopped: domain.paving.budget_stopped(),
             domain,
             neighbours,
             method,
@@ -220,6 +224,13 @@ impl Estimator {
         self.restarts
     }
 
+    /// True if a paving of this drone (its own solve, a fallback or a re-paving) stopped at
+    /// its box budget: the domain is still an outer enclosure of the set, with boxes wider
+    /// than eps where the work was cut short.
+    pub fn budget_stopped(&self) -> bool {
+        self.budget_stopped
+    }
+
     /// Drone id.
     pub fn id(&self) -> u32 {
         self.domain.id
@@ -309,6 +320,7 @@ impl Estimator {
         if self.domain.paving.is_empty() {
             self.domain.status = DomainStatus::Empty;
         }
+        self.budget_stopped |= self.domain.paving.budget_stopped();
         if self.opts.attitude == AttitudeModel::Shared && !self.domain.paving.is_empty() {
             self.domain.z = self.domain.paving.hull()[dims::Z];
         }

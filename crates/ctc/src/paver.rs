@@ -12,7 +12,9 @@
 //!
 //! Work and memory are bounded: the budget counts the boxes *processed* (popped and
 //! contracted), so a paving that keeps discarding boxes stops as surely as one that keeps
-//! them, and the kept boxes and the depth-first stack are bounded by it too. An eps that
+//! them, and the kept boxes and the depth-first stack are bounded by it too. A paving stopped
+//! by its budget is no error: its kept boxes and the ones still to process together enclose
+//! the set, so it returns them all, flagged ([`PaveStats::budget_stopped`]). An eps that
 //! bisection cannot reach — below a few ulps of the coordinates of the box being cut, where the
 //! midpoint is an endpoint and the halves stop shrinking — is an error, not an endless loop.
 
@@ -24,15 +26,6 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// Why a paving was abandoned.
 #[derive(Debug, thiserror::Error, Clone, PartialEq)]
 pub enum PaverError {
-    /// More boxes would have to be processed than the budget allows.
-    #[error(
-        "paving stopped after processing {limit} boxes (the box budget): the set is too large \
-         for this eps, or the measurements too wide"
-    )]
-    BudgetExceeded {
-        /// The budget that was hit (boxes processed).
-        limit: usize,
-    },
     /// eps has a non-positive or NaN entry.
     #[error("eps for dimension {dim} must be positive, got {value}")]
     BadEps {
@@ -173,14 +166,10 @@ impl Paver {
         Ok(Subpaving::from_boxes(x0.len(), out, stats))
     }
 
-    /// Counts one more processed box against the budget shared by all tasks of a paving.
-    fn count(&self, processed: &AtomicUsize) -> Result<(), PaverError> {
-        if processed.fetch_add(1, Ordering::Relaxed) >= self.max_boxes {
-            return Err(PaverError::BudgetExceeded {
-                limit: self.max_boxes,
-            });
-        }
-        Ok(())
+    /// Counts one more processed box against the budget shared by all tasks of a paving;
+    /// false once the budget is spent.
+    fn count(&self, processed: &AtomicUsize) -> bool {
+        processed.fetch_add(1, Ordering::Relaxed) < self.max_boxes
     }
 
     /// Where to cut `x` (`None`: keep it), or an error if the dimension to cut is too close to
@@ -212,7 +201,14 @@ impl Paver {
     ) -> Result<(), PaverError> {
         let mut stack = vec![x0];
         while let Some(mut x) = stack.pop() {
-            self.count(processed)?;
+            if !self.count(processed) {
+                // The budget is spent: what is left to process still encloses its part of
+                // the set. The stack's top comes next in left-first order.
+                stats.budget_stopped = true;
+                out.push(x);
+                out.extend(stack.drain(..).rev());
+                break;
+            }
             stats.contractions += 1;
             ctc.contract(&mut x);
             if x.is_empty() {
@@ -250,11 +246,12 @@ impl Paver {
         let processed = AtomicUsize::new(0);
         let mut first = ctc.clone();
         let mut frontier = vec![Item::Pending(x0.clone())];
-        while frontier
-            .iter()
-            .filter(|i| matches!(i, Item::Pending(_)))
-            .count()
-            < target
+        while !stats.budget_stopped
+            && frontier
+                .iter()
+                .filter(|i| matches!(i, Item::Pending(_)))
+                .count()
+                < target
             && frontier.iter().any(|i| matches!(i, Item::Pending(_)))
         {
             let mut next = Vec::with_capacity(2 * frontier.len());
@@ -262,7 +259,11 @@ impl Paver {
                 match item {
                     Item::Done(b) => next.push(Item::Done(b)),
                     Item::Pending(mut b) => {
-                        self.count(&processed)?;
+                        if !self.count(&processed) {
+                            stats.budget_stopped = true;
+                            next.push(Item::Done(b));
+                            continue;
+                        }
                         stats.contractions += 1;
                         first.contract(&mut b);
                         if b.is_empty() {
@@ -302,6 +303,7 @@ impl Paver {
             let (boxes, s) = p?;
             stats.contractions += s.contractions;
             stats.bisections += s.bisections;
+            stats.budget_stopped |= s.budget_stopped;
             out.extend(boxes);
         }
         Ok(Subpaving::from_boxes(x0.len(), out, stats))

@@ -9,6 +9,10 @@ pub struct PaveStats {
     pub contractions: usize,
     /// Bisections.
     pub bisections: usize,
+    /// The box budget stopped the paving: the boxes not yet processed are kept as they were
+    /// (wider than eps, uncontracted since their parent's contraction), so the subpaving still
+    /// encloses the set, only more coarsely.
+    pub budget_stopped: bool,
 }
 
 /// An outer approximation of a set: boxes (non-overlapping interiors) and their hull.
@@ -81,10 +85,17 @@ impl Subpaving {
         self.recompute_hull();
     }
 
-    /// Appends the boxes of `other` (same dimension), whose hull widens this one's.
+    /// Appends the boxes of `other` (same dimension), whose hull widens this one's; the
+    /// result is budget-stopped if either was.
     pub fn append(&mut self, other: &Subpaving) {
         self.boxes.extend(other.boxes.iter().cloned());
         self.hull.hull_with(&other.hull);
+        self.stats.budget_stopped |= other.stats.budget_stopped;
+    }
+
+    /// True if a box budget stopped the paving (see [`PaveStats::budget_stopped`]).
+    pub fn budget_stopped(&self) -> bool {
+        self.stats.budget_stopped
     }
 
     fn recompute_hull(&mut self) {

@@ -74,13 +74,38 @@ fn parallel_paving_returns_the_same_boxes() {
 }
 
 #[test]
-fn budget_is_a_clear_error() {
-    let err = Paver::new(Eps::uniform(0.001, 2))
-        .max_boxes(100)
-        .pave(&square(2.0), &mut ring(1.0, 1.1))
-        .unwrap_err();
-    assert_eq!(err, PaverError::BudgetExceeded { limit: 100 });
-    assert!(err.to_string().contains("100"));
+fn a_budget_stopped_paving_is_a_flagged_enclosure() {
+    // Stopped at 100 boxes of a ring needing thousands: the kept boxes and the ones left to
+    // process together still cover every point of the ring, in left-first order.
+    let full = pave(&square(2.0), &mut ring(1.0, 1.1), &Eps::uniform(0.01, 2)).unwrap();
+    assert!(!full.budget_stopped() && full.stats.contractions > 1000);
+    let paver = Paver::new(Eps::uniform(0.01, 2)).max_boxes(100);
+    let cut = paver.pave(&square(2.0), &mut ring(1.0, 1.1)).unwrap();
+    assert!(cut.budget_stopped());
+    assert_eq!(
+        cut.stats.contractions, 100,
+        "exactly the budget was processed"
+    );
+    assert!(cut.len() < full.len());
+    let mut rng = setloc_testkit::XorShift64::new(7);
+    for _ in 0..5000 {
+        let (r, t) = (
+            rng.uniform(1.0, 1.1).sqrt(),
+            rng.uniform(0.0, std::f64::consts::TAU),
+        );
+        let p = [r * t.cos(), r * t.sin()];
+        assert!(
+            cut.contains(&p),
+            "{p:?} of the ring is outside the stopped paving"
+        );
+    }
+    // The parallel paving stops at the same budget with an enclosure too.
+    let par = paver.pave_par(&square(2.0), &ring(1.0, 1.1)).unwrap();
+    assert!(par.budget_stopped());
+    assert!(full.boxes().iter().all(|b| {
+        let c: Vec<f64> = (0..2).map(|d| b[d].mid()).collect();
+        par.contains(&c) && cut.contains(&c)
+    }));
     let err = Paver::new(Eps::per_dim(&[0.1, -1.0]))
         .pave(&square(2.0), &mut ring(1.0, 1.1))
         .unwrap_err();
@@ -113,11 +138,15 @@ fn budget_counts_processed_boxes_so_a_discarding_paving_stops() {
     };
     let paver = Paver::new(Eps::uniform(1e-4, 2)).max_boxes(10_000);
     assert_eq!(paver.budget(), 10_000);
-    let err = paver.pave(&x0, &mut c).unwrap_err();
-    assert_eq!(err, PaverError::BudgetExceeded { limit: 10_000 });
+    let sp = paver.pave(&x0, &mut c).unwrap();
+    assert!(sp.budget_stopped());
     assert_eq!(c.calls, 10_000, "exactly the budget was processed");
-    let err = paver.pave_par(&x0, &ring(1.0, 1.1)).unwrap_err();
-    assert_eq!(err, PaverError::BudgetExceeded { limit: 10_000 });
+    assert!(
+        paver
+            .pave_par(&x0, &ring(1.0, 1.1))
+            .unwrap()
+            .budget_stopped()
+    );
     // A budget of exactly what a paving processes is enough; one less is not.
     let sp = pave(&square(2.0), &mut ring(1.0, 1.1), &Eps::uniform(0.05, 2)).unwrap();
     let n = sp.stats.contractions;
@@ -126,8 +155,18 @@ fn budget_counts_processed_boxes_so_a_discarding_paving_stops() {
     assert_eq!(exact.pave(&square(2.0), &mut ring(1.0, 1.1)).unwrap(), sp);
     assert_eq!(exact.pave_par(&square(2.0), &ring(1.0, 1.1)).unwrap(), sp);
     let short = Paver::new(eps).max_boxes(n - 1);
-    assert!(short.pave(&square(2.0), &mut ring(1.0, 1.1)).is_err());
-    assert!(short.pave_par(&square(2.0), &ring(1.0, 1.1)).is_err());
+    assert!(
+        short
+            .pave(&square(2.0), &mut ring(1.0, 1.1))
+            .unwrap()
+            .budget_stopped()
+    );
+    assert!(
+        short
+            .pave_par(&square(2.0), &ring(1.0, 1.1))
+            .unwrap()
+            .budget_stopped()
+    );
 }
 
 #[test]

@@ -78,6 +78,9 @@ pub struct FaultRow {
     /// Healthy drone-epochs outside the assumption (too many untrusted neighbours, or an own
     /// solve that fell back or used too small a q).
     pub healthy_unguaranteed: usize,
+    /// Drone-epochs in which a paving stopped at its box budget (sound, coarser sets).
+    #[serde(default)]
+    pub budget_stopped: usize,
 }
 
 #[derive(Default)]
@@ -93,6 +96,7 @@ impl Sums {
         let row = &mut self.row;
         self.ms = (self.ms.0 + r.own_ms + r.coop_ms, self.ms.1 + 1);
         row.sent_wrong_box += usize::from(r.sent_wrong_box);
+        row.budget_stopped += usize::from(r.budget_stopped);
         row.true_alarms += r.true_alarms.unwrap_or(0);
         row.false_alarms += r.false_alarms.unwrap_or(0);
         row.missed_alarms += r.missed_alarms.unwrap_or(0);
@@ -218,6 +222,7 @@ mod tests {
             guaranteed: holds.map(|h| h && inside),
             guaranteed_local: holds,
             rejected_neighbours: false,
+            budget_stopped: false,
             blind: false,
             own: DomainEval {
                 wx: Some(1.0),

@@ -151,6 +151,11 @@ pub struct DroneEpoch {
     /// In some refinement its neighbours left no pose, so their boxes were dropped
     /// (`setloc_coop::Estimator::rejected_neighbours`).
     pub rejected_neighbours: bool,
+    /// A paving of this drone (own solve or cooperation) stopped at its box budget: the
+    /// domain is still an outer enclosure, coarser where the work was cut short
+    /// (`setloc_coop::Estimator::budget_stopped`).
+    #[serde(default)]
+    pub budget_stopped: bool,
 }
 
 #[cfg(test)]
@@ -189,5 +194,40 @@ mod tests {
         let e = DomainEval::of([], Some(&pose(0.0, 0.0, 0.0)));
         assert_eq!((e.boxes, e.width(), e.err), (0, None, None));
         assert_eq!(e.contains_truth, Some(false));
+    }
+
+    #[test]
+    fn a_truth_on_a_bound_is_inside_and_one_ulp_out_is_not() {
+        // Bounds are closed: a truth exactly on any face of a box is in it (also yaw
+        // through its 2π copies), and the next float beyond any face is out of it.
+        let (x, y, w) = (iv(1.0, 2.0), iv(-0.5, 0.25), iv(-0.3, 0.4));
+        let boxes = [[x, y, w]];
+        let mid = [x.mid(), y.mid(), w.mid()];
+        let inside = |p: [f64; 3]| {
+            DomainEval::of(boxes, Some(&pose(p[0], p[1], p[2])))
+                .contains_truth
+                .unwrap()
+        };
+        for d in 0..3 {
+            let b = [x, y, w][d];
+            for (edge, beyond) in [(b.inf(), b.inf().next_down()), (b.sup(), b.sup().next_up())] {
+                let mut p = mid;
+                p[d] = edge;
+                assert!(inside(p), "dimension {d} at its bound {edge}");
+                p[d] = beyond;
+                assert!(!inside(p), "dimension {d} one ulp beyond, at {beyond}");
+            }
+        }
+        // yaw on a bound through its copy a turn away
+        let tau = std::f64::consts::TAU;
+        let yaw_box = [[x, y, iv(tau - 0.5, tau)]];
+        let at = |yaw: f64| {
+            DomainEval::of(yaw_box, Some(&pose(mid[0], mid[1], yaw)))
+                .contains_truth
+                .unwrap()
+        };
+        assert!(at(0.0), "yaw 0 is the box's upper bound 2π");
+        assert!(at(-0.5), "yaw −0.5 is its lower bound 2π − 0.5");
+        assert!(!at(0.0_f64.next_up()), "just past 2π");
     }
 }

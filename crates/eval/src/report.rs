@@ -131,6 +131,19 @@ pub fn table1_text(t: &Table1, epochs: usize, coop: &CoopOptions) -> String {
             "{empty} empty final domains (inconsistent data), left out of (a) and (b)\n"
         );
     }
+    let stopped: usize = t
+        .rows
+        .iter()
+        .flat_map(|(_, v)| v)
+        .map(|c| c.budget_stopped)
+        .sum();
+    if stopped > 0 {
+        let _ = writeln!(
+            s,
+            "{stopped} drone-epochs with a paving stopped at its box budget (--max-boxes): their \
+             domains are sound but coarser than eps there (budget_stopped in epochs.csv)\n"
+        );
+    }
     s
 }
 
@@ -206,7 +219,7 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
     );
     let _ = writeln!(
         s,
-        "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>22} {:>10}",
+        "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8} {:>17} {:>14} {:>25} {:>22} {:>10} {:>8}",
         "",
         "healthy: truth inside",
         "empty",
@@ -221,12 +234,13 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
         "own t/f/m",
         "guaranteed: truth inside",
         "locally: truth inside",
-        "h. outside"
+        "h. outside",
+        "stopped"
     );
     for r in &t.rows {
         let _ = writeln!(
             s,
-            "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>22} {:>10}",
+            "{:<8} {:>22} {:>6} {:>23} {:>9} {:>9} {:>22} {:>6} {:>6} {:>8.1} {:>17} {:>14} {:>25} {:>22} {:>10} {:>8}",
             fleet_label(r.fleet),
             share(r.healthy_contained, r.healthy),
             r.healthy_empty,
@@ -244,7 +258,8 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
             ),
             share(r.guaranteed_contained, r.guaranteed),
             share(r.guaranteed_local_contained, r.guaranteed_local),
-            r.healthy_unguaranteed
+            r.healthy_unguaranteed,
+            r.budget_stopped
         );
     }
     let _ = writeln!(
@@ -262,7 +277,8 @@ pub fn faults_text(t: &FaultSummary, epochs: usize) -> String {
          guaranteed senders of their true box — all must hold the truth; locally: own solve as \
          above and at most the tolerated number of wrong constraints received (boxes actually \
          sent, distances) — all must hold the truth; h. outside: healthy drone-epochs outside \
-         the first assumption)\n"
+         the first assumption; stopped: drone-epochs with a paving stopped at its box budget, \
+         whose sound domain is coarser than eps there)\n"
     );
     s
 }
@@ -345,6 +361,7 @@ struct EpochRow {
     guaranteed: Option<bool>,
     guaranteed_local: Option<bool>,
     rejected_neighbours: bool,
+    budget_stopped: bool,
 }
 
 /// Writes `epochs.csv` (one row per epoch, fleet size and drone) to `dir`; returns its path.
@@ -389,6 +406,7 @@ pub fn write_epochs_csv(dir: &Path, records: &[DroneEpoch]) -> Result<PathBuf, E
         guaranteed: r.guaranteed,
         guaranteed_local: r.guaranteed_local,
         rejected_neighbours: r.rejected_neighbours,
+        budget_stopped: r.budget_stopped,
     });
     write_csv(&path, rows)?;
     Ok(path)

@@ -171,6 +171,7 @@ pub fn evaluate_epoch(
                     e.neighbours().len(),
                 ),
                 rejected_neighbours: e.rejected_neighbours(),
+                budget_stopped: e.budget_stopped(),
             });
         }
         if keep {

@@ -32,11 +32,13 @@ struct Sums {
     failures_contained: usize,
     boxes: usize,
     ms: f64,
+    budget_stopped: usize,
 }
 
 impl Sums {
     fn add(&mut self, r: &DroneEpoch) {
         self.epochs += 1;
+        self.budget_stopped += usize::from(r.budget_stopped);
         self.boxes += r.coop.boxes;
         self.ms += r.own_ms + r.coop_ms;
         if let (Some(w), Some(wx), Some(wy)) = (r.coop.width(), r.coop.wx, r.coop.wy) {
@@ -110,6 +112,9 @@ pub struct CellStats {
     pub mean_boxes: f64,
     /// Mean time per epoch of this drone: own solve + its share of the cooperation (ms).
     pub mean_ms: f64,
+    /// Epochs in which a paving of this drone stopped at its box budget (sound, coarser).
+    #[serde(default)]
+    pub budget_stopped: usize,
 }
 
 impl CellStats {
@@ -132,6 +137,7 @@ impl CellStats {
             failure_contained: s.failures_contained,
             mean_boxes: mean(s.boxes as f64, s.epochs).unwrap_or(0.0),
             mean_ms: mean(s.ms, s.epochs).unwrap_or(0.0),
+            budget_stopped: s.budget_stopped,
         }
     }
 }
@@ -221,6 +227,7 @@ mod tests {
             guaranteed: None,
             guaranteed_local: None,
             rejected_neighbours: false,
+            budget_stopped: false,
         }
     }
 

@@ -90,6 +90,11 @@ pub struct DroneResult {
     /// the domain kept as it was. Written only when true.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub rejected_neighbours: bool,
+    /// Revision 1.2: a paving of this drone (own solve or cooperation) stopped at its box
+    /// budget; `boxes` still enclose every feasible pose, coarser than eps where the work was
+    /// cut short. Written only when true.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub budget_stopped: bool,
 }
 
 /// A whole `setloc-result/1` file.
@@ -244,6 +249,7 @@ mod tests {
             faulty_neighbours_tolerated: None,
             nlos_ranges_tolerated: None,
             rejected_neighbours: false,
+            budget_stopped: false,
         });
         r.drones.push(DroneResult {
             id: 1,
@@ -258,6 +264,7 @@ mod tests {
             faulty_neighbours_tolerated: Some(1),
             nlos_ranges_tolerated: Some(2),
             rejected_neighbours: true,
+            budget_stopped: true,
         });
         r
     }
@@ -279,6 +286,7 @@ mod tests {
             "faulty_neighbours_tolerated",
             "nlos_ranges_tolerated",
             "rejected_neighbours",
+            "budget_stopped",
         ] {
             assert!(v["drones"][0].get(key).is_none(), "{key}");
         }
@@ -290,6 +298,7 @@ mod tests {
         assert_eq!(v["drones"][1]["faulty_neighbours_tolerated"], 1);
         assert_eq!(v["drones"][1]["nlos_ranges_tolerated"], 2);
         assert_eq!(v["drones"][1]["rejected_neighbours"], true);
+        assert_eq!(v["drones"][1]["budget_stopped"], true);
         assert_eq!(ResultFile::from_json_str(&text, "r").unwrap(), r);
         for st in [
             DomainStatus::Ok,

@@ -104,9 +104,11 @@ pub struct SolverArgs {
     /// of its width (0: one pass per box). Lower: narrower sets, slower.
     #[arg(long, value_name = "R", default_value_t = SolveOptions::default().fixpoint_ratio)]
     pub fixpoint: f64,
-    /// Box budget of each paving: the boxes it may process (bisect, keep or discard); a paving
-    /// that needs more stops with an error. It bounds time (about 10-40 µs per box) and memory
-    /// (a paving keeps fewer boxes than it processes, about 130 bytes each).
+    /// Box budget of each paving: the boxes it may process (bisect, keep or discard). A paving
+    /// that needs more stops there and keeps the boxes it had not processed yet: the domain
+    /// still holds every feasible pose, only coarser, and is flagged (budget_stopped); the
+    /// other drones go on. It bounds time (about 10-40 µs per box) and memory (a paving keeps
+    /// fewer boxes than it processes, about 130 bytes each).
     #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
     pub max_boxes: usize,
     /// How many of each drone's own measurements may be wrong (an image point, its u and v

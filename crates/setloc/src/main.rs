@@ -41,10 +41,6 @@ fn hint(e: &anyhow::Error) -> Option<String> {
     use setloc_ctc::PaverError;
     let paver = e.chain().find_map(|c| c.downcast_ref::<PaverError>());
     match paver {
-        Some(PaverError::BudgetExceeded { limit }) => Some(format!(
-            "raise the budget with --max-boxes N (now {limit}; time and memory grow with it), \
-             or use a larger --eps or narrower measurement intervals"
-        )),
         Some(PaverError::EpsBelowFloor { dim, floor, .. }) => {
             let (name, flag) = match dim {
                 0 => ("x", "--eps"),

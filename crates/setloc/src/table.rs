@@ -58,6 +58,19 @@ pub fn solve_summary(
             relaxed.join(", ")
         );
     }
+    let stopped: Vec<String> = (r.drones.iter())
+        .filter(|d| d.budget_stopped)
+        .map(|d| d.id.to_string())
+        .collect();
+    if !stopped.is_empty() {
+        let _ = writeln!(
+            s,
+            "box budget reached (--max-boxes) by drone {}: each such domain still holds every \
+             feasible pose, but is coarser than eps where the paving stopped (budget_stopped in \
+             the result)",
+            stopped.join(", ")
+        );
+    }
     for line in suspicions(r) {
         let _ = writeln!(s, "{line}");
     }

@@ -105,30 +105,57 @@ fn an_unbounded_yaw_prior_is_refused_by_the_eps_floor() {
     );
 }
 
+/// The command succeeded (exit 0 or 1: a result, maybe inconsistent) and its result file
+/// flags the drones `flagged` (by index) as stopped at the box budget, no other.
+fn budget_flagged(o: &std::process::Output, result: &std::path::Path, flagged: &[usize]) {
+    let err = String::from_utf8_lossy(&o.stderr);
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{err}");
+    assert!(
+        out.contains("box budget reached (--max-boxes) by drone"),
+        "{out}"
+    );
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(result).unwrap()).unwrap();
+    for (k, d) in v["drones"].as_array().unwrap().iter().enumerate() {
+        let stopped = d.get("budget_stopped").and_then(|b| b.as_bool()) == Some(true);
+        assert_eq!(stopped, flagged.contains(&k), "drone {k}: {d}");
+        if stopped {
+            assert!(
+                !d["boxes"].as_array().unwrap().is_empty(),
+                "a stopped paving keeps its boxes"
+            );
+        }
+    }
+}
+
 #[test]
-fn a_paving_that_keeps_discarding_stops_at_the_budget() {
+fn a_paving_that_keeps_discarding_stops_at_the_budget_with_a_flagged_enclosure() {
     // ±1e6 rad of yaw: 2e8 slices, nearly all discarded (it took 37 s with the old budget on
     // kept boxes).
     let scn = edited_scenario("yaw_1e6", |v| {
         v["drones"][0]["prior"]["yaw"] = json!([-1e6, 1e6])
     });
-    exit_2(
-        &run(&["solve", s(&scn), "--max-boxes", "20000"]),
-        &[
-            "paving stopped after processing 20000 boxes",
-            "hint: raise the budget with --max-boxes N (now 20000",
-        ],
-    );
+    let out = scn.with_extension("result.json");
+    let o = run(&[
+        "solve",
+        s(&scn),
+        "--max-boxes",
+        "20000",
+        "--no-coop",
+        "--out",
+        s(&out),
+    ]);
+    budget_flagged(&o, &out, &[0]);
 }
 
 #[test]
 fn a_huge_altitude_interval_stops_at_the_default_budget() {
     // It took 54 s and 255 MB; with the default budget it stays within the heap cap.
     let scn = edited_scenario("z_hi", |v| v["drones"][0]["meas"]["z"]["hi"] = json!(1e308));
-    exit_2(
-        &run(&["solve", s(&scn), "--no-coop"]),
-        &["processing 500000 boxes", "--max-boxes"],
-    );
+    let out = scn.with_extension("result.json");
+    let o = run(&["solve", s(&scn), "--no-coop", "--out", s(&out)]);
+    budget_flagged(&o, &out, &[0]);
 }
 
 #[test]
@@ -151,7 +178,7 @@ fn an_eps_below_the_floor_is_refused_naming_eps_floor_and_dimension() {
 }
 
 #[test]
-fn eval_and_demo_take_the_budget_options_and_stop_at_them() {
+fn eval_and_demo_take_the_budget_options_and_go_on_past_it() {
     let dir = temp_dir("eval_budget");
     let ds = dir.join("flight.json");
     let o = run(&["sim", "--duration", "0.4", "--out", s(&ds)]);
@@ -161,15 +188,23 @@ fn eval_and_demo_take_the_budget_options_and_stop_at_them() {
         &run(&["eval", s(&ds), "--eps", "1e-20", "-q", "--out", s(&out)]),
         &["below the floor", "hint: dimension"],
     );
-    exit_2(
-        &run(&["eval", s(&ds), "--max-boxes", "50", "-q", "--out", s(&out)]),
-        &["processing 50 boxes", "--max-boxes N (now 50"],
+    // A budget too small for most pavings: each such drone's domain is its stopped enclosure,
+    // flagged, and the evaluation goes on to its tables.
+    let o = run(&["eval", s(&ds), "--max-boxes", "50", "-q", "--out", s(&out)]);
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        text.contains("with a paving stopped at its box budget"),
+        "{text}"
     );
+    let csv = std::fs::read_to_string(out.join("epochs.csv")).unwrap();
+    assert!(csv.lines().next().unwrap().ends_with(",budget_stopped"));
+    let stopped = csv.lines().skip(1).filter(|l| l.ends_with(",true")).count();
+    assert!(stopped * 2 > csv.lines().count(), "most pavings need more than 50 boxes: {csv}");
     let out = dir.join("demo");
-    exit_2(
-        &run(&["demo", "--max-boxes", "50", "-q", "--out", s(&out)]),
-        &["processing 50 boxes", "--max-boxes"],
-    );
+    let o = run(&["demo", "--max-boxes", "50", "-q", "--out", s(&out)]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("with a paving stopped at its box budget"));
 }
 
 #[test]
