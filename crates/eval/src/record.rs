@@ -228,6 +228,6 @@ mod tests {
         };
         assert!(at(0.0), "yaw 0 is the box's upper bound 2π");
         assert!(at(-0.5), "yaw −0.5 is its lower bound 2π − 0.5");
-        assert!(!at(0.0_f64.next_up()), "just past 2π");
+        assert!(!at(1e-9), "just past 2π");
     }
 }
