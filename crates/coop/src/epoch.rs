@@ -30,6 +30,68 @@ pub struct CoopOptions {
     pub max_nlos_ranges: NlosRanges,
 }
 
+/// The wrong neighbours the command line tolerates by default: half of each drone's
+/// neighbours, rounded down. A drone whose own measurements hold keeps its truth whenever
+/// fewer than half of its neighbours send a wrong box or a wrong range (measured in
+/// `bench/faults/`: 100 % of such drone-epochs at 0-20 % injected faults, 4 to 100 drones).
+pub const DEFAULT_FAULTY_NEIGHBOURS: FaultyNeighbours = FaultyNeighbours::Percent(50);
+
+impl CoopOptions {
+    /// True for the paper's trusting cooperation: no wrong neighbour and no too-long range
+    /// tolerated (every own measurement trusted too, or not: see [`Self::guarantee`]).
+    pub fn trusts_neighbours(&self) -> bool {
+        self.max_faulty_neighbours.is_plain() && self.max_nlos_ranges.is_none()
+    }
+
+    /// The assumption under which every drone's final domain holds its true pose, in words
+    /// (printed by the commands and written to their outputs).
+    pub fn guarantee(&self) -> String {
+        use setloc_model::csp::MaxOutliers;
+        let own = match self.solve.max_outliers {
+            MaxOutliers::Fixed(0) => "the drone's own measurements hold their bounds (an \
+                                      inconsistent image: its base range)"
+                .to_string(),
+            MaxOutliers::Fixed(q) => format!(
+                "at most {q} of the drone's image points and base range are wrong, its other \
+                 own measurements hold"
+            ),
+            MaxOutliers::Auto => "the drone's own measurements hold, but for as many as the \
+                                  fewest that fit (a data-driven q: no guarantee if more are \
+                                  wrong)"
+                .to_string(),
+        };
+        if !self.cooperate {
+            return format!("each domain holds the true pose if {own}");
+        }
+        let nbrs = match self.max_faulty_neighbours {
+            FaultyNeighbours::Fixed(0) if self.max_nlos_ranges.is_none() => {
+                "every neighbour's box and measured range hold (trusting cooperation, the \
+                 paper's)"
+                    .to_string()
+            }
+            FaultyNeighbours::Fixed(t) => {
+                format!("at most {t} of its neighbours send a wrong box or have a wrong range")
+            }
+            FaultyNeighbours::Percent(p) => format!(
+                "at most {p} % of its neighbours (rounded down) send a wrong box or have a \
+                 wrong range"
+            ),
+            FaultyNeighbours::Auto => "its neighbours are right wherever they agree with it \
+                                       (a data-driven count: no guarantee)"
+                .to_string(),
+        };
+        let nlos = if self.max_nlos_ranges.is_none() {
+            String::new()
+        } else {
+            format!(
+                ", with {} more ranges allowed too long",
+                self.max_nlos_ranges
+            )
+        };
+        format!("each domain holds the true pose if {own} and {nbrs}{nlos}")
+    }
+}
+
 impl Default for CoopOptions {
     fn default() -> Self {
         CoopOptions {

@@ -60,7 +60,7 @@ mod transport;
 pub use actor::{ActorError, drive, run_actors, run_fleet, run_protocol};
 pub use bus::{ChannelBus, Faults};
 pub use eager::EagerProtocol;
-pub use epoch::{CoopOptions, EpochResult, estimators, solve_epoch};
+pub use epoch::{CoopOptions, DEFAULT_FAULTY_NEIGHBOURS, EpochResult, estimators, solve_epoch};
 pub use epoch_protocol::{AnyProtocol, EpochProtocol, ProtocolMode};
 pub use estimator::{Estimator, Neighbour, Refinement};
 pub use faulty::FaultyNeighbours;

@@ -391,9 +391,18 @@ fn actors_reach_cooperates_fixed_point_on_a_chain_and_a_ring() {
 /// (diameter 3), where a change at one end takes many rounds to reach the other.
 #[test]
 fn actors_reach_cooperates_fixed_point_on_long_chains_and_rings() {
+    // All but the middle drone blind (their base arcs alone), so that what one learns travels
+    // far.
+    let blind = |drone| setloc_model::FailureEpisode {
+        drone,
+        start_s: 0.0,
+        end_s: 1.0,
+        kind: setloc_model::FailureKind::Blind,
+    };
     let ds = setloc_model::simulate(&setloc_model::SimConfig {
         drones: 7,
         duration_s: 0.2,
+        failures: [0, 1, 2, 4, 5, 6].map(blind).to_vec(),
         ..Default::default()
     })
     .unwrap();

@@ -89,7 +89,8 @@ pub fn table1_text(t: &Table1, epochs: usize, coop: &CoopOptions) -> String {
     let _ = writeln!(
         s,
         "Table 1: horizontal position statistics for groups of 1 to n drones, means over {epochs} \
-         epochs (eps {eps}, method {method}{faulty})\n"
+         epochs (eps {eps}, method {method}{faulty})\nguarantee: {}\n",
+        coop.guarantee()
     );
     block(
         &mut s,
@@ -163,8 +164,10 @@ pub fn write_table1(
         "eps": coop.solve.eps,
         "yaw_eps": coop.solve.yaw_eps,
         "method": method_name(coop.method),
+        "max_outliers": coop.solve.max_outliers.to_string(),
         "max_faulty_neighbours": coop.max_faulty_neighbours.to_string(),
         "max_nlos_ranges": coop.max_nlos_ranges.to_string(),
+        "guarantee": coop.guarantee(),
         "width": WIDTH_DEFINITION,
         "error": "horizontal distance from the centre of the (x, y) bounding box to the truth",
         "containment": "truth (x, y, yaw) inside a box; counted over the epochs where no drone of the fleet has a tracking failure (the others separately)",
@@ -309,6 +312,7 @@ pub fn write_faults(
         "max_outliers": coop.solve.max_outliers.to_string(),
         "max_faulty_neighbours": coop.max_faulty_neighbours.to_string(),
         "max_nlos_ranges": coop.max_nlos_ranges.to_string(),
+        "guarantee": coop.guarantee(),
         "assumption": "guaranteed: the drone's own measurements that no solve relaxes (z, roll, pitch, priors) hold, at most the q its own solve used (max_outliers, or the q auto found) of its image points and base range are wrong (after a base-only fallback: the base range holds), and, with t its tolerated number of wrong neighbours (max_faulty_neighbours of its neighbour count; 0 with auto) and n its tolerated number of too-long ranges (max_nlos_ranges of its neighbour count), W the neighbours that are not trusted senders or whose distance is too short (the true distance above its bound) and L the trusted senders whose distance is too long (the true distance below its bound): |W| <= t and |W| + |L| <= t + n (a trusted sender is guaranteed itself and broadcasts its true box, the largest such set; with n = 0: at most t neighbours untrusted). Under this assumption the final domain holds the truth; guaranteed_contained must equal guaranteed. healthy_unguaranteed: healthy drone-epochs for which it fails. guaranteed_local: the own solve's part as above and, among the neighbour constraints actually received, at most t + n wrong (a box sent that misses the sender's truth, or a distance outside its bound) of which at most t other than a right box with a too-long distance; guaranteed_local_contained must equal guaranteed_local",
         "alarms": "true_alarms: suspected neighbours whose final broadcast box misses their true position or whose measured distance misses the true one; false_alarms: suspected neighbours whose constraint holds the truth; missed_alarms: wrong neighbour constraints (non-empty box) not suspected; own_true_alarms / own_false_alarms: drones suspecting their own tracker with / without a bad own measurement; own_missed: non-empty own domains without the truth kept unsuspected",
         "rows": &t.rows,

@@ -112,6 +112,10 @@ pub struct ResultFile {
     pub drones: Vec<DroneResult>,
     /// Median wall time of the whole epoch (ms).
     pub total_ms: f64,
+    /// Revision 1.2: the assumption under which every drone's domain holds its true pose, in
+    /// words (the settings that produced the result). Absent in older files.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub guarantee: Option<String>,
 }
 
 /// Converts an interval box to [`Box3`]; `None` if any component is empty.
@@ -131,6 +135,7 @@ impl ResultFile {
             rounds,
             drones: Vec::new(),
             total_ms: 0.0,
+            guarantee: None,
         }
     }
 

@@ -113,17 +113,18 @@ pub struct SolverArgs {
     pub max_boxes: usize,
     /// How many of each drone's own measurements may be wrong (an image point, its u and v
     /// together, or the base range): the domain is the set of poses consistent with all but at
-    /// most Q of them. `auto`: the smallest Q for which the domain is non-empty (reported per
-    /// drone). Default 0: all must hold (the paper's CSP).
-    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0), allow_hyphen_values = true)]
+    /// most Q of them. Default 0: all must hold (the paper's CSP), and a drone whose image is
+    /// inconsistent falls back to its base range.
+    #[arg(long, value_name = "Q", default_value_t = MaxOutliers::Fixed(0), value_parser = parse_max_outliers, allow_hyphen_values = true)]
     pub max_outliers: MaxOutliers,
     /// Wrong neighbours (a box missing its drone, a range beyond its bound) each drone
     /// tolerates in cooperation: it keeps the poses consistent with all but Q of its
     /// neighbours, reports those inconsistent with its domain, and falls back to base distance
     /// plus neighbours when more than Q disagree with its image. `P%`: Q is P percent of the
-    /// drone's neighbours, rounded down. `auto`: per refinement the smallest Q that keeps the
-    /// domain non-empty. 0: the paper's method.
-    #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
+    /// drone's neighbours, rounded down. Default 50%: a drone whose own measurements hold
+    /// keeps its true pose while fewer than half its neighbours are wrong. 0: trust every
+    /// neighbour (the paper's method, as --paper).
+    #[arg(long, value_name = "Q|P%", default_value_t = setloc_coop::DEFAULT_FAULTY_NEIGHBOURS, value_parser = parse_faulty_neighbours, allow_hyphen_values = true)]
     pub max_faulty_neighbours: FaultyNeighbours,
     /// Too-long inter-drone ranges (non-line-of-sight: UWB errs long) each drone tolerates
     /// beyond its faulty neighbours: with Q faulty neighbours tolerated, a pose is kept when at
@@ -132,7 +133,36 @@ pub struct SolverArgs {
     /// down. 0: the default, as without the option.
     #[arg(long, value_name = "N|P%", default_value_t = NlosRanges::Fixed(0), allow_hyphen_values = true)]
     pub max_nlos_ranges: NlosRanges,
+    /// The paper's settings: trusting cooperation (every neighbour's box and range taken as
+    /// right, --max-faulty-neighbours 0) and every own measurement trusted (--max-outliers 0).
+    /// Narrower and faster, but one wrong neighbour can cost a drone its true pose.
+    #[arg(long, conflicts_with_all = ["max_outliers", "max_faulty_neighbours", "max_nlos_ranges"])]
+    pub paper: bool,
 }
+
+/// `--max-outliers`: a non-negative integer. `auto` (the fewest outliers that fit, GOMNE) is
+/// refused on the command line: it can settle on a consistent wrong region (850 of 1170
+/// healthy drone-epochs lost on a 100-drone flight), which no user reads `auto` to mean.
+fn parse_max_outliers(s: &str) -> Result<MaxOutliers, String> {
+    if s.trim().eq_ignore_ascii_case("auto") {
+        return Err(AUTO_REFUSED.into());
+    }
+    s.parse::<MaxOutliers>()
+        .map_err(|_| format!("`{s}` is not a number of outliers: give a non-negative integer"))
+}
+
+/// `--max-faulty-neighbours`: `Q` or `P%` (`auto` refused, as for `--max-outliers`).
+fn parse_faulty_neighbours(s: &str) -> Result<FaultyNeighbours, String> {
+    if s.trim().eq_ignore_ascii_case("auto") {
+        return Err(AUTO_REFUSED.into());
+    }
+    s.parse::<FaultyNeighbours>()
+        .map_err(|e| e.replace("`auto`, ", ""))
+}
+
+const AUTO_REFUSED: &str = "`auto` is not offered: the fewest wrong measurements or neighbours \
+                            that fit the data can be a consistent wrong answer, which keeps no \
+                            guarantee; give a number (or a percentage of the neighbours)";
 
 /// Form of the pinhole constraints.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -308,17 +338,6 @@ pub struct DemoArgs {
     /// Box budget of each paving (boxes processed), as for `solve`.
     #[arg(long, value_name = "N", default_value_t = SolveOptions::default().max_boxes)]
     pub max_boxes: usize,
-    /// How many of each drone's own measurements may be wrong (`Q` or `auto`, as for `solve`).
-    #[arg(long, value_name = "Q|auto", default_value_t = MaxOutliers::Fixed(0), allow_hyphen_values = true)]
-    pub max_outliers: MaxOutliers,
-    /// Wrong neighbours each drone tolerates in cooperation (`Q`, `P%` or `auto`), as for
-    /// `solve`.
-    #[arg(long, value_name = "Q|P%|auto", default_value_t = FaultyNeighbours::Fixed(0), allow_hyphen_values = true)]
-    pub max_faulty_neighbours: FaultyNeighbours,
-    /// Too-long inter-drone ranges each drone tolerates beyond its faulty neighbours (`N` or
-    /// `P%`), as for `solve`.
-    #[arg(long, value_name = "N|P%", default_value_t = NlosRanges::Fixed(0), allow_hyphen_values = true)]
-    pub max_nlos_ranges: NlosRanges,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

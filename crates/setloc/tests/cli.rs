@@ -368,11 +368,48 @@ fn bad_max_faulty_neighbours_exit_2_and_name_the_value() {
         &[
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],
-            vec!["demo"],
+            vec!["node", "--scenario", s(&scn), "--id", "0"],
         ],
         "--max-faulty-neighbours",
-        &["x", "-1", "1.5", "", "101%", "-5%", "0.3%"],
+        &["x", "-1", "1.5", "", "auto", "101%", "-5%", "0.3%"],
     );
+}
+
+/// `auto` (the fewest wrong measurements or neighbours that fit) keeps no guarantee: it is
+/// refused with the reason, and the paper's settings are one flag that the fault options
+/// cannot be mixed with. The demo is the paper's experiment and takes none of them.
+#[test]
+fn auto_is_refused_with_its_reason_and_paper_excludes_the_fault_flags() {
+    let scn = shared("coop_scenario.json");
+    for flag in ["--max-outliers", "--max-faulty-neighbours"] {
+        let o = setloc(&["solve", s(&scn), flag, "auto"]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains("keeps no guarantee"), "{}", stderr(&o));
+        let o = setloc(&["solve", s(&scn), "--paper", flag, "1"]);
+        assert_eq!(o.status.code(), Some(2));
+        assert!(stderr(&o).contains("--paper"), "{}", stderr(&o));
+        let o = setloc(&["demo", flag, "1"]);
+        assert_eq!(o.status.code(), Some(2), "demo {flag}");
+    }
+    // The default and --paper state their assumptions in the summary and the result.
+    let dir = temp_dir("guarantee");
+    let out = dir.join("r.json");
+    for (extra, says) in [
+        (None, "at most 50 % of its neighbours"),
+        (Some("--paper"), "trusting cooperation"),
+    ] {
+        let mut args = vec!["solve", s(&scn), "--eps", "0.05", "--out", s(&out)];
+        args.extend(extra);
+        let o = setloc(&args);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let stdout = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            stdout.contains("guarantee: ") && stdout.contains(says),
+            "{stdout}"
+        );
+        let r = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "r").unwrap();
+        assert!(r.guarantee.unwrap().contains(says));
+    }
 }
 
 #[test]
@@ -382,7 +419,6 @@ fn bad_max_nlos_ranges_exit_2_and_name_the_value() {
         &[
             vec!["solve", s(&scn)],
             vec!["eval", "/nonexistent/ds.json"],
-            vec!["demo"],
             vec![
                 "fleet",
                 "--scenario",
@@ -505,8 +541,17 @@ fn solve_with_faulty_neighbours_reports_suspicions() {
             .all(|d| d.faulty_neighbours_tolerated == Some(1))
     );
 
-    // The same file without protection: nothing suspected, nothing written about it.
-    let o = setloc(&["solve", s(&scn), "--eps", "0.05", "--out", s(&out)]);
+    // The same file with the paper's trusting cooperation: nothing suspected, nothing
+    // written about it.
+    let o = setloc(&[
+        "solve",
+        s(&scn),
+        "--eps",
+        "0.05",
+        "--paper",
+        "--out",
+        s(&out),
+    ]);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(
         !stdout.contains("suspects") && !stdout.contains("tolerated"),

@@ -56,12 +56,19 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
     assert!(header.ends_with(
         ",rounds,own_bounds_hold,n_bad_meas,n_bad_ranges,n_faulty_neighbours,sent_wrong_box,\
          n_suspected,n_true_alarms,n_false_alarms,n_missed_alarms,n_unclear,suspects_own_tracker,\
-         own_alarm_true,own_missed,own_covered,guaranteed,guaranteed_local,rejected_neighbours"
+         own_alarm_true,own_missed,own_covered,guaranteed,guaranteed_local,rejected_neighbours,\
+         budget_stopped"
     ));
     assert!(json["assumption"].as_str().unwrap().contains("guaranteed"));
-    assert_eq!(json["max_faulty_neighbours"], "0");
+    // The default is fault-tolerant, and says so.
+    assert_eq!(json["max_faulty_neighbours"], "50%");
+    assert!(json["guarantee"].as_str().unwrap().contains("at most 50 %"));
+    assert!(
+        stdout.contains("guarantee: each domain holds the true pose if"),
+        "{stdout}"
+    );
 
-    // Robust mode from the command line: the modes are recorded, the guarantee holds.
+    // Another tolerance from the command line: the modes are recorded, the guarantee holds.
     let out = dir.join("eval-robust");
     let o = setloc(&[
         "eval",
@@ -72,9 +79,9 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
         "0",
         "--quiet",
         "--max-outliers",
-        "auto",
+        "1",
         "--max-faulty-neighbours",
-        "50%",
+        "1",
         "--out",
         s(&out),
     ]);
@@ -83,7 +90,7 @@ fn sim_with_faults_then_eval_prints_and_writes_table_2() {
         serde_json::from_str(&std::fs::read_to_string(out.join("faults.json")).unwrap()).unwrap();
     assert_eq!(
         (&json["max_outliers"], &json["max_faulty_neighbours"]),
-        (&"auto".into(), &"50%".into())
+        (&"1".into(), &"1".into())
     );
     for r in json["rows"].as_array().unwrap() {
         assert_eq!(r["guaranteed_contained"], r["guaranteed"], "{r}");
@@ -169,7 +176,8 @@ fn bad_fault_flags_and_config_files_exit_2_naming_them() {
     assert!(!out.exists());
 }
 
-/// `--max-outliers` takes a non-negative integer or `auto`: anything else exits 2 on every
+/// `--max-outliers` takes a non-negative integer (`auto` keeps no guarantee and is refused
+/// too): anything else exits 2 on every
 /// command that solves, naming the flag and the value (negative numbers reach the parser's
 /// message rather than being taken for a flag).
 #[test]
@@ -177,12 +185,8 @@ fn bad_max_outliers_exit_2_and_name_the_value() {
     let scn = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testdata/codac/coop_scenario.json");
     assert_bad_flag_values(
-        &[
-            vec!["solve", s(&scn)],
-            vec!["eval", "/nonexistent/ds.json"],
-            vec!["demo"],
-        ],
+        &[vec!["solve", s(&scn)], vec!["eval", "/nonexistent/ds.json"]],
         "--max-outliers",
-        &["x", "-1", "1.5", "", "Auto1"],
+        &["x", "-1", "1.5", "", "Auto1", "auto"],
     );
 }

@@ -117,8 +117,19 @@ fn a_zenoh_fleet_gives_solves_hulls_with_and_without_loss_and_so_does_the_local_
 fn a_zenoh_fleet_on_a_simulated_dataset_gives_solves_hulls_every_epoch() {
     let d = temp_dir("fleet_dataset");
     let ds_path = d.join("ds.json");
+    // Two drones blind all flight, so that cooperation has work in every epoch.
+    let cfg = d.join("blind.json");
+    let blind =
+        |k: usize| serde_json::json!({"drone": k, "start_s": 0.0, "end_s": 1.0, "kind": "blind"});
+    std::fs::write(
+        &cfg,
+        serde_json::json!({"failures": [blind(0), blind(2)]}).to_string(),
+    )
+    .unwrap();
     setloc(&[
         "sim",
+        "--config",
+        s(&cfg),
         "--drones",
         "4",
         "--duration",

@@ -200,7 +200,10 @@ fn eval_and_demo_take_the_budget_options_and_go_on_past_it() {
     let csv = std::fs::read_to_string(out.join("epochs.csv")).unwrap();
     assert!(csv.lines().next().unwrap().ends_with(",budget_stopped"));
     let stopped = csv.lines().skip(1).filter(|l| l.ends_with(",true")).count();
-    assert!(stopped * 2 > csv.lines().count(), "most pavings need more than 50 boxes: {csv}");
+    assert!(
+        stopped * 2 > csv.lines().count(),
+        "most pavings need more than 50 boxes: {csv}"
+    );
     let out = dir.join("demo");
     let o = run(&["demo", "--max-boxes", "50", "-q", "--out", s(&out)]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

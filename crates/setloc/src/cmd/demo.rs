@@ -1,12 +1,14 @@
 //! `setloc demo`: the paper's experiment end to end with no input — simulate the default
 //! flight (4 drones, 5 landmarks, ±0.5 px, ±5 cm, 20 s with blind and shifted-image episodes),
-//! evaluate fleet sizes 1 to 4, print Table 1, write the dataset, tables and figures.
+//! evaluate fleet sizes 1 to 4 with the paper's settings (trusting cooperation), print Table 1,
+//! write the dataset, tables and figures.
 
 use super::eval::{evaluate, print_files};
 use super::{Outcome, coop_options};
 use crate::cli::{DemoArgs, EvalSettings, Method, SolverArgs};
 use anyhow::Result;
-use setloc_model::csp::SolveOptions;
+use setloc_coop::{FaultyNeighbours, NlosRanges};
+use setloc_model::csp::{MaxOutliers, SolveOptions};
 use setloc_model::{SimConfig, simulate};
 use std::time::Instant;
 
@@ -41,9 +43,11 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         no_lp: false,
         fixpoint: SolveOptions::default().fixpoint_ratio,
         max_boxes: a.max_boxes,
-        max_outliers: a.max_outliers,
-        max_faulty_neighbours: a.max_faulty_neighbours,
-        max_nlos_ranges: a.max_nlos_ranges,
+        max_outliers: MaxOutliers::Fixed(0),
+        max_faulty_neighbours: FaultyNeighbours::Fixed(0),
+        max_nlos_ranges: NlosRanges::Fixed(0),
+        // The paper's experiment: its trusting cooperation, so that Table 1 is the paper's.
+        paper: true,
     };
     let coop = coop_options(&solver, true)?;
     std::fs::create_dir_all(&a.out)
@@ -52,7 +56,8 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
     ds.write(&dataset)?;
     println!(
         "simulated {} drones, {} landmarks, {} epochs over {} s (seed {}), eps {} m / {} rad, \
-         method contract{}\ninterval rounding: {}\n",
+         method contract\ninterval rounding: {}\nsettings: the paper's ({}); for the \
+         fault-tolerant default on this flight: setloc eval {}\n",
         cfg.drones,
         cfg.landmarks,
         ds.epochs.len(),
@@ -60,15 +65,9 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         cfg.seed,
         coop.solve.eps,
         coop.solve.yaw_eps,
-        if coop.max_faulty_neighbours.is_plain() && coop.max_nlos_ranges.is_none() {
-            String::new()
-        } else {
-            format!(
-                ", faulty neighbours tolerated: {}, NLOS ranges: {}",
-                coop.max_faulty_neighbours, coop.max_nlos_ranges
-            )
-        },
-        rounding_label()
+        rounding_label(),
+        coop.guarantee(),
+        dataset.display()
     );
     let settings = EvalSettings {
         fleet_sizes: None,

@@ -104,13 +104,19 @@ fn solver_flags(s: &SolverArgs) -> Vec<String> {
         s.fixpoint.to_string(),
         "--max-boxes".into(),
         s.max_boxes.to_string(),
-        "--max-outliers".into(),
-        s.max_outliers.to_string(),
-        "--max-faulty-neighbours".into(),
-        s.max_faulty_neighbours.to_string(),
-        "--max-nlos-ranges".into(),
-        s.max_nlos_ranges.to_string(),
     ];
+    if s.paper {
+        f.push("--paper".into());
+    } else {
+        f.extend([
+            "--max-outliers".into(),
+            s.max_outliers.to_string(),
+            "--max-faulty-neighbours".into(),
+            s.max_faulty_neighbours.to_string(),
+            "--max-nlos-ranges".into(),
+            s.max_nlos_ranges.to_string(),
+        ]);
+    }
     if let Some(y) = s.yaw_eps {
         f.extend(["--yaw-eps".into(), y.to_string()]);
     }

@@ -10,8 +10,10 @@ mod solve;
 
 use crate::cli::{Args, Command, Method, Projection, SolverArgs};
 use anyhow::{Result, bail};
-use setloc_coop::{CoopOptions, Refinement};
-use setloc_model::csp::{AttitudeModel, Combination, Contraction, ProjectionForm, SolveOptions};
+use setloc_coop::{CoopOptions, FaultyNeighbours, NlosRanges, Refinement};
+use setloc_model::csp::{
+    AttitudeModel, Combination, Contraction, MaxOutliers, ProjectionForm, SolveOptions,
+};
 
 /// What a successful command found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,7 +71,11 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             }),
             fixpoint_ratio: s.fixpoint,
             max_boxes: s.max_boxes,
-            max_outliers: s.max_outliers,
+            max_outliers: if s.paper {
+                MaxOutliers::Fixed(0)
+            } else {
+                s.max_outliers
+            },
             ..Default::default()
         },
         cooperate,
@@ -77,8 +83,16 @@ pub fn coop_options(s: &SolverArgs, cooperate: bool) -> Result<CoopOptions> {
             Method::Contract => Refinement::Contract,
             Method::Repave => Refinement::Repave,
         },
-        max_faulty_neighbours: s.max_faulty_neighbours,
-        max_nlos_ranges: s.max_nlos_ranges,
+        max_faulty_neighbours: if s.paper {
+            FaultyNeighbours::Fixed(0)
+        } else {
+            s.max_faulty_neighbours
+        },
+        max_nlos_ranges: if s.paper {
+            NlosRanges::Fixed(0)
+        } else {
+            s.max_nlos_ranges
+        },
         ..Default::default()
     })
 }

@@ -42,7 +42,12 @@ pub fn run(a: &SolveArgs) -> Result<Outcome> {
     }
     let own_ms = median(own_ms);
     let coop_ms = median(coop_ms);
-    let summary = table::solve_summary(&result, &last, own_ms, coop_ms, a.repeat);
+    result.guarantee = Some(opts.guarantee());
+    let summary = format!(
+        "{}guarantee: {}\n",
+        table::solve_summary(&result, &last, own_ms, coop_ms, a.repeat),
+        opts.guarantee()
+    );
     let to_stdout = a.out.as_deref().is_some_and(|p| p.as_os_str() == "-");
     match &a.out {
         Some(_) if to_stdout => {
