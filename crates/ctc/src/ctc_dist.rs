@@ -9,7 +9,7 @@
 //! (`cargo bench -p setloc-ctc --bench engine`), so its point is the free construction.
 
 use crate::Contractor;
-use setloc_interval::internal::{Avx512, Portable, Rounding, RoundingTask, preferred, run_fastest};
+use setloc_interval::internal::{Avx512, Rounding, RoundingTask, preferred, run_fastest};
 use setloc_interval::{Interval, IntervalBox};
 
 /// Where a quantity of [`CtcDist`] lives: a box dimension, or a constant interval.
@@ -91,8 +91,8 @@ impl<const N: usize> CtcDist<N> {
     /// enclosed outward: every value of the box is covered) and `e` over `E` (the constants'
     /// part, enclosed *inward*: every value of it is one the constants allow); `None` if
     /// unknown (an inward enclosure crossed, a bound not finite).
-    fn split(&self, i: usize, x: &IntervalBox) -> Option<([f64; 2], [f64; 2])> {
-        let r = Portable;
+    #[inline(always)]
+    fn split<R: Rounding>(&self, r: R, i: usize, x: &IntervalBox) -> Option<([f64; 2], [f64; 2])> {
         let (f, e) = match (self.a[i], self.b[i]) {
             (Term::Dim(p), Term::Const(c)) => ([x[p].inf(), x[p].sup()], [-c.sup(), -c.inf()]),
             (Term::Const(c), Term::Dim(p)) => ([-x[p].sup(), -x[p].inf()], [c.inf(), c.sup()]),
@@ -181,7 +181,16 @@ impl<const N: usize> Contractor for CtcDist<N> {
     /// and the worst farthest `max(F̲ + Ē, −(F̄ + E̲), (Ē − E̲)/2)`, summed squared with
     /// rounding against the claim.
     fn holds_everywhere(&self, x: &IntervalBox) -> bool {
-        let r = Portable;
+        // On the fastest back-end: the focused relaxed intersection asks it of every part for
+        // every few boxes (44 % of a 100-drone robust evaluation in one room when it rounded
+        // portably). Both back-ends round each operation correctly, so the answer is the same.
+        run_fastest(self.hw, Holds { ctc: self, x })
+    }
+}
+
+impl<const N: usize> CtcDist<N> {
+    #[inline(always)] // into the back-end's entry point (see `Holds`)
+    fn holds<R: Rounding>(&self, r: R, x: &IntervalBox) -> bool {
         let Term::Const(d) = self.d else {
             return false;
         };
@@ -190,7 +199,7 @@ impl<const N: usize> Contractor for CtcDist<N> {
         }
         let (mut nearest, mut farthest) = (0.0f64, 0.0f64); // squared: upper, lower bounds
         for i in 0..N {
-            let Some(([f_lo, f_hi], [e_lo, e_hi])) = self.split(i, x) else {
+            let Some(([f_lo, f_hi], [e_lo, e_hi])) = self.split(r, i, x) else {
                 return false;
             };
             let near = 0f64.max(r.add_up(f_hi, e_lo)).max(-r.add_down(f_lo, e_hi));
@@ -202,6 +211,20 @@ impl<const N: usize> Contractor for CtcDist<N> {
             farthest = r.add_down(farthest, r.sqr_down0(far));
         }
         nearest <= r.sqr_down0(d.sup()) && (d.inf() <= 0.0 || farthest >= r.sqr_up(d.inf()))
+    }
+}
+
+/// [`CtcDist::holds`] as a job for [`run_fastest`].
+struct Holds<'a, const N: usize> {
+    ctc: &'a CtcDist<N>,
+    x: &'a IntervalBox,
+}
+
+impl<const N: usize> RoundingTask for Holds<'_, N> {
+    type Output = bool;
+    #[inline(always)]
+    fn run<R: Rounding>(self, r: R) -> bool {
+        self.ctc.holds(r, self.x)
     }
 }
 
