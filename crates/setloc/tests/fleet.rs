@@ -406,3 +406,45 @@ fn ctrl_c_on_the_fleet_leaves_no_node_running() {
         "an interrupted fleet wrote a result file"
     );
 }
+
+/// A node whose paving reaches its box budget goes on: it publishes and reports its stopped
+/// (sound, coarser) set, flagged, and the other nodes' results are the in-process solve's.
+/// On Codac's file at eps 0.05, 150 boxes stop drone 3's base-distance arc only.
+#[test]
+fn a_node_stopped_by_its_box_budget_keeps_publishing_a_flagged_sound_set() {
+    let d = temp_dir("fleet_budget");
+    let out = d.join("fleet.json");
+    fleet(&[
+        "--scenario",
+        s(&codac()),
+        "--max-boxes",
+        "150",
+        "--out",
+        s(&out),
+    ]);
+    let got = ResultFile::from_json_str(&std::fs::read_to_string(&out).unwrap(), "").unwrap();
+    let want_path = d.join("solve.json");
+    setloc(&[
+        "solve",
+        s(&codac()),
+        "--eps",
+        "0.05",
+        "--max-boxes",
+        "150",
+        "--out",
+        s(&want_path),
+    ]);
+    let want =
+        ResultFile::from_json_str(&std::fs::read_to_string(&want_path).unwrap(), "").unwrap();
+    assert_same_hulls(&got, &want, "budget 150");
+    let scn = setloc_model::Scenario::from_path(&codac()).unwrap();
+    for (r, dr) in got.drones.iter().zip(&scn.drones) {
+        assert_eq!(r.budget_stopped, r.id == 3, "drone {}", r.id);
+        let t = dr.true_pose.unwrap();
+        let inside = r
+            .boxes
+            .iter()
+            .any(|b| b[0][0] <= t.x && t.x <= b[0][1] && b[1][0] <= t.y && t.y <= b[1][1]);
+        assert!(inside, "drone {}: truth outside its published set", r.id);
+    }
+}
