@@ -437,7 +437,7 @@ fn a_node_stopped_by_its_box_budget_keeps_publishing_a_flagged_sound_set() {
     let want =
         ResultFile::from_json_str(&std::fs::read_to_string(&want_path).unwrap(), "").unwrap();
     assert_same_hulls(&got, &want, "budget 150");
-    let scn = setloc_model::Scenario::from_path(&codac()).unwrap();
+    let scn = setloc_model::Scenario::from_path(codac()).unwrap();
     for (r, dr) in got.drones.iter().zip(&scn.drones) {
         assert_eq!(r.budget_stopped, r.id == 3, "drone {}", r.id);
         let t = dr.true_pose.unwrap();
