@@ -11,8 +11,8 @@ use setloc_model::{DroneResult, ResultFile, Scenario};
 use std::sync::Arc;
 use std::time::Instant;
 
-/// Options of an epoch.
-#[derive(Clone, Debug)]
+/// Options of an epoch (serializable: `setloc fleet` hands them to its node processes whole).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct CoopOptions {
     /// Options of the own solves (and of re-paving).
     pub solve: SolveOptions,

@@ -8,7 +8,7 @@ use std::time::Duration;
 
 /// How the drones of a fleet cooperate. Every drone of a fleet must use the same mode (the
 /// messages' `round` means a round in one, a sequence number in the other).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum ProtocolMode {
     /// Rounds tagged on every box ([`Protocol`]): the result equals [`crate::cooperate`]'s,
     /// but every drone waits for its slowest live neighbour at every round.

@@ -19,7 +19,7 @@ use setloc_model::{DomainStatus, Scenario};
 use std::sync::Arc;
 
 /// How a drone uses its neighbours' boxes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Refinement {
     /// The paper's method: contract every box of the subpaving with the inter-distance
     /// constraints (alternated with the drone's own constraints) and drop the empty ones (no

@@ -10,7 +10,7 @@ use std::str::FromStr;
 /// neighbours (their distance constraints combined by a q-relaxed intersection), so up to `q`
 /// wrong neighbours can neither empty nor corrupt its domain — the price is a wider domain
 /// where the neighbours disagree. `Fixed(0)` is the paper's method, unchanged.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FaultyNeighbours {
     /// Exactly this many tolerated (0: the plain intersection of every neighbour, the default).
     Fixed(usize),

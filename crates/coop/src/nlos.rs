@@ -17,7 +17,7 @@ use std::str::FromStr;
 /// when, with `W` the neighbours whose box misses their truth or whose range is too short and
 /// `L` the others whose range is too long, `|W| ≤ t` and `|W| + |L| ≤ t + n`: an upper half
 /// fails at the truth only for a neighbour of `W`, a lower half only for one of `W ∪ L`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum NlosRanges {
     /// Exactly this many (0, the default: every range's lower bound counts as its upper one).
     Fixed(usize),

@@ -41,6 +41,7 @@ pub mod frames;
 pub mod interchange;
 pub mod result;
 pub mod scenario;
+pub mod serde_ext;
 pub mod sim;
 pub mod simconfig;
 pub mod simconfig_file;

@@ -30,7 +30,7 @@ use setloc_interval::Interval;
 use simplex::Simplex;
 
 /// How [`precond_gauss_seidel`] chooses its row combinations (see the module doc).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Combination {
     /// One combination per variable: a row of the weighted least-squares inverse of `mid(A)`.
     #[default]

@@ -32,7 +32,7 @@ pub struct CspForm {
 /// The contractors a drone's compiled constraints are contracted with, composed in
 /// [`Contraction::contractor`]: HC4 first, then optionally the centred form of each
 /// constraint, then optionally all linearisations together.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum Contraction {
     /// Forward-backward only ([`CtcHc4`]).
     #[default]

@@ -10,7 +10,7 @@ use setloc_interval::Interval;
 use std::sync::{Arc, Mutex};
 
 /// How [`LandmarkObs`] writes the pinhole constraints of one image point.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum ProjectionForm {
     /// The camera coordinates `(Xc, Yc, Zc)` of the landmark as expressions of the pose, and
     /// `Xc/Zc ∈ ([u] − u0)/px`, `Yc/Zc ∈ ([v] − v0)/py`, `Zc ≥ 0` (Codac's model).

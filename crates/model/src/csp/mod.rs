@@ -41,7 +41,7 @@ pub mod dims {
 }
 
 /// How the precisely measured z, roll and pitch enter the constraints.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
 pub enum AttitudeModel {
     /// The paper's (and Codac's) model: interval constants in every constraint. Each constraint
     /// may then pick its own value inside the intervals, which widens the set.

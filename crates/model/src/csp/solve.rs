@@ -7,7 +7,7 @@ use setloc_interval::{Interval, IntervalBox};
 use std::time::Instant;
 
 /// Options of a single-drone solve.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct SolveOptions {
     /// Paver precision on x and y (m). Default 0.01.
     pub eps: f64,
@@ -26,6 +26,7 @@ pub struct SolveOptions {
     /// program finds best (the tightest of the choices; `bench/RESULTS.md` has the figures).
     pub contraction: Contraction,
     /// Precision on (z, roll, pitch) in tight mode; infinite (default) never bisects them.
+    #[serde(with = "crate::serde_ext::extended_f64s")]
     pub attitude_eps: [f64; 3],
     /// Box budget of each paving.
     pub max_boxes: usize,
@@ -41,7 +42,7 @@ pub struct SolveOptions {
 
 /// How many of a drone's measurements may be outliers (outside their bounds), see
 /// [`DroneCsp::build_relaxed`] for what counts as one.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum MaxOutliers {
     /// At most this many: the domain holds the truth whenever at most `q` measurements are
     /// wrong.
