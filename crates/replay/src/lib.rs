@@ -7,12 +7,13 @@
 //! measurement bounds it chose from the data and how.
 //!
 //! One module per layout ([`miluv`], [`mrclam`]): its loader, its measurement model on the
-//! `setloc-ctc` engine, its motion model and its EKF. Truth columns are read only into
-//! [`TrackPoint::truth`] (and, on the calibration segment, to choose the bounds): the estimators
-//! never see them. [`summary`] turns a [`Replay`] into the per-robot figures of merit that
+//! `setloc-ctc` engine, its motion model and its EKF's models, on the one EKF kernel
+//! ([`ekf`]). Truth columns are read only into [`TrackPoint::truth`] (and, on the calibration
+//! segment, to choose the bounds): the estimators never see them. [`summary`] turns a [`Replay`] into the per-robot figures of merit that
 //! `setloc replay` prints and writes (`summary.json`); the model, the assumptions and the bounds
 //! rule are in `docs/replay.md`.
 
+pub mod ekf;
 pub mod miluv;
 pub mod mrclam;
 pub mod summary;

@@ -49,6 +49,14 @@ pub fn replay(
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Replay, ReplayError> {
     let run = Run::read(dir)?;
+    if run.drones.len() > ekf::MAX_DRONES {
+        return Err(ReplayError::Solve(format!(
+            "{}: {} drones, the EKF holds at most {}",
+            dir.display(),
+            run.drones.len(),
+            ekf::MAX_DRONES
+        )));
+    }
     let bounds = Bounds::from_calibration(&run)
         .map_err(|m| ReplayError::Solve(format!("{}: {m}", dir.display())))?;
     Ok(replay_run(&run, &bounds, opts, progress))
@@ -218,6 +226,9 @@ fn smooth_tracks(
 }
 
 /// Replays a loaded run with the given bounds.
+///
+/// # Panics
+/// With more than [`ekf::MAX_DRONES`] drones ([`replay`] reports it as an error).
 pub fn replay_run(
     run: &Run,
     bounds: &Bounds,

@@ -14,12 +14,17 @@
 //! distribution's variance on it), uncorrelated with the others; before, it is not in the
 //! filter — nothing predicts it, and no measurement by or of it is used (a huge covariance
 //! instead would make the linearisation about a meaningless mean). Never from the truth.
+//!
+//! Here: the state's layout, the unicycle and the range-bearing model with their Jacobians;
+//! the covariance algebra, the positive-definiteness check and the gate are the kernel's
+//! ([`crate::ekf`]).
 // Fixed-size matrix algebra reads best written with its indices.
 #![allow(clippy::needless_range_loop)]
 
 use super::ekf_noise::{EkfNoise, Gaussian};
 use super::load::{Odometry, ROBOTS, Sensors, Target};
 use super::truth::wrap;
+use crate::ekf::{self as kernel, Refused, Shear};
 use std::time::Instant;
 
 /// The 99.9 % quantile of χ² with 2 degrees of freedom.
@@ -30,7 +35,6 @@ const MAX_STEP: f64 = 0.05;
 const D: usize = 3 * ROBOTS;
 
 type M3 = [[f64; 3]; 3];
-type Joint = [[f64; D]; D];
 
 /// Where and when a robot joins the filter.
 #[derive(Clone, Copy, Debug)]
@@ -100,12 +104,9 @@ pub struct EkfOutput {
 #[error("the joint EKF holds at most {ROBOTS} robots, the recording has {0}")]
 pub struct TooManyRobots(pub usize);
 
-/// The measurement's Jacobian: two rows over at most five state columns.
-struct Jacobian {
-    cols: [usize; 5],
-    h: [[f64; 5]; 2],
-    n: usize,
-}
+/// The measurement's Jacobian: two rows over at most five state columns (the observer's pose,
+/// the observed robot's position).
+type Jacobian = kernel::Jacobian<2, 5>;
 
 /// Why an update was not applied.
 enum Rejected {
@@ -113,10 +114,19 @@ enum Rejected {
     NotFinite,
 }
 
+impl From<Refused> for Rejected {
+    fn from(r: Refused) -> Rejected {
+        match r {
+            Refused::Gate => Rejected::Gate,
+            Refused::NotPositiveDefinite | Refused::NotFinite => Rejected::NotFinite,
+        }
+    }
+}
+
 /// The joint filter.
 struct JointFilter<'a> {
-    x: [f64; D],
-    p: Joint,
+    /// The joint state: robot `r`'s pose `(x, y, θ)` at `3r..3r + 3`.
+    kf: kernel::Ekf<D>,
     t: f64,
     active: [bool; ROBOTS],
     odometry: Vec<&'a [Odometry]>,
@@ -129,8 +139,7 @@ struct JointFilter<'a> {
 impl<'a> JointFilter<'a> {
     fn new(odometry: Vec<&'a [Odometry]>, noise: EkfNoise) -> Self {
         JointFilter {
-            x: [0.0; D],
-            p: [[0.0; D]; D],
+            kf: kernel::Ekf::new().with_angles(std::array::from_fn(|a| a % 3 == 2), wrap),
             t: f64::NEG_INFINITY,
             active: [false; ROBOTS],
             odometry,
@@ -142,17 +151,17 @@ impl<'a> JointFilter<'a> {
 
     /// Robot `r` joins at `s` (the filter is at `s.t`), uncorrelated with the others.
     fn join(&mut self, r: usize, s: &Start) {
-        let b = 3 * r;
+        let (b, kf) = (3 * r, &mut self.kf);
         for a in 0..D {
             for k in 0..3 {
-                self.p[a][b + k] = 0.0;
-                self.p[b + k][a] = 0.0;
+                kf.p[a][b + k] = 0.0;
+                kf.p[b + k][a] = 0.0;
             }
         }
         for i in 0..3 {
-            self.x[b + i] = s.mean[i];
+            kf.x[b + i] = s.mean[i];
             for j in 0..3 {
-                self.p[b + i][b + j] = s.cov[i][j];
+                kf.p[b + i][b + j] = s.cov[i][j];
             }
         }
         let delay = self.noise.delay;
@@ -197,28 +206,22 @@ impl<'a> JointFilter<'a> {
             }
             let dt = end - t;
             if dt > 0.0 {
-                let (c, s) = (self.x[bt].cos(), self.x[bt].sin());
-                self.x[bx] += v * dt * c;
-                self.x[by] += v * dt * s;
-                self.x[bt] = wrap(self.x[bt] + w * dt);
-                // P ← F P Fᵀ with F = I but for the position's dependence on the heading:
-                // rows first, then columns (the heading's row and column are unchanged).
-                let (fx, fy) = (-v * dt * s, v * dt * c);
-                for k in 0..D {
-                    self.p[bx][k] += fx * self.p[bt][k];
-                    self.p[by][k] += fy * self.p[bt][k];
-                }
-                for k in 0..D {
-                    self.p[k][bx] += fx * self.p[k][bt];
-                    self.p[k][by] += fy * self.p[k][bt];
-                }
+                let x = &mut self.kf.x;
+                let (c, s) = (x[bt].cos(), x[bt].sin());
+                x[bx] += v * dt * c;
+                x[by] += v * dt * s;
+                x[bt] = wrap(x[bt] + w * dt);
+                // F = I but for the position's dependence on the heading; the noise
                 // G diag(qv, qw)·dt Gᵀ, G = [[c, 0], [s, 0], [0, 1]].
+                let (fx, fy) = (-v * dt * s, v * dt * c);
                 let (sv, sw) = (qv * dt, qw * dt);
-                self.p[bx][bx] += c * c * sv;
-                self.p[bx][by] += c * s * sv;
-                self.p[by][bx] += c * s * sv;
-                self.p[by][by] += s * s * sv;
-                self.p[bt][bt] += sw;
+                let shear = |to, f| Shear { to, from: bt, f };
+                self.kf.predict(
+                    &[shear(bx, fx), shear(by, fy)],
+                    [bx, by],
+                    [[c * c * sv, c * s * sv], [c * s * sv, s * s * sv]],
+                );
+                self.kf.add_noise([bt], [[sw]]);
                 t = end;
             }
             if odometry.get(self.next[r]).is_some_and(|o| o.t + delay <= t) {
@@ -240,8 +243,9 @@ impl<'a> JointFilter<'a> {
         target_cov: [[f64; 2]; 2],
     ) -> Result<(), Rejected> {
         let (bx, by, bt) = (3 * r, 3 * r + 1, 3 * r + 2);
-        let target = j.map_or(target, |j| [self.x[3 * j], self.x[3 * j + 1]]);
-        let (dx, dy) = (target[0] - self.x[bx], target[1] - self.x[by]);
+        let x = &self.kf.x;
+        let target = j.map_or(target, |j| [x[3 * j], x[3 * j + 1]]);
+        let (dx, dy) = (target[0] - x[bx], target[1] - x[by]);
         let q = dx * dx + dy * dy;
         // Closer than a millimetre the bearing is meaningless (NaN: a non-finite state).
         if q.is_nan() || q < 1e-6 {
@@ -283,97 +287,21 @@ impl<'a> JointFilter<'a> {
                 }
             }
         }
-        let nu = [z[0] - d, wrap(z[1] - wrap(dy.atan2(dx) - self.x[bt]))];
-        self.kalman_step(&jac, s, nu)
-    }
-
-    /// The gated Kalman step: `pht` = P Hᵀ, S = H P Hᵀ + `s`; a non-finite innovation or
-    /// S is skipped, one past [`GATE`] dropped; otherwise K = P Hᵀ S⁻¹, x ← x + K ν,
-    /// P ← P − K (P Hᵀ)ᵀ (symmetrised).
-    fn kalman_step(
-        &mut self,
-        jac: &Jacobian,
-        mut s: [[f64; 2]; 2],
-        nu: [f64; 2],
-    ) -> Result<(), Rejected> {
-        let mut pht = [[0.0; 2]; D];
-        for a in 0..D {
-            for l in 0..2 {
-                pht[a][l] = (0..jac.n)
-                    .map(|m| self.p[a][jac.cols[m]] * jac.h[l][m])
-                    .sum();
-            }
-        }
-        for a in 0..2 {
-            for b in 0..2 {
-                s[a][b] += (0..jac.n)
-                    .map(|m| jac.h[a][m] * pht[jac.cols[m]][b])
-                    .sum::<f64>();
-            }
-        }
-        let det = s[0][0] * s[1][1] - s[0][1] * s[1][0];
-        // S must be positive definite (its first pivot and determinant positive) for the
-        // Mahalanobis gate and the gain to mean anything
-        if !(s[0][0] > 0.0
-            && det > 0.0
-            && det.is_finite()
-            && nu[0].is_finite()
-            && nu[1].is_finite())
-        {
-            return Err(Rejected::NotFinite);
-        }
-        let si = [
-            [s[1][1] / det, -s[0][1] / det],
-            [-s[1][0] / det, s[0][0] / det],
-        ];
-        let d2 = (0..2)
-            .map(|a| (0..2).map(|b| nu[a] * si[a][b] * nu[b]).sum::<f64>())
-            .sum::<f64>();
-        if !d2.is_finite() {
-            return Err(Rejected::NotFinite);
-        }
-        if d2 > GATE {
-            return Err(Rejected::Gate);
-        }
-        // The states the measurement says something about (through P Hᵀ): the others,
-        // robots uncorrelated with both ends, are left untouched to the bit.
-        let involved = pht.map(|row| row[0] != 0.0 || row[1] != 0.0);
-        let mut k = [[0.0; 2]; D];
-        for a in (0..D).filter(|&a| involved[a]) {
-            for l in 0..2 {
-                k[a][l] = pht[a][0] * si[0][l] + pht[a][1] * si[1][l];
-            }
-            self.x[a] += k[a][0] * nu[0] + k[a][1] * nu[1];
-            if a % 3 == 2 {
-                self.x[a] = wrap(self.x[a]);
-            }
-        }
-        for a in 0..D {
-            for b in (0..=a).filter(|&b| involved[a] || involved[b]) {
-                let m = self.p[a][b]
-                    - 0.5
-                        * (k[a][0] * pht[b][0]
-                            + k[a][1] * pht[b][1]
-                            + k[b][0] * pht[a][0]
-                            + k[b][1] * pht[a][1]);
-                self.p[a][b] = m;
-                self.p[b][a] = m;
-            }
-        }
-        Ok(())
+        let nu = [z[0] - d, wrap(z[1] - wrap(dy.atan2(dx) - x[bt]))];
+        Ok(self.kf.update_2d(&jac, s, nu, Some(GATE))?)
     }
 
     fn estimate(&self, r: usize, t: f64) -> Estimate {
-        let b = 3 * r;
+        let (b, kf) = (3 * r, &self.kf);
         let mut cov = [[0.0; 3]; 3];
         for i in 0..3 {
             for j in 0..3 {
-                cov[i][j] = self.p[b + i][b + j];
+                cov[i][j] = kf.p[b + i][b + j];
             }
         }
         Estimate {
             t,
-            mean: [self.x[b], self.x[b + 1], self.x[b + 2]],
+            mean: [kf.x[b], kf.x[b + 1], kf.x[b + 2]],
             cov,
         }
     }
@@ -533,11 +461,11 @@ mod tests {
         let cross = |f: &JointFilter| {
             (0..3)
                 .flat_map(|i| (3..6).map(move |j| (i, j)))
-                .map(|(i, j)| f.p[i][j].abs())
+                .map(|(i, j)| f.kf.p[i][j].abs())
                 .fold(0.0, f64::max)
         };
         assert_eq!(cross(&f), 0.0, "prediction alone couples nobody");
-        let before = f.p[3][3] + f.p[4][4];
+        let before = f.kf.p[3][3] + f.kf.p[4][4];
         // Robot 0 sees robot 1 at 2.1 m, 0.05 rad to its left.
         let (v, b) = (f.noise.robot_range.var, f.noise.robot_bearing.var);
         assert!(
@@ -545,12 +473,12 @@ mod tests {
                 .is_ok()
         );
         assert!(
-            f.p[3][3] + f.p[4][4] < 0.5 * before,
+            f.kf.p[3][3] + f.kf.p[4][4] < 0.5 * before,
             "the observed robot's block shrinks"
         );
         assert!(cross(&f) > 1e-4, "the robots are now correlated");
-        assert!((0..D).all(|i| (0..D).all(|j| f.p[i][j] == f.p[j][i])));
+        assert!((0..D).all(|i| (0..D).all(|j| f.kf.p[i][j] == f.kf.p[j][i])));
         // A robot not in the filter is not touched: rows 6.. stay zero.
-        assert!(f.p[6..].iter().flatten().all(|&v| v == 0.0));
+        assert!(f.kf.p[6..].iter().flatten().all(|&v| v == 0.0));
     }
 }
