@@ -4,8 +4,8 @@
 //! `--distance`: the displacement is bounded over spans too, off by default).
 //!
 //! The EKF columns are the centralised cooperative EKF's (`ekf_*`: RMSE, mean 2-D NEES, share
-//! of the instants within 3σ per axis, wall-clock time) and, for comparison, the per-robot
-//! decentralised EKF's on the same noise and start (`dec_*`).
+//! of the instants within 3σ per axis, wall-clock time); the example `mrclam_ekf` compares it
+//! with the per-robot decentralised EKF.
 
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::summary::robot_summary;
@@ -48,13 +48,6 @@ fn main() {
         }
     };
     let wall = clock.elapsed().as_secs_f64();
-    let decentralised = run.with_ekf(&mrclam::ekf_decentralised::run(
-        &run.sensors,
-        &run.ekf_noise.0,
-        run.config.cooperation,
-        &run.ekf_start,
-        &run.eval,
-    ));
     for b in &run.replay.bounds {
         println!(
             "bound {:<24} [{:+.4}, {:+.4}]  {}",
@@ -72,7 +65,7 @@ fn main() {
         run.config.sectors
     );
     println!(
-        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>6} {:>7} {:>8} {:>8} {:>7} {:>7} {:>6} {:>9}",
+        "{:<7} {:>6} {:>8} {:>7} {:>7} {:>7} {:>8} {:>8} {:>6} {:>7} {:>7} {:>7} {:>6} {:>9}",
         "robot",
         "epochs",
         "contain",
@@ -83,8 +76,6 @@ fn main() {
         "ekf_nees",
         "ekf_3σ",
         "ekf_cpu",
-        "dec_rmse",
-        "dec_nees",
         "skipped",
         "gated/nf",
         "time",
@@ -108,10 +99,10 @@ fn main() {
             (p.position[0].mid() - p.truth[0]).powi(2) + (p.position[1].mid() - p.truth[1]).powi(2)
         })
         .sqrt();
-        let (ekf, dec) = (robot_summary(track), robot_summary(&decentralised[r]));
+        let ekf = robot_summary(track);
         let c = run.corrections[r];
         println!(
-            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>5.1}% {:>7.3} {:>8.3} {:>8.2} {:>7} {:>7} {:>6.2} {:>9}",
+            "{:<7} {:>6} {:>7.2}% {:>7.3} {:>7.3} {:>7.3} {:>8.3} {:>8.2} {:>5.1}% {:>7.3} {:>7} {:>7} {:>6.2} {:>9}",
             track.robot,
             n,
             100.0 * inside as f64 / n as f64,
@@ -122,8 +113,6 @@ fn main() {
             ekf.ekf_nees,
             100.0 * ekf.ekf_within_3sigma,
             ekf.ekf_seconds,
-            dec.ekf_rmse,
-            dec.ekf_nees,
             format!("{}/{}", c.inconsistent, c.corrections),
             format!("{}/{}", run.ekf_gated[r], run.ekf_skipped[r]),
             track.solve_seconds + track.ekf_seconds,

@@ -122,16 +122,8 @@ fn every_robot_box_holds_the_truth_stays_bounded_and_cooperation_narrows_it() {
 #[test]
 fn the_ekf_runs_beside_it_and_is_reasonable() {
     let r = run(&slice(), true);
-    let decentralised = r.with_ekf(&mrclam::ekf_decentralised::run(
-        &r.sensors,
-        &r.ekf_noise.0,
-        true,
-        &r.ekf_start,
-        &r.eval,
-    ));
-    let (mut joint_nees, mut dec_nees) = (0.0, 0.0);
-    for (t, d) in r.replay.robots.iter().zip(&decentralised) {
-        let (s, ds) = (robot_summary(t), robot_summary(d));
+    for t in &r.replay.robots {
+        let s = robot_summary(t);
         // Started from the tracker's first single box (metres wide), not from the truth: on
         // this slice the centralised filter is 0.04-0.08 m off, NEES 1.5-2.8.
         assert!(s.ekf_rmse < 0.15, "{}: EKF RMSE {}", t.robot, s.ekf_rmse);
@@ -140,14 +132,7 @@ fn the_ekf_runs_beside_it_and_is_reasonable() {
             let c = p.ekf_cov;
             assert!(c[0][0] > 0.0 && c[1][1] > 0.0 && c[0][0] * c[1][1] > c[0][1] * c[1][0]);
         }
-        joint_nees += s.ekf_nees;
-        dec_nees += ds.ekf_nees;
     }
-    // The decentralised filter counts every meeting again: overconfident (NEES 16-420 here).
-    assert!(
-        dec_nees > 5.0 * joint_nees,
-        "decentralised {dec_nees}, joint {joint_nees}"
-    );
     // The noise the filter used is recorded for summary.json, value for value.
     let noise = &r.ekf_noise.0;
     let recorded = |name: &str| {

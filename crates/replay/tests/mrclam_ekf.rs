@@ -1,12 +1,11 @@
 //! The centralised cooperative EKF of the MR.CLAM replay on synthetic robots whose truth
 //! follows the filter's own model with Gaussian noise: consistent (mean NEES near 2 for the
-//! 2-D position over many seeded runs, with and without cooperation), better than the
-//! decentralised filter that ignores the correlations, and undisturbed by non-finite numbers.
+//! 2-D position over many seeded runs, with and without cooperation), a robot-to-robot
+//! measurement moving and coupling the observed robot, and undisturbed by non-finite numbers.
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use setloc_replay::mrclam::ekf::{self, Estimate, Start};
-use setloc_replay::mrclam::ekf_decentralised;
 use setloc_replay::mrclam::ekf_noise::{EkfNoise, Gaussian};
 use setloc_replay::mrclam::load::{Landmark, Measurement, Odometry, RobotSensors, Sensors, Target};
 use setloc_replay::mrclam::truth::wrap;
@@ -200,18 +199,6 @@ fn the_joint_filter_is_consistent_on_its_own_model() {
             "mean NEES {m} over 200 runs (cooperation {cooperation})"
         );
     }
-}
-
-#[test]
-fn ignoring_the_correlations_is_overconfident() {
-    let joint = mean_nees(50, |run, n| {
-        ekf::run(&run.sensors, n, true, &run.start, &eval()).unwrap()
-    });
-    let dec = mean_nees(50, |run, n| {
-        ekf_decentralised::run(&run.sensors, n, true, &run.start, &eval())
-    });
-    eprintln!("mean NEES over 50 runs: joint {joint:.3}, decentralised {dec:.3}");
-    assert!(dec > 1.3 * joint, "decentralised NEES {dec}, joint {joint}");
 }
 
 #[test]

@@ -3,8 +3,9 @@
 //! calibration segment ([`calibrate`]; the heading drift over a span in [`drift`], the
 //! distance error over a span in [`distance`], both built on [`spans`]), the
 //! range-bearing model on the engine ([`model`]), the guaranteed tracker ([`tracker`]) and
-//! the baseline beside it: the centralised cooperative EKF ([`ekf`]) with its noise from the
-//! calibration segment ([`ekf_noise`]), and the decentralised one ([`ekf_decentralised`]).
+//! the baseline beside it: the centralised cooperative EKF ([`ekf`], on the crate's one EKF
+//! kernel [`crate::ekf`]) with its noise from the calibration segment ([`ekf_noise`]). (The
+//! decentralised EKF it is compared with lives in the example `mrclam_ekf`.)
 //!
 //! The estimators see only [`load::Sensors`] and the [`calibrate::Bounds`]; the truth
 //! ([`load::Truth`]) goes to the calibration, which reads it only before
@@ -14,7 +15,6 @@ pub mod calibrate;
 pub mod distance;
 pub mod drift;
 pub mod ekf;
-pub mod ekf_decentralised;
 pub mod ekf_noise;
 pub mod load;
 pub mod model;
