@@ -113,7 +113,7 @@ fn main() {
             ekf.ekf_nees,
             100.0 * ekf.ekf_within_3sigma,
             ekf.ekf_seconds,
-            format!("{}/{}", c.inconsistent, c.corrections),
+            format!("{}/{}", c.failed, c.corrections),
             format!("{}/{}", run.ekf_gated[r], run.ekf_skipped[r]),
             track.solve_seconds + track.ekf_seconds,
             run.converged_at[r].map_or("never".to_string(), |t| format!("{t:.1} s"))

@@ -19,7 +19,7 @@ pub mod mrclam;
 pub mod summary;
 mod track;
 
-pub use track::{AssumptionStats, BoundRecord, NoiseRecord, Replay, RobotTrack, TrackPoint};
+pub use track::{BoundRecord, NoiseRecord, Replay, RobotTrack, TrackPoint};
 
 use setloc_model::csp::MaxOutliers;
 use std::path::{Path, PathBuf};

@@ -113,9 +113,9 @@ pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
         solve_seconds: r.solve_seconds,
         ekf_seconds: r.ekf_seconds,
         corrections: r.assumption.corrections,
-        q_raised: r.assumption.raised,
+        q_raised: r.assumption.failed,
         q_max: r.assumption.q_max,
-        q_mean: r.assumption.q_sum as f64 / r.assumption.corrections.max(1) as f64,
+        q_mean: r.assumption.q_mean(),
     }
 }
 

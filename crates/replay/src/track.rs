@@ -2,6 +2,7 @@
 
 use crate::{Layout, ReplayOptions};
 use setloc_interval::Interval;
+use setloc_track::CorrectionStats;
 
 /// One evaluation instant of one robot.
 #[derive(Clone, Debug)]
@@ -29,32 +30,8 @@ pub struct RobotTrack {
     pub solve_seconds: f64,
     /// Wall-clock time the EKF spent on this robot (s).
     pub ekf_seconds: f64,
-    /// How often the relaxed intersection's assumption was needed and failed.
-    pub assumption: AssumptionStats,
-}
-
-/// Per robot, the `q` of the relaxed intersections of its corrections.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct AssumptionStats {
-    /// Corrections made.
-    pub corrections: usize,
-    /// Corrections where the requested `q` gave an empty set, so that `q` was raised until it
-    /// did not: the assumption "at most q wrong parts" failed there.
-    pub raised: usize,
-    /// The largest `q` used.
-    pub q_max: usize,
-    /// Sum of the `q` used (for the mean).
-    pub q_sum: usize,
-}
-
-impl AssumptionStats {
-    /// Counts one correction that used `q` (raised beyond the requested one if `raised`).
-    pub fn record(&mut self, q: usize, raised: bool) {
-        self.corrections += 1;
-        self.raised += usize::from(raised);
-        self.q_max = self.q_max.max(q);
-        self.q_sum += q;
-    }
+    /// The `q` of its corrections' relaxed intersections, and how often the assumption failed.
+    pub assumption: CorrectionStats,
 }
 
 /// A measurement bound chosen from the data (as written in `summary.json`).

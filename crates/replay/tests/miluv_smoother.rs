@@ -7,7 +7,7 @@ use common::{ANCHORS, ERR, Rng, V, dist, params};
 use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::miluv::smoother::{Node, RingEnd, Smoother};
-use setloc_replay::miluv::tracker::{Constraint, Tracker};
+use setloc_track::{Measurement, Tracker};
 
 /// One drone's causal corrections over a bounded-speed flight, and the truth at instants
 /// halfway between them: (nodes, [(t, truth, causal box)]).
@@ -36,14 +36,14 @@ fn fly(seed: u64, steps: usize) -> Flight {
         t += dt;
         let (c, ring) = if k % 3 == 2 {
             let z = Interval::point(p[2] + rng.range(ERR.0, ERR.1)) - Interval::new(ERR.0, ERR.1);
-            (Constraint::Height { t, z }, None)
+            (Measurement::Height { t, z }, None)
         } else {
             let a = ANCHORS[(rng.next() * 4.0) as usize % 4];
             let r = dist(p, a) + rng.range(ERR.0, ERR.1);
             let rho = (Interval::point(r) - Interval::new(ERR.0, ERR.1)) & Interval::POSITIVE;
             let centre = a.map(Interval::point);
             (
-                Constraint::Range { t, centre, rho },
+                Measurement::Range { t, centre, rho },
                 Some((RingEnd::Anchor(a), rho)),
             )
         };

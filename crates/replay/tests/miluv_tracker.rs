@@ -6,7 +6,7 @@ mod common;
 use common::{ANCHORS, ERR, Rng, V, dist, params};
 use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
-use setloc_replay::miluv::tracker::{Constraint, Tracker};
+use setloc_track::{Measurement, Tracker};
 
 const LEVER: f64 = 0.2;
 
@@ -45,7 +45,7 @@ fn fly(seed: u64, steps: usize, q: MaxOutliers, outlier_every: usize) -> (usize,
         t += dt;
         let c = if k % 3 == 2 {
             let z = p[2] + rng.range(ERR.0, ERR.1);
-            Constraint::Height {
+            Measurement::Height {
                 t,
                 z: Interval::point(z) - Interval::new(ERR.0, ERR.1),
             }
@@ -61,7 +61,7 @@ fn fly(seed: u64, steps: usize, q: MaxOutliers, outlier_every: usize) -> (usize,
             let rho = (Interval::point(r) - Interval::new(ERR.0, ERR.1)
                 + Interval::new(-LEVER, LEVER))
                 & Interval::POSITIVE;
-            Constraint::Range {
+            Measurement::Range {
                 t,
                 centre: a.map(Interval::point),
                 rho,
@@ -122,7 +122,7 @@ fn tracker_boxes_shrink_with_measurements_and_stay_bounded_without() {
         let r = dist(truth, a);
         let rho = Interval::point(r) + Interval::new(-0.05, 0.05);
         tr.correct(
-            Constraint::Range {
+            Measurement::Range {
                 t,
                 centre: a.map(Interval::point),
                 rho,
@@ -130,7 +130,7 @@ fn tracker_boxes_shrink_with_measurements_and_stay_bounded_without() {
             MaxOutliers::Fixed(0),
         );
         let z = Interval::point(truth[2]) + Interval::new(-0.05, 0.05);
-        tr.correct(Constraint::Height { t, z }, MaxOutliers::Fixed(0));
+        tr.correct(Measurement::Height { t, z }, MaxOutliers::Fixed(0));
     }
     let b = tr.predict(t);
     // From the 6 x 6 m flight volume to about 1.3 x 1.4 m (the box of eight rings carried by
@@ -160,17 +160,17 @@ fn pair(seed: u64, coop: bool) -> (f64, usize) {
         let anchor = ANCHORS[k % 4];
         let rho = ring(&mut rng, pa, anchor);
         let centre = anchor.map(Interval::point);
-        a.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+        a.correct(Measurement::Range { t, centre, rho }, MaxOutliers::Auto);
         if k % 10 == 0 {
             let anchor = ANCHORS[(k / 10) % 4];
             let rho = ring(&mut rng, pb, anchor);
             let centre = anchor.map(Interval::point);
-            b.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+            b.correct(Measurement::Range { t, centre, rho }, MaxOutliers::Auto);
         }
         if coop && k % 2 == 0 {
             let rho = ring(&mut rng, pb, pa);
             let centre = a.predict(t);
-            b.correct(Constraint::Range { t, centre, rho }, MaxOutliers::Auto);
+            b.correct(Measurement::Range { t, centre, rho }, MaxOutliers::Auto);
         }
         let bb = b.predict(t);
         misses += usize::from(!(0..3).all(|i| bb[i].contains(pb[i])));

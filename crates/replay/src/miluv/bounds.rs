@@ -16,20 +16,7 @@ const UPPER_QUANTILE: f64 = 0.99;
 /// Longest gap in the motion capture across which the truth is interpolated (s).
 pub const MAX_TRUTH_GAP: f64 = 0.1;
 
-/// A measurement error interval `[lo, hi]` (measured − true) with its Gaussian statistics.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ErrorBound {
-    /// Lower bound of the error (m).
-    pub lo: f64,
-    /// Upper bound of the error (m).
-    pub hi: f64,
-    /// Mean of the calibration errors (m), for the EKF.
-    pub mean: f64,
-    /// Standard deviation of the calibration errors (m), for the EKF.
-    pub std: f64,
-    /// Number of calibration samples.
-    pub samples: usize,
-}
+pub use setloc_track::ErrorBound;
 
 /// The bounds of a run.
 #[derive(Clone, Copy, Debug)]

@@ -1,5 +1,5 @@
 //! Replay of a MILUV run: loader ([`load`], [`config`]), bounds from a calibration segment
-//! ([`bounds`]), the guaranteed tracker ([`tracker`]), its fixed-lag smoother ([`smoother`],
+//! ([`bounds`]), the guaranteed tracker (`setloc_track::Tracker`), its fixed-lag smoother ([`smoother`],
 //! with `lag`) and the EKF beside it ([`ekf`]).
 //!
 //! Every measurement of the run is replayed once, in time order: a range between a tag and an
@@ -13,20 +13,19 @@ pub mod config;
 pub mod ekf;
 pub mod load;
 pub mod smoother;
-pub mod tracker;
 pub mod truth;
 
 use crate::{
     BoundRecord, Layout, NoiseRecord, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint,
 };
-use bounds::{Bounds, ErrorBound, MAX_TRUTH_GAP, anchor_position, tag_owner};
+use bounds::{Bounds, MAX_TRUTH_GAP, anchor_position, tag_owner};
 use ekf::{Ekf, EkfParams, Observation};
 use load::Run;
 use setloc_interval::Interval;
+use setloc_track::{Measurement, SpeedBound, Tracker, TrackerOptions, lever_reach};
 use smoother::{Node, RingEnd, Smoother};
 use std::path::Path;
 use std::time::Instant;
-use tracker::{Constraint, Tracker, TrackerParams};
 
 /// Evaluation rate (Hz).
 pub const EVAL_HZ: f64 = 10.0;
@@ -93,19 +92,6 @@ pub fn prior_box(run: &Run) -> [Interval; 3] {
 /// `|v|` in plain f64: for the EKF's variances only (statistics, not a bound).
 fn norm(v: [f64; 3]) -> f64 {
     (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt()
-}
-
-/// An upper bound of `|l|`, rounded up (it widens an enclosure, so it must not be short).
-fn lever_reach(l: [f64; 3]) -> Interval {
-    let [x, y, z] = l.map(|c| Interval::point(c).sqr());
-    (x + y + z).sqrt()
-}
-
-/// `range − [lo, hi] ± slack`, cut at 0 (a distance); `slack` is widened to its upper bound.
-fn distance_interval(range: f64, b: &ErrorBound, slack: Interval) -> Interval {
-    let s = slack.sup();
-    let r = Interval::point(range) - Interval::new(b.lo, b.hi) + Interval::new(-s, s);
-    r & Interval::POSITIVE
 }
 
 /// The largest horizontal speed component of the motion capture over the run (evaluation
@@ -196,7 +182,7 @@ fn calibration_accel_psd(run: &Run, t1: f64) -> f64 {
 fn smooth_tracks(
     tracks: &mut [RobotTrack],
     nodes: &[Vec<Node>],
-    params: &TrackerParams,
+    params: &TrackerOptions,
     lag: f64,
     cooperation: bool,
 ) {
@@ -237,9 +223,11 @@ pub fn replay_run(
 ) -> Replay {
     let n = run.drones.len();
     let prior = prior_box(run);
-    let params = TrackerParams {
-        v_horizontal: V_HORIZONTAL,
-        v_vertical: V_VERTICAL,
+    let params = TrackerOptions {
+        speed: SpeedBound {
+            horizontal: V_HORIZONTAL,
+            vertical: V_VERTICAL,
+        },
         window: WINDOW,
         max_age: MAX_AGE,
         prior,
@@ -335,8 +323,8 @@ pub fn replay_run(
                 let z = Interval::point(h.range)
                     - Interval::point(d.height_bias)
                     - Interval::new(bounds.height.lo, bounds.height.hi);
-                let s = trackers[i].correct(Constraint::Height { t, z }, opts.max_outliers);
-                tracks[i].assumption.record(s.q, s.raised);
+                let s = trackers[i].correct(Measurement::Height { t, z }, opts.max_outliers);
+                tracks[i].assumption.record(&s);
                 nodes[i].push(node(&trackers[i], None, s.q));
                 let e = Instant::now();
                 ekf.predict(t);
@@ -357,16 +345,16 @@ pub fn replay_run(
                     continue;
                 };
                 if let Some(a) = anchor_position(run, r.to) {
-                    let rho = distance_interval(r.range, &bounds.anchor, lever_reach(li));
+                    let rho = bounds.anchor.distance(r.range, lever_reach(li));
                     let s = trackers[i].correct(
-                        Constraint::Range {
+                        Measurement::Range {
                             t,
                             centre: a.map(Interval::point),
                             rho,
                         },
                         opts.max_outliers,
                     );
-                    tracks[i].assumption.record(s.q, s.raised);
+                    tracks[i].assumption.record(&s);
                     nodes[i].push(node(&trackers[i], Some((RingEnd::Anchor(a), rho)), s.q));
                     let e = Instant::now();
                     ekf.predict(t);
@@ -382,23 +370,21 @@ pub fn replay_run(
                     if !opts.cooperation || i == j {
                         continue;
                     }
-                    let rho = distance_interval(
-                        r.range,
-                        &bounds.inter,
-                        lever_reach(li) + lever_reach(lj),
-                    );
+                    let rho = bounds
+                        .inter
+                        .distance(r.range, lever_reach(li) + lever_reach(lj));
                     // Each end is corrected with the other's box at this instant.
                     let bj = trackers[j].predict(t);
                     let s = trackers[i]
-                        .correct(Constraint::Range { t, centre: bj, rho }, opts.max_outliers);
-                    tracks[i].assumption.record(s.q, s.raised);
+                        .correct(Measurement::Range { t, centre: bj, rho }, opts.max_outliers);
+                    tracks[i].assumption.record(&s);
                     let (ki, kj) = (nodes[i].len(), nodes[j].len());
                     let ring = Some((RingEnd::Drone { j, k: kj }, rho));
                     nodes[i].push(node(&trackers[i], ring, s.q));
                     let bi = trackers[i].predict(t);
                     let s = trackers[j]
-                        .correct(Constraint::Range { t, centre: bi, rho }, opts.max_outliers);
-                    tracks[j].assumption.record(s.q, s.raised);
+                        .correct(Measurement::Range { t, centre: bi, rho }, opts.max_outliers);
+                    tracks[j].assumption.record(&s);
                     let ring = Some((RingEnd::Drone { j: i, k: ki }, rho));
                     nodes[j].push(node(&trackers[j], ring, s.q));
                     let e = Instant::now();

@@ -12,9 +12,9 @@
 //! the next one's carried back. An empty intersection (an assumption failed) falls back to the
 //! causal box, so the smoothed box is never wider than the causal one and never empty.
 
-use super::tracker::{TrackerParams, grow};
 use setloc_ctc::{Contractor, CtcDist, Term};
 use setloc_interval::{Interval, IntervalBox};
+use setloc_track::TrackerOptions;
 
 /// The other end of a range re-applied by the smoother.
 #[derive(Clone, Copy, Debug)]
@@ -65,7 +65,7 @@ impl Smoother {
     pub fn boxes_at(
         &mut self,
         nodes: &[Vec<Node>],
-        params: &TrackerParams,
+        params: &TrackerOptions,
         t: f64,
         lag: f64,
         cooperation: bool,
@@ -86,7 +86,7 @@ impl Smoother {
         for (i, ns) in nodes.iter().enumerate() {
             let causal_k = ns.partition_point(|nd| nd.t <= t);
             let causal = match causal_k.checked_sub(1) {
-                Some(k) => meet(&grow(&ns[k].state, params, ns[k].t, t), &params.prior),
+                Some(k) => meet(&params.speed.grow(&ns[k].state, ns[k].t, t), &params.prior),
                 None => params.prior,
             };
             let s = &self.swept[i];
@@ -98,10 +98,10 @@ impl Smoother {
                 .checked_sub(1)
                 .filter(|&k| k >= f && k - f < s.len())
             {
-                b = meet(&b, &grow(&s[k - f], params, ns[k].t, t));
+                b = meet(&b, &params.speed.grow(&s[k - f], ns[k].t, t));
             }
             if causal_k >= f && causal_k - f < s.len() {
-                b = meet(&b, &grow(&s[causal_k - f], params, ns[causal_k].t, t));
+                b = meet(&b, &params.speed.grow(&s[causal_k - f], ns[causal_k].t, t));
             }
             out.push(if empty(&b) { causal } else { b });
         }
@@ -113,7 +113,7 @@ impl Smoother {
     fn sweep(
         &mut self,
         nodes: &[Vec<Node>],
-        params: &TrackerParams,
+        params: &TrackerOptions,
         i: usize,
         t: f64,
         lag: f64,
@@ -134,7 +134,7 @@ impl Smoother {
         for k in (first..last).rev() {
             let nd = &ns[k];
             let mut s = match later {
-                Some((tl, sl)) => meet(&nd.state, &grow(&sl, params, tl, nd.t)),
+                Some((tl, sl)) => meet(&nd.state, &params.speed.grow(&sl, tl, nd.t)),
                 None => nd.state,
             };
             if empty(&s) {

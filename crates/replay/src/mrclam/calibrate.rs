@@ -32,20 +32,9 @@ const RATE_STEP: f64 = 0.25;
 /// The spacing of the instants where the truth's rates are sampled (s).
 const RATE_SPACING: f64 = 0.05;
 
-/// An error interval with the Gaussian statistics of the errors inside it.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ErrorBound {
-    /// Lower end: `true = measured − error`, error ∈ [lo, hi].
-    pub lo: f64,
-    /// Upper end.
-    pub hi: f64,
-    /// Mean of the calibration errors between their 0.5th and 99.5th percentiles (the EKF's).
-    pub mean: f64,
-    /// Standard deviation of the same errors (the EKF's).
-    pub std: f64,
-    /// How many calibration errors the bound was chosen from.
-    pub samples: usize,
-}
+/// The error bounds are the core's; here `mean` and `std` are those of the calibration errors
+/// between their 0.5th and 99.5th percentiles (the EKF's).
+pub use setloc_track::ErrorBound;
 
 /// Every bound the tracker uses, and the EKF's noise.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -22,12 +22,13 @@ pub mod spans;
 pub mod tracker;
 pub mod truth;
 
-use crate::{AssumptionStats, Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
+use crate::{Layout, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint};
 use calibrate::Bounds;
 use ekf_noise::{EkfNoise, NoiseReport};
 use setloc_model::csp::MaxOutliers;
+use setloc_track::CorrectionStats;
 use std::path::Path;
-use tracker::{CorrectionStats, TrackerConfig};
+use tracker::TrackerConfig;
 
 /// End of the calibration segment (s): bounds come from before it, evaluation from after.
 pub const CALIBRATION_END: f64 = 60.0;
@@ -176,13 +177,8 @@ pub fn run_with(
             solve_seconds: tracked.seconds[r],
             ekf_seconds: 0.0,
             // q is fixed here: a window left empty by it skips its correction (counted as
-            // `raised`) instead of raising q.
-            assumption: AssumptionStats {
-                corrections: tracked.stats[r].corrections,
-                raised: tracked.stats[r].inconsistent,
-                q_max: cfg.q,
-                q_sum: cfg.q * tracked.stats[r].corrections,
-            },
+            // failed) instead of raising q.
+            assumption: tracked.stats[r],
         };
         robots.push(with_ekf(&track, &ekf, r, &start[r]));
     }

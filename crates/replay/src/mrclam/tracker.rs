@@ -28,6 +28,7 @@ use super::load::{Odometry, Sensors, Target};
 use super::model::{POSE, Slot, StepMotion, Window, piece};
 use super::spans::CommandIntegral;
 use setloc_interval::Interval;
+use setloc_track::{Correction, CorrectionStats};
 use std::time::Instant;
 
 /// The longest propagation step (s): a long gap between commands is cut into steps this
@@ -66,15 +67,6 @@ pub struct Snapshot {
     pub t: f64,
     /// `[x, y, θ]`.
     pub pose: [Interval; POSE],
-}
-
-/// Counts of what happened to one robot's corrections.
-#[derive(Clone, Copy, Debug, Default)]
-pub struct CorrectionStats {
-    /// Corrections made (own measurements and, with cooperation, the reverse constraints).
-    pub corrections: usize,
-    /// Corrections skipped because no pose satisfied all but `q` of the window.
-    pub inconsistent: usize,
 }
 
 /// What the tracker produced.
@@ -175,6 +167,8 @@ struct Robot<'a> {
     slots: Vec<Slot>,
     oldest: usize,
     window: Window,
+    /// Outliers tolerated in the window.
+    q: usize,
     seconds: f64,
     stats: CorrectionStats,
 }
@@ -228,6 +222,7 @@ impl<'a> Robot<'a> {
             slots: vec![Slot::VACANT; cfg.window],
             oldest: 0,
             window: Window::new(cfg.window, cfg.q),
+            q: cfg.q,
             seconds: 0.0,
             stats: CorrectionStats::default(),
         };
@@ -362,15 +357,19 @@ impl<'a> Robot<'a> {
         slot.since = Since::start(self.delayed_now());
         self.slots[self.oldest] = slot;
         self.oldest = (self.oldest + 1) % self.slots.len();
-        self.stats.corrections += 1;
         let mut any = false;
         for (s, kept) in self.sectors.iter_mut().zip(&mut self.kept) {
             *kept = self.window.contract(s, &self.slots);
             any |= *kept;
         }
+        // With q fixed, a window that no pose satisfies but for q skips its correction.
+        self.stats.record(&Correction {
+            parts: self.slots.len(),
+            q: self.q,
+            failed: !any,
+        });
         if !any {
             // No sector has a pose consistent with the assumptions: skip the correction.
-            self.stats.inconsistent += 1;
             return;
         }
         // The contracted heading starts a new drift bound, replacing the oldest.

@@ -2,7 +2,7 @@
 //! bounds and the tracker parameters.
 
 use setloc_interval::Interval;
-use setloc_replay::miluv::tracker::TrackerParams;
+use setloc_track::{SpeedBound, TrackerOptions};
 
 /// A small deterministic generator (xorshift), uniform in [0, 1).
 pub struct Rng(pub u64);
@@ -27,10 +27,12 @@ pub const ANCHORS: [[f64; 3]; 4] = [
 pub const V: f64 = 1.0;
 pub const ERR: (f64, f64) = (-0.1, 0.3);
 
-pub fn params() -> TrackerParams {
-    TrackerParams {
-        v_horizontal: V,
-        v_vertical: V,
+pub fn params() -> TrackerOptions {
+    TrackerOptions {
+        speed: SpeedBound {
+            horizontal: V,
+            vertical: V,
+        },
         window: 8,
         max_age: 4.0,
         prior: [
