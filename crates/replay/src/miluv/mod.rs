@@ -12,17 +12,19 @@ pub mod bounds;
 pub mod config;
 pub mod ekf;
 pub mod load;
+pub mod schedule;
 pub mod smoother;
 pub mod truth;
 
 use crate::{
     BoundRecord, Layout, NoiseRecord, Replay, ReplayError, ReplayOptions, RobotTrack, TrackPoint,
 };
-use bounds::{Bounds, MAX_TRUTH_GAP, anchor_position, tag_owner};
+use bounds::{Bounds, MAX_TRUTH_GAP};
 use ekf::{Ekf, EkfParams, Observation};
 use load::Run;
 use setloc_interval::Interval;
-use setloc_track::{Measurement, SpeedBound, Tracker, TrackerOptions, lever_reach};
+use schedule::{Schedule, Step, StepKind};
+use setloc_track::{Measurement, Tracker, TrackerOptions};
 use smoother::{Node, RingEnd, Smoother};
 use std::path::Path;
 use std::time::Instant;
@@ -222,39 +224,9 @@ pub fn replay_run(
     progress: &mut dyn FnMut(f64, f64),
 ) -> Replay {
     let n = run.drones.len();
-    let prior = prior_box(run);
-    let params = TrackerOptions {
-        speed: SpeedBound {
-            horizontal: V_HORIZONTAL,
-            vertical: V_VERTICAL,
-        },
-        window: WINDOW,
-        max_age: MAX_AGE,
-        prior,
-    };
-    // Every measurement once, in time order: ranges, then each drone's heights.
-    #[derive(Clone, Copy)]
-    enum Event {
-        Range(usize),
-        Height(usize, usize),
-    }
-    let mut events: Vec<(f64, Event)> = run
-        .ranges
-        .iter()
-        .enumerate()
-        .map(|(k, r)| (r.t, Event::Range(k)))
-        .collect();
-    for (i, d) in run.drones.iter().enumerate() {
-        events.extend(
-            d.heights
-                .iter()
-                .enumerate()
-                .map(|(k, h)| (h.t, Event::Height(i, k))),
-        );
-    }
-    events.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let t0 = events.first().map_or(0.0, |e| e.0);
-    let t_end = events.last().map_or(0.0, |e| e.0);
+    let schedule = Schedule::of(run, bounds, opts.cooperation);
+    let (params, t0, t_end) = (schedule.params, schedule.t0, schedule.t_end);
+    let prior = params.prior;
     let mut trackers: Vec<Tracker> = (0..n).map(|_| Tracker::new(params, t0)).collect();
     let centre = prior.map(|i| i.mid());
     let half = prior.map(|i| i.rad());
@@ -282,14 +254,18 @@ pub fn replay_run(
         state: tr.state(),
         ring: ring.filter(|_| q == 0),
     };
-    let eval_start = (bounds.calibration_end * EVAL_HZ).ceil() / EVAL_HZ;
-    let mut t_eval = eval_start;
+    let mut t_eval = schedule.eval_start;
     let mut last_progress = t0;
-    for &(t, ev) in events
-        .iter()
-        .chain(std::iter::once(&(f64::INFINITY, Event::Range(usize::MAX))))
-    {
-        // Evaluation instants before this event read the state of the last correction.
+    let end = Step {
+        t: f64::INFINITY,
+        kind: StepKind::Height {
+            i: usize::MAX,
+            z: Interval::EMPTY,
+            value: 0.0,
+        },
+    };
+    for &Step { t, kind } in schedule.steps.iter().chain(std::iter::once(&end)) {
+        // Evaluation instants before this step read the state of the last correction.
         while t_eval <= t.min(t_end) {
             for (i, tr) in tracks.iter_mut().enumerate() {
                 let Some(truth) = truth::pose_at(&run.truth[i], t_eval, MAX_TRUTH_GAP) else {
@@ -305,7 +281,7 @@ pub fn replay_run(
                     ekf_cov,
                 });
             }
-            t_eval = ((t_eval * EVAL_HZ).round() + 1.0) / EVAL_HZ;
+            t_eval = Schedule::next_eval(t_eval);
         }
         if !t.is_finite() {
             break;
@@ -316,13 +292,8 @@ pub fn replay_run(
         }
         let started = Instant::now();
         let ekf_time;
-        match ev {
-            Event::Height(i, k) => {
-                let d = &run.drones[i];
-                let h = d.heights[k];
-                let z = Interval::point(h.range)
-                    - Interval::point(d.height_bias)
-                    - Interval::new(bounds.height.lo, bounds.height.hi);
+        let i = match kind {
+            StepKind::Height { i, z, value } => {
                 let s = trackers[i].correct(Measurement::Height { t, z }, opts.max_outliers);
                 tracks[i].assumption.record(&s);
                 nodes[i].push(node(&trackers[i], None, s.q));
@@ -330,77 +301,71 @@ pub fn replay_run(
                 ekf.predict(t);
                 ekf.update(
                     Observation::Height { i },
-                    h.range - d.height_bias,
+                    value,
                     bounds.height.mean,
                     bounds.height.std.powi(2),
                 );
                 ekf_time = e.elapsed().as_secs_f64();
-                let all = started.elapsed().as_secs_f64();
-                tracks[i].solve_seconds += all - ekf_time;
-                tracks[i].ekf_seconds += ekf_time;
+                i
             }
-            Event::Range(k) => {
-                let r = run.ranges[k];
-                let Some((i, li)) = tag_owner(run, r.from) else {
-                    continue;
-                };
-                if let Some(a) = anchor_position(run, r.to) {
-                    let rho = bounds.anchor.distance(r.range, lever_reach(li));
-                    let s = trackers[i].correct(
-                        Measurement::Range {
-                            t,
-                            centre: a.map(Interval::point),
-                            rho,
-                        },
-                        opts.max_outliers,
-                    );
-                    tracks[i].assumption.record(&s);
-                    nodes[i].push(node(&trackers[i], Some((RingEnd::Anchor(a), rho)), s.q));
-                    let e = Instant::now();
-                    ekf.predict(t);
-                    let var = bounds.anchor.std.powi(2) + norm(li).powi(2) / 3.0;
-                    ekf.update(
-                        Observation::Anchor { i, a },
-                        r.range,
-                        bounds.anchor.mean,
-                        var,
-                    );
-                    ekf_time = e.elapsed().as_secs_f64();
-                } else if let Some((j, lj)) = tag_owner(run, r.to) {
-                    if !opts.cooperation || i == j {
-                        continue;
-                    }
-                    let rho = bounds
-                        .inter
-                        .distance(r.range, lever_reach(li) + lever_reach(lj));
-                    // Each end is corrected with the other's box at this instant.
-                    let bj = trackers[j].predict(t);
-                    let s = trackers[i]
-                        .correct(Measurement::Range { t, centre: bj, rho }, opts.max_outliers);
-                    tracks[i].assumption.record(&s);
-                    let (ki, kj) = (nodes[i].len(), nodes[j].len());
-                    let ring = Some((RingEnd::Drone { j, k: kj }, rho));
-                    nodes[i].push(node(&trackers[i], ring, s.q));
-                    let bi = trackers[i].predict(t);
-                    let s = trackers[j]
-                        .correct(Measurement::Range { t, centre: bi, rho }, opts.max_outliers);
-                    tracks[j].assumption.record(&s);
-                    let ring = Some((RingEnd::Drone { j: i, k: ki }, rho));
-                    nodes[j].push(node(&trackers[j], ring, s.q));
-                    let e = Instant::now();
-                    ekf.predict(t);
-                    let var =
-                        bounds.inter.std.powi(2) + (norm(li).powi(2) + norm(lj).powi(2)) / 3.0;
-                    ekf.update(Observation::Inter { i, j }, r.range, bounds.inter.mean, var);
-                    ekf_time = e.elapsed().as_secs_f64();
-                } else {
-                    continue;
-                }
-                let all = started.elapsed().as_secs_f64();
-                tracks[i].solve_seconds += all - ekf_time;
-                tracks[i].ekf_seconds += ekf_time;
+            StepKind::Anchor {
+                i,
+                a,
+                rho,
+                range,
+                lever,
+            } => {
+                let s = trackers[i].correct(
+                    Measurement::Range {
+                        t,
+                        centre: a.map(Interval::point),
+                        rho,
+                    },
+                    opts.max_outliers,
+                );
+                tracks[i].assumption.record(&s);
+                nodes[i].push(node(&trackers[i], Some((RingEnd::Anchor(a), rho)), s.q));
+                let e = Instant::now();
+                ekf.predict(t);
+                let var = bounds.anchor.std.powi(2) + norm(lever).powi(2) / 3.0;
+                ekf.update(Observation::Anchor { i, a }, range, bounds.anchor.mean, var);
+                ekf_time = e.elapsed().as_secs_f64();
+                i
             }
-        }
+            StepKind::Inter {
+                i,
+                j,
+                rho,
+                range,
+                li,
+                lj,
+            } => {
+                // Each end is corrected with the other's box at this instant.
+                let bj = trackers[j].predict(t);
+                let s = trackers[i]
+                    .correct(Measurement::Range { t, centre: bj, rho }, opts.max_outliers);
+                tracks[i].assumption.record(&s);
+                let (ki, kj) = (nodes[i].len(), nodes[j].len());
+                let ring = Some((RingEnd::Drone { j, k: kj }, rho));
+                nodes[i].push(node(&trackers[i], ring, s.q));
+                let bi = trackers[i].predict(t);
+                let s = trackers[j]
+                    .correct(Measurement::Range { t, centre: bi, rho }, opts.max_outliers);
+                tracks[j].assumption.record(&s);
+                let ring = Some((RingEnd::Drone { j: i, k: ki }, rho));
+                nodes[j].push(node(&trackers[j], ring, s.q));
+                let e = Instant::now();
+                ekf.predict(t);
+                let var =
+                    bounds.inter.std.powi(2) + (norm(li).powi(2) + norm(lj).powi(2)) / 3.0;
+                ekf.update(Observation::Inter { i, j }, range, bounds.inter.mean, var);
+                ekf_time = e.elapsed().as_secs_f64();
+                i
+            }
+        };
+        let all = started.elapsed().as_secs_f64();
+        tracks[i].solve_seconds += all - ekf_time;
+        tracks[i].ekf_seconds += ekf_time;
     }
     if let Some(lag) = opts.lag {
         smooth_tracks(&mut tracks, &nodes, &params, lag, opts.cooperation);
