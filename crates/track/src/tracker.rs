@@ -111,11 +111,23 @@ impl Tracker {
 
     /// The box at `t ≥` the last correction: grown by the speed bound, within the prior.
     pub fn predict(&self, t: f64) -> [Interval; 3] {
-        let g = self.opts.speed.grow(&self.state, self.t, t.max(self.t));
+        Self::predict_from(&self.opts, &self.state, self.t, t)
+    }
+
+    /// The box at `t` of a body whose box was `state` at `t_state` (another tracker's, as a
+    /// neighbour sent it): grown by the speed bound from `t_state` to `t` (not before
+    /// `t_state`), within the prior. The same as that tracker's [`Tracker::predict`].
+    pub fn predict_from(
+        opts: &TrackerOptions,
+        state: &[Interval; 3],
+        t_state: f64,
+        t: f64,
+    ) -> [Interval; 3] {
+        let g = opts.speed.grow(state, t_state, t.max(t_state));
         [
-            g[0] & self.opts.prior[0],
-            g[1] & self.opts.prior[1],
-            g[2] & self.opts.prior[2],
+            g[0] & opts.prior[0],
+            g[1] & opts.prior[1],
+            g[2] & opts.prior[2],
         ]
     }
 

@@ -10,6 +10,7 @@
 
 pub mod bounds;
 pub mod config;
+pub mod drone;
 pub mod ekf;
 pub mod load;
 pub mod schedule;
@@ -22,8 +23,8 @@ use crate::{
 use bounds::{Bounds, MAX_TRUTH_GAP};
 use ekf::{Ekf, EkfParams, Observation};
 use load::Run;
-use setloc_interval::Interval;
 use schedule::{Schedule, Step, StepKind};
+use setloc_interval::Interval;
 use setloc_track::{Measurement, Tracker, TrackerOptions};
 use smoother::{Node, RingEnd, Smoother};
 use std::path::Path;
@@ -356,8 +357,7 @@ pub fn replay_run(
                 nodes[j].push(node(&trackers[j], ring, s.q));
                 let e = Instant::now();
                 ekf.predict(t);
-                let var =
-                    bounds.inter.std.powi(2) + (norm(li).powi(2) + norm(lj).powi(2)) / 3.0;
+                let var = bounds.inter.std.powi(2) + (norm(li).powi(2) + norm(lj).powi(2)) / 3.0;
                 ekf.update(Observation::Inter { i, j }, range, bounds.inter.mean, var);
                 ekf_time = e.elapsed().as_secs_f64();
                 i
