@@ -132,7 +132,18 @@ pub fn run_fleet(o: &FleetOptions) -> Result<FleetRun> {
     }
     let start = Instant::now();
     let parts = match o.transport {
-        FleetTransport::Zenoh => over_zenoh(o, &ids)?,
+        FleetTransport::Zenoh => over_zenoh(o, &ids, |p, id| {
+            let part = read_part(p, id)?;
+            let want = o.net.protocol.name();
+            if part.protocol != want {
+                bail!(
+                    "node {id}: {}: protocol {:?}, the fleet runs {want:?}",
+                    p.display(),
+                    part.protocol
+                );
+            }
+            Ok(part)
+        })?,
         FleetTransport::Local if o.fail_node.is_some() => {
             bail!("--fail-node needs --transport zenoh")
         }
@@ -158,9 +169,13 @@ pub fn run_fleet(o: &FleetOptions) -> Result<FleetRun> {
     })
 }
 
-/// The drones' parts from `setloc node` processes over Zenoh; a drone whose node was told
-/// to fail has none.
-fn over_zenoh(o: &FleetOptions, ids: &[u32]) -> Result<Vec<NodePart>> {
+/// The drones' parts from `setloc node` processes over Zenoh, each read by `read`; a drone
+/// whose node was told to fail has none.
+pub(crate) fn over_zenoh<P>(
+    o: &FleetOptions,
+    ids: &[u32],
+    read: impl Fn(&Path, u32) -> Result<P>,
+) -> Result<Vec<P>> {
     let dir = TempDir(std::env::temp_dir().join(format!(
         "setloc-fleet-{}-{}",
         std::process::id(),
@@ -243,17 +258,7 @@ fn over_zenoh(o: &FleetOptions, ids: &[u32]) -> Result<Vec<NodePart>> {
         if o.fail_node.is_some_and(|f| f.0 == id) {
             continue;
         }
-        let p = dir.0.join(format!("{id}.json"));
-        let part = read_part(&p, id)?;
-        let want = o.net.protocol.name();
-        if part.protocol != want {
-            bail!(
-                "node {id}: {}: protocol {:?}, the fleet runs {want:?}",
-                p.display(),
-                part.protocol
-            );
-        }
-        parts.push(part);
+        parts.push(read(&dir.0.join(format!("{id}.json")), id)?);
     }
     Ok(parts)
 }

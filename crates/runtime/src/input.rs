@@ -13,6 +13,8 @@ pub enum Input {
     Scenario(PathBuf),
     /// A dataset file (setloc-dataset/1): every epoch in turn.
     Dataset(PathBuf),
+    /// A recording directory (MILUV): every measurement in time order, tracked over time.
+    Recording(PathBuf),
 }
 
 /// One epoch of the input: time (s), measurements, the offset a faulty drone adds to the
@@ -27,6 +29,10 @@ pub fn epochs_of(input: &Input) -> Result<Vec<EpochInput>> {
             let n = scn.drones.len();
             Ok(vec![(0.0, Arc::new(scn), vec![None; n])])
         }
+        Input::Recording(p) => bail!(
+            "{}: a recording is tracked over time, not read as epochs",
+            p.display()
+        ),
         Input::Dataset(p) => {
             let ds = Dataset::from_path(p)?;
             if ds.epochs.is_empty() {

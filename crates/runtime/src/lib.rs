@@ -14,12 +14,15 @@
 //! * [`own_view`], [`own_estimator`]: what one drone knows of an epoch, and its own solve.
 //! * [`NodePart`], [`NodeEpoch`], [`NetReport`]: a node's part of the result (its file).
 //! * [`FleetRun`]: the gathered parts, the result files and the summary of a fleet run.
+//! * [`run_recording_node`], [`run_recording_fleet`]: a recording tracked over time, one node
+//!   per drone, with the replay's boxes ([`TrackPart`]).
 
 mod fleet;
 mod input;
 mod net;
 mod node;
 mod part;
+mod recording;
 mod view;
 
 pub use fleet::{FleetOptions, FleetRun, FleetTransport, run_fleet};
@@ -27,4 +30,8 @@ pub use input::{EpochInput, Input, epochs_of};
 pub use net::NetOptions;
 pub use node::{KEY_ENV, NodeOptions, run_node};
 pub use part::{NetReport, NodeEpoch, NodePart, PART_SCHEMA, read_part};
+pub use recording::{
+    Recording, RecordingRun, TRACK_PART_SCHEMA, TrackPart, read_track_part, run_recording_fleet,
+    run_recording_node,
+};
 pub use view::{drone_result, own_estimator, own_view};

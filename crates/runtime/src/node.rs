@@ -90,8 +90,17 @@ impl Transport for ExitAfter<'_> {
     }
 }
 
-/// Runs one node to the end of its input and writes its part file (`o.out`).
-pub fn run_node(o: &NodeOptions) -> Result<NodePart> {
+/// Runs one node to the end of its input and writes its part file (`o.out`): epochs of a
+/// scenario or dataset, or a recording tracked over time ([`crate::run_recording_node`]).
+pub fn run_node(o: &NodeOptions) -> Result<()> {
+    if let Input::Recording(dir) = &o.input {
+        crate::recording::run_recording_node(o, dir)?;
+        return Ok(());
+    }
+    run_epochs(o).map(|_| ())
+}
+
+fn run_epochs(o: &NodeOptions) -> Result<NodePart> {
     let opts = &o.coop;
     let epochs = epochs_of(&o.input)?;
     let cfg = o.net.protocol(epochs[0].1.drones.len(), opts)?;

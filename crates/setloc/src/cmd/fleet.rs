@@ -5,10 +5,10 @@
 use super::node::{Input, NetArgs};
 use super::{Outcome, coop_options};
 use crate::cli::SolverArgs;
-use anyhow::{Context, Result};
+use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use setloc_model::DomainStatus;
-use setloc_runtime::{FleetOptions, FleetTransport, run_fleet};
+use setloc_runtime::{FleetOptions, FleetTransport, run_fleet, run_recording_fleet};
 use std::path::PathBuf;
 use std::time::Duration;
 
@@ -33,9 +33,13 @@ pub struct FleetArgs {
     #[arg(long, value_name = "F")]
     pub key_file: Option<PathBuf>,
     /// Result file: setloc-result/1 for a scenario, one per epoch (setloc-fleet-result/1)
-    /// for a dataset.
+    /// for a dataset (required with those).
     #[arg(long, value_name = "RESULT.json")]
-    pub out: PathBuf,
+    pub out: Option<PathBuf>,
+    /// With --recording: the output directory (summary.json and track.csv, as `setloc
+    /// replay` writes them) [default: fleet-out].
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: Option<PathBuf>,
     /// Also write every drone's per-epoch network report (messages, bytes, latency) here.
     #[arg(long, value_name = "FILE")]
     pub report: Option<PathBuf>,
@@ -98,14 +102,26 @@ impl FleetArgs {
 /// Runs `setloc fleet`.
 pub fn run(a: &FleetArgs) -> Result<Outcome> {
     let o = a.options()?;
+    if matches!(o.input, setloc_runtime::Input::Recording(_)) {
+        if a.out.is_some() {
+            bail!("--out: a recording writes a directory, use --out-dir DIR");
+        }
+        return recording(a, &o);
+    }
+    if a.out_dir.is_some() {
+        bail!("--out-dir: only with --recording (a scenario or dataset writes --out FILE)");
+    }
+    let Some(out) = &a.out else {
+        bail!("--out RESULT.json is required with --scenario or --dataset");
+    };
     let run = run_fleet(&o)?;
     let results = run.results();
-    run.write_result(&results, a.input.scenario.is_some(), &a.out)?;
+    run.write_result(&results, a.input.scenario.is_some(), out)?;
     if let Some(p) = &a.report {
         run.write_report(o.net.protocol.name(), p)?;
     }
     print!("{}", run.summary());
-    println!("wrote {}", a.out.display());
+    println!("wrote {}", out.display());
     let empty = results
         .iter()
         .any(|(_, r)| r.drones.iter().any(|d| d.status == DomainStatus::Empty));
@@ -114,4 +130,81 @@ pub fn run(a: &FleetArgs) -> Result<Outcome> {
     } else {
         Outcome::Solved
     })
+}
+
+/// `setloc fleet --recording DIR`: one tracking node per drone; the table of `setloc replay`
+/// (guaranteed columns), and how many boxes are the replay's.
+fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
+    if a.report.is_some() {
+        bail!("--report: not with --recording (the part files hold the counts)");
+    }
+    let run = run_recording_fleet(o)?;
+    let tracks = run.tracks();
+    let mut s = format!(
+        "fleet of {} tracking nodes on {} over Zenoh, {:.2} s wall\n",
+        run.parts.len(),
+        match &o.input {
+            setloc_runtime::Input::Recording(d) => d.display().to_string(),
+            _ => unreachable!(),
+        },
+        run.wall_seconds
+    );
+    s += "robot    instants  contain  width x  width y  corrections  q raised  msgs (resent)  silent\n";
+    for (p, t) in run.parts.iter().zip(&tracks) {
+        let r = setloc_replay::summary::robot_summary(t);
+        s += &format!(
+            "{:<8} {:>8} {:>7.2}% {:>8.3} {:>8.3} {:>12} {:>9} {:>8} ({:>3})  {}\n",
+            p.robot,
+            r.epochs,
+            100.0 * r.containment,
+            r.mean_width_x,
+            r.mean_width_y,
+            p.corrections,
+            p.failed,
+            p.published,
+            p.resent,
+            if p.silent.is_empty() {
+                "-".to_string()
+            } else {
+                format!("{:?}", p.silent)
+            }
+        );
+    }
+    match run.same_as_replay(o.coop.solve.max_outliers) {
+        Some((same, all)) => {
+            s += &format!(
+                "boxes identical to `setloc replay --max-outliers {}`: {same} of {all} instants\n",
+                match o.coop.solve.max_outliers {
+                    setloc_model::csp::MaxOutliers::Fixed(q) => q.to_string(),
+                    setloc_model::csp::MaxOutliers::Auto => "auto".into(),
+                }
+            )
+        }
+        None => s += "no comparison with the replay (more drones than its filter holds)\n",
+    }
+    print!("{s}");
+    let dir = a
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("fleet-out"));
+    std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
+    let replay = setloc_replay::Replay {
+        layout: setloc_replay::Layout::Miluv,
+        options: setloc_replay::ReplayOptions {
+            cooperation: o.coop.cooperate,
+            max_outliers: o.coop.solve.max_outliers,
+            lag: None,
+        },
+        recording_seconds: run.recording.schedule.t_end - run.recording.schedule.t0,
+        robots: tracks,
+        bounds: Vec::new(),
+        ekf_noise: Vec::new(),
+    };
+    let summary = setloc_replay::summary::summarize(&replay, run.wall_seconds);
+    let files = vec![
+        super::replay::write_summary(&dir, &summary)?,
+        super::replay::write_track_csv(&dir, &replay)?,
+    ];
+    super::eval::print_files(&files);
+    Ok(Outcome::Solved)
 }

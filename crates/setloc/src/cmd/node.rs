@@ -66,6 +66,10 @@ pub struct Input {
     /// Dataset file (setloc-dataset/1): every epoch in turn.
     #[arg(long, value_name = "FILE")]
     pub dataset: Option<PathBuf>,
+    /// Recording directory (a MILUV run: ifo00N/ beside config/): every measurement in time
+    /// order, each drone tracked over time (node K is the K-th drone, ifo00K).
+    #[arg(long, value_name = "DIR")]
+    pub recording: Option<PathBuf>,
 }
 
 /// Protocol timing and fault injection, shared by `node` and `fleet`.
@@ -128,10 +132,11 @@ impl NetArgs {
 impl Input {
     /// The input file the flags name (exactly one of `--scenario`, `--dataset`).
     pub fn file(&self) -> Result<setloc_runtime::Input> {
-        match (&self.scenario, &self.dataset) {
-            (Some(s), None) => Ok(setloc_runtime::Input::Scenario(s.clone())),
-            (None, Some(d)) => Ok(setloc_runtime::Input::Dataset(d.clone())),
-            _ => bail!("an input is required: --scenario FILE or --dataset FILE"),
+        match (&self.scenario, &self.dataset, &self.recording) {
+            (Some(s), None, None) => Ok(setloc_runtime::Input::Scenario(s.clone())),
+            (None, Some(d), None) => Ok(setloc_runtime::Input::Dataset(d.clone())),
+            (None, None, Some(r)) => Ok(setloc_runtime::Input::Recording(r.clone())),
+            _ => bail!("an input is required: --scenario FILE, --dataset FILE or --recording DIR"),
         }
     }
 }

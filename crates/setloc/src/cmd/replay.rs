@@ -111,7 +111,7 @@ pub fn table_text(s: &Summary) -> String {
     out
 }
 
-fn write_summary(dir: &Path, s: &Summary) -> Result<PathBuf> {
+pub(crate) fn write_summary(dir: &Path, s: &Summary) -> Result<PathBuf> {
     let path = dir.join("summary.json");
     let text = serde_json::to_string_pretty(s).context("encoding summary.json")?;
     std::fs::write(&path, text + "\n").with_context(|| format!("writing {}", path.display()))?;
@@ -119,7 +119,7 @@ fn write_summary(dir: &Path, s: &Summary) -> Result<PathBuf> {
 }
 
 /// One row per robot and evaluation instant: the box, the truth, the EKF.
-fn write_track_csv(dir: &Path, replay: &Replay) -> Result<PathBuf> {
+pub(crate) fn write_track_csv(dir: &Path, replay: &Replay) -> Result<PathBuf> {
     let path = dir.join("track.csv");
     let mut text = String::from(
         "robot,t,x_lo,x_hi,y_lo,y_hi,truth_x,truth_y,ekf_x,ekf_y,ekf_var_x,ekf_cov_xy,ekf_var_y,contained\n",

@@ -1,0 +1,393 @@
+//! A node and a fleet on a recording (the MILUV layout): each drone tracks itself over time
+//! with the core's tracker on its own measurements, and takes its neighbours' boxes from the
+//! network as they come, each tagged with the step it holds after
+//! ([`setloc_replay::miluv::drone`]), so that the fleet's boxes are the replay's, bit for bit.
+//!
+//! Nodes are numbered from 1 in the run's drone order (`ifo001` is node 1). A neighbour silent
+//! for the node's `silence` while its box is needed is given up: its box is then taken as the
+//! flight volume (which always holds), so the node goes on, sound but wider, and says so.
+
+use crate::node::{KEY_ENV, NodeOptions};
+use anyhow::{Context, Result, bail};
+use serde::{Deserialize, Serialize};
+use setloc_coop::{PositionMsg, Transport};
+use setloc_interval::Interval;
+use setloc_replay::miluv::bounds::Bounds;
+use setloc_replay::miluv::drone::{DroneRun, Inbox, StateMsg, Wait};
+use setloc_replay::miluv::load::Run;
+use setloc_replay::miluv::schedule::Schedule;
+use setloc_track::CorrectionStats;
+use setloc_wire::{FleetId, FleetKey};
+use setloc_zenoh::{PeerConfig, ZenohTransport};
+use std::collections::{HashMap, HashSet};
+use std::path::Path;
+use std::time::{Duration, Instant};
+
+/// The `schema` of a tracking node's part file.
+pub const TRACK_PART_SCHEMA: &str = "setloc-track-part/1";
+
+/// A tracking node's part: its box at every evaluation instant.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct TrackPart {
+    /// Always [`TRACK_PART_SCHEMA`].
+    pub schema: String,
+    /// Node id (the drone's index in the run plus one).
+    pub id: u32,
+    /// The drone's name in the recording.
+    pub robot: String,
+    /// `(t, [x_lo, x_hi], [y_lo, y_hi])` at every evaluation instant.
+    pub points: Vec<(f64, [f64; 2], [f64; 2])>,
+    /// Corrections made, and how often their assumption failed.
+    pub corrections: usize,
+    /// See `corrections`.
+    pub failed: usize,
+    /// Neighbours given up as silent (their box then taken as the flight volume).
+    pub silent: Vec<u32>,
+    /// Box messages published and re-published.
+    pub published: u64,
+    /// See `published`.
+    pub resent: u64,
+    /// Wall time of the node's tracking (s).
+    pub seconds: f64,
+}
+
+/// A loaded recording and its schedule, as every node and the launcher build it.
+pub struct Recording {
+    /// The run.
+    pub run: Run,
+    /// Its bounds (calibration segment).
+    pub bounds: Bounds,
+    /// Its steps.
+    pub schedule: Schedule,
+}
+
+impl Recording {
+    /// Loads the MILUV run in `dir`; inter-drone ranges only with `cooperation`.
+    pub fn load(dir: &Path, cooperation: bool) -> Result<Recording> {
+        if setloc_replay::detect(dir) != Some(setloc_replay::Layout::Miluv) {
+            bail!(
+                "{}: a fleet runs MILUV recordings (ifo00N/ beside config/) only so far",
+                dir.display()
+            );
+        }
+        let run = Run::read(dir)?;
+        let bounds = Bounds::from_calibration(&run)
+            .map_err(|m| anyhow::anyhow!("{}: {m}", dir.display()))?;
+        let schedule = Schedule::of(&run, &bounds, cooperation);
+        Ok(Recording {
+            run,
+            bounds,
+            schedule,
+        })
+    }
+
+    /// The node ids, one per drone.
+    pub fn ids(&self) -> Vec<u32> {
+        (1..=self.run.drones.len() as u32).collect()
+    }
+}
+
+/// What the node has heard.
+struct Mailbox {
+    states: HashMap<(usize, u32), (f64, [Interval; 3])>,
+    latest: HashMap<usize, u32>,
+    done: HashSet<usize>,
+    silent: HashSet<usize>,
+    prior: (f64, [Interval; 3]),
+}
+
+impl Inbox for Mailbox {
+    fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])> {
+        if self.silent.contains(&drone) {
+            return Some(self.prior);
+        }
+        self.states.get(&(drone, round)).copied()
+    }
+
+    fn passed(&self, drone: usize, round: u32) -> bool {
+        self.silent.contains(&drone) || self.latest.get(&drone).is_some_and(|&r| r >= round)
+    }
+}
+
+fn msg(id: u32, m: &StateMsg, done: bool) -> PositionMsg {
+    PositionMsg {
+        from: id,
+        time: m.t,
+        round: m.round,
+        pos: m.state,
+        changed: false,
+        last_change: 0,
+        latest_change: 0,
+        done,
+    }
+}
+
+/// Runs node `o.id` on the recording `dir` and writes its part file.
+pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
+    let rec = Recording::load(dir, o.coop.cooperate)?;
+    let n = rec.run.drones.len();
+    if o.id == 0 || o.id as usize > n {
+        bail!(
+            "--id {}: {} has drones 1 to {n} ({})",
+            o.id,
+            dir.display(),
+            rec.run
+                .drones
+                .iter()
+                .map(|d| d.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let me = o.id as usize - 1;
+    let fleet = FleetId::new(&o.fleet).with_context(|| format!("--fleet {:?}", o.fleet))?;
+    let key = match &o.key_file {
+        Some(f) => FleetKey::from_file(f)?,
+        None => FleetKey::from_env(KEY_ENV)?,
+    };
+    if o.stdin_lifeline {
+        std::thread::spawn(|| {
+            let _ = std::io::copy(&mut std::io::stdin(), &mut std::io::sink());
+            std::process::exit(4);
+        });
+    }
+    let mut drone = DroneRun::new(&rec.schedule, me, o.coop.solve.max_outliers);
+    let nbrs = drone.neighbours();
+    let hear: Vec<u32> = nbrs.iter().map(|&d| d as u32 + 1).collect();
+    let peer = PeerConfig {
+        listen: vec![o.listen.clone()],
+        connect: o.connect.clone(),
+        gossip: false,
+        ..Default::default()
+    };
+    let mut link = ZenohTransport::open(&peer, fleet, o.id, key, Some(&hear))?;
+    let mut mail = Mailbox {
+        states: HashMap::new(),
+        latest: HashMap::new(),
+        done: HashSet::new(),
+        silent: HashSet::new(),
+        prior: (rec.schedule.t0, rec.schedule.params.prior),
+    };
+    let start = Instant::now();
+    let (mut published, mut resent) = (0u64, 0u64);
+    let mut out = Vec::new();
+    let mut inbox = Vec::new();
+    let mut heard_at: HashMap<usize, Instant> = nbrs.iter().map(|&d| (d, start)).collect();
+    let resend_min = Duration::from_millis(2);
+    let resend_max = Duration::from_millis(32);
+    let (mut resend, mut last_send) = (resend_min, start);
+    let mut finished_at: Option<Instant> = None;
+    loop {
+        inbox.clear();
+        link.drain(&mut inbox);
+        let now = Instant::now();
+        for m in &inbox {
+            let Some(d) = (m.from as usize)
+                .checked_sub(1)
+                .filter(|d| nbrs.contains(d))
+            else {
+                continue;
+            };
+            heard_at.insert(d, now);
+            mail.states.insert((d, m.round), (m.time, m.pos));
+            let l = mail.latest.entry(d).or_insert(0);
+            *l = (*l).max(m.round);
+            if m.done {
+                mail.done.insert(d);
+            }
+        }
+        out.clear();
+        let w = drone.poll(&mail, &mut out);
+        let finished = w == Wait::Finished;
+        for m in &out {
+            link.publish(&msg(o.id, m, false));
+            published += 1;
+        }
+        if !out.is_empty() {
+            resend = resend_min;
+            last_send = now;
+        }
+        if finished && finished_at.is_none() {
+            finished_at = Some(now);
+            link.publish(&msg(o.id, &drone.latest(), true));
+            published += 1;
+            last_send = now;
+        }
+        // A neighbour needed and silent too long is given up (its box: the flight volume).
+        if let Wait::State { drone: d, .. } | Wait::Passed { drone: d, .. } = w
+            && heard_at.get(&d).is_some_and(|h| now - *h > o.net.silence)
+            && mail.silent.insert(d)
+        {
+            eprintln!(
+                "node {}: neighbour {} silent for {:?}: its box is the flight volume from now on",
+                o.id,
+                d + 1,
+                o.net.silence
+            );
+            continue;
+        }
+        if let Some(f) = finished_at {
+            let all_done = nbrs
+                .iter()
+                .all(|d| mail.done.contains(d) || mail.silent.contains(d));
+            let linger = Duration::from_millis(50);
+            if (all_done && now - f > linger) || now - f > o.net.silence {
+                break;
+            }
+        }
+        if out.is_empty() {
+            if now - last_send >= resend {
+                link.publish(&msg(o.id, &drone.latest(), finished));
+                resent += 1;
+                last_send = now;
+                resend = (resend * 2).min(resend_max);
+            }
+            std::thread::sleep(Duration::from_micros(200));
+        }
+    }
+    let stats: CorrectionStats = drone.stats();
+    let mut silent: Vec<u32> = mail.silent.iter().map(|&d| d as u32 + 1).collect();
+    silent.sort_unstable();
+    let part = TrackPart {
+        schema: TRACK_PART_SCHEMA.into(),
+        id: o.id,
+        robot: rec.run.drones[me].name.clone(),
+        points: drone
+            .points()
+            .iter()
+            .map(|(t, b)| (*t, [b[0].inf(), b[0].sup()], [b[1].inf(), b[1].sup()]))
+            .collect(),
+        corrections: stats.corrections,
+        failed: stats.failed,
+        silent,
+        published,
+        resent,
+        seconds: start.elapsed().as_secs_f64(),
+    };
+    let json = serde_json::to_string(&part).context("encoding the part file")?;
+    std::fs::write(&o.out, json).with_context(|| format!("writing {}", o.out.display()))?;
+    Ok(part)
+}
+
+/// Reads the part file of node `id`.
+pub fn read_track_part(p: &Path, id: u32) -> Result<TrackPart> {
+    let text = std::fs::read_to_string(p)
+        .with_context(|| format!("node {id}: reading {}", p.display()))?;
+    let part: TrackPart = serde_json::from_str(&text)
+        .with_context(|| format!("node {id}: {} is no tracking part file", p.display()))?;
+    if part.schema != TRACK_PART_SCHEMA || part.id != id {
+        bail!(
+            "node {id}: {}: schema {:?}, id {}",
+            p.display(),
+            part.schema,
+            part.id
+        );
+    }
+    Ok(part)
+}
+
+/// What a fleet on a recording gathered.
+pub struct RecordingRun {
+    /// The recording.
+    pub recording: Recording,
+    /// One part per node that finished, in id order.
+    pub parts: Vec<TrackPart>,
+    /// Wall time of the run (s).
+    pub wall_seconds: f64,
+}
+
+/// Runs one node process per drone of the recording `o.input` over Zenoh on 127.0.0.1.
+pub fn run_recording_fleet(o: &crate::FleetOptions) -> Result<RecordingRun> {
+    let crate::Input::Recording(dir) = &o.input else {
+        bail!("run_recording_fleet: the input is no recording");
+    };
+    if o.transport != crate::FleetTransport::Zenoh {
+        bail!("--transport local: a recording runs as node processes over zenoh only");
+    }
+    let recording = Recording::load(dir, o.coop.cooperate)?;
+    let ids = recording.ids();
+    if let Some((id, _)) = o.fail_node {
+        bail!("--fail-node {id}: not on a recording");
+    }
+    let start = Instant::now();
+    let parts = crate::fleet::over_zenoh(o, &ids, read_track_part)?;
+    Ok(RecordingRun {
+        recording,
+        parts,
+        wall_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
+impl RecordingRun {
+    /// Each node's track at the instants where the truth is known (evaluation only), as the
+    /// replay reports it; no filter runs beside a node (the EKF fields are NaN).
+    pub fn tracks(&self) -> Vec<setloc_replay::RobotTrack> {
+        use setloc_replay::miluv::bounds::MAX_TRUTH_GAP;
+        use setloc_replay::miluv::truth::pose_at;
+        self.parts
+            .iter()
+            .map(|p| {
+                let i = p.id as usize - 1;
+                let points = p
+                    .points
+                    .iter()
+                    .filter_map(|&(t, x, y)| {
+                        let truth = pose_at(&self.recording.run.truth[i], t, MAX_TRUTH_GAP)?;
+                        Some(setloc_replay::TrackPoint {
+                            t,
+                            position: [Interval::new(x[0], x[1]), Interval::new(y[0], y[1])],
+                            truth: [truth.p[0], truth.p[1]],
+                            ekf_mean: [f64::NAN; 2],
+                            ekf_cov: [[f64::NAN; 2]; 2],
+                        })
+                    })
+                    .collect();
+                setloc_replay::RobotTrack {
+                    robot: p.robot.clone(),
+                    points,
+                    solve_seconds: p.seconds,
+                    ekf_seconds: 0.0,
+                    assumption: CorrectionStats {
+                        corrections: p.corrections,
+                        failed: p.failed,
+                        ..Default::default()
+                    },
+                }
+            })
+            .collect()
+    }
+
+    /// Against the replay of the same recording in this process (with `q`): instants whose
+    /// box is the replay's bit for bit, and instants in all (`None`: a run the replay's filter
+    /// cannot hold).
+    pub fn same_as_replay(&self, q: setloc_model::csp::MaxOutliers) -> Option<(usize, usize)> {
+        if self.recording.run.drones.len() > setloc_replay::miluv::ekf::MAX_DRONES {
+            return None;
+        }
+        let opts = setloc_replay::ReplayOptions {
+            cooperation: true,
+            max_outliers: q,
+            lag: None,
+        };
+        let r = &self.recording;
+        let replay = setloc_replay::miluv::replay_run(&r.run, &r.bounds, &opts, &mut |_, _| {});
+        let bits = |i: Interval| (i.inf().to_bits(), i.sup().to_bits());
+        let (mut same, mut all) = (0, 0);
+        for (track, robot) in self.tracks().iter().zip(&replay.robots) {
+            let theirs: HashMap<u64, [Interval; 2]> = robot
+                .points
+                .iter()
+                .map(|p| (p.t.to_bits(), p.position))
+                .collect();
+            for p in &track.points {
+                all += 1;
+                if theirs.get(&p.t.to_bits()).is_some_and(|b| {
+                    bits(b[0]) == bits(p.position[0]) && bits(b[1]) == bits(p.position[1])
+                }) {
+                    same += 1;
+                }
+            }
+        }
+        Some((same, all))
+    }
+}
