@@ -6,10 +6,11 @@ use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::ReplayOptions;
 use setloc_replay::miluv::bounds::Bounds;
-use setloc_replay::miluv::drone::{DroneRun, Inbox, StateMsg, Wait};
+use setloc_replay::miluv::drone::DroneRun;
 use setloc_replay::miluv::load::Run;
 use setloc_replay::miluv::replay_run;
 use setloc_replay::miluv::schedule::Schedule;
+use setloc_track::{Inbox, StateMsg, Wait};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 

@@ -19,15 +19,20 @@
 //!   assumption failed (the requested `q` emptied the set, so it was raised, or the
 //!   correction skipped), counted per track: the one statistics type of every tracker.
 //!
+//! * [`StateMsg`], [`Inbox`], [`Wait`]: boxes exchanged between trackers, tagged with the
+//!   step they hold after, and what a tracker fed by messages waits for.
+//!
 //! Nothing here knows a dataset layout: adapters turn a recording's rows into
 //! [`Measurement`]s.
 
 mod bound;
+mod exchange;
 mod motion;
 mod stats;
 mod tracker;
 
 pub use bound::{ErrorBound, lever_reach};
+pub use exchange::{Inbox, StateMsg, Wait};
 pub use motion::SpeedBound;
 pub use stats::{Correction, CorrectionStats};
 pub use tracker::{Measurement, Tracker, TrackerOptions};

@@ -15,49 +15,7 @@
 use super::schedule::{Schedule, StepKind};
 use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
-use setloc_track::{CorrectionStats, Measurement, Tracker};
-
-/// A drone's box after its step `round − 1`, at `t` (its tracker's time).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StateMsg {
-    /// The drone's index in the run.
-    pub drone: usize,
-    /// Its step plus one.
-    pub round: u32,
-    /// Time of its box (s).
-    pub t: f64,
-    /// The box `(x, y, z)`.
-    pub state: [Interval; 3],
-}
-
-/// What has arrived from the neighbours.
-pub trait Inbox {
-    /// Drone `drone`'s box of exactly `round`, with its time, if received.
-    fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])>;
-    /// Whether drone `drone` has published a round at least `round`.
-    fn passed(&self, drone: usize, round: u32) -> bool;
-}
-
-/// Why [`DroneRun::poll`] stopped.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Wait {
-    /// For drone `drone`'s box of round `round`.
-    State {
-        /// The drone.
-        drone: usize,
-        /// The round.
-        round: u32,
-    },
-    /// For drone `drone` to pass round `round`.
-    Passed {
-        /// The drone.
-        drone: usize,
-        /// The round.
-        round: u32,
-    },
-    /// Every step is done.
-    Finished,
-}
+use setloc_track::{CorrectionStats, Inbox, Measurement, StateMsg, Tracker, Wait};
 
 /// One drone's progress through the schedule.
 #[derive(Debug)]

@@ -97,6 +97,46 @@ fn instants(end: f64) -> Vec<f64> {
     (1..=n).map(|k| k as f64 * EVAL_PERIOD).collect()
 }
 
+/// A loaded recording, its bounds (calibration segment) and its evaluation instants: what
+/// the replay and every node of a fleet start from.
+pub struct Prepared {
+    /// The recording.
+    pub rec: load::Recording,
+    /// Its bounds.
+    pub bounds: Bounds,
+    /// The evaluation instants.
+    pub eval: Vec<f64>,
+    /// The end of the replayed part: the truth's and every odometry's (s).
+    pub end: f64,
+}
+
+/// Loads and calibrates the recording in `dir`.
+pub fn prepare(dir: &Path) -> Result<Prepared, ReplayError> {
+    let rec = load::load(dir)?;
+    let bounds = calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END)
+        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
+    let end = rec.truth.end().min(
+        rec.sensors
+            .robots
+            .iter()
+            .filter_map(|r| r.odometry.last().map(|o| o.t))
+            .fold(f64::INFINITY, f64::min),
+    );
+    if end <= CALIBRATION_END {
+        return Err(ReplayError::Solve(format!(
+            "{}: the recording lasts {end:.1} s, not longer than the {CALIBRATION_END} s calibration segment",
+            dir.display()
+        )));
+    }
+    let eval = instants(end);
+    Ok(Prepared {
+        rec,
+        bounds,
+        eval,
+        end,
+    })
+}
+
 /// Replays the recording in `dir`.
 pub fn replay(
     dir: &Path,
@@ -123,23 +163,12 @@ pub fn run_with(
     cfg: TrackerConfig,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<MrClamRun, ReplayError> {
-    let rec = load::load(dir)?;
-    let bounds = calibrate::calibrate(&rec.sensors, &rec.truth, CALIBRATION_END)
-        .map_err(|e| ReplayError::Solve(format!("{}: {e}", dir.display())))?;
-    let end = rec.truth.end().min(
-        rec.sensors
-            .robots
-            .iter()
-            .filter_map(|r| r.odometry.last().map(|o| o.t))
-            .fold(f64::INFINITY, f64::min),
-    );
-    if end <= CALIBRATION_END {
-        return Err(ReplayError::Solve(format!(
-            "{}: the recording lasts {end:.1} s, not longer than the {CALIBRATION_END} s calibration segment",
-            dir.display()
-        )));
-    }
-    let eval = instants(end);
+    let Prepared {
+        rec,
+        bounds,
+        eval,
+        end,
+    } = prepare(dir)?;
     let tracked = tracker::track(&rec.sensors, &bounds, &cfg, &eval, progress);
     // The EKF starts from the tracker's first single box (or, if the sectors never merged,
     // its initial box at t = 0): never from the truth.

@@ -28,7 +28,7 @@ use super::load::{Odometry, Sensors, Target};
 use super::model::{POSE, Slot, StepMotion, Window, piece};
 use super::spans::CommandIntegral;
 use setloc_interval::Interval;
-use setloc_track::{Correction, CorrectionStats};
+use setloc_track::{Correction, CorrectionStats, Inbox, StateMsg, Wait};
 use std::time::Instant;
 
 /// The longest propagation step (s): a long gap between commands is cut into steps this
@@ -546,5 +546,236 @@ pub fn track(
         stats: robots.iter().map(|r| r.stats).collect(),
         converged: robots.iter().map(|r| r.converged).collect(),
         start: start_hull,
+    }
+}
+
+/// The surveyed landmarks as boxes (± [`SURVEY_SIGMAS`] standard deviations).
+fn landmark_boxes(sensors: &Sensors) -> Vec<[Interval; 2]> {
+    sensors
+        .landmarks
+        .iter()
+        .map(|l| {
+            let at = |d: usize| {
+                Interval::point(l.position[d])
+                    + Interval::point(SURVEY_SIGMAS) * Interval::new(-l.std[d], l.std[d])
+            };
+            [at(0), at(1)]
+        })
+        .collect()
+}
+
+/// Where a robot-to-robot step is for one of its two robots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Await {
+    /// Ready for the next step.
+    No,
+    /// The observer: for the observed robot to have taken the pushed box.
+    Ack,
+    /// The observed: for the observer's pushed box.
+    Pushed,
+}
+
+/// One robot of the recording on its own, as a node of a fleet runs it: the same steps,
+/// propagations and corrections as [`track`] (so the same boxes, bit for bit), with the other
+/// robots' boxes taken from messages. A robot-to-robot measurement `k` (robot `r` sees `j`)
+/// costs two messages: `j` sends its box propagated to that instant (round `2k + 1`), `r`
+/// corrects with it and sends where its own box and the measurement put `j` (round
+/// `2k + 2`), `j` corrects with that and answers (round `2k + 2`), which lets `r` go on. A
+/// robot's latest message is thus always the one another still needs (see
+/// [`setloc_track::Inbox`]).
+pub struct RobotRun<'a> {
+    robot: Robot<'a>,
+    me: usize,
+    sensors: &'a Sensors,
+    bounds: &'a Bounds,
+    targets: Vec<[Interval; 2]>,
+    /// The global events this robot takes part in: (index, t, observer, measurement).
+    steps: Vec<(usize, f64, usize, usize)>,
+    pos: usize,
+    waiting: Await,
+    eval: &'a [f64],
+    next_eval: usize,
+    snapshots: Vec<Snapshot>,
+    latest: StateMsg,
+}
+
+impl<'a> RobotRun<'a> {
+    /// Robot `me` of `sensors`, evaluated at the instants `eval` (increasing).
+    pub fn new(
+        sensors: &'a Sensors,
+        bounds: &'a Bounds,
+        cfg: &TrackerConfig,
+        eval: &'a [f64],
+        me: usize,
+    ) -> Self {
+        let start = arena_sectors(sensors, cfg.arena_margin, cfg.sectors);
+        let robot = Robot::new(&sensors.robots[me].odometry, bounds, cfg, &start);
+        let end = eval.last().copied().unwrap_or(0.0);
+        let steps = sensors
+            .measurement_events()
+            .into_iter()
+            .take_while(|e| e.0 <= end)
+            .enumerate()
+            .filter(
+                |&(_, (_, r, i))| match sensors.robots[r].measurements[i].target {
+                    Target::Landmark(_) => r == me,
+                    Target::Robot(j) => cfg.cooperation && (r == me || j == me),
+                },
+            )
+            .map(|(k, (t, r, i))| (k, t, r, i))
+            .collect();
+        let latest = StateMsg {
+            drone: me,
+            round: 0,
+            t: 0.0,
+            state: [robot.pose[0], robot.pose[1], Interval::ZERO],
+        };
+        RobotRun {
+            robot,
+            me,
+            sensors,
+            bounds,
+            targets: landmark_boxes(sensors),
+            steps,
+            pos: 0,
+            waiting: Await::No,
+            eval,
+            next_eval: 0,
+            snapshots: Vec::with_capacity(eval.len()),
+            latest,
+        }
+    }
+
+    /// The robots this one exchanges boxes with (ascending).
+    pub fn neighbours(&self) -> Vec<usize> {
+        let mut n: Vec<usize> = self
+            .steps
+            .iter()
+            .filter_map(
+                |&(_, _, r, i)| match self.sensors.robots[r].measurements[i].target {
+                    Target::Robot(j) => Some(if r == self.me { j } else { r }),
+                    Target::Landmark(_) => None,
+                },
+            )
+            .collect();
+        n.sort_unstable();
+        n.dedup();
+        n
+    }
+
+    /// The box at every evaluation instant so far.
+    pub fn snapshots(&self) -> &[Snapshot] {
+        &self.snapshots
+    }
+
+    /// The corrections' statistics.
+    pub fn stats(&self) -> CorrectionStats {
+        self.robot.stats
+    }
+
+    /// When the heading sectors merged into one box, and that box.
+    pub fn converged(&self) -> Option<(f64, [Interval; POSE])> {
+        self.robot.converged
+    }
+
+    /// The latest message published (round 0 before the first).
+    pub fn latest(&self) -> StateMsg {
+        self.latest
+    }
+
+    fn snapshot_until(&mut self, t: f64) {
+        while self.next_eval < self.eval.len() && self.eval[self.next_eval] <= t {
+            let te = self.eval[self.next_eval];
+            self.robot.propagate(te);
+            self.snapshots.push(Snapshot {
+                t: te,
+                pose: self.robot.pose,
+            });
+            self.next_eval += 1;
+        }
+    }
+
+    fn publish(&mut self, round: u32, b: [Interval; 2], out: &mut Vec<StateMsg>) {
+        self.latest = StateMsg {
+            drone: self.me,
+            round,
+            t: self.robot.t,
+            state: [b[0], b[1], Interval::ZERO],
+        };
+        out.push(self.latest);
+    }
+
+    /// Goes as far as `inbox` allows, appending the messages to publish to `out`.
+    pub fn poll(&mut self, inbox: &dyn Inbox, out: &mut Vec<StateMsg>) -> Wait {
+        while let Some(&(k, t, r, i)) = self.steps.get(self.pos) {
+            let m = self.sensors.robots[r].measurements[i];
+            let (seen_round, pushed_round) = (2 * k as u32 + 1, 2 * k as u32 + 2);
+            match (m.target, self.waiting) {
+                (Target::Landmark(l), _) => {
+                    self.snapshot_until(t);
+                    self.robot.propagate(t);
+                    let range =
+                        true_value(m.range, &self.bounds.landmark_range) & Interval::POSITIVE;
+                    let bearing = true_value(m.bearing, &self.bounds.landmark_bearing);
+                    self.robot
+                        .correct(Slot::new(range, bearing, self.targets[l]));
+                }
+                (Target::Robot(j), Await::No) if r == self.me => {
+                    self.snapshot_until(t);
+                    let Some((_, b)) = inbox.state(j, seen_round) else {
+                        return Wait::State {
+                            drone: j,
+                            round: seen_round,
+                        };
+                    };
+                    let rob = &mut self.robot;
+                    rob.propagate(t);
+                    let range = true_value(m.range, &self.bounds.robot_range) & Interval::POSITIVE;
+                    let bearing = true_value(m.bearing, &self.bounds.robot_bearing);
+                    rob.correct(Slot::new(range, bearing, [b[0], b[1]]));
+                    let dir = rob.pose[2] + bearing;
+                    let pushed = [
+                        rob.pose[0] + range * dir.cos(),
+                        rob.pose[1] + range * dir.sin(),
+                    ];
+                    self.publish(pushed_round, pushed, out);
+                    self.waiting = Await::Ack;
+                    continue;
+                }
+                (Target::Robot(j), Await::Ack) => {
+                    if !inbox.passed(j, pushed_round) {
+                        return Wait::Passed {
+                            drone: j,
+                            round: pushed_round,
+                        };
+                    }
+                }
+                (Target::Robot(_), Await::No) => {
+                    // Seen by `r`: the box propagated to this instant, then the pushed one.
+                    self.snapshot_until(t);
+                    self.robot.propagate(t);
+                    let seen = [self.robot.pose[0], self.robot.pose[1]];
+                    self.publish(seen_round, seen, out);
+                    self.waiting = Await::Pushed;
+                    continue;
+                }
+                (Target::Robot(_), Await::Pushed) => {
+                    let Some((_, b)) = inbox.state(r, pushed_round) else {
+                        return Wait::State {
+                            drone: r,
+                            round: pushed_round,
+                        };
+                    };
+                    self.robot
+                        .correct(Slot::new(Interval::ZERO, Interval::ZERO, [b[0], b[1]]));
+                    let now = [self.robot.pose[0], self.robot.pose[1]];
+                    self.publish(pushed_round, now, out);
+                }
+            }
+            self.waiting = Await::No;
+            self.pos += 1;
+        }
+        self.snapshot_until(f64::INFINITY);
+        Wait::Finished
     }
 }
