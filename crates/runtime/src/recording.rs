@@ -1,21 +1,29 @@
-//! A node and a fleet on a recording (the MILUV layout): each drone tracks itself over time
-//! with the core's tracker on its own measurements, and takes its neighbours' boxes from the
-//! network as they come, each tagged with the step it holds after
-//! ([`setloc_replay::miluv::drone`]), so that the fleet's boxes are the replay's, bit for bit.
+//! A node and a fleet on a recording (MILUV or MR.CLAM): each robot tracks itself over time on
+//! its own measurements, and takes the others' boxes from the network as they come, each
+//! tagged with the step it holds after (`setloc_replay::miluv::drone::DroneRun`,
+//! `setloc_replay::mrclam::tracker::RobotRun`), so that the fleet's boxes are the replay's,
+//! bit for bit.
 //!
-//! Nodes are numbered from 1 in the run's drone order (`ifo001` is node 1). A neighbour silent
-//! for the node's `silence` while its box is needed is given up: its box is then taken as the
-//! flight volume (which always holds), so the node goes on, sound but wider, and says so.
+//! Nodes are numbered from 1 in the recording's robot order (`ifo001`, `robot1` are node 1).
+//! A neighbour silent for the node's `silence` while its box is needed is given up: its box
+//! is then taken as the volume every robot stays in (MILUV's flight volume, MR.CLAM's arena),
+//! which always holds, so the node goes on, sound but wider, and says so.
 
 use crate::node::{KEY_ENV, NodeOptions};
 use anyhow::{Context, Result, bail};
 use serde::{Deserialize, Serialize};
 use setloc_coop::{PositionMsg, Transport};
 use setloc_interval::Interval;
+use setloc_model::csp::MaxOutliers;
 use setloc_replay::miluv::bounds::Bounds;
 use setloc_replay::miluv::drone::DroneRun;
 use setloc_replay::miluv::load::Run;
 use setloc_replay::miluv::schedule::Schedule;
+use setloc_replay::mrclam::{
+    self,
+    tracker::{RobotRun, TrackerConfig, arena_sectors},
+};
+use setloc_replay::{Layout, ReplayOptions};
 use setloc_track::{CorrectionStats, Inbox, StateMsg, Wait};
 use setloc_wire::{FleetId, FleetKey};
 use setloc_zenoh::{PeerConfig, ZenohTransport};
@@ -51,39 +59,164 @@ pub struct TrackPart {
     pub seconds: f64,
 }
 
-/// A loaded recording and its schedule, as every node and the launcher build it.
-pub struct Recording {
-    /// The run.
-    pub run: Run,
-    /// Its bounds (calibration segment).
-    pub bounds: Bounds,
-    /// Its steps.
-    pub schedule: Schedule,
+/// A loaded recording, as every node and the launcher build it.
+pub enum Recording {
+    /// A MILUV run, its bounds and its schedule of steps.
+    Miluv {
+        /// The run.
+        run: Run,
+        /// Its bounds (calibration segment).
+        bounds: Bounds,
+        /// Its steps.
+        schedule: Schedule,
+    },
+    /// An MR.CLAM dataset, its bounds and evaluation instants, and the tracker's settings.
+    MrClam {
+        /// The recording, bounds and instants.
+        prepared: mrclam::Prepared,
+        /// The tracker's settings.
+        cfg: TrackerConfig,
+    },
+}
+
+/// One robot's run, either layout.
+enum Local<'a> {
+    Miluv(DroneRun<'a>),
+    MrClam(Box<RobotRun<'a>>),
+}
+
+impl Local<'_> {
+    fn poll(&mut self, inbox: &dyn Inbox, out: &mut Vec<StateMsg>) -> Wait {
+        match self {
+            Local::Miluv(d) => d.poll(inbox, out),
+            Local::MrClam(r) => r.poll(inbox, out),
+        }
+    }
+
+    fn latest(&self) -> StateMsg {
+        match self {
+            Local::Miluv(d) => d.latest(),
+            Local::MrClam(r) => r.latest(),
+        }
+    }
+
+    fn neighbours(&self) -> Vec<usize> {
+        match self {
+            Local::Miluv(d) => d.neighbours(),
+            Local::MrClam(r) => r.neighbours(),
+        }
+    }
+
+    fn stats(&self) -> CorrectionStats {
+        match self {
+            Local::Miluv(d) => d.stats(),
+            Local::MrClam(r) => r.stats(),
+        }
+    }
+
+    fn points(&self) -> Vec<(f64, [f64; 2], [f64; 2])> {
+        let row = |t: f64, x: Interval, y: Interval| (t, [x.inf(), x.sup()], [y.inf(), y.sup()]);
+        match self {
+            Local::Miluv(d) => d
+                .points()
+                .iter()
+                .map(|(t, b)| row(*t, b[0], b[1]))
+                .collect(),
+            Local::MrClam(r) => r
+                .snapshots()
+                .iter()
+                .map(|s| row(s.t, s.pose[0], s.pose[1]))
+                .collect(),
+        }
+    }
 }
 
 impl Recording {
-    /// Loads the MILUV run in `dir`; inter-drone ranges only with `cooperation`.
-    pub fn load(dir: &Path, cooperation: bool) -> Result<Recording> {
-        if setloc_replay::detect(dir) != Some(setloc_replay::Layout::Miluv) {
-            bail!(
-                "{}: a fleet runs MILUV recordings (ifo00N/ beside config/) only so far",
+    /// Loads the recording in `dir` (either layout); the robot-to-robot measurements only with
+    /// `cooperation`; `q` outliers per correction.
+    pub fn load(dir: &Path, cooperation: bool, q: MaxOutliers) -> Result<Recording> {
+        match setloc_replay::detect(dir) {
+            Some(Layout::Miluv) => {
+                let run = Run::read(dir)?;
+                let bounds = Bounds::from_calibration(&run)
+                    .map_err(|m| anyhow::anyhow!("{}: {m}", dir.display()))?;
+                let schedule = Schedule::of(&run, &bounds, cooperation);
+                Ok(Recording::Miluv {
+                    run,
+                    bounds,
+                    schedule,
+                })
+            }
+            Some(Layout::MrClam) => Ok(Recording::MrClam {
+                prepared: mrclam::prepare(dir)?,
+                cfg: mrclam::config(&ReplayOptions {
+                    cooperation,
+                    max_outliers: q,
+                    lag: None,
+                }),
+            }),
+            None => bail!(
+                "{}: not a recording setloc knows (a MILUV run directory with ifo00N/, or an \
+                 MR.CLAM directory with Robot<N>_Odometry.dat)",
                 dir.display()
-            );
+            ),
         }
-        let run = Run::read(dir)?;
-        let bounds = Bounds::from_calibration(&run)
-            .map_err(|m| anyhow::anyhow!("{}: {m}", dir.display()))?;
-        let schedule = Schedule::of(&run, &bounds, cooperation);
-        Ok(Recording {
-            run,
-            bounds,
-            schedule,
-        })
     }
 
-    /// The node ids, one per drone.
+    /// The robots' names, in node order.
+    pub fn names(&self) -> Vec<String> {
+        match self {
+            Recording::Miluv { run, .. } => run.drones.iter().map(|d| d.name.clone()).collect(),
+            Recording::MrClam { prepared, .. } => (1..=prepared.rec.sensors.robots.len())
+                .map(|r| format!("robot{r}"))
+                .collect(),
+        }
+    }
+
+    /// The node ids, one per robot.
     pub fn ids(&self) -> Vec<u32> {
-        (1..=self.run.drones.len() as u32).collect()
+        (1..=self.names().len() as u32).collect()
+    }
+
+    /// The layout.
+    pub fn layout(&self) -> Layout {
+        match self {
+            Recording::Miluv { .. } => Layout::Miluv,
+            Recording::MrClam { .. } => Layout::MrClam,
+        }
+    }
+
+    /// Length of the replayed part (s).
+    pub fn seconds(&self) -> f64 {
+        match self {
+            Recording::Miluv { schedule, .. } => schedule.t_end - schedule.t0,
+            Recording::MrClam { prepared, .. } => prepared.end,
+        }
+    }
+
+    /// A box every robot is in at all times, and its time: what a silent neighbour's box is
+    /// taken as.
+    fn always(&self) -> (f64, [Interval; 3]) {
+        match self {
+            Recording::Miluv { schedule, .. } => (schedule.t0, schedule.params.prior),
+            Recording::MrClam { prepared, cfg } => {
+                let s = arena_sectors(&prepared.rec.sensors, cfg.arena_margin, 1)[0];
+                (0.0, [s[0], s[1], Interval::ZERO])
+            }
+        }
+    }
+
+    fn local(&self, me: usize, q: MaxOutliers) -> Local<'_> {
+        match self {
+            Recording::Miluv { schedule, .. } => Local::Miluv(DroneRun::new(schedule, me, q)),
+            Recording::MrClam { prepared, cfg } => Local::MrClam(Box::new(RobotRun::new(
+                &prepared.rec.sensors,
+                &prepared.bounds,
+                cfg,
+                &prepared.eval,
+                me,
+            ))),
+        }
     }
 }
 
@@ -124,19 +257,16 @@ fn msg(id: u32, m: &StateMsg, done: bool) -> PositionMsg {
 
 /// Runs node `o.id` on the recording `dir` and writes its part file.
 pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
-    let rec = Recording::load(dir, o.coop.cooperate)?;
-    let n = rec.run.drones.len();
+    let q = o.coop.solve.max_outliers;
+    let rec = Recording::load(dir, o.coop.cooperate, q)?;
+    let names = rec.names();
+    let n = names.len();
     if o.id == 0 || o.id as usize > n {
         bail!(
-            "--id {}: {} has drones 1 to {n} ({})",
+            "--id {}: {} has robots 1 to {n} ({})",
             o.id,
             dir.display(),
-            rec.run
-                .drones
-                .iter()
-                .map(|d| d.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
+            names.join(", ")
         );
     }
     let me = o.id as usize - 1;
@@ -151,7 +281,7 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
             std::process::exit(4);
         });
     }
-    let mut drone = DroneRun::new(&rec.schedule, me, o.coop.solve.max_outliers);
+    let mut drone = rec.local(me, q);
     let nbrs = drone.neighbours();
     let hear: Vec<u32> = nbrs.iter().map(|&d| d as u32 + 1).collect();
     let peer = PeerConfig {
@@ -166,7 +296,7 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
         latest: HashMap::new(),
         done: HashSet::new(),
         silent: HashSet::new(),
-        prior: (rec.schedule.t0, rec.schedule.params.prior),
+        prior: rec.always(),
     };
     let start = Instant::now();
     let (mut published, mut resent) = (0u64, 0u64);
@@ -251,12 +381,8 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
     let part = TrackPart {
         schema: TRACK_PART_SCHEMA.into(),
         id: o.id,
-        robot: rec.run.drones[me].name.clone(),
-        points: drone
-            .points()
-            .iter()
-            .map(|(t, b)| (*t, [b[0].inf(), b[0].sup()], [b[1].inf(), b[1].sup()]))
-            .collect(),
+        robot: names[me].clone(),
+        points: drone.points(),
         corrections: stats.corrections,
         failed: stats.failed,
         silent,
@@ -288,6 +414,8 @@ pub fn read_track_part(p: &Path, id: u32) -> Result<TrackPart> {
 
 /// What a fleet on a recording gathered.
 pub struct RecordingRun {
+    /// The recording's directory.
+    pub dir: std::path::PathBuf,
     /// The recording.
     pub recording: Recording,
     /// One part per node that finished, in id order.
@@ -304,7 +432,7 @@ pub fn run_recording_fleet(o: &crate::FleetOptions) -> Result<RecordingRun> {
     if o.transport != crate::FleetTransport::Zenoh {
         bail!("--transport local: a recording runs as node processes over zenoh only");
     }
-    let recording = Recording::load(dir, o.coop.cooperate)?;
+    let recording = Recording::load(dir, o.coop.cooperate, o.coop.solve.max_outliers)?;
     let ids = recording.ids();
     if let Some((id, _)) = o.fail_node {
         bail!("--fail-node {id}: not on a recording");
@@ -312,6 +440,7 @@ pub fn run_recording_fleet(o: &crate::FleetOptions) -> Result<RecordingRun> {
     let start = Instant::now();
     let parts = crate::fleet::over_zenoh(o, &ids, read_track_part)?;
     Ok(RecordingRun {
+        dir: dir.clone(),
         recording,
         parts,
         wall_seconds: start.elapsed().as_secs_f64(),
@@ -322,8 +451,22 @@ impl RecordingRun {
     /// Each node's track at the instants where the truth is known (evaluation only), as the
     /// replay reports it; no filter runs beside a node (the EKF fields are NaN).
     pub fn tracks(&self) -> Vec<setloc_replay::RobotTrack> {
-        use setloc_replay::miluv::bounds::MAX_TRUTH_GAP;
-        use setloc_replay::miluv::truth::pose_at;
+        let truth = |i: usize, t: f64| -> Option<[f64; 2]> {
+            match &self.recording {
+                Recording::Miluv { run, .. } => {
+                    use setloc_replay::miluv::bounds::MAX_TRUTH_GAP;
+                    let p = setloc_replay::miluv::truth::pose_at(&run.truth[i], t, MAX_TRUTH_GAP)?;
+                    Some([p.p[0], p.p[1]])
+                }
+                Recording::MrClam { prepared, .. } => {
+                    if t < mrclam::CALIBRATION_END {
+                        return None;
+                    }
+                    let p = prepared.rec.truth.at(i, t)?;
+                    Some([p.x, p.y])
+                }
+            }
+        };
         self.parts
             .iter()
             .map(|p| {
@@ -332,11 +475,10 @@ impl RecordingRun {
                     .points
                     .iter()
                     .filter_map(|&(t, x, y)| {
-                        let truth = pose_at(&self.recording.run.truth[i], t, MAX_TRUTH_GAP)?;
                         Some(setloc_replay::TrackPoint {
                             t,
                             position: [Interval::new(x[0], x[1]), Interval::new(y[0], y[1])],
-                            truth: [truth.p[0], truth.p[1]],
+                            truth: truth(i, t)?,
                             ekf_mean: [f64::NAN; 2],
                             ekf_cov: [[f64::NAN; 2]; 2],
                         })
@@ -361,16 +503,20 @@ impl RecordingRun {
     /// box is the replay's bit for bit, and instants in all (`None`: a run the replay's filter
     /// cannot hold).
     pub fn same_as_replay(&self, q: setloc_model::csp::MaxOutliers) -> Option<(usize, usize)> {
-        if self.recording.run.drones.len() > setloc_replay::miluv::ekf::MAX_DRONES {
-            return None;
-        }
-        let opts = setloc_replay::ReplayOptions {
+        let opts = ReplayOptions {
             cooperation: true,
             max_outliers: q,
             lag: None,
         };
-        let r = &self.recording;
-        let replay = setloc_replay::miluv::replay_run(&r.run, &r.bounds, &opts, &mut |_, _| {});
+        let replay = match &self.recording {
+            Recording::Miluv { run, bounds, .. } => {
+                if run.drones.len() > setloc_replay::miluv::ekf::MAX_DRONES {
+                    return None;
+                }
+                setloc_replay::miluv::replay_run(run, bounds, &opts, &mut |_, _| {})
+            }
+            Recording::MrClam { .. } => mrclam::run(&self.dir, &opts, &mut |_, _| {}).ok()?.replay,
+        };
         let bits = |i: Interval| (i.inf().to_bits(), i.sup().to_bits());
         let (mut same, mut all) = (0, 0);
         for (track, robot) in self.tracks().iter().zip(&replay.robots) {

@@ -1,5 +1,5 @@
-//! `setloc fleet --recording`: one tracking node per drone of a MILUV run, over Zenoh on
-//! loopback, gives the replay's boxes bit for bit (the fleet compares itself with the replay
+//! `setloc fleet --recording`: one tracking node per robot of a recording (MILUV, MR.CLAM),
+//! over Zenoh on loopback, gives the replay's boxes bit for bit (the fleet compares itself with the replay
 //! in its process and says so; the test also reads both track files).
 
 mod common;
@@ -25,12 +25,12 @@ fn boxes(track_csv: &Path) -> Vec<(String, String)> {
         .collect()
 }
 
-#[test]
-fn a_fleet_of_tracking_nodes_gives_the_replays_boxes() {
-    let dir = temp_dir("fleet-recording");
+/// Runs the fleet and the replay on `rec` with `q`; both agree on every box.
+fn fleet_matches_replay(rec: &Path, q: &str, name: &str, at_least: usize) {
+    let dir = temp_dir(name);
     let fleet_out = dir.join("fleet");
     let o = Command::new(env!("CARGO_BIN_EXE_setloc"))
-        .args(["fleet", "--recording", s(&slice()), "--max-outliers", "0"])
+        .args(["fleet", "--recording", s(rec), "--max-outliers", q])
         .args(["--out-dir", s(&fleet_out)])
         .output()
         .unwrap();
@@ -52,11 +52,11 @@ fn a_fleet_of_tracking_nodes_gives_the_replays_boxes() {
         .split_once(" of ")
         .unwrap();
     assert_eq!(same, all, "{line}");
-    assert!(all.parse::<usize>().unwrap() > 300, "{line}");
+    assert!(all.parse::<usize>().unwrap() >= at_least, "{line}");
     // The replay's own files, for the same instants.
     let replay_out = dir.join("replay");
     let r = Command::new(env!("CARGO_BIN_EXE_setloc"))
-        .args(["replay", s(&slice()), "--max-outliers", "0", "--quiet"])
+        .args(["replay", s(rec), "--max-outliers", q, "--quiet"])
         .args(["--out", s(&replay_out)])
         .output()
         .unwrap();
@@ -70,6 +70,16 @@ fn a_fleet_of_tracking_nodes_gives_the_replays_boxes() {
         a == b,
         "the fleet's track.csv boxes differ from the replay's"
     );
+}
+
+#[test]
+fn a_fleet_of_tracking_nodes_gives_the_replays_boxes_on_miluv() {
+    fleet_matches_replay(&slice(), "0", "fleet-miluv", 300);
+}
+
+#[test]
+fn a_fleet_of_tracking_nodes_gives_the_replays_boxes_on_mrclam() {
+    fleet_matches_replay(&testdata("replay/mrclam"), "1", "fleet-mrclam", 900);
 }
 
 #[test]
@@ -89,7 +99,7 @@ fn a_tracking_node_names_the_drones_of_the_recording() {
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        err.contains("--id 7") && err.contains("ifo001, ifo002, ifo003"),
+        err.contains("--id 7") && err.contains("robots 1 to 3 (ifo001, ifo002, ifo003)"),
         "{err}"
     );
 }

@@ -189,13 +189,13 @@ fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
         .unwrap_or_else(|| PathBuf::from("fleet-out"));
     std::fs::create_dir_all(&dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     let replay = setloc_replay::Replay {
-        layout: setloc_replay::Layout::Miluv,
+        layout: run.recording.layout(),
         options: setloc_replay::ReplayOptions {
             cooperation: o.coop.cooperate,
             max_outliers: o.coop.solve.max_outliers,
             lag: None,
         },
-        recording_seconds: run.recording.schedule.t_end - run.recording.schedule.t0,
+        recording_seconds: run.recording.seconds(),
         robots: tracks,
         bounds: Vec::new(),
         ekf_noise: Vec::new(),
