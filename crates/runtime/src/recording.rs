@@ -64,16 +64,16 @@ pub enum Recording {
     /// A MILUV run, its bounds and its schedule of steps.
     Miluv {
         /// The run.
-        run: Run,
+        run: Box<Run>,
         /// Its bounds (calibration segment).
         bounds: Bounds,
         /// Its steps.
-        schedule: Schedule,
+        schedule: Box<Schedule>,
     },
     /// An MR.CLAM dataset, its bounds and evaluation instants, and the tracker's settings.
     MrClam {
         /// The recording, bounds and instants.
-        prepared: mrclam::Prepared,
+        prepared: Box<mrclam::Prepared>,
         /// The tracker's settings.
         cfg: TrackerConfig,
     },
@@ -81,7 +81,7 @@ pub enum Recording {
 
 /// One robot's run, either layout.
 enum Local<'a> {
-    Miluv(DroneRun<'a>),
+    Miluv(Box<DroneRun<'a>>),
     MrClam(Box<RobotRun<'a>>),
 }
 
@@ -142,13 +142,13 @@ impl Recording {
                     .map_err(|m| anyhow::anyhow!("{}: {m}", dir.display()))?;
                 let schedule = Schedule::of(&run, &bounds, cooperation);
                 Ok(Recording::Miluv {
-                    run,
+                    run: Box::new(run),
                     bounds,
-                    schedule,
+                    schedule: Box::new(schedule),
                 })
             }
             Some(Layout::MrClam) => Ok(Recording::MrClam {
-                prepared: mrclam::prepare(dir)?,
+                prepared: Box::new(mrclam::prepare(dir)?),
                 cfg: mrclam::config(&ReplayOptions {
                     cooperation,
                     max_outliers: q,
@@ -208,7 +208,9 @@ impl Recording {
 
     fn local(&self, me: usize, q: MaxOutliers) -> Local<'_> {
         match self {
-            Recording::Miluv { schedule, .. } => Local::Miluv(DroneRun::new(schedule, me, q)),
+            Recording::Miluv { schedule, .. } => {
+                Local::Miluv(Box::new(DroneRun::new(schedule, me, q)))
+            }
             Recording::MrClam { prepared, cfg } => Local::MrClam(Box::new(RobotRun::new(
                 &prepared.rec.sensors,
                 &prepared.bounds,
