@@ -17,7 +17,27 @@ mod table;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
+    exit_quietly_on_a_closed_stdout();
     run(cli::parse())
+}
+
+/// `setloc ... | head` closes the pipe early: `print!` then fails, which Rust reports as a
+/// panic. Exit as a command killed by SIGPIPE does (status 141, nothing on stderr) instead;
+/// every other panic keeps the default report.
+fn exit_quietly_on_a_closed_stdout() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if msg.starts_with("failed printing to stdout") && msg.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
 }
 
 /// Runs a parsed command line and maps its outcome to the exit code.
@@ -25,6 +45,15 @@ fn run(args: cli::Args) -> ExitCode {
     match cmd::dispatch(args) {
         Ok(cmd::Outcome::Solved) => ExitCode::SUCCESS,
         Ok(cmd::Outcome::Inconsistent) => ExitCode::from(1),
+        // A reader that went away (`| head`) is no error of ours: exit as SIGPIPE would.
+        Err(e)
+            if e.chain().any(|c| {
+                c.downcast_ref::<std::io::Error>()
+                    .is_some_and(|io| io.kind() == std::io::ErrorKind::BrokenPipe)
+            }) =>
+        {
+            ExitCode::from(141)
+        }
         Err(e) => {
             eprintln!("error: {}", message(&e));
             if let Some(h) = hint(&e) {

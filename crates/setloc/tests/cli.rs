@@ -560,3 +560,24 @@ fn solve_with_faulty_neighbours_reports_suspicions() {
     let json = std::fs::read_to_string(&out).unwrap();
     assert!(!json.contains("faulty_neighbours_tolerated"));
 }
+
+#[test]
+fn a_closed_stdout_ends_the_command_quietly() {
+    use std::io::Read;
+    use std::process::{Command, Stdio};
+    // About 1 MB of result JSON: far more than a pipe holds, so the writer sees the pipe close.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_setloc"))
+        .args(["solve", s(&testdata("codac/coop_scenario.json"))])
+        .args(["--eps", "0.01", "--out", "-"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = [0u8; 16];
+    child.stdout.take().unwrap().read_exact(&mut first).unwrap();
+    // The read end is dropped here, as `| head -c 16` would.
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(out.status.code(), Some(141), "{err}");
+}
