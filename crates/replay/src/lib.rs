@@ -16,6 +16,7 @@
 pub mod ekf;
 pub mod miluv;
 pub mod mrclam;
+mod read;
 pub mod summary;
 mod track;
 

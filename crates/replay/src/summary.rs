@@ -62,6 +62,9 @@ pub struct Summary {
     pub ekf_noise: Vec<NoiseRecord>,
     /// One record per robot.
     pub robots: Vec<RobotSummary>,
+    /// What was left out of the recording (counted skips), stated.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 fn mean(xs: impl Iterator<Item = f64>) -> f64 {
@@ -135,5 +138,6 @@ pub fn summarize(replay: &Replay, wall_seconds: f64) -> Summary {
         bounds: replay.bounds.clone(),
         ekf_noise: replay.ekf_noise.clone(),
         robots: replay.robots.iter().map(robot_summary).collect(),
+        notes: replay.notes.clone(),
     }
 }

@@ -85,4 +85,6 @@ pub struct Replay {
     pub bounds: Vec<BoundRecord>,
     /// The EKF baseline's noise model.
     pub ekf_noise: Vec<NoiseRecord>,
+    /// What was left out of the recording (counted skips), stated.
+    pub notes: Vec<String>,
 }

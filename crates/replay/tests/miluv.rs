@@ -349,3 +349,149 @@ fn miluv_unknown_run_and_missing_files_are_errors() {
     }
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
 }
+
+/// Replays a copy of the slice edited by `edit(path relative to the run, text)`; the error.
+fn edited_error(tag: &str, file: &str, edit: impl Fn(String) -> String) -> String {
+    let dir = copy_slice(tag);
+    let p = dir.join(file);
+    let text = std::fs::read_to_string(&p).unwrap();
+    std::fs::write(&p, edit(text)).unwrap();
+    let start = std::time::Instant::now();
+    let e = replay(&dir, &ReplayOptions::default(), &mut |_, _| {})
+        .err()
+        .unwrap_or_else(|| panic!("{tag}: replayed"))
+        .to_string();
+    assert!(
+        start.elapsed().as_secs() < 5,
+        "{tag}: took {:?}",
+        start.elapsed()
+    );
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    e
+}
+
+/// The last line's first field replaced by `t`.
+fn last_time(text: String, t: &str) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+    let last = lines.pop().unwrap();
+    let rest = last.split_once(',').unwrap().1;
+    lines.push(format!("{t},{rest}"));
+    lines.join("\n") + "\n"
+}
+
+#[test]
+fn a_far_off_timestamp_is_an_error_naming_file_line_and_value() {
+    let e = edited_error("late-height", "ifo001/height.csv", |t| last_time(t, "1e9"));
+    assert!(
+        e.contains("ifo001/height.csv") && e.contains("timestamp") && e.contains("1000000000"),
+        "{e}"
+    );
+    assert!(e.contains("far-off"), "{e}");
+    // mocap.csv: the first data row at -1e12 s.
+    let e = edited_error("early-mocap", "ifo002/mocap.csv", |t| {
+        let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+        let rest = lines[1].split_once(',').unwrap().1.to_string();
+        lines[1] = format!("-1e12,{rest}");
+        lines.join("\n") + "\n"
+    });
+    assert!(
+        e.contains("ifo002/mocap.csv:2:") && e.contains("far-off"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_range_naming_an_unknown_id_is_an_error_naming_it() {
+    let e = edited_error("unknown-id", "ifo002/uwb_range.csv", |t| {
+        let mut lines: Vec<String> = t.lines().map(str::to_string).collect();
+        let header: Vec<&str> = lines[0].split(',').collect();
+        let col = header.iter().position(|h| *h == "to_id").unwrap();
+        for l in lines.iter_mut().skip(1) {
+            let mut f: Vec<String> = l.split(',').map(str::to_string).collect();
+            f[col] = "99".into();
+            *l = f.join(",");
+        }
+        lines.join("\n") + "\n"
+    });
+    assert!(
+        e.contains("ifo002/uwb_range.csv:2:") && e.contains("to_id") && e.contains("99"),
+        "{e}"
+    );
+}
+
+#[test]
+fn ranges_to_a_drone_absent_from_the_run_are_counted_and_stated() {
+    let dir = copy_slice("absent-drone");
+    std::fs::remove_dir_all(dir.join("ifo003")).unwrap();
+    let r = replay(&dir, &ReplayOptions::default(), &mut |_, _| {}).unwrap();
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    assert_eq!(r.robots.len(), 2);
+    let note = r
+        .notes
+        .iter()
+        .find(|n| n.contains("ranges skipped"))
+        .expect("a note");
+    let n: usize = note.split_whitespace().next().unwrap().parse().unwrap();
+    assert!(n > 0, "{note}");
+}
+
+#[test]
+fn a_non_utf8_config_file_is_an_error_naming_line_and_byte() {
+    let dir = copy_slice("non-utf8");
+    let p = dir.parent().unwrap().join("config/uwb/tags.yaml");
+    let mut bytes = std::fs::read(&p).unwrap();
+    let at = bytes.iter().position(|&b| b == b'\n').unwrap() + 1;
+    bytes.insert(at, 0xff);
+    std::fs::write(&p, bytes).unwrap();
+    let e = replay(&dir, &ReplayOptions::default(), &mut |_, _| {})
+        .err()
+        .unwrap()
+        .to_string();
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    assert!(
+        e.contains("tags.yaml:2:") && e.contains(&format!("byte {at}")),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_loader_keeps_every_row_of_every_file_first_to_last() {
+    let run = setloc_replay::miluv::load::Run::read(&slice()).unwrap();
+    let rows = |file: &Path| -> Vec<Vec<String>> {
+        std::fs::read_to_string(file)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .map(|l| l.split(',').map(str::to_string).collect())
+            .collect()
+    };
+    for (i, d) in run.drones.iter().enumerate() {
+        let h = rows(&slice().join(&d.name).join("height.csv"));
+        assert_eq!(d.heights.len(), h.len(), "{}: height rows", d.name);
+        let t = |r: &Vec<String>| r[0].parse::<f64>().unwrap();
+        assert_eq!(d.heights[0].t, t(&h[0]));
+        assert_eq!(d.heights.last().unwrap().t, t(h.last().unwrap()));
+        let m = rows(&slice().join(&d.name).join("mocap.csv"));
+        assert_eq!(run.truth[i].len(), m.len(), "{}: mocap rows", d.name);
+        assert_eq!(run.truth[i].last().unwrap().t, t(m.last().unwrap()));
+    }
+    // Ranges: every row of every file once, inter-drone ranges logged by both drones once.
+    let mut all: Vec<(u64, String, String)> = Vec::new();
+    for d in &run.drones {
+        let f = slice().join(&d.name).join("uwb_range.csv");
+        let mut rd = csv::Reader::from_path(&f).unwrap();
+        let header = rd.headers().unwrap().clone();
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        let (ct, cf, cto) = (col("timestamp"), col("from_id"), col("to_id"));
+        for rec in rd.records() {
+            let rec = rec.unwrap();
+            let t: f64 = rec[ct].parse().unwrap();
+            all.push((t.to_bits(), rec[cf].into(), rec[cto].into()));
+        }
+    }
+    all.sort();
+    all.dedup();
+    assert_eq!(run.ranges.len(), all.len());
+    let last = run.ranges.last().unwrap();
+    assert_eq!(last.t.to_bits(), all.iter().map(|a| a.0).max().unwrap());
+}

@@ -457,3 +457,72 @@ fn the_distance_bound_narrows_the_boxes_and_keeps_the_truth() {
         "{narrow} m with the distance bound, {wide} m without"
     );
 }
+
+#[test]
+fn an_odometry_file_with_only_its_header_is_an_error_naming_it() {
+    let c = Copy::new("empty-odometry", |file, text| {
+        if file == "Robot3_Odometry.dat" {
+            text.lines().take(4).map(|l| format!("{l}\n")).collect()
+        } else {
+            text
+        }
+    });
+    let opts = ReplayOptions::default();
+    let Err(e) = mrclam::run(&c.0, &opts, &mut |_, _| {}) else {
+        panic!("a recording without odometry replayed");
+    };
+    let e = e.to_string();
+    assert!(
+        e.contains("Robot3_Odometry.dat") && e.contains("no data rows"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_loader_keeps_every_row_of_every_file_first_to_last() {
+    let rec = mrclam::load::load(&slice()).unwrap();
+    let rows = |file: &str| -> Vec<Vec<f64>> {
+        std::fs::read_to_string(slice().join(file))
+            .unwrap()
+            .lines()
+            .skip(4)
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect()
+    };
+    let t0 = rows("Robot1_Groundtruth.dat")[0][0];
+    for r in 0..5 {
+        let od = rows(&format!("Robot{}_Odometry.dat", r + 1));
+        let got = &rec.sensors.robots[r].odometry;
+        assert_eq!(got.len(), od.len(), "robot {}: odometry rows", r + 1);
+        assert_eq!(
+            got[0].t,
+            od[0][0] - t0,
+            "robot {}: first odometry time",
+            r + 1
+        );
+        let last = od.last().unwrap();
+        let g = got.last().unwrap();
+        assert_eq!(
+            (g.t, g.v, g.w),
+            (last[0] - t0, last[1], last[2]),
+            "robot {}",
+            r + 1
+        );
+        let gt = rows(&format!("Robot{}_Groundtruth.dat", r + 1));
+        let truth = &rec.truth.robots[r];
+        assert_eq!(truth.len(), gt.len(), "robot {}: truth rows", r + 1);
+        assert_eq!(truth.last().unwrap().t, gt.last().unwrap()[0] - t0);
+        let me = rows(&format!("Robot{}_Measurement.dat", r + 1));
+        let kept = &rec.sensors.robots[r];
+        assert_eq!(
+            kept.measurements.len() + kept.misreads,
+            me.len(),
+            "robot {}: measurements kept + misread barcodes = rows",
+            r + 1
+        );
+        if let Some(m) = kept.measurements.last() {
+            assert!(m.t <= me.last().unwrap()[0] - t0);
+        }
+    }
+}

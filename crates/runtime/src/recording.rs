@@ -178,6 +178,14 @@ impl Recording {
         (1..=self.names().len() as u32).collect()
     }
 
+    /// What the recording's loader left out, stated.
+    pub fn notes(&self) -> Vec<String> {
+        match self {
+            Recording::Miluv { run, .. } => setloc_replay::miluv::skip_notes(run),
+            Recording::MrClam { .. } => Vec::new(),
+        }
+    }
+
     /// The layout.
     pub fn layout(&self) -> Layout {
         match self {

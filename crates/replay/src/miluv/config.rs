@@ -145,10 +145,7 @@ fn constellation_of(path: &Path, run: &str) -> Result<String, ReplayError> {
 }
 
 fn read_text(path: &Path) -> Result<String, ReplayError> {
-    std::fs::read_to_string(path).map_err(|source| ReplayError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    crate::read::read_text(path)
 }
 
 /// A top-level YAML entry: a key with either a scalar or a map of scalars below it.

@@ -66,6 +66,9 @@ pub struct Run {
     pub ranges: Vec<Range>,
     /// Per drone, the motion capture: **evaluation and calibration only**.
     pub truth: Vec<Vec<Pose>>,
+    /// Ranges left out because one end is a tag of a drone `tags.yaml` lists but the run
+    /// does not hold (its `ifo00N/` folder is absent): counted and stated, not used.
+    pub absent_drone_ranges: usize,
 }
 
 impl Run {
@@ -115,7 +118,7 @@ impl Run {
                     field: name.clone(),
                     message: "no height bias for this drone".into(),
                 })?;
-            ranges.extend(read_ranges(&d.join("uwb_range.csv"))?);
+            ranges.extend(read_ranges(&d.join("uwb_range.csv"), &config)?);
             let heights = read_rows(&d.join("height.csv"), &["timestamp", "range"], |v| Height {
                 t: v[0],
                 range: v[1],
@@ -157,11 +160,62 @@ impl Run {
                 .then(a.to.cmp(&b.to))
         });
         ranges.dedup_by(|a, b| a == b);
+        let present = |id: u32| {
+            config.anchors.iter().any(|a| a.id == id)
+                || drones.iter().any(|d| d.tags.iter().any(|t| t.id == id))
+        };
+        let before = ranges.len();
+        ranges.retain(|r| present(r.from) && present(r.to));
+        let absent_drone_ranges = before - ranges.len();
+        // Every file of a run on one clock: a span longer than a day is a far-off timestamp.
+        let mut span = (
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            String::new(),
+            String::new(),
+        );
+        let mut widen = |t0: f64, t1: f64, what: String| {
+            if t0 < span.0 {
+                span.0 = t0;
+                span.2 = what.clone();
+            }
+            if t1 > span.1 {
+                span.1 = t1;
+                span.3 = what;
+            }
+        };
+        if let (Some(a), Some(b)) = (ranges.first(), ranges.last()) {
+            widen(a.t, b.t, "uwb_range.csv".into());
+        }
+        for (d, poses) in drones.iter().zip(&truth) {
+            if let (Some(a), Some(b)) = (d.heights.first(), d.heights.last()) {
+                widen(a.t, b.t, format!("{}/height.csv", d.name));
+            }
+            if let (Some(a), Some(b)) = (poses.first(), poses.last()) {
+                widen(a.t, b.t, format!("{}/mocap.csv", d.name));
+            }
+        }
+        if span.1 - span.0 > MAX_SPAN {
+            return Err(malformed(
+                dir,
+                0,
+                "timestamp",
+                format!(
+                    "the run's files span {} s ({} in {} to {} in {}), more than {MAX_SPAN} s: a far-off timestamp",
+                    span.1 - span.0,
+                    span.0,
+                    span.2,
+                    span.1,
+                    span.3
+                ),
+            ));
+        }
         Ok(Run {
             config,
             drones,
             ranges,
             truth,
+            absent_drone_ranges,
         })
     }
 }
@@ -175,7 +229,21 @@ fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayEr
     }
 }
 
-fn read_ranges(path: &Path) -> Result<Vec<Range>, ReplayError> {
+/// A recording's rows are at most this far apart in time (s); farther, a timestamp is off.
+const MAX_ROW_GAP: f64 = 3600.0;
+/// A run's files all lie within this span (s).
+const MAX_SPAN: f64 = 86_400.0;
+/// A run's clock starts near 0: no timestamp is farther from it (s).
+const MAX_TIME: f64 = 1e8;
+
+fn read_ranges(path: &Path, config: &super::config::Config) -> Result<Vec<Range>, ReplayError> {
+    let known = |id: u32| {
+        config.anchors.iter().any(|a| a.id == id)
+            || config
+                .tags
+                .iter()
+                .any(|(_, t)| t.iter().any(|t| t.id == id))
+    };
     read_rows(path, &["timestamp", "range", "from_id", "to_id"], |v| {
         Range {
             t: v[0],
@@ -195,6 +263,23 @@ fn read_ranges(path: &Path) -> Result<Vec<Range>, ReplayError> {
             )),
             None => Ok(rows),
         }
+    })
+    .and_then(|rows| {
+        for (i, r) in rows.iter().enumerate() {
+            for (field, id) in [("from_id", r.from), ("to_id", r.to)] {
+                if !known(id) {
+                    return Err(malformed(
+                        path,
+                        i + 2,
+                        field,
+                        format!(
+                            "{id}: no anchor of the constellation and no tag of tags.yaml has this id"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(rows)
     })
 }
 
@@ -257,6 +342,29 @@ fn read_rows<T>(
                     format!("`{cell}` is not an id (a non-negative integer)"),
                 ));
             }
+        }
+        if vals[0].abs() > MAX_TIME {
+            return Err(malformed(
+                path,
+                line,
+                names[0],
+                format!(
+                    "{}: farther than {MAX_TIME} s from the run's clock origin: a far-off timestamp",
+                    vals[0]
+                ),
+            ));
+        }
+        if last_t.is_finite() && vals[0] - last_t > MAX_ROW_GAP {
+            return Err(malformed(
+                path,
+                line,
+                names[0],
+                format!(
+                    "{} is {} s after the row before ({last_t}), more than {MAX_ROW_GAP} s: a far-off timestamp",
+                    vals[0],
+                    vals[0] - last_t
+                ),
+            ));
         }
         if vals[0] < last_t {
             return Err(malformed(

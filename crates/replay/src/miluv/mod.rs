@@ -410,5 +410,18 @@ pub fn replay_run(
         robots: tracks,
         bounds: records,
         ekf_noise: ekf_noise_records(bounds, &ekf_params),
+        notes: skip_notes(run),
     }
+}
+
+/// What the replay left out of the run, stated.
+pub fn skip_notes(run: &Run) -> Vec<String> {
+    let mut notes = Vec::new();
+    if run.absent_drone_ranges > 0 {
+        notes.push(format!(
+            "{} ranges skipped: one end is a tag of a drone tags.yaml lists but the run does not hold",
+            run.absent_drone_ranges
+        ));
+    }
+    notes
 }

@@ -135,10 +135,7 @@ struct DatFile {
 
 impl DatFile {
     fn read(path: &Path, columns: &[&str]) -> Result<Self, ReplayError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ReplayError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = crate::read::read_text(path)?;
         let mut rows = Vec::new();
         for (i, line) in text.lines().enumerate() {
             let n = i + 1;
@@ -338,6 +335,14 @@ pub fn load(dir: &Path) -> Result<Recording, ReplayError> {
             &dir.join(format!("Robot{r}_Odometry.dat")),
             &["time", "forward_velocity", "angular_velocity"],
         )?;
+        if od.rows.is_empty() {
+            return Err(malformed(
+                &od.path,
+                0,
+                "time",
+                "the file has no data rows: a robot is tracked from its odometry".to_owned(),
+            ));
+        }
         let mut sensors = RobotSensors::default();
         let mut prev = None;
         for row in 0..od.rows.len() {

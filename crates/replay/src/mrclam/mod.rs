@@ -219,6 +219,7 @@ pub fn run_with(
             robots,
             bounds: bounds.records(),
             ekf_noise: noise.records(CALIBRATION_END),
+            notes: Vec::new(),
         },
         bounds,
         config: cfg,

@@ -199,6 +199,7 @@ fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
         robots: tracks,
         bounds: Vec::new(),
         ekf_noise: Vec::new(),
+        notes: run.recording.notes(),
     };
     let summary = setloc_replay::summary::summarize(&replay, run.wall_seconds);
     let files = vec![

@@ -104,6 +104,9 @@ pub fn table_text(s: &Summary) -> String {
             b.name, b.lo, b.hi, b.rule
         );
     }
+    for n in &s.notes {
+        let _ = writeln!(out, "note: {n}");
+    }
     let _ = writeln!(out, "EKF noise:");
     for n in &s.ekf_noise {
         let _ = writeln!(out, "  {:<24} {:<16.4}  {}", n.name, n.value, n.rule);
