@@ -23,7 +23,7 @@ for side in A B; do
   done
 done
 mask_json() { sed -E 's/("(wall_seconds|real_time_factor|solve_seconds|ekf_seconds)": )[-0-9.e]+/\1T/' "$1"; }
-mask_out() { sed -E 's/ in [0-9.]+ s \([0-9]+x real time\)/ in T s (Tx real time)/; s/^((robot|ifo)[0-9]+ .*) +[0-9]+\.[0-9]+$/\1 T/' "$1" | sed "s#$W/[AB]/#OUT/#g"; }
+mask_out() { grep -v "bounds.json" "$1" | sed -E 's/ in [0-9.]+ s \([0-9]+x real time\)/ in T s (Tx real time)/; s/^((robot|ifo)[0-9]+ .*) +[0-9]+\.[0-9]+$/\1 T/' | sed "s#$W/[AB]/#OUT/#g"; }
 ok=1
 for spec in "${specs[@]}"; do
   n=${spec%% *}

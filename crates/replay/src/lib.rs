@@ -110,8 +110,25 @@ pub fn replay(
     opts: &ReplayOptions,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Replay, ReplayError> {
+    replay_with_bounds(dir, opts, None, progress)
+}
+
+/// [`replay`], a bound the recording's calibration segment cannot choose taken from the
+/// bounds file `bounds` (`bounds.json` of another replay; MILUV only so far).
+pub fn replay_with_bounds(
+    dir: &Path,
+    opts: &ReplayOptions,
+    bounds: Option<&Path>,
+    progress: &mut dyn FnMut(f64, f64),
+) -> Result<Replay, ReplayError> {
+    let file = bounds.map(miluv::bounds::BoundsFile::read).transpose()?;
     match detect(dir) {
-        Some(Layout::Miluv) => miluv::replay(dir, opts, progress),
+        Some(Layout::MrClam) if bounds.is_some() => Err(ReplayError::Solve(format!(
+            "--bounds {}: MILUV recordings only so far ({} is an MR.CLAM dataset)",
+            bounds.unwrap_or(dir).display(),
+            dir.display()
+        ))),
+        Some(Layout::Miluv) => miluv::replay(dir, opts, file.as_ref(), progress),
         Some(Layout::MrClam) => mrclam::replay(dir, opts, progress),
         None => Err(ReplayError::UnknownLayout {
             dir: dir.to_path_buf(),

@@ -87,4 +87,7 @@ pub struct Replay {
     pub ekf_noise: Vec<NoiseRecord>,
     /// What was left out of the recording (counted skips), stated.
     pub notes: Vec<String>,
+    /// The bounds as a bounds file (JSON, `setloc-bounds/1`) another replay can take with
+    /// `--bounds`; `None` where the layout writes none.
+    pub bounds_file: Option<String>,
 }

@@ -495,3 +495,102 @@ fn the_loader_keeps_every_row_of_every_file_first_to_last() {
     let last = run.ranges.last().unwrap();
     assert_eq!(last.t.to_bits(), all.iter().map(|a| a.0).max().unwrap());
 }
+
+#[test]
+fn a_one_drone_run_replays_with_its_missing_bound_unused_and_stated() {
+    let dir = copy_slice("one-drone");
+    for d in ["ifo002", "ifo003"] {
+        std::fs::remove_dir_all(dir.join(d)).unwrap();
+    }
+    let r = replay(&dir, &ReplayOptions::default(), &mut |_, _| {}).unwrap();
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    assert_eq!(r.robots.len(), 1);
+    let inter = r
+        .bounds
+        .iter()
+        .find(|b| b.name == "inter_drone_range_error")
+        .unwrap();
+    assert!(inter.rule.starts_with("unused"), "{}", inter.rule);
+    let s = summarize(&r, 1.0);
+    assert_eq!(s.robots[0].containment, 1.0);
+    assert!(
+        r.notes.iter().any(|n| n.contains("ranges skipped")),
+        "{:?}",
+        r.notes
+    );
+}
+
+#[test]
+fn a_bound_the_calibration_cannot_choose_comes_from_another_replays_file() {
+    use setloc_replay::replay_with_bounds;
+    // The full slice's bounds, as `setloc replay` writes them (bounds.json).
+    let full = run(&slice(), true, MaxOutliers::Auto);
+    let root = std::env::temp_dir().join(format!("setloc-bounds-{}", std::process::id()));
+    std::fs::create_dir_all(&root).unwrap();
+    let file = root.join("bounds.json");
+    std::fs::write(&file, full.bounds_file.as_deref().unwrap()).unwrap();
+    // A copy whose calibration segment (the first 20 s) holds no inter-drone range.
+    let dir = copy_slice("no-inter-calibration");
+    for d in ["ifo001", "ifo002", "ifo003"] {
+        let p = dir.join(d).join("uwb_range.csv");
+        let mut rd = csv::Reader::from_path(&p).unwrap();
+        let header = rd.headers().unwrap().clone();
+        let col = |n: &str| header.iter().position(|h| h == n).unwrap();
+        let (ct, cto) = (col("timestamp"), col("to_id"));
+        let mut w = csv::Writer::from_path(root.join("tmp.csv")).unwrap();
+        w.write_record(&header).unwrap();
+        for rec in rd.records() {
+            let rec = rec.unwrap();
+            let t: f64 = rec[ct].parse().unwrap();
+            let to: u32 = rec[cto].parse().unwrap();
+            if to >= 10 && t < 22.0 {
+                continue; // an inter-drone range in the calibration segment
+            }
+            w.write_record(&rec).unwrap();
+        }
+        w.flush().unwrap();
+        std::fs::copy(root.join("tmp.csv"), &p).unwrap();
+    }
+    let opts = ReplayOptions::default();
+    let e = replay(&dir, &opts, &mut |_, _| {})
+        .err()
+        .map(|e| e.to_string());
+    let e = e.expect("no inter-drone bound without --bounds");
+    assert!(
+        e.contains("inter-drone ranges") && e.contains("--bounds"),
+        "{e}"
+    );
+    let r = replay_with_bounds(&dir, &opts, Some(&file), &mut |_, _| {}).unwrap();
+    let inter = r
+        .bounds
+        .iter()
+        .find(|b| b.name == "inter_drone_range_error")
+        .unwrap();
+    let theirs = full
+        .bounds
+        .iter()
+        .find(|b| b.name == "inter_drone_range_error")
+        .unwrap();
+    assert_eq!((inter.lo, inter.hi), (theirs.lo, theirs.hi));
+    assert!(
+        inter.rule.contains("taken from") && inter.rule.contains("bounds.json"),
+        "{}",
+        inter.rule
+    );
+    // A garbled file names itself and the field.
+    std::fs::write(
+        &file,
+        r#"{"schema":"setloc-bounds/1","bounds":[{"name":"x","lo":"a"}]}"#,
+    )
+    .unwrap();
+    let e = replay_with_bounds(&dir, &opts, Some(&file), &mut |_, _| {})
+        .err()
+        .map(|e| e.to_string())
+        .unwrap();
+    assert!(
+        e.contains("bounds.json") && e.contains("bounds[0].lo"),
+        "{e}"
+    );
+    let _ = std::fs::remove_dir_all(dir.parent().unwrap());
+    let _ = std::fs::remove_dir_all(&root);
+}

@@ -65,7 +65,12 @@ pub struct ReplayArgs {
     /// (non-causal; MILUV only). Default: causal boxes.
     #[arg(long, value_name = "S", value_parser = parse_lag)]
     pub lag: Option<f64>,
-    /// Output directory (summary.json, track.csv, figures).
+    /// Bounds a recording's calibration segment cannot choose (too few samples of a kind,
+    /// e.g. a one-drone run's inter-drone ranges) taken from this file: the bounds.json
+    /// another replay wrote (MILUV). Kinds the recording lacks need none.
+    #[arg(long, value_name = "FILE")]
+    pub bounds: Option<PathBuf>,
+    /// Output directory (summary.json, track.csv, bounds.json, figures).
     #[arg(long, value_name = "DIR", default_value = "replay-out")]
     pub out: PathBuf,
     /// No progress bar.

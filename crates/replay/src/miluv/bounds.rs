@@ -18,8 +18,19 @@ pub const MAX_TRUTH_GAP: f64 = 0.1;
 
 pub use setloc_track::ErrorBound;
 
+/// Where a bound came from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Origin {
+    /// The run's own calibration segment.
+    Calibrated,
+    /// A bounds file another replay wrote (`--bounds FILE`).
+    File(String),
+    /// The run has no measurement of this kind: the bound is never used.
+    Unused,
+}
+
 /// The bounds of a run.
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct Bounds {
     /// Range to an anchor, tag to anchor.
     pub anchor: ErrorBound,
@@ -29,6 +40,87 @@ pub struct Bounds {
     pub height: ErrorBound,
     /// End of the calibration segment (s).
     pub calibration_end: f64,
+    /// Where `anchor`, `inter` and `height` came from.
+    pub origin: [Origin; 3],
+}
+
+/// The names of the three bounds, in `summary.json` and a bounds file.
+pub const BOUND_NAMES: [&str; 3] = [
+    "anchor_range_error",
+    "inter_drone_range_error",
+    "height_error",
+];
+
+/// Bounds read from a file another replay wrote (`bounds.json`), by name.
+#[derive(Clone, Debug, Default)]
+pub struct BoundsFile {
+    /// The file, as named in the records.
+    pub path: String,
+    /// Each bound by name.
+    pub bounds: Vec<(String, ErrorBound)>,
+}
+
+/// The `schema` of a bounds file.
+pub const BOUNDS_SCHEMA: &str = "setloc-bounds/1";
+
+impl BoundsFile {
+    /// Reads a bounds file; an error names the file, the field and the value.
+    pub fn read(path: &std::path::Path) -> Result<BoundsFile, crate::ReplayError> {
+        let bad = |field: &str, message: String| crate::ReplayError::Malformed {
+            path: path.to_path_buf(),
+            line: 0,
+            field: field.into(),
+            message,
+        };
+        let text = crate::read::read_text(path)?;
+        let v: serde_json::Value =
+            serde_json::from_str(&text).map_err(|e| bad("json", e.to_string()))?;
+        if v["schema"] != BOUNDS_SCHEMA {
+            return Err(bad(
+                "schema",
+                format!("{}: expected {BOUNDS_SCHEMA:?}", v["schema"]),
+            ));
+        }
+        let list = v["bounds"]
+            .as_array()
+            .ok_or_else(|| bad("bounds", "missing or not a list".into()))?;
+        let mut bounds = Vec::new();
+        for (k, b) in list.iter().enumerate() {
+            let num = |f: &str| {
+                b[f].as_f64().filter(|x| x.is_finite()).ok_or_else(|| {
+                    bad(
+                        &format!("bounds[{k}].{f}"),
+                        format!("{}: not a finite number", b[f]),
+                    )
+                })
+            };
+            let name = b["name"]
+                .as_str()
+                .ok_or_else(|| bad(&format!("bounds[{k}].name"), "missing".into()))?;
+            let e = ErrorBound {
+                lo: num("lo")?,
+                hi: num("hi")?,
+                mean: num("mean")?,
+                std: num("std")?,
+                samples: num("samples")? as usize,
+            };
+            if e.lo > e.hi || e.std < 0.0 {
+                return Err(bad(
+                    &format!("bounds[{k}]"),
+                    format!("lo {} > hi {} or std {} < 0", e.lo, e.hi, e.std),
+                ));
+            }
+            bounds.push((name.to_string(), e));
+        }
+        Ok(BoundsFile {
+            path: path.display().to_string(),
+            bounds,
+        })
+    }
+
+    fn get(&self, name: &str) -> Option<ErrorBound> {
+        self.bounds.iter().find(|(n, _)| n == name).map(|(_, b)| *b)
+    }
 }
 
 /// Which drone and lever arm a tag id belongs to.
@@ -112,6 +204,13 @@ fn bound_of(mut xs: Vec<f64>) -> Option<ErrorBound> {
 impl Bounds {
     /// The bounds from the calibration segment of `run`, or the reason there are none.
     pub fn from_calibration(run: &Run) -> Result<Bounds, String> {
+        Self::from_calibration_or(run, None)
+    }
+
+    /// The bounds from the calibration segment of `run`; a kind it has too few samples of
+    /// comes from `file` if given, and a kind the run has no measurement of at all is unused
+    /// (no error). Otherwise the reason there are none.
+    pub fn from_calibration_or(run: &Run, file: Option<&BoundsFile>) -> Result<Bounds, String> {
         let t0 = run
             .ranges
             .first()
@@ -119,17 +218,67 @@ impl Bounds {
             .ok_or("the run has no UWB range")?;
         let t1 = t0 + CALIBRATION_SECONDS;
         let [a, i, h] = errors(run, t0, t1);
-        let need = |name: &str, xs: Vec<f64>| {
-            bound_of(xs).ok_or_else(|| {
-                format!("fewer than 2 {name} in the calibration segment {t0:.1}..{t1:.1} s: no bound can be chosen")
-            })
+        let drone_of = |id: u32| tag_owner(run, id).map(|(k, _)| k);
+        let present = [
+            run.ranges
+                .iter()
+                .any(|r| anchor_position(run, r.to).is_some()),
+            run.ranges.iter().any(
+                |r| matches!((drone_of(r.from), drone_of(r.to)), (Some(x), Some(y)) if x != y),
+            ),
+            run.drones.iter().any(|d| !d.heights.is_empty()),
+        ];
+        let mut origin = [Origin::Calibrated, Origin::Calibrated, Origin::Calibrated];
+        let mut pick = |k: usize, what: &str, xs: Vec<f64>| -> Result<ErrorBound, String> {
+            if let Some(b) = bound_of(xs) {
+                return Ok(b);
+            }
+            if let Some(b) = file.and_then(|f| f.get(BOUND_NAMES[k])) {
+                origin[k] = Origin::File(file.map(|f| f.path.clone()).unwrap_or_default());
+                return Ok(b);
+            }
+            if !present[k] {
+                origin[k] = Origin::Unused;
+                return Ok(ErrorBound {
+                    lo: 0.0,
+                    hi: 0.0,
+                    mean: 0.0,
+                    std: 0.0,
+                    samples: 0,
+                });
+            }
+            Err(format!(
+                "fewer than 2 {what} in the calibration segment {t0:.1}..{t1:.1} s: no bound can be chosen \
+                 (pass --bounds FILE, the bounds.json of a replay of another recording, to take it from there)"
+            ))
         };
+        let anchor = pick(0, "anchor ranges", a)?;
+        let inter = pick(1, "inter-drone ranges", i)?;
+        let height = pick(2, "heights", h)?;
         Ok(Bounds {
-            anchor: need("anchor ranges", a)?,
-            inter: need("inter-drone ranges", i)?,
-            height: need("heights", h)?,
+            anchor,
+            inter,
+            height,
             calibration_end: t1,
+            origin,
         })
+    }
+
+    /// The bounds as a bounds file (`bounds.json`) another replay can read.
+    pub fn to_file_json(&self) -> serde_json::Value {
+        let list: Vec<serde_json::Value> = [&self.anchor, &self.inter, &self.height]
+            .iter()
+            .zip(BOUND_NAMES)
+            .zip(&self.origin)
+            .filter(|(_, o)| **o != Origin::Unused)
+            .map(|((b, name), _)| {
+                serde_json::json!({
+                    "name": name, "lo": b.lo, "hi": b.hi, "mean": b.mean, "std": b.std,
+                    "samples": b.samples,
+                })
+            })
+            .collect();
+        serde_json::json!({ "schema": BOUNDS_SCHEMA, "layout": "miluv", "bounds": list })
     }
 
     /// The bounds as recorded in a [`crate::Replay`].
@@ -142,18 +291,23 @@ impl Bounds {
                 b.samples
             )
         };
-        [
-            ("anchor_range_error", &self.anchor),
-            ("inter_drone_range_error", &self.inter),
-            ("height_error", &self.height),
-        ]
-        .into_iter()
-        .map(|(name, b)| BoundRecord {
-            name: name.into(),
-            lo: b.lo,
-            hi: b.hi,
-            rule: rule(b),
-        })
-        .collect()
+        [&self.anchor, &self.inter, &self.height]
+            .into_iter()
+            .zip(BOUND_NAMES)
+            .zip(&self.origin)
+            .map(|((b, name), o)| BoundRecord {
+                name: name.into(),
+                lo: b.lo,
+                hi: b.hi,
+                rule: match o {
+                    Origin::Calibrated => rule(b),
+                    Origin::File(f) => format!(
+                        "taken from {f} (the run's calibration segment has too few samples; {} samples there)",
+                        b.samples
+                    ),
+                    Origin::Unused => "unused: the run has no such measurement".into(),
+                },
+            })
+            .collect()
     }
 }

@@ -44,10 +44,12 @@ pub const WINDOW: usize = 8;
 /// See [`WINDOW`].
 pub const MAX_AGE: f64 = 4.0;
 
-/// Replays the recording in `dir`.
+/// Replays the recording in `dir`; a bound its calibration segment cannot choose comes from
+/// `bounds` (a bounds file another replay wrote) if given.
 pub fn replay(
     dir: &Path,
     opts: &ReplayOptions,
+    bounds: Option<&bounds::BoundsFile>,
     progress: &mut dyn FnMut(f64, f64),
 ) -> Result<Replay, ReplayError> {
     let run = Run::read(dir)?;
@@ -59,7 +61,7 @@ pub fn replay(
             ekf::MAX_DRONES
         )));
     }
-    let bounds = Bounds::from_calibration(&run)
+    let bounds = Bounds::from_calibration_or(&run, bounds)
         .map_err(|m| ReplayError::Solve(format!("{}: {m}", dir.display())))?;
     Ok(replay_run(&run, &bounds, opts, progress))
 }
@@ -411,6 +413,7 @@ pub fn replay_run(
         bounds: records,
         ekf_noise: ekf_noise_records(bounds, &ekf_params),
         notes: skip_notes(run),
+        bounds_file: serde_json::to_string_pretty(&bounds.to_file_json()).ok(),
     }
 }
 

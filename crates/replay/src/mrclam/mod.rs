@@ -220,6 +220,7 @@ pub fn run_with(
             bounds: bounds.records(),
             ekf_noise: noise.records(CALIBRATION_END),
             notes: Vec::new(),
+            bounds_file: None,
         },
         bounds,
         config: cfg,

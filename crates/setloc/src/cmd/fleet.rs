@@ -200,6 +200,7 @@ fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
         bounds: Vec::new(),
         ekf_noise: Vec::new(),
         notes: run.recording.notes(),
+        bounds_file: None,
     };
     let summary = setloc_replay::summary::summarize(&replay, run.wall_seconds);
     let files = vec![

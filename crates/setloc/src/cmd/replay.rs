@@ -32,12 +32,17 @@ pub fn run(a: &ReplayArgs) -> Result<Outcome> {
         b
     };
     let start = Instant::now();
-    let replay = setloc_replay::replay(&a.dir, &opts, &mut |done, total| {
-        if total > 0.0 {
-            bar.set_position((done / total * 1000.0) as u64);
-            bar.set_message(format!("{done:.0}/{total:.0} s"));
-        }
-    })?;
+    let replay = setloc_replay::replay_with_bounds(
+        &a.dir,
+        &opts,
+        a.bounds.as_deref(),
+        &mut |done, total| {
+            if total > 0.0 {
+                bar.set_position((done / total * 1000.0) as u64);
+                bar.set_message(format!("{done:.0}/{total:.0} s"));
+            }
+        },
+    )?;
     bar.finish_and_clear();
     let wall = start.elapsed().as_secs_f64();
     let summary = summarize(&replay, wall);
@@ -48,6 +53,11 @@ pub fn run(a: &ReplayArgs) -> Result<Outcome> {
         write_summary(&a.out, &summary)?,
         write_track_csv(&a.out, &replay)?,
     ];
+    if let Some(json) = &replay.bounds_file {
+        let p = a.out.join("bounds.json");
+        std::fs::write(&p, json).with_context(|| format!("writing {}", p.display()))?;
+        files.push(p);
+    }
     files.extend(replay_figures::draw(&replay, &a.out)?);
     super::eval::print_files(&files);
     Ok(Outcome::Solved)
