@@ -74,7 +74,7 @@ pub struct ReplayArgs {
     #[arg(long, value_name = "DIR", default_value = "replay-out")]
     pub out: PathBuf,
     /// No progress bar.
-    #[arg(long)]
+    #[arg(long, short)]
     pub quiet: bool,
 }
 
