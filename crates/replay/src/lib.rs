@@ -94,7 +94,7 @@ pub enum ReplayError {
 
 /// The layout of `dir`, if it is one [`replay`] knows.
 pub fn detect(dir: &Path) -> Option<Layout> {
-    if dir.join("ifo001").is_dir() {
+    if dir.join("ifo001").is_dir() || dir.join(miluv::combined::FILE).is_file() {
         Some(Layout::Miluv)
     } else if dir.join("Robot1_Odometry.dat").is_file() {
         Some(Layout::MrClam)

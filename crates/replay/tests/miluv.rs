@@ -594,3 +594,81 @@ fn a_bound_the_calibration_cannot_choose_comes_from_another_replays_file() {
     let _ = std::fs::remove_dir_all(dir.parent().unwrap());
     let _ = std::fs::remove_dir_all(&root);
 }
+
+#[test]
+fn the_full_rate_run_replays_and_its_truth_columns_only_evaluate() {
+    use setloc_replay::replay_with_bounds;
+    let full_rate =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/miluv/default_3_random_0");
+    assert_eq!(detect(&full_rate), Some(Layout::Miluv));
+    let r = run(&full_rate, true, MaxOutliers::Auto);
+    assert_eq!(r.robots.len(), 3);
+    let s = summarize(&r, 1.0);
+    for rob in &s.robots {
+        assert_eq!(rob.containment, 1.0, "{}", rob.robot);
+        assert!(rob.mean_width_x < 3.0 && rob.mean_width_y < 3.0, "{rob:?}");
+    }
+    // Bounds chosen on the other run; then every truth column garbled: the boxes are the same.
+    let root = std::env::temp_dir().join(format!("setloc-garble-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&root);
+    std::fs::create_dir_all(root.join("run")).unwrap();
+    let bounds = root.join("bounds.json");
+    let other = run(&slice(), true, MaxOutliers::Auto);
+    std::fs::write(&bounds, other.bounds_file.as_deref().unwrap()).unwrap();
+    // The full rate run lacks heights: the other run's height bound is given but unused.
+    let config = full_rate.parent().unwrap().join("config");
+    let copy = |to: &Path| {
+        std::fs::create_dir_all(to).unwrap();
+        for e in std::fs::read_dir(&config).unwrap() {
+            let e = e.unwrap();
+            if e.path().is_dir() {
+                let sub = to.join(e.file_name());
+                std::fs::create_dir_all(&sub).unwrap();
+                for f in std::fs::read_dir(e.path()).unwrap() {
+                    let f = f.unwrap();
+                    std::fs::copy(f.path(), sub.join(f.file_name())).unwrap();
+                }
+            } else {
+                std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+            }
+        }
+    };
+    copy(&root.join("config"));
+    let dir = root.join("default_3_random_0");
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut rd = csv::Reader::from_path(full_rate.join("range_data.csv")).unwrap();
+    let header = rd.headers().unwrap().clone();
+    let mut w = csv::Writer::from_path(dir.join("range_data.csv")).unwrap();
+    w.write_record(&header).unwrap();
+    for (k, rec) in rd.records().enumerate() {
+        let rec = rec.unwrap();
+        let row: Vec<String> = header
+            .iter()
+            .zip(rec.iter())
+            .map(|(h, v)| {
+                if h.starts_with("r_iw_a_") {
+                    format!("[{} 0.5 1]", k % 7)
+                } else if h.starts_with("q_ai_") {
+                    "[0 0 0.6 0.8]".into()
+                } else if h == "gt_range" || h.starts_with("bias") {
+                    "1.25".into()
+                } else {
+                    v.to_string()
+                }
+            })
+            .collect();
+        w.write_record(&row).unwrap();
+    }
+    w.flush().unwrap();
+    let opts = ReplayOptions::default();
+    let a = replay_with_bounds(&full_rate, &opts, Some(&bounds), &mut |_, _| {}).unwrap();
+    let b = replay_with_bounds(&dir, &opts, Some(&bounds), &mut |_, _| {}).unwrap();
+    let _ = std::fs::remove_dir_all(&root);
+    for (x, y) in a.robots.iter().zip(&b.robots) {
+        let bx: Vec<_> = x.points.iter().map(|p| (p.t, p.position)).collect();
+        let by: Vec<_> = y.points.iter().map(|p| (p.t, p.position)).collect();
+        // Evaluation instants need a truth; the garbled poses exist at the same instants.
+        assert_eq!(bx, by, "{}: the truth columns changed the boxes", x.robot);
+        assert!(!bx.is_empty());
+    }
+}

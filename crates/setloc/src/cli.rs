@@ -65,9 +65,10 @@ pub struct ReplayArgs {
     /// (non-causal; MILUV only). Default: causal boxes.
     #[arg(long, value_name = "S", value_parser = parse_lag)]
     pub lag: Option<f64>,
-    /// Bounds a recording's calibration segment cannot choose (too few samples of a kind,
-    /// e.g. a one-drone run's inter-drone ranges) taken from this file: the bounds.json
-    /// another replay wrote (MILUV). Kinds the recording lacks need none.
+    /// Take the measurement bounds this file gives (the bounds.json another replay wrote,
+    /// MILUV) instead of choosing them on this recording's calibration segment: bounds across
+    /// recordings, or those a recording cannot calibrate (e.g. a one-drone run's inter-drone
+    /// ranges). Kinds the file lacks are calibrated; kinds the recording lacks need none.
     #[arg(long, value_name = "FILE")]
     pub bounds: Option<PathBuf>,
     /// Output directory (summary.json, track.csv, bounds.json, figures).

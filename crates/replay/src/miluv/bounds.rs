@@ -207,9 +207,9 @@ impl Bounds {
         Self::from_calibration_or(run, None)
     }
 
-    /// The bounds from the calibration segment of `run`; a kind it has too few samples of
-    /// comes from `file` if given, and a kind the run has no measurement of at all is unused
-    /// (no error). Otherwise the reason there are none.
+    /// The bounds of `run`: each kind `file` gives from there (bounds chosen on another
+    /// recording), the others from the run's calibration segment; a kind the run has no
+    /// measurement of at all is unused (no error). Otherwise the reason there are none.
     pub fn from_calibration_or(run: &Run, file: Option<&BoundsFile>) -> Result<Bounds, String> {
         let t0 = run
             .ranges
@@ -230,11 +230,12 @@ impl Bounds {
         ];
         let mut origin = [Origin::Calibrated, Origin::Calibrated, Origin::Calibrated];
         let mut pick = |k: usize, what: &str, xs: Vec<f64>| -> Result<ErrorBound, String> {
-            if let Some(b) = bound_of(xs) {
-                return Ok(b);
-            }
+            // A bound the file gives wins: no evaluated instant then chose its own bounds.
             if let Some(b) = file.and_then(|f| f.get(BOUND_NAMES[k])) {
                 origin[k] = Origin::File(file.map(|f| f.path.clone()).unwrap_or_default());
+                return Ok(b);
+            }
+            if let Some(b) = bound_of(xs) {
                 return Ok(b);
             }
             if !present[k] {
@@ -302,7 +303,7 @@ impl Bounds {
                 rule: match o {
                     Origin::Calibrated => rule(b),
                     Origin::File(f) => format!(
-                        "taken from {f} (the run's calibration segment has too few samples; {} samples there)",
+                        "taken from {f} (--bounds: chosen on another recording from {} samples)",
                         b.samples
                     ),
                     Origin::Unused => "unused: the run has no such measurement".into(),

@@ -80,6 +80,9 @@ impl Run {
             .unwrap_or_default()
             .to_string();
         let config = Config::read(&config_dir_of(dir), &run_name)?;
+        if dir.join(super::combined::FILE).is_file() && !dir.join("ifo001").is_dir() {
+            return super::combined::read(dir, config);
+        }
         let mut names: Vec<String> = std::fs::read_dir(dir)
             .map_err(|source| ReplayError::Io {
                 path: dir.to_path_buf(),

@@ -9,6 +9,7 @@
 //! segment, the motion capture interpolated there.
 
 pub mod bounds;
+pub mod combined;
 pub mod config;
 pub mod drone;
 pub mod ekf;
