@@ -71,9 +71,15 @@ pub struct ReplayArgs {
     /// ranges). Kinds the file lacks are calibrated; kinds the recording lacks need none.
     #[arg(long, value_name = "FILE")]
     pub bounds: Option<PathBuf>,
-    /// Output directory (summary.json, track.csv, bounds.json, figures).
-    #[arg(long, value_name = "DIR", default_value = "replay-out")]
-    pub out: PathBuf,
+    /// Output directory (summary.json, track.csv, bounds.json, figures). `--out` is an
+    /// older name for it.
+    #[arg(
+        long = "out-dir",
+        alias = "out",
+        value_name = "DIR",
+        default_value = "replay-out"
+    )]
+    pub out_dir: PathBuf,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,
@@ -324,17 +330,27 @@ pub struct EvalArgs {
     pub solver: SolverArgs,
     #[command(flatten)]
     pub eval: EvalSettings,
-    /// Output directory for tables and figures.
-    #[arg(long, default_value = "setloc-eval", value_name = "DIR")]
-    pub out: PathBuf,
+    /// Output directory for tables and figures. `--out` is an older name for it.
+    #[arg(
+        long = "out-dir",
+        alias = "out",
+        default_value = "setloc-eval",
+        value_name = "DIR"
+    )]
+    pub out_dir: PathBuf,
 }
 
 /// `setloc demo`.
 #[derive(Debug, clap::Args)]
 pub struct DemoArgs {
-    /// Output directory.
-    #[arg(long, default_value = "setloc-out", value_name = "DIR")]
-    pub out: PathBuf,
+    /// Output directory. `--out` is an older name for it.
+    #[arg(
+        long = "out-dir",
+        alias = "out",
+        default_value = "setloc-out",
+        value_name = "DIR"
+    )]
+    pub out_dir: PathBuf,
     /// Paver precision (m on x, y; rad on yaw) [default: the demo's own, printed].
     #[arg(long, value_name = "E", hide = true)]
     pub eps: Option<f64>,

@@ -50,9 +50,9 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         paper: true,
     };
     let coop = coop_options(&solver, true)?;
-    std::fs::create_dir_all(&a.out)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", a.out.display()))?;
-    let dataset = a.out.join("dataset.json");
+    std::fs::create_dir_all(&a.out_dir)
+        .map_err(|e| anyhow::anyhow!("{}: cannot create: {e}", a.out_dir.display()))?;
+    let dataset = a.out_dir.join("dataset.json");
     ds.write(&dataset)?;
     println!(
         "simulated {} drones, {} landmarks, {} epochs over {} s (seed {}), eps {} m / {} rad, \
@@ -75,7 +75,7 @@ pub fn run(a: &DemoArgs) -> Result<Outcome> {
         quiet: a.quiet,
     };
     let mut files = vec![dataset];
-    files.extend(evaluate(&ds, &coop, &settings, &a.out)?);
+    files.extend(evaluate(&ds, &coop, &settings, &a.out_dir)?);
     print_files(&files);
     println!("demo done in {:.1} s", start.elapsed().as_secs_f64());
     Ok(Outcome::Solved)

@@ -18,7 +18,7 @@ use std::time::Instant;
 pub fn run(a: &EvalArgs) -> Result<Outcome> {
     let coop = coop_options(&a.solver, true)?;
     let ds = Dataset::from_path(&a.dataset)?;
-    let files = evaluate(&ds, &coop, &a.eval, &a.out)?;
+    let files = evaluate(&ds, &coop, &a.eval, &a.out_dir)?;
     print_files(&files);
     Ok(Outcome::Solved)
 }

@@ -47,18 +47,18 @@ pub fn run(a: &ReplayArgs) -> Result<Outcome> {
     let wall = start.elapsed().as_secs_f64();
     let summary = summarize(&replay, wall);
     print!("{}", table_text(&summary));
-    std::fs::create_dir_all(&a.out)
-        .with_context(|| format!("{}: cannot create", a.out.display()))?;
+    std::fs::create_dir_all(&a.out_dir)
+        .with_context(|| format!("{}: cannot create", a.out_dir.display()))?;
     let mut files = vec![
-        write_summary(&a.out, &summary)?,
-        write_track_csv(&a.out, &replay)?,
+        write_summary(&a.out_dir, &summary)?,
+        write_track_csv(&a.out_dir, &replay)?,
     ];
     if let Some(json) = &replay.bounds_file {
-        let p = a.out.join("bounds.json");
+        let p = a.out_dir.join("bounds.json");
         std::fs::write(&p, json).with_context(|| format!("writing {}", p.display()))?;
         files.push(p);
     }
-    files.extend(replay_figures::draw(&replay, &a.out)?);
+    files.extend(replay_figures::draw(&replay, &a.out_dir)?);
     super::eval::print_files(&files);
     Ok(Outcome::Solved)
 }
