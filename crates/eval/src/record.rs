@@ -12,6 +12,7 @@
 use serde::{Deserialize, Serialize};
 use setloc_interval::Interval;
 use setloc_model::{DomainStatus, Pose};
+use setloc_track::BoxVsTruth;
 
 /// Metrics of one horizontal domain against the truth.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -55,7 +56,7 @@ impl DomainEval {
         let (wx, wy, err) = if n == 0 {
             (None, None, None)
         } else {
-            let err = truth.map(|t| (hull[0].mid() - t.x).hypot(hull[1].mid() - t.y));
+            let err = truth.map(|t| BoxVsTruth::of(hull, [t.x, t.y]).err);
             (Some(hull[0].wid()), Some(hull[1].wid()), err)
         };
         DomainEval {

@@ -3,6 +3,7 @@
 
 use crate::{BoundRecord, Layout, NoiseRecord, Replay, RobotTrack};
 use serde::Serialize;
+use setloc_track::BoxVsTruth;
 
 /// One robot's record in `summary.json`.
 #[derive(Clone, Debug, Serialize, PartialEq)]
@@ -85,9 +86,7 @@ pub fn nees(mean: [f64; 2], cov: [[f64; 2]; 2], truth: [f64; 2]) -> f64 {
 /// The summary of one robot's track.
 pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
     let pts = &r.points;
-    let contained = |p: &crate::TrackPoint| {
-        p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1])
-    };
+    let contained = |p: &crate::TrackPoint| BoxVsTruth::of(p.position, p.truth).inside;
     let hits = pts.iter().filter(|p| contained(p)).count();
     let sq = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
     let nees = |p: &crate::TrackPoint| nees(p.ekf_mean, p.ekf_cov, p.truth);
@@ -103,8 +102,8 @@ pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
             hits as f64 / pts.len() as f64
         },
         misses: pts.len() - hits,
-        mean_width_x: mean(pts.iter().map(|p| p.position[0].wid())),
-        mean_width_y: mean(pts.iter().map(|p| p.position[1].wid())),
+        mean_width_x: mean(pts.iter().map(|p| BoxVsTruth::of(p.position, p.truth).wx)),
+        mean_width_y: mean(pts.iter().map(|p| BoxVsTruth::of(p.position, p.truth).wy)),
         rmse: mean(
             pts.iter()
                 .map(|p| sq([p.position[0].mid(), p.position[1].mid()], p.truth)),

@@ -22,17 +22,22 @@
 //! * [`StateMsg`], [`Inbox`], [`Wait`]: boxes exchanged between trackers, tagged with the
 //!   step they hold after, and what a tracker fed by messages waits for.
 //!
+//! * [`BoxVsTruth`]: a horizontal box against the truth (widths, centre error, inside): the
+//!   figures of merit of the epoch evaluation and of a replay, computed in one place.
+//!
 //! Nothing here knows a dataset layout: adapters turn a recording's rows into
 //! [`Measurement`]s.
 
 mod bound;
 mod exchange;
+mod metrics;
 mod motion;
 mod stats;
 mod tracker;
 
 pub use bound::{ErrorBound, lever_reach};
 pub use exchange::{Inbox, StateMsg, Wait};
+pub use metrics::BoxVsTruth;
 pub use motion::SpeedBound;
 pub use stats::{Correction, CorrectionStats};
 pub use tracker::{Measurement, Tracker, TrackerOptions};

@@ -139,7 +139,7 @@ pub(crate) fn write_track_csv(dir: &Path, replay: &Replay) -> Result<PathBuf> {
     );
     for r in &replay.robots {
         for p in &r.points {
-            let inside = p.position[0].contains(p.truth[0]) && p.position[1].contains(p.truth[1]);
+            let inside = setloc_track::BoxVsTruth::of(p.position, p.truth).inside;
             let _ = writeln!(
                 text,
                 "{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
