@@ -128,7 +128,7 @@ fn run_epochs(o: &NodeOptions) -> Result<NodePart> {
     let peer = PeerConfig {
         listen: vec![o.listen.clone()],
         connect: o.connect.clone(),
-        gossip: false,
+        gossip: true,
         ..Default::default()
     };
     let link = ZenohTransport::open(&peer, fleet, o.id, key, Some(&hear))?;

@@ -297,7 +297,7 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
     let peer = PeerConfig {
         listen: vec![o.listen.clone()],
         connect: o.connect.clone(),
-        gossip: false,
+        gossip: true,
         ..Default::default()
     };
     let mut link = ZenohTransport::open(&peer, fleet, o.id, key, Some(&hear))?;
