@@ -379,3 +379,31 @@ fn parse_lag(s: &str) -> Result<f64, String> {
 pub fn parse() -> Args {
     Args::parse()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Args;
+    use clap::Parser;
+
+    /// Every `cargo run --release -- …` command the README shows parses: its subcommand
+    /// exists and takes its flags and values (nothing runs).
+    #[test]
+    fn every_command_the_readme_shows_parses() {
+        let readme = include_str!("../../../README.md");
+        let mut n = 0;
+        for line in readme.lines() {
+            let Some(rest) = line.trim().strip_prefix("cargo run --release -- ") else {
+                continue;
+            };
+            let cmd = rest.split(" #").next().unwrap_or("").trim();
+            let args: Vec<&str> = std::iter::once("setloc")
+                .chain(cmd.split_whitespace())
+                .collect();
+            if let Err(e) = Args::try_parse_from(&args) {
+                panic!("README: `{cmd}` does not parse:\n{e}");
+            }
+            n += 1;
+        }
+        assert!(n >= 5, "only {n} commands found in the README");
+    }
+}
