@@ -53,17 +53,14 @@ enum Decided {
     Holds,
 }
 
-/// How many of the constraints may be violated (outliers) in a [`CtcQInter`].
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct MaxOutliers(pub usize);
-
 impl CtcQInter {
-    /// The q-relaxed intersection of `parts`, tolerating `q.0` outliers.
-    pub fn new(parts: Vec<Box<dyn Contractor + Send>>, q: MaxOutliers) -> Self {
+    /// The q-relaxed intersection of `parts`: every point satisfying all but at most `q` of
+    /// them is kept (Codac's `CtcQInter(q, …)`).
+    pub fn new(parts: Vec<Box<dyn Contractor + Send>>, q: usize) -> Self {
         let m = parts.len();
         CtcQInter {
             parts,
-            q: q.0,
+            q,
             copies: Vec::with_capacity(m),
             violated: vec![false; m],
             events: Vec::with_capacity(2 * m),
@@ -140,8 +137,8 @@ impl CtcQInter {
     }
 
     /// Changes the tolerated number of violated parts.
-    pub fn set_q(&mut self, q: MaxOutliers) {
-        self.q = q.0;
+    pub fn set_q(&mut self, q: usize) {
+        self.q = q;
     }
 
     /// Per part, whether it was violated on the whole box of the last call (its contraction of

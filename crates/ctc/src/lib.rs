@@ -68,7 +68,7 @@ pub use ctc_fixpoint::CtcFixpoint;
 pub use ctc_hc4::CtcHc4;
 pub use ctc_inter::CtcInter;
 pub use ctc_joint::CtcJoint;
-pub use ctc_qinter::{CtcQInter, MaxOutliers};
+pub use ctc_qinter::CtcQInter;
 pub use ctc_relaxed::CtcRelaxed;
 pub use ctc_subset::CtcSubset;
 pub use ctc_tape::CtcTape;

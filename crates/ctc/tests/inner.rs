@@ -8,7 +8,7 @@
 //! * A focused relaxed intersection gives the unfocused result bit for bit, on random boxes
 //!   inside the focus hull.
 
-use setloc_ctc::{Contractor, CtcDist, CtcQInter, MaxOutliers, Term};
+use setloc_ctc::{Contractor, CtcDist, CtcQInter, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_testkit::XorShift64;
 
@@ -199,7 +199,7 @@ fn a_focused_relaxed_intersection_gives_the_unfocused_result() {
             .iter()
             .map(|d| Box::new(d.clone()) as Box<dyn Contractor + Send>)
             .collect();
-        let mut focused = CtcQInter::new(parts, MaxOutliers(q));
+        let mut focused = CtcQInter::new(parts, q);
         let hull = IntervalBox::new(&[
             random_interval(&mut g, -1.0, 1.0, 0.4),
             random_interval(&mut g, -1.0, 1.0, 0.4),

@@ -207,7 +207,7 @@ proptest! {
             Box::new(ring(n2 - r, n2 + r)),
             Box::new(line),
             Box::new(ring(n2 + 10.0 + r, n2 + 11.0 + r)), // the outlier
-        ], MaxOutliers(1));
+        ], 1);
         for c in [&mut inter as &mut dyn Contractor, &mut union, &mut sub, &mut q] {
             let mut xb = b.clone();
             c.contract(&mut xb);

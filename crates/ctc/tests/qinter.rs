@@ -6,7 +6,7 @@
 //! * Tightness where it can be exact: with interval parts in 1-D the result is the exact
 //!   q-hull (the hull of the points covered by `m − q` intervals).
 
-use setloc_ctc::{Contractor, CtcDist, CtcHc4, CtcQInter, Expr, MaxOutliers, Term};
+use setloc_ctc::{Contractor, CtcDist, CtcHc4, CtcQInter, Expr, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_testkit::XorShift64;
 
@@ -135,7 +135,7 @@ fn check_case(parts: &[Part], x: &IntervalBox, n: usize, what: &str) -> usize {
         .collect();
     let mut checked = 0;
     for q in 0..=m + 1 {
-        let mut c = CtcQInter::new(parts.iter().map(Part::contractor).collect(), MaxOutliers(q));
+        let mut c = CtcQInter::new(parts.iter().map(Part::contractor).collect(), q);
         let mut y = x.clone();
         c.contract(&mut y);
         if q >= m {
@@ -231,7 +231,7 @@ fn interval_parts_give_the_exact_q_hull() {
                     .iter()
                     .map(|&i| Part::InBox(vec![i]).contractor())
                     .collect(),
-                MaxOutliers(q),
+                q,
             );
             let mut y = IntervalBox::new(&[x]);
             c.contract(&mut y);
@@ -264,17 +264,14 @@ fn q_one_with_few_constraints() {
     let x = IntervalBox::new(&[Interval::new(0.0, 10.0), Interval::new(0.0, 10.0)]);
 
     // m = 1, violated: the box stays (q >= m), and the flag says it.
-    let mut one = CtcQInter::new(vec![b(20.0, 21.0).contractor()], MaxOutliers(1));
+    let mut one = CtcQInter::new(vec![b(20.0, 21.0).contractor()], 1);
     let mut y = x.clone();
     one.contract(&mut y);
     assert_eq!(y, x);
     assert_eq!(one.last_violated(), &[true]);
 
     // m = 2, disjoint: each point of either part satisfies one of two.
-    let mut two = CtcQInter::new(
-        vec![b(1.0, 2.0).contractor(), b(5.0, 6.0).contractor()],
-        MaxOutliers(1),
-    );
+    let mut two = CtcQInter::new(vec![b(1.0, 2.0).contractor(), b(5.0, 6.0).contractor()], 1);
     let mut y = x.clone();
     two.contract(&mut y);
     assert_eq!(y, IntervalBox::new(&[Interval::new(1.0, 6.0); 2]));
@@ -283,7 +280,7 @@ fn q_one_with_few_constraints() {
     // m = 2, one violated: exactly q, so the result is the other part.
     let mut two = CtcQInter::new(
         vec![b(1.0, 2.0).contractor(), b(50.0, 60.0).contractor()],
-        MaxOutliers(1),
+        1,
     );
     let mut y = x.clone();
     two.contract(&mut y);
@@ -293,7 +290,7 @@ fn q_one_with_few_constraints() {
     // Both violated: more than q, empty.
     let mut two = CtcQInter::new(
         vec![b(-5.0, -4.0).contractor(), b(50.0, 60.0).contractor()],
-        MaxOutliers(1),
+        1,
     );
     let mut y = x.clone();
     two.contract(&mut y);
@@ -317,7 +314,7 @@ fn exactly_q_violated_intersects_the_others() {
         Part::InBox(vec![Interval::new(30.0, 31.0); 2]),
     ];
     let x = IntervalBox::new(&[Interval::new(-3.0, 3.0), Interval::new(-0.2, 0.2)]);
-    let mut c = CtcQInter::new(parts.iter().map(Part::contractor).collect(), MaxOutliers(1));
+    let mut c = CtcQInter::new(parts.iter().map(Part::contractor).collect(), 1);
     let mut y = x.clone();
     c.contract(&mut y);
     assert_eq!(c.last_violated(), &[false, false, true]);
@@ -327,7 +324,7 @@ fn exactly_q_violated_intersects_the_others() {
         "x should be pinned near 1 by both rings: {y:?}"
     );
     // With q = 2 one ring suffices: the hull of both rings, wider.
-    c.set_q(MaxOutliers(2));
+    c.set_q(2);
     let mut z = x.clone();
     c.contract(&mut z);
     assert!(z.contains(&[1.0, 0.0]) && y.is_subset(&z));
@@ -349,7 +346,7 @@ fn box_parts_give_the_exact_q_intersection() {
             b((0.0, 1.0), (5.0, 6.0)),
             b((5.0, 6.0), (0.0, 1.0)),
         ],
-        MaxOutliers(1),
+        1,
     );
     let mut y = x.clone();
     c.contract(&mut y);
@@ -376,7 +373,7 @@ fn box_parts_give_the_exact_q_intersection() {
                     .iter()
                     .map(|b| Part::InBox(b.to_vec()).contractor())
                     .collect(),
-                MaxOutliers(q),
+                q,
             );
             let mut y = x.clone();
             c.contract(&mut y);

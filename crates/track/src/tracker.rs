@@ -15,7 +15,7 @@
 
 use crate::motion::SpeedBound;
 use crate::stats::Correction;
-use setloc_ctc::{Contractor, CtcDist, CtcQInter, MaxOutliers as Q, Term};
+use setloc_ctc::{Contractor, CtcDist, CtcQInter, Term};
 use setloc_interval::{Interval, IntervalBox};
 use setloc_model::csp::MaxOutliers;
 use std::collections::VecDeque;
@@ -193,7 +193,7 @@ impl Tracker {
             MaxOutliers::Auto => 0,
         };
         let mut q_now = requested;
-        let mut ctc = CtcQInter::new(parts, Q(q_now.min(m)));
+        let mut ctc = CtcQInter::new(parts, q_now.min(m));
         let prior = IntervalBox::new(&p.prior);
         let mut b = prior.clone();
         // Contracted, not paved: paving each range correction at 0.1 m narrowed the boxes of
@@ -206,7 +206,7 @@ impl Tracker {
                 break;
             }
             q_now += 1;
-            ctc.set_q(Q(q_now));
+            ctc.set_q(q_now);
         }
         let failed = matches!(q, MaxOutliers::Fixed(_)) && q_now > requested;
         if b.is_empty() {

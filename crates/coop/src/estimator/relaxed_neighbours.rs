@@ -2,7 +2,7 @@
 //! intersections — whole, or also by their upper halves alone when too-long
 //! (non-line-of-sight) ranges are tolerated ([`crate::NlosRanges`]).
 
-use setloc_ctc::{Contractor, CtcQInter, MaxOutliers};
+use setloc_ctc::{Contractor, CtcQInter};
 use setloc_interval::{Interval, IntervalBox};
 
 /// The upper half `dist ≤ hi` of a range `d = [lo, hi]` (the pose lies in the disc), which a
@@ -38,7 +38,7 @@ impl RelaxedNeighbours {
     /// Whole constraints, `t` tolerated.
     pub(super) fn whole(parts: Vec<Box<dyn Contractor + Send>>, t: usize) -> Self {
         RelaxedNeighbours {
-            whole: CtcQInter::new(parts, MaxOutliers(t)),
+            whole: CtcQInter::new(parts, t),
             upper: None,
             violated: Vec::new(),
         }
@@ -55,8 +55,8 @@ impl RelaxedNeighbours {
         debug_assert_eq!(upper.len(), whole.len());
         let m = upper.len();
         RelaxedNeighbours {
-            whole: CtcQInter::new(whole, MaxOutliers(t + n)),
-            upper: Some(CtcQInter::new(upper, MaxOutliers(t))),
+            whole: CtcQInter::new(whole, t + n),
+            upper: Some(CtcQInter::new(upper, t)),
             violated: vec![false; m],
         }
     }

@@ -19,7 +19,7 @@
 
 use super::distance::{Residuals, Travelled, reference_step};
 use super::drift::{HeadingDrift, Since};
-use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr, MaxOutliers};
+use setloc_ctc::{Contractor, CtcHc4, CtcQInter, Expr};
 use setloc_interval::{Interval, IntervalBox};
 
 /// The pose's dimensions: x, y, θ.
@@ -147,7 +147,7 @@ impl Window {
         let parts = (0..m)
             .map(|k| Box::new(CtcHc4::new(&slot_constraints(k), n)) as Box<dyn Contractor + Send>)
             .collect();
-        let ctc = CtcQInter::new(parts, MaxOutliers(q));
+        let ctc = CtcQInter::new(parts, q);
         Window {
             ctc,
             m,
