@@ -62,6 +62,8 @@ pub struct FleetOptions {
     pub fail_node: Option<(u32, u32)>,
     /// The `setloc` executable the nodes run as (`setloc node --options FILE`).
     pub exe: PathBuf,
+    /// The nodes report nothing per epoch.
+    pub quiet: bool,
 }
 
 /// What a fleet run gathered.
@@ -212,6 +214,7 @@ pub(crate) fn over_zenoh<P>(
             coop: o.coop.clone(),
             net: o.net,
             stdin_lifeline: true,
+            quiet: o.quiet,
             exit_after_round: o.fail_node.filter(|f| f.0 == id).map(|f| f.1),
         };
         let opts = dir.0.join(format!("{id}.options.json"));

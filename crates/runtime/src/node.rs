@@ -46,6 +46,9 @@ pub struct NodeOptions {
     pub net: NetOptions,
     /// Exit when standard input closes (a launched node never outlives its launcher).
     pub stdin_lifeline: bool,
+    /// No per-epoch report on standard error.
+    #[serde(default)]
+    pub quiet: bool,
     /// Fault injection (tests): exit abruptly, writing nothing, right after publishing the
     /// box of this round (eager protocol: this sequence number) of the first epoch.
     pub exit_after_round: Option<u32>,
@@ -198,20 +201,22 @@ fn run_epochs(o: &NodeOptions) -> Result<NodePart> {
             spoofed: c.spoofed - counts.spoofed,
             ..NetReport::of(&report, solve_ms)
         };
-        eprintln!(
-            "node {} t={t}: {} rounds, {} msgs ({} resent), {} B sent, {:.1} ms{}",
-            o.id,
-            report.rounds,
-            net.published,
-            net.resent,
-            net.bytes_sent,
-            net.latency_ms,
-            if net.missing_neighbours.is_empty() {
-                String::new()
-            } else {
-                format!(", missing neighbours {:?}", net.missing_neighbours)
-            }
-        );
+        if !o.quiet {
+            eprintln!(
+                "node {} t={t}: {} rounds, {} msgs ({} resent), {} B sent, {:.1} ms{}",
+                o.id,
+                report.rounds,
+                net.published,
+                net.resent,
+                net.bytes_sent,
+                net.latency_ms,
+                if net.missing_neighbours.is_empty() {
+                    String::new()
+                } else {
+                    format!(", missing neighbours {:?}", net.missing_neighbours)
+                }
+            );
+        }
         if let Some(ros) = ros.as_mut() {
             publish_ros2(ros, *t, &est).with_context(|| format!("--ros2: epoch t = {t}"))?;
         }

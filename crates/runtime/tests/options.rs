@@ -32,6 +32,7 @@ fn options() -> NodeOptions {
             protocol: ProtocolMode::Eager,
         },
         stdin_lifeline: true,
+        quiet: true,
         exit_after_round: Some(2),
     }
 }

@@ -211,6 +211,9 @@ pub struct SolveArgs {
     /// then goes to stderr). Without --out only the summary is printed.
     #[arg(long, value_name = "RESULT.json")]
     pub out: Option<PathBuf>,
+    /// No summary when the result is written (--out); without --out the summary is the output.
+    #[arg(long, short)]
+    pub quiet: bool,
 }
 
 /// Simulator settings shared by `sim` and `demo` (defaults: the model's SimConfig).
@@ -300,6 +303,9 @@ pub struct SimArgs {
     /// Output dataset file.
     #[arg(long, value_name = "DATASET.json")]
     pub out: PathBuf,
+    /// No summary line (the dataset is still written).
+    #[arg(long, short)]
+    pub quiet: bool,
     /// Largest dataset to write (MB). The size is estimated before anything is simulated; a
     /// larger flight is an error.
     #[arg(long, value_name = "MB", default_value_t = setloc_model::sim::DEFAULT_MAX_DATASET_BYTES as f64 / 1e6)]

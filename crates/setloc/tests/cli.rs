@@ -581,3 +581,47 @@ fn a_closed_stdout_ends_the_command_quietly() {
     assert!(!err.contains("panicked"), "{err}");
     assert_eq!(out.status.code(), Some(141), "{err}");
 }
+
+#[test]
+fn quiet_commands_write_their_files_and_print_nothing() {
+    let dir = temp_dir("quiet");
+    let ds = dir.join("f.json");
+    let o = setloc(&["sim", "--duration", "1", "--out", s(&ds), "-q"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(o.stdout.is_empty() && ds.is_file());
+    let r = dir.join("r.json");
+    let o = setloc(&[
+        "solve",
+        s(&testdata("codac/scenario.json")),
+        "--eps",
+        "0.05",
+        "--out",
+        s(&r),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        o.stdout.is_empty() && r.is_file(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    let f = dir.join("fleet.json");
+    let o = setloc(&[
+        "fleet",
+        "--transport",
+        "local",
+        "--scenario",
+        s(&testdata("codac/coop_scenario.json")),
+        "--eps",
+        "0.05",
+        "--out",
+        s(&f),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        o.stdout.is_empty() && f.is_file(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}

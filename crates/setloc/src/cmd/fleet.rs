@@ -54,6 +54,9 @@ pub struct FleetArgs {
     /// which ROS 2 tools see the `--ros2` topics (zenoh transport only).
     #[arg(long, value_name = "ENDPOINT", num_args = 1..)]
     pub connect: Vec<String>,
+    /// No summary table, and no per-epoch report from the nodes.
+    #[arg(long, short)]
+    pub quiet: bool,
     /// Fault injection (tests): node ID exits abruptly after publishing round ROUND.
     #[arg(long, hide = true, value_name = "ID:ROUND")]
     pub fail_node: Option<String>,
@@ -94,6 +97,7 @@ impl FleetArgs {
             ros2: self.ros2,
             connect: self.connect.clone(),
             fail_node: self.fail_node.as_deref().map(parse_fail).transpose()?,
+            quiet: self.quiet,
             exe: std::env::current_exe().context("locating the setloc executable")?,
         })
     }
@@ -120,8 +124,10 @@ pub fn run(a: &FleetArgs) -> Result<Outcome> {
     if let Some(p) = &a.report {
         run.write_report(o.net.protocol.name(), p)?;
     }
-    print!("{}", run.summary());
-    println!("wrote {}", out.display());
+    if !a.quiet {
+        print!("{}", run.summary());
+        println!("wrote {}", out.display());
+    }
     let empty = results
         .iter()
         .any(|(_, r)| r.drones.iter().any(|d| d.status == DomainStatus::Empty));
@@ -207,6 +213,8 @@ fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
         super::replay::write_summary(&dir, &summary)?,
         super::replay::write_track_csv(&dir, &replay)?,
     ];
-    super::eval::print_files(&files);
+    if !a.quiet {
+        super::eval::print_files(&files);
+    }
     Ok(Outcome::Solved)
 }

@@ -46,6 +46,9 @@ pub struct NodeArgs {
     pub solver: SolverArgs,
     #[command(flatten)]
     pub net: NetArgs,
+    /// No per-epoch report on standard error.
+    #[arg(long, short)]
+    pub quiet: bool,
     /// Exit when standard input closes (set by `setloc fleet`, so that a node never outlives
     /// its launcher, however the launcher ends).
     #[arg(long, hide = true)]
@@ -159,6 +162,7 @@ impl NodeArgs {
             coop: coop_options(&self.solver, true)?,
             net: self.net.options()?,
             stdin_lifeline: self.stdin_lifeline,
+            quiet: self.quiet,
             exit_after_round: self.exit_after_round,
         })
     }

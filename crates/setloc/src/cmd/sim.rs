@@ -107,6 +107,9 @@ pub fn run(a: &SimArgs) -> Result<Outcome> {
     };
     let ds = simulate_within(&cfg, &limits)?;
     ds.write(&a.out)?;
+    if a.quiet {
+        return Ok(Outcome::Solved);
+    }
     println!(
         "wrote {} ({} drones, {} landmarks, {} epochs, seed {})",
         a.out.display(),

@@ -52,14 +52,18 @@ pub fn run(a: &SolveArgs) -> Result<Outcome> {
     match &a.out {
         Some(_) if to_stdout => {
             let json = result.to_json()?;
-            eprint!("{summary}");
+            if !a.quiet {
+                eprint!("{summary}");
+            }
             let mut out = std::io::stdout().lock();
             writeln!(out, "{json}").context("writing to stdout")?;
         }
         Some(path) => {
             result.write(path)?;
-            print!("{summary}");
-            println!("wrote {}", path.display());
+            if !a.quiet {
+                print!("{summary}");
+                println!("wrote {}", path.display());
+            }
         }
         None => print!("{summary}"),
     }
