@@ -8,21 +8,12 @@
 //! row. There are no heights: the height bound is then unused.
 
 use super::config::Config;
-use super::load::{DroneMeasurements, Pose, Range, Run};
+use super::load::{DroneMeasurements, MAX_ROW_GAP, Parts, Pose, Range, malformed};
 use crate::ReplayError;
 use std::path::Path;
 
 /// The combined file of a run folder.
 pub const FILE: &str = "range_data.csv";
-
-fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayError {
-    ReplayError::Malformed {
-        path: path.to_path_buf(),
-        line,
-        field: field.into(),
-        message,
-    }
-}
 
 /// `[a b c]` (the devkit's numpy print of a vector) as `N` finite numbers.
 fn vector<const N: usize>(
@@ -48,8 +39,9 @@ fn vector<const N: usize>(
         .map_err(|_| malformed(path, line, field, format!("`{s}`: expected {N} numbers")))
 }
 
-/// Reads the run folder `dir` holding [`FILE`].
-pub fn read(dir: &Path, config: Config) -> Result<Run, ReplayError> {
+/// Reads the run folder `dir` holding [`FILE`]: the drones, their ranges and their truth
+/// (`Run::read` merges duplicates and checks the clock, as for the per-drone layout).
+pub(super) fn read(dir: &Path, config: &Config) -> Result<Parts, ReplayError> {
     let path = dir.join(FILE);
     let text = crate::read::read_text(&path)?;
     let mut rd = csv::ReaderBuilder::new()
@@ -99,13 +91,6 @@ pub fn read(dir: &Path, config: Config) -> Result<Run, ReplayError> {
             "no drone of tags.yaml has its pose columns (r_iw_a_<name>, q_ai_<name>)".into(),
         ));
     }
-    let known = |id: u32| {
-        config.anchors.iter().any(|a| a.id == id)
-            || config
-                .tags
-                .iter()
-                .any(|(_, t)| t.iter().any(|t| t.id == id))
-    };
     let mut rows: Vec<(f64, Range, Vec<Pose>)> = Vec::new();
     let mut record = csv::StringRecord::new();
     loop {
@@ -136,7 +121,7 @@ pub fn read(dir: &Path, config: Config) -> Result<Run, ReplayError> {
                 ));
             }
             let v = v as u32;
-            if !known(v) {
+            if !config.knows_id(v) {
                 return Err(malformed(
                     &path,
                     line,
@@ -186,7 +171,7 @@ pub fn read(dir: &Path, config: Config) -> Result<Run, ReplayError> {
     // One clock from the first row; a gap of more than an hour is a far-off timestamp.
     let t0 = rows[0].0;
     for w in rows.windows(2) {
-        if w[1].0 - w[0].0 > 3600.0 {
+        if w[1].0 - w[0].0 > MAX_ROW_GAP {
             return Err(malformed(
                 &path,
                 0,
@@ -213,17 +198,5 @@ pub fn read(dir: &Path, config: Config) -> Result<Run, ReplayError> {
             }
         }
     }
-    ranges.sort_by(|a, b| {
-        a.t.total_cmp(&b.t)
-            .then(a.from.cmp(&b.from))
-            .then(a.to.cmp(&b.to))
-    });
-    ranges.dedup_by(|a, b| a == b);
-    Ok(Run {
-        config,
-        drones,
-        ranges,
-        truth,
-        absent_drone_ranges: 0,
-    })
+    Ok((drones, ranges, truth))
 }

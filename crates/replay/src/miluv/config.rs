@@ -40,6 +40,12 @@ pub struct Config {
 }
 
 impl Config {
+    /// Whether `id` is an anchor of the run's constellation or a tag of `tags.yaml`.
+    pub fn knows_id(&self, id: u32) -> bool {
+        self.anchors.iter().any(|a| a.id == id)
+            || self.tags.iter().any(|(_, t)| t.iter().any(|t| t.id == id))
+    }
+
     /// Reads `config_dir` (the devkit's `config/`) for the run named `run`.
     pub fn read(config_dir: &Path, run: &str) -> Result<Config, ReplayError> {
         let constellation = constellation_of(&config_dir.join("experiments.csv"), run)?;

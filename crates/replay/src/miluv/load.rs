@@ -80,77 +80,24 @@ impl Run {
             .unwrap_or_default()
             .to_string();
         let config = Config::read(&config_dir_of(dir), &run_name)?;
-        if dir.join(super::combined::FILE).is_file() && !dir.join("ifo001").is_dir() {
-            return super::combined::read(dir, config);
-        }
-        let mut names: Vec<String> = std::fs::read_dir(dir)
-            .map_err(|source| ReplayError::Io {
-                path: dir.to_path_buf(),
-                source,
-            })?
-            .filter_map(|e| e.ok())
-            .filter(|e| e.path().is_dir())
-            .filter_map(|e| e.file_name().to_str().map(str::to_string))
-            .filter(|n| n.starts_with("ifo"))
-            .collect();
-        names.sort();
-        let mut drones = Vec::new();
-        let mut ranges = Vec::new();
-        let mut truth = Vec::new();
-        for name in names {
-            let d = dir.join(&name);
-            let tags = config
-                .tags
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|(_, t)| t.clone())
-                .ok_or_else(|| ReplayError::Malformed {
-                    path: config_dir_of(dir).join("uwb/tags.yaml"),
-                    line: 0,
-                    field: name.clone(),
-                    message: "no tags for this drone".into(),
-                })?;
-            let height_bias = config
-                .height_bias
-                .iter()
-                .find(|(n, _)| *n == name)
-                .map(|&(_, b)| b)
-                .ok_or_else(|| ReplayError::Malformed {
-                    path: config_dir_of(dir).join("height/bias.yaml"),
-                    line: 0,
-                    field: name.clone(),
-                    message: "no height bias for this drone".into(),
-                })?;
-            ranges.extend(read_ranges(&d.join("uwb_range.csv"), &config)?);
-            let heights = read_rows(&d.join("height.csv"), &["timestamp", "range"], |v| Height {
-                t: v[0],
-                range: v[1],
-            })?;
-            truth.push(read_rows(
-                &d.join("mocap.csv"),
-                &[
-                    "timestamp",
-                    "pose.position.x",
-                    "pose.position.y",
-                    "pose.position.z",
-                    "pose.orientation.x",
-                    "pose.orientation.y",
-                    "pose.orientation.z",
-                    "pose.orientation.w",
-                ],
-                |v| Pose {
-                    t: v[0],
-                    p: [v[1], v[2], v[3]],
-                    q: [v[4], v[5], v[6], v[7]],
-                },
-            )?);
-            drones.push(DroneMeasurements {
-                name,
-                tags,
-                height_bias,
-                heights,
-            });
-        }
+        let (drones, ranges, truth) =
+            if dir.join(super::combined::FILE).is_file() && !dir.join("ifo001").is_dir() {
+                super::combined::read(dir, &config)?
+            } else {
+                read_drone_folders(dir, &config)?
+            };
+        Self::from_parts(dir, config, drones, ranges, truth)
+    }
+
+    /// The run of `drones`, their `ranges` and their `truth` as a layout read them: duplicate
+    /// ranges merged, ranges to a drone the run lacks counted and left out, one clock checked.
+    fn from_parts(
+        dir: &Path,
+        config: Config,
+        drones: Vec<DroneMeasurements>,
+        mut ranges: Vec<Range>,
+        truth: Vec<Vec<Pose>>,
+    ) -> Result<Run, ReplayError> {
         if drones.is_empty() {
             return Err(ReplayError::UnknownLayout {
                 dir: dir.to_path_buf(),
@@ -223,7 +170,83 @@ impl Run {
     }
 }
 
-fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayError {
+/// What a layout's reader gives [`Run::read`]: the drones, their ranges, their truth.
+pub(super) type Parts = (Vec<DroneMeasurements>, Vec<Range>, Vec<Vec<Pose>>);
+
+/// The per-drone layout: `ifo00N/` folders (uwb_range.csv, height.csv, mocap.csv).
+fn read_drone_folders(dir: &Path, config: &Config) -> Result<Parts, ReplayError> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map_err(|source| ReplayError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?
+        .filter_map(|e| e.ok())
+        .filter(|e| e.path().is_dir())
+        .filter_map(|e| e.file_name().to_str().map(str::to_string))
+        .filter(|n| n.starts_with("ifo"))
+        .collect();
+    names.sort();
+    let mut drones = Vec::new();
+    let mut ranges = Vec::new();
+    let mut truth = Vec::new();
+    for name in names {
+        let d = dir.join(&name);
+        let tags = config
+            .tags
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| t.clone())
+            .ok_or_else(|| ReplayError::Malformed {
+                path: config_dir_of(dir).join("uwb/tags.yaml"),
+                line: 0,
+                field: name.clone(),
+                message: "no tags for this drone".into(),
+            })?;
+        let height_bias = config
+            .height_bias
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, b)| b)
+            .ok_or_else(|| ReplayError::Malformed {
+                path: config_dir_of(dir).join("height/bias.yaml"),
+                line: 0,
+                field: name.clone(),
+                message: "no height bias for this drone".into(),
+            })?;
+        ranges.extend(read_ranges(&d.join("uwb_range.csv"), config)?);
+        let heights = read_rows(&d.join("height.csv"), &["timestamp", "range"], |v| Height {
+            t: v[0],
+            range: v[1],
+        })?;
+        truth.push(read_rows(
+            &d.join("mocap.csv"),
+            &[
+                "timestamp",
+                "pose.position.x",
+                "pose.position.y",
+                "pose.position.z",
+                "pose.orientation.x",
+                "pose.orientation.y",
+                "pose.orientation.z",
+                "pose.orientation.w",
+            ],
+            |v| Pose {
+                t: v[0],
+                p: [v[1], v[2], v[3]],
+                q: [v[4], v[5], v[6], v[7]],
+            },
+        )?);
+        drones.push(DroneMeasurements {
+            name,
+            tags,
+            height_bias,
+            heights,
+        });
+    }
+    Ok((drones, ranges, truth))
+}
+
+pub(super) fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayError {
     ReplayError::Malformed {
         path: path.to_path_buf(),
         line,
@@ -233,20 +256,13 @@ fn malformed(path: &Path, line: usize, field: &str, message: String) -> ReplayEr
 }
 
 /// A recording's rows are at most this far apart in time (s); farther, a timestamp is off.
-const MAX_ROW_GAP: f64 = 3600.0;
+pub(super) const MAX_ROW_GAP: f64 = 3600.0;
 /// A run's files all lie within this span (s).
 const MAX_SPAN: f64 = 86_400.0;
 /// A run's clock starts near 0: no timestamp is farther from it (s).
 const MAX_TIME: f64 = 1e8;
 
 fn read_ranges(path: &Path, config: &super::config::Config) -> Result<Vec<Range>, ReplayError> {
-    let known = |id: u32| {
-        config.anchors.iter().any(|a| a.id == id)
-            || config
-                .tags
-                .iter()
-                .any(|(_, t)| t.iter().any(|t| t.id == id))
-    };
     read_rows(path, &["timestamp", "range", "from_id", "to_id"], |v| {
         Range {
             t: v[0],
@@ -270,7 +286,7 @@ fn read_ranges(path: &Path, config: &super::config::Config) -> Result<Vec<Range>
     .and_then(|rows| {
         for (i, r) in rows.iter().enumerate() {
             for (field, id) in [("from_id", r.from), ("to_id", r.to)] {
-                if !known(id) {
+                if !config.knows_id(id) {
                     return Err(malformed(
                         path,
                         i + 2,
