@@ -69,4 +69,5 @@ pub use lossy::Lossy;
 pub use message::PositionMsg;
 pub use nlos::NlosRanges;
 pub use protocol::{Phase, Protocol, ProtocolConfig, ProtocolReport};
+pub use republish::Republisher;
 pub use transport::Transport;

@@ -1,12 +1,13 @@
-//! [`Republisher`]: what both protocol modes do against loss — keep the latest messages
-//! published and re-publish them with a backoff while nothing new goes out.
+//! [`Republisher`]: what both protocol modes (and a tracking node over time) do against
+//! loss — keep the latest messages published and re-publish them with a backoff while
+//! nothing new goes out.
 
 use crate::{PositionMsg, ProtocolConfig};
 use std::time::Duration;
 
 /// The latest `keep` messages published and when to re-publish them.
 #[derive(Debug)]
-pub(crate) struct Republisher {
+pub struct Republisher {
     keep: usize,
     recent: Vec<PositionMsg>,
     last_resend: Duration,
@@ -21,7 +22,7 @@ pub(crate) struct Republisher {
 impl Republisher {
     /// Keeps the latest `keep` messages (round mode: 2, a neighbour may still need the one
     /// before the latest; eager mode: 1, the latest supersedes every earlier one).
-    pub(crate) fn new(cfg: &ProtocolConfig, keep: usize) -> Republisher {
+    pub fn new(cfg: &ProtocolConfig, keep: usize) -> Republisher {
         Republisher {
             keep,
             recent: Vec::with_capacity(keep + 1),
@@ -34,7 +35,7 @@ impl Republisher {
     }
 
     /// Publishes the fresh message `m` at `now` (appended to `out`).
-    pub(crate) fn publish(&mut self, m: PositionMsg, now: Duration, out: &mut Vec<PositionMsg>) {
+    pub fn publish(&mut self, m: PositionMsg, now: Duration, out: &mut Vec<PositionMsg>) {
         out.push(m);
         if self.recent.len() == self.keep {
             self.recent.remove(0);
@@ -53,7 +54,7 @@ impl Republisher {
     }
 
     /// Re-publishes the kept messages if the backoff has run out; returns how many.
-    pub(crate) fn resend_if_due(&mut self, now: Duration, out: &mut Vec<PositionMsg>) -> usize {
+    pub fn resend_if_due(&mut self, now: Duration, out: &mut Vec<PositionMsg>) -> usize {
         if now.saturating_sub(self.last_resend) < self.backoff {
             return 0;
         }

@@ -70,6 +70,32 @@ impl NodeOptions {
     }
 }
 
+/// Node `o.id`'s link, hearing the drones `hear`: fleet name and key checked, the launcher's
+/// lifeline watched, a Zenoh peer on `o.listen` and `o.connect` with gossip on (a ROS 2 peer
+/// behind a router hears nothing from a peer without it), multicast scouting off.
+pub(crate) fn open_link(o: &NodeOptions, hear: &[u32]) -> Result<ZenohTransport> {
+    let fleet = FleetId::new(&o.fleet).with_context(|| format!("--fleet {:?}", o.fleet))?;
+    let key = match &o.key_file {
+        Some(f) => FleetKey::from_file(f)?,
+        None => FleetKey::from_env(KEY_ENV)?,
+    };
+    if o.stdin_lifeline {
+        std::thread::spawn(|| {
+            // Nothing is ever written to us: read returns at end of file, when the launcher
+            // is gone.
+            let _ = std::io::copy(&mut std::io::stdin(), &mut std::io::sink());
+            std::process::exit(4);
+        });
+    }
+    let peer = PeerConfig {
+        listen: vec![o.listen.clone()],
+        connect: o.connect.clone(),
+        gossip: true,
+        ..Default::default()
+    };
+    Ok(ZenohTransport::open(&peer, fleet, o.id, key, Some(hear))?)
+}
+
 /// Fault injection: the process ends right after publishing a box of round `round`.
 struct ExitAfter<'a> {
     inner: &'a mut dyn Transport,
@@ -107,19 +133,6 @@ fn run_epochs(o: &NodeOptions) -> Result<NodePart> {
     let opts = &o.coop;
     let epochs = epochs_of(&o.input)?;
     let cfg = o.net.protocol(epochs[0].1.drones.len(), opts)?;
-    let fleet = FleetId::new(&o.fleet).with_context(|| format!("--fleet {:?}", o.fleet))?;
-    let key = match &o.key_file {
-        Some(f) => FleetKey::from_file(f)?,
-        None => FleetKey::from_env(KEY_ENV)?,
-    };
-    if o.stdin_lifeline {
-        std::thread::spawn(|| {
-            // Nothing is ever written to us: read returns at end of file, when the launcher
-            // is gone.
-            let _ = std::io::copy(&mut std::io::stdin(), &mut std::io::sink());
-            std::process::exit(4);
-        });
-    }
     // Neighbours over the whole run: every drone this one has a range with in some epoch.
     let mut hear: Vec<u32> = epochs
         .iter()
@@ -128,13 +141,7 @@ fn run_epochs(o: &NodeOptions) -> Result<NodePart> {
         .collect();
     hear.sort_unstable();
     hear.dedup();
-    let peer = PeerConfig {
-        listen: vec![o.listen.clone()],
-        connect: o.connect.clone(),
-        gossip: true,
-        ..Default::default()
-    };
-    let link = ZenohTransport::open(&peer, fleet, o.id, key, Some(&hear))?;
+    let link = open_link(o, &hear)?;
     let mut ros = match o.ros2 {
         Some(domain) => Some(
             Ros2Publisher::new(

@@ -103,24 +103,40 @@ impl NodePart {
 
     /// Writes the part as JSON.
     pub fn write(&self, p: &Path) -> Result<()> {
-        let json = serde_json::to_string_pretty(self).context("encoding the part file")?;
-        std::fs::write(p, json).with_context(|| format!("writing {}", p.display()))
+        write_json(self, p, true)
     }
 }
 
 /// Reads the part file of drone `id`, checking its schema and id.
 pub fn read_part(p: &Path, id: u32) -> Result<NodePart> {
+    read_checked(p, id, PART_SCHEMA, |q: &NodePart| (q.schema.as_str(), q.id))
+}
+
+/// A part file of node `id` read as `T`, whose `(schema, id)` (`key`) must be `schema` and `id`.
+pub(crate) fn read_checked<T: serde::de::DeserializeOwned>(
+    p: &Path,
+    id: u32,
+    schema: &str,
+    key: impl Fn(&T) -> (&str, u32),
+) -> Result<T> {
     let text = std::fs::read_to_string(p)
         .with_context(|| format!("node {id}: reading {}", p.display()))?;
-    let part: NodePart = serde_json::from_str(&text)
-        .with_context(|| format!("node {id}: {} is no part file", p.display()))?;
-    if part.schema != PART_SCHEMA || part.id != id {
-        bail!(
-            "node {id}: {}: schema {:?}, id {}",
-            p.display(),
-            part.schema,
-            part.id
-        );
+    let part: T = serde_json::from_str(&text)
+        .with_context(|| format!("node {id}: {} is no {schema} part file", p.display()))?;
+    let (s, i) = key(&part);
+    if s != schema || i != id {
+        bail!("node {id}: {}: schema {s:?}, id {i}", p.display());
     }
     Ok(part)
+}
+
+/// Writes a part file (`pretty`: indented, for a file people read).
+pub(crate) fn write_json<T: Serialize>(value: &T, p: &Path, pretty: bool) -> Result<()> {
+    let json = if pretty {
+        serde_json::to_string_pretty(value)
+    } else {
+        serde_json::to_string(value)
+    }
+    .context("encoding the part file")?;
+    std::fs::write(p, json).with_context(|| format!("writing {}", p.display()))
 }

@@ -9,10 +9,10 @@
 //! is then taken as the volume every robot stays in (MILUV's flight volume, MR.CLAM's arena),
 //! which always holds, so the node goes on, sound but wider, and says so.
 
-use crate::node::{KEY_ENV, NodeOptions};
-use anyhow::{Context, Result, bail};
+use crate::node::NodeOptions;
+use anyhow::{Result, bail};
 use serde::{Deserialize, Serialize};
-use setloc_coop::{PositionMsg, Transport};
+use setloc_coop::{PositionMsg, Republisher, Transport};
 use setloc_interval::Interval;
 use setloc_model::csp::MaxOutliers;
 use setloc_replay::miluv::bounds::Bounds;
@@ -25,8 +25,6 @@ use setloc_replay::mrclam::{
 };
 use setloc_replay::{Layout, ReplayOptions};
 use setloc_track::{CorrectionStats, Inbox, StateMsg, Wait};
-use setloc_wire::{FleetId, FleetKey};
-use setloc_zenoh::{PeerConfig, ZenohTransport};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -280,27 +278,12 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
         );
     }
     let me = o.id as usize - 1;
-    let fleet = FleetId::new(&o.fleet).with_context(|| format!("--fleet {:?}", o.fleet))?;
-    let key = match &o.key_file {
-        Some(f) => FleetKey::from_file(f)?,
-        None => FleetKey::from_env(KEY_ENV)?,
-    };
-    if o.stdin_lifeline {
-        std::thread::spawn(|| {
-            let _ = std::io::copy(&mut std::io::stdin(), &mut std::io::sink());
-            std::process::exit(4);
-        });
-    }
     let mut drone = rec.local(me, q);
     let nbrs = drone.neighbours();
     let hear: Vec<u32> = nbrs.iter().map(|&d| d as u32 + 1).collect();
-    let peer = PeerConfig {
-        listen: vec![o.listen.clone()],
-        connect: o.connect.clone(),
-        gossip: true,
-        ..Default::default()
-    };
-    let mut link = ZenohTransport::open(&peer, fleet, o.id, key, Some(&hear))?;
+    let mut link = crate::node::open_link(o, &hear)?;
+    let mut republisher = Republisher::new(&o.net.protocol(n, &o.coop)?, 1);
+    let mut send = Vec::new();
     let mut mail = Mailbox {
         states: HashMap::new(),
         latest: HashMap::new(),
@@ -313,9 +296,6 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
     let mut out = Vec::new();
     let mut inbox = Vec::new();
     let mut heard_at: HashMap<usize, Instant> = nbrs.iter().map(|&d| (d, start)).collect();
-    let resend_min = Duration::from_millis(2);
-    let resend_max = Duration::from_millis(32);
-    let (mut resend, mut last_send) = (resend_min, start);
     let mut finished_at: Option<Instant> = None;
     loop {
         inbox.clear();
@@ -339,19 +319,15 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
         out.clear();
         let w = drone.poll(&mail, &mut out);
         let finished = w == Wait::Finished;
+        let since = now - start;
         for m in &out {
-            link.publish(&msg(o.id, m, false));
+            republisher.publish(msg(o.id, m, false), since, &mut send);
             published += 1;
-        }
-        if !out.is_empty() {
-            resend = resend_min;
-            last_send = now;
         }
         if finished && finished_at.is_none() {
             finished_at = Some(now);
-            link.publish(&msg(o.id, &drone.latest(), true));
+            republisher.publish(msg(o.id, &drone.latest(), true), since, &mut send);
             published += 1;
-            last_send = now;
         }
         // A neighbour needed and silent too long is given up (its box: the flight volume).
         if let Wait::State { drone: d, .. } | Wait::Passed { drone: d, .. } = w
@@ -376,12 +352,12 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
             }
         }
         if out.is_empty() {
-            if now - last_send >= resend {
-                link.publish(&msg(o.id, &drone.latest(), finished));
-                resent += 1;
-                last_send = now;
-                resend = (resend * 2).min(resend_max);
-            }
+            resent += republisher.resend_if_due(since, &mut send) as u64;
+        }
+        for m in send.drain(..) {
+            link.publish(&m);
+        }
+        if out.is_empty() {
             std::thread::sleep(Duration::from_micros(200));
         }
     }
@@ -400,26 +376,15 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
         resent,
         seconds: start.elapsed().as_secs_f64(),
     };
-    let json = serde_json::to_string(&part).context("encoding the part file")?;
-    std::fs::write(&o.out, json).with_context(|| format!("writing {}", o.out.display()))?;
+    crate::part::write_json(&part, &o.out, false)?;
     Ok(part)
 }
 
 /// Reads the part file of node `id`.
 pub fn read_track_part(p: &Path, id: u32) -> Result<TrackPart> {
-    let text = std::fs::read_to_string(p)
-        .with_context(|| format!("node {id}: reading {}", p.display()))?;
-    let part: TrackPart = serde_json::from_str(&text)
-        .with_context(|| format!("node {id}: {} is no tracking part file", p.display()))?;
-    if part.schema != TRACK_PART_SCHEMA || part.id != id {
-        bail!(
-            "node {id}: {}: schema {:?}, id {}",
-            p.display(),
-            part.schema,
-            part.id
-        );
-    }
-    Ok(part)
+    crate::part::read_checked(p, id, TRACK_PART_SCHEMA, |q: &TrackPart| {
+        (q.schema.as_str(), q.id)
+    })
 }
 
 /// What a fleet on a recording gathered.
