@@ -625,3 +625,24 @@ fn quiet_commands_write_their_files_and_print_nothing() {
         String::from_utf8_lossy(&o.stdout)
     );
 }
+
+#[test]
+fn a_quiet_fleet_on_a_recording_prints_nothing() {
+    let dir = temp_dir("quiet-recording");
+    let out = dir.join("out");
+    let o = setloc(&[
+        "fleet",
+        "--recording",
+        s(&testdata("replay/miluv/cirObstacles_3_random_0")),
+        "--out-dir",
+        s(&out),
+        "-q",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        o.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+    assert!(out.join("track.csv").is_file());
+}

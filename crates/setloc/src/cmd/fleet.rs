@@ -188,7 +188,12 @@ fn recording(a: &FleetArgs, o: &FleetOptions) -> Result<Outcome> {
         }
         None => s += "no comparison with the replay (more drones than its filter holds)\n",
     }
-    print!("{s}");
+    for n in run.recording.notes() {
+        s += &format!("note: {n}\n");
+    }
+    if !a.quiet {
+        print!("{s}");
+    }
     let dir = a
         .out_dir
         .clone()
