@@ -86,8 +86,13 @@ pub fn nees(mean: [f64; 2], cov: [[f64; 2]; 2], truth: [f64; 2]) -> f64 {
 /// The summary of one robot's track.
 pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
     let pts = &r.points;
-    let contained = |p: &crate::TrackPoint| BoxVsTruth::of(p.position, p.truth).inside;
-    let hits = pts.iter().filter(|p| contained(p)).count();
+    // Each box against its truth once (widths, inside); the squared centre error is kept as
+    // its own sum of squares, the RMSE's.
+    let vs: Vec<BoxVsTruth> = pts
+        .iter()
+        .map(|p| BoxVsTruth::of(p.position, p.truth))
+        .collect();
+    let hits = vs.iter().filter(|v| v.inside).count();
     let sq = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2);
     let nees = |p: &crate::TrackPoint| nees(p.ekf_mean, p.ekf_cov, p.truth);
     let within = |p: &crate::TrackPoint| {
@@ -102,8 +107,8 @@ pub fn robot_summary(r: &RobotTrack) -> RobotSummary {
             hits as f64 / pts.len() as f64
         },
         misses: pts.len() - hits,
-        mean_width_x: mean(pts.iter().map(|p| BoxVsTruth::of(p.position, p.truth).wx)),
-        mean_width_y: mean(pts.iter().map(|p| BoxVsTruth::of(p.position, p.truth).wy)),
+        mean_width_x: mean(vs.iter().map(|v| v.wx)),
+        mean_width_y: mean(vs.iter().map(|v| v.wy)),
         rmse: mean(
             pts.iter()
                 .map(|p| sq([p.position[0].mid(), p.position[1].mid()], p.truth)),

@@ -611,29 +611,13 @@ fn the_full_rate_run_replays_and_its_truth_columns_only_evaluate() {
     // Bounds chosen on the other run; then every truth column garbled: the boxes are the same.
     let root = std::env::temp_dir().join(format!("setloc-garble-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    std::fs::create_dir_all(root.join("run")).unwrap();
+    std::fs::create_dir_all(&root).unwrap();
     let bounds = root.join("bounds.json");
     let other = run(&slice(), true, MaxOutliers::Auto);
     std::fs::write(&bounds, other.bounds_file.as_deref().unwrap()).unwrap();
     // The full rate run lacks heights: the other run's height bound is given but unused.
     let config = full_rate.parent().unwrap().join("config");
-    let copy = |to: &Path| {
-        std::fs::create_dir_all(to).unwrap();
-        for e in std::fs::read_dir(&config).unwrap() {
-            let e = e.unwrap();
-            if e.path().is_dir() {
-                let sub = to.join(e.file_name());
-                std::fs::create_dir_all(&sub).unwrap();
-                for f in std::fs::read_dir(e.path()).unwrap() {
-                    let f = f.unwrap();
-                    std::fs::copy(f.path(), sub.join(f.file_name())).unwrap();
-                }
-            } else {
-                std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
-            }
-        }
-    };
-    copy(&root.join("config"));
+    copy_dir(&config, &root.join("config"));
     let dir = root.join("default_3_random_0");
     std::fs::create_dir_all(&dir).unwrap();
     let mut rd = csv::Reader::from_path(full_rate.join("range_data.csv")).unwrap();
