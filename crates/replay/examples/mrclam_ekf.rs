@@ -253,17 +253,7 @@ mod decentralised {
             // The target's part of the Jacobian is minus the position part.
             let ht = [[dx / r, dy / r], [-dy / q, dx / q]];
             let mut cov = [[noise[0], 0.0], [0.0, noise[1]]];
-            for i in 0..2 {
-                for j in 0..2 {
-                    cov[i][j] += (0..2)
-                        .map(|k| {
-                            (0..2)
-                                .map(|l| ht[i][k] * target_cov[k][l] * ht[j][l])
-                                .sum::<f64>()
-                        })
-                        .sum::<f64>();
-                }
-            }
+            kernel::add_target_covariance(&mut cov, &ht, &target_cov);
             let nu = [z[0] - r, wrap(z[1] - wrap(dy.atan2(dx) - x[2]))];
             let outcome = self.kf.update_2d(&h, cov, nu, Some(GATE));
             self.count(outcome);

@@ -57,6 +57,18 @@ pub enum Refused {
     NotFinite,
 }
 
+/// `s + h p hᵀ` for 2 × 2 matrices: the covariance `p` of a measured target's position carried
+/// into a range-bearing innovation's `s` (`h` the measurement's Jacobian in the target).
+pub fn add_target_covariance(s: &mut [[f64; 2]; 2], h: &[[f64; 2]; 2], p: &[[f64; 2]; 2]) {
+    for a in 0..2 {
+        for b in 0..2 {
+            s[a][b] += (0..2)
+                .map(|k| (0..2).map(|l| h[a][k] * p[k][l] * h[b][l]).sum::<f64>())
+                .sum::<f64>();
+        }
+    }
+}
+
 /// The state: mean [`Self::x`] and covariance [`Self::p`] (symmetric, row-major).
 #[derive(Clone, Debug)]
 pub struct Ekf<const N: usize> {

@@ -273,19 +273,7 @@ impl<'a> JointFilter<'a> {
                 }
                 jac.n = 5;
             }
-            None => {
-                for a in 0..2 {
-                    for b in 0..2 {
-                        s[a][b] += (0..2)
-                            .map(|k| {
-                                (0..2)
-                                    .map(|l| ht[a][k] * target_cov[k][l] * ht[b][l])
-                                    .sum::<f64>()
-                            })
-                            .sum::<f64>();
-                    }
-                }
-            }
+            None => kernel::add_target_covariance(&mut s, &ht, &target_cov),
         }
         let nu = [z[0] - d, wrap(z[1] - wrap(dy.atan2(dx) - x[bt]))];
         Ok(self.kf.update_2d(&jac, s, nu, Some(GATE))?)
