@@ -10,25 +10,13 @@ use setloc_replay::miluv::drone::DroneRun;
 use setloc_replay::miluv::load::Run;
 use setloc_replay::miluv::replay_run;
 use setloc_replay::miluv::schedule::Schedule;
-use setloc_track::{Inbox, StateMsg, Wait};
+use setloc_track::{Mailbox, StateMsg, Wait};
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 fn slice() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../testdata/replay/miluv/cirObstacles_3_random_0")
-}
-
-#[derive(Default)]
-struct Mailbox(HashMap<(usize, u32), (f64, [Interval; 3])>);
-
-impl Inbox for Mailbox {
-    fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])> {
-        self.0.get(&(drone, round)).copied()
-    }
-    fn passed(&self, drone: usize, round: u32) -> bool {
-        self.0.keys().any(|&(d, r)| d == drone && r >= round)
-    }
 }
 
 /// Runs every drone on its own; `lose(n)` says whether the n-th message is lost (then its
@@ -62,7 +50,7 @@ fn fleet(
             }
             for (e, b) in boxes.iter_mut().enumerate() {
                 if e != m.drone {
-                    b.0.insert((m.drone, m.round), (m.t, m.state));
+                    b.insert(m);
                 }
             }
         }
@@ -70,7 +58,7 @@ fn fleet(
             // Re-publication of the awaited drone's latest box.
             let m = drones[drone].latest();
             if m.round > 0 {
-                boxes[d].0.insert((m.drone, m.round), (m.t, m.state));
+                boxes[d].insert(&m);
             }
         }
         done[d] = w == Wait::Finished;

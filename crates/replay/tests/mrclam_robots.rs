@@ -2,28 +2,14 @@
 //! joint tracker's boxes bit for bit at every evaluation instant, whatever order the robots
 //! are polled in and when a message is lost (the latest is re-sent).
 
-use setloc_interval::Interval;
 use setloc_replay::ReplayOptions;
 use setloc_replay::mrclam::tracker::{RobotRun, track};
 use setloc_replay::mrclam::{config, prepare};
-use setloc_track::{Inbox, StateMsg, Wait};
-use std::collections::HashMap;
+use setloc_track::{Mailbox, StateMsg, Wait};
 use std::path::{Path, PathBuf};
 
 fn slice() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata/replay/mrclam")
-}
-
-#[derive(Default)]
-struct Mailbox(HashMap<(usize, u32), (f64, [Interval; 3])>);
-
-impl Inbox for Mailbox {
-    fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])> {
-        self.0.get(&(drone, round)).copied()
-    }
-    fn passed(&self, drone: usize, round: u32) -> bool {
-        self.0.keys().any(|&(d, r)| d == drone && r >= round)
-    }
 }
 
 #[test]
@@ -59,14 +45,14 @@ fn robots_on_their_own_give_the_joint_trackers_boxes_bit_for_bit() {
                 }
                 for (e, b) in boxes.iter_mut().enumerate() {
                     if e != m.drone {
-                        b.0.insert((m.drone, m.round), (m.t, m.state));
+                        b.insert(m);
                     }
                 }
             }
             if let Wait::State { drone, .. } | Wait::Passed { drone, .. } = w {
                 let m = robots[drone].latest();
                 if m.round > 0 {
-                    boxes[r].0.insert((m.drone, m.round), (m.t, m.state));
+                    boxes[r].insert(&m);
                 }
             }
             done[r] = w == Wait::Finished;

@@ -24,7 +24,7 @@ use setloc_replay::mrclam::{
     tracker::{RobotRun, TrackerConfig, arena_sectors},
 };
 use setloc_replay::{Layout, ReplayOptions};
-use setloc_track::{CorrectionStats, Inbox, StateMsg, Wait};
+use setloc_track::{CorrectionStats, Inbox, Mailbox, StateMsg, Wait};
 use std::collections::{HashMap, HashSet};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -228,25 +228,25 @@ impl Recording {
     }
 }
 
-/// What the node has heard.
-struct Mailbox {
-    states: HashMap<(usize, u32), (f64, [Interval; 3])>,
-    latest: HashMap<usize, u32>,
+/// What the node has heard: the boxes, who has finished, who was given up as silent (its
+/// box then the volume every robot stays in).
+struct Heard {
+    boxes: Mailbox,
     done: HashSet<usize>,
     silent: HashSet<usize>,
     prior: (f64, [Interval; 3]),
 }
 
-impl Inbox for Mailbox {
+impl Inbox for Heard {
     fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])> {
         if self.silent.contains(&drone) {
             return Some(self.prior);
         }
-        self.states.get(&(drone, round)).copied()
+        self.boxes.state(drone, round)
     }
 
     fn passed(&self, drone: usize, round: u32) -> bool {
-        self.silent.contains(&drone) || self.latest.get(&drone).is_some_and(|&r| r >= round)
+        self.silent.contains(&drone) || self.boxes.passed(drone, round)
     }
 }
 
@@ -284,9 +284,8 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
     let mut link = crate::node::open_link(o, &hear)?;
     let mut republisher = Republisher::new(&o.net.protocol(n, &o.coop)?, 1);
     let mut send = Vec::new();
-    let mut mail = Mailbox {
-        states: HashMap::new(),
-        latest: HashMap::new(),
+    let mut mail = Heard {
+        boxes: Mailbox::default(),
         done: HashSet::new(),
         silent: HashSet::new(),
         prior: rec.always(),
@@ -309,9 +308,12 @@ pub fn run_recording_node(o: &NodeOptions, dir: &Path) -> Result<TrackPart> {
                 continue;
             };
             heard_at.insert(d, now);
-            mail.states.insert((d, m.round), (m.time, m.pos));
-            let l = mail.latest.entry(d).or_insert(0);
-            *l = (*l).max(m.round);
+            mail.boxes.insert(&StateMsg {
+                drone: d,
+                round: m.round,
+                t: m.time,
+                state: m.pos,
+            });
             if m.done {
                 mail.done.insert(d);
             }

@@ -45,3 +45,29 @@ pub enum Wait {
     /// Every step is done.
     Finished,
 }
+
+/// The boxes received, by sender and round: the [`Inbox`] of a tracker fed by messages.
+#[derive(Clone, Debug, Default)]
+pub struct Mailbox {
+    states: std::collections::HashMap<(usize, u32), (f64, [Interval; 3])>,
+    latest: std::collections::HashMap<usize, u32>,
+}
+
+impl Mailbox {
+    /// Files a received box (a copy of one already held changes nothing).
+    pub fn insert(&mut self, m: &StateMsg) {
+        self.states.insert((m.drone, m.round), (m.t, m.state));
+        let l = self.latest.entry(m.drone).or_insert(0);
+        *l = (*l).max(m.round);
+    }
+}
+
+impl Inbox for Mailbox {
+    fn state(&self, drone: usize, round: u32) -> Option<(f64, [Interval; 3])> {
+        self.states.get(&(drone, round)).copied()
+    }
+
+    fn passed(&self, drone: usize, round: u32) -> bool {
+        self.latest.get(&drone).is_some_and(|&r| r >= round)
+    }
+}

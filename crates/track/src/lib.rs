@@ -36,7 +36,7 @@ mod stats;
 mod tracker;
 
 pub use bound::{ErrorBound, lever_reach};
-pub use exchange::{Inbox, StateMsg, Wait};
+pub use exchange::{Inbox, Mailbox, StateMsg, Wait};
 pub use metrics::BoxVsTruth;
 pub use motion::SpeedBound;
 pub use stats::{Correction, CorrectionStats};
